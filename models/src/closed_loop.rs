@@ -1,0 +1,138 @@
+//! The closed loop of the paper's Figure 11 run in-process, with the same
+//! ordering as the co-simulation master: at each communication point the
+//! controller samples the plant output, its output is held over the step, and
+//! both advance by one step.
+
+use crate::pid::{Pid, PidConfig};
+use crate::plant::IdentifiedPlant;
+
+/// Samples of a closed-loop run at the communication points.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct LoopTrajectory {
+    pub time_s: Vec<f64>,
+    pub setpoint_um: Vec<f64>,
+    pub rotor_y_um: Vec<f64>,
+    pub film_force_n: Vec<f64>,
+    pub coil_current_a: Vec<f64>,
+}
+
+/// A setpoint step of `setpoint_um` at `step_time_s`, run from 0 to
+/// `stop_time_s` with communication step `step_s`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepExperiment {
+    pub setpoint_um: f64,
+    pub step_time_s: f64,
+    pub stop_time_s: f64,
+    pub step_s: f64,
+}
+
+impl Default for StepExperiment {
+    fn default() -> Self {
+        Self {
+            setpoint_um: crate::paper::SETPOINT_UM,
+            step_time_s: 0.0,
+            stop_time_s: 5.0,
+            step_s: 1e-4,
+        }
+    }
+}
+
+impl StepExperiment {
+    pub fn setpoint_at(&self, t: f64) -> f64 {
+        if t >= self.step_time_s {
+            self.setpoint_um
+        } else {
+            0.0
+        }
+    }
+
+    /// Number of communication steps; the last one is shortened to end on the
+    /// stop time exactly.
+    pub fn step_count(&self) -> usize {
+        ((self.stop_time_s / self.step_s) - 1e-9).ceil().max(0.0) as usize
+    }
+
+    /// The communication point of step `k` (k = 0 .. step_count), computed
+    /// from k rather than accumulated, so no rounding drift.
+    pub fn time_at(&self, k: usize) -> f64 {
+        (k as f64 * self.step_s).min(self.stop_time_s)
+    }
+}
+
+/// Runs the loop in-process.
+pub fn simulate(plant: &mut IdentifiedPlant, config: &PidConfig, experiment: &StepExperiment) -> LoopTrajectory {
+    let mut pid = Pid::new();
+    let mut out = LoopTrajectory::default();
+    let n = experiment.step_count();
+    for k in 0..n {
+        let t = experiment.time_at(k);
+        let h = experiment.time_at(k + 1) - t;
+        let (r, y) = (experiment.setpoint_at(t), plant.rotor_y_um());
+        let u = pid.commit(config, r, y, h).output;
+        out.push(t, r, y, plant.film_force_n(), u);
+        plant.step(u, h);
+    }
+    let t = experiment.time_at(n);
+    let (r, y) = (experiment.setpoint_at(t), plant.rotor_y_um());
+    let u = pid.sample(config, r, y).output;
+    out.push(t, r, y, plant.film_force_n(), u);
+    out
+}
+
+impl LoopTrajectory {
+    fn push(&mut self, t: f64, r: f64, y: f64, f: f64, u: f64) {
+        self.time_s.push(t);
+        self.setpoint_um.push(r);
+        self.rotor_y_um.push(y);
+        self.film_force_n.push(f);
+        self.coil_current_a.push(u);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::metrics::StepMetrics;
+    use crate::paper::TABLE4;
+
+    /// Table 4 through the in-process loop, against REFERENCE.md section 1
+    /// (2 % on tr and ts, 0.3 points on Mp, as issue 2 asks of the FMUs).
+    #[test]
+    fn reproduces_table4_in_process() {
+        let exp = StepExperiment::default();
+        for row in TABLE4 {
+            let config = PidConfig {
+                kp: row.kp,
+                ki: row.ki,
+                kd: row.kd,
+                ..PidConfig::paper_igwo()
+            };
+            let traj = simulate(&mut IdentifiedPlant::paper(), &config, &exp);
+            let m = StepMetrics::from_response(&traj.time_s, &traj.rotor_y_um, exp.setpoint_um, 0.0);
+            let tr = m.rise_time_s.unwrap();
+            let ts = m.settling_time_s.unwrap();
+            assert!((tr / row.reference_rise_time_s - 1.0).abs() < 0.02, "{} tr {tr}", row.controller);
+            assert!((ts / row.reference_settling_time_s - 1.0).abs() < 0.02, "{} ts {ts}", row.controller);
+            assert!(
+                (m.overshoot_percent - row.reference_overshoot_percent).abs() < 0.3,
+                "{} Mp {}",
+                row.controller,
+                m.overshoot_percent
+            );
+            let itae_unit = m.itae / exp.setpoint_um;
+            assert!(
+                (itae_unit / row.reference_itae_unit_step - 1.0).abs() < 0.01,
+                "{} ITAE {itae_unit}",
+                row.controller
+            );
+        }
+    }
+
+    #[test]
+    fn step_count_covers_stop_time() {
+        let e = StepExperiment { stop_time_s: 1.0, step_s: 0.3, ..Default::default() };
+        assert_eq!(e.step_count(), 4);
+        assert_eq!(e.time_at(4), 1.0);
+        assert_eq!(StepExperiment::default().step_count(), 50_000);
+    }
+}

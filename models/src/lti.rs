@@ -1,0 +1,291 @@
+//! Single-input linear time-invariant systems: transfer function to state
+//! space, series connection and exact zero-order-hold discretisation.
+
+use nalgebra::{DMatrix, DVector};
+use std::fmt;
+
+/// Why a model could not be built from the numbers it was given.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ModelError {
+    /// A coefficient is NaN or infinite.
+    NotFinite { what: String, value: f64 },
+    /// Every denominator coefficient is zero.
+    ZeroDenominator { what: String },
+    /// The numerator degree is not below the denominator degree, so the
+    /// output would respond instantly to the input (direct feedthrough).
+    NotStrictlyProper {
+        what: String,
+        numerator_degree: usize,
+        denominator_degree: usize,
+    },
+    /// Any other inconsistent parameter set.
+    Invalid(String),
+}
+
+impl fmt::Display for ModelError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ModelError::NotFinite { what, value } => {
+                write!(f, "{what}: coefficient {value} is not a finite number")
+            }
+            ModelError::ZeroDenominator { what } => write!(
+                f,
+                "{what}: the denominator has no non-zero coefficient (its leading coefficient is zero)"
+            ),
+            ModelError::NotStrictlyProper {
+                what,
+                numerator_degree,
+                denominator_degree,
+            } => write!(
+                f,
+                "{what}: numerator degree {numerator_degree} must be below denominator degree \
+                 {denominator_degree} (strictly proper: no instantaneous feedthrough)"
+            ),
+            ModelError::Invalid(msg) => f.write_str(msg),
+        }
+    }
+}
+
+impl std::error::Error for ModelError {}
+
+/// A rational transfer function num(s) / den(s) with coefficients in
+/// ascending powers of s: `num[k]` multiplies s^k.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TransferFunction {
+    num: Vec<f64>,
+    den: Vec<f64>,
+}
+
+fn trim_high_zeros(c: &[f64]) -> Vec<f64> {
+    let len = c.iter().rposition(|&x| x != 0.0).map_or(0, |i| i + 1);
+    c[..len].to_vec()
+}
+
+impl TransferFunction {
+    /// Builds a strictly proper transfer function. Coefficients are in
+    /// ascending powers of s; trailing (highest-power) zeros are dropped, so
+    /// the degree of a polynomial is that of its highest non-zero coefficient.
+    ///
+    /// An unstable denominator is accepted on purpose: an open-loop unstable
+    /// plant is a legitimate control problem and the closed loop may be
+    /// stable.
+    pub fn new(what: &str, num_ascending: &[f64], den_ascending: &[f64]) -> Result<Self, ModelError> {
+        for &v in num_ascending.iter().chain(den_ascending) {
+            if !v.is_finite() {
+                return Err(ModelError::NotFinite { what: what.into(), value: v });
+            }
+        }
+        let num = trim_high_zeros(num_ascending);
+        let den = trim_high_zeros(den_ascending);
+        if den.is_empty() {
+            return Err(ModelError::ZeroDenominator { what: what.into() });
+        }
+        let den_degree = den.len() - 1;
+        // The zero polynomial is a legitimate (if dull) numerator of degree 0.
+        let num_degree = num.len().saturating_sub(1);
+        if !num.is_empty() && num_degree >= den_degree || den_degree == 0 {
+            return Err(ModelError::NotStrictlyProper {
+                what: what.into(),
+                numerator_degree: num_degree,
+                denominator_degree: den_degree,
+            });
+        }
+        Ok(Self { num, den })
+    }
+
+    /// Numerator coefficients, ascending powers of s.
+    pub fn numerator(&self) -> &[f64] {
+        &self.num
+    }
+
+    /// Denominator coefficients, ascending powers of s.
+    pub fn denominator(&self) -> &[f64] {
+        &self.den
+    }
+
+    /// Order of the system (degree of the denominator).
+    pub fn order(&self) -> usize {
+        self.den.len() - 1
+    }
+
+    /// Steady-state gain num(0) / den(0); infinite for a pole at the origin.
+    pub fn dc_gain(&self) -> f64 {
+        self.num.first().copied().unwrap_or(0.0) / self.den[0]
+    }
+
+    /// Controllable canonical realisation: x' = A x + B u, y = C x.
+    pub fn to_state_space(&self) -> StateSpace {
+        let n = self.order();
+        let lead = self.den[n];
+        let mut a = DMatrix::zeros(n, n);
+        for i in 0..n - 1 {
+            a[(i, i + 1)] = 1.0;
+        }
+        for j in 0..n {
+            a[(n - 1, j)] = -self.den[j] / lead;
+        }
+        let mut b = DVector::zeros(n);
+        b[n - 1] = 1.0;
+        let mut c = DMatrix::zeros(1, n);
+        for (j, &v) in self.num.iter().enumerate() {
+            c[(0, j)] = v / lead;
+        }
+        StateSpace { a, b, c }
+    }
+}
+
+/// x' = A x + B u, y = C x with one input and any number of outputs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StateSpace {
+    pub a: DMatrix<f64>,
+    pub b: DVector<f64>,
+    pub c: DMatrix<f64>,
+}
+
+impl StateSpace {
+    pub fn states(&self) -> usize {
+        self.a.nrows()
+    }
+
+    /// `self` drives `next`: the output row `output` of `self` is the input of
+    /// `next`. The result's outputs are those of `self` followed by those of
+    /// `next`, so intermediate signals stay observable.
+    pub fn series(&self, output: usize, next: &StateSpace) -> StateSpace {
+        let (n1, n2) = (self.states(), next.states());
+        let n = n1 + n2;
+        let mut a = DMatrix::zeros(n, n);
+        a.view_mut((0, 0), (n1, n1)).copy_from(&self.a);
+        a.view_mut((n1, n1), (n2, n2)).copy_from(&next.a);
+        let coupling = &next.b * self.c.row(output);
+        a.view_mut((n1, 0), (n2, n1)).copy_from(&coupling);
+        let mut b = DVector::zeros(n);
+        b.rows_mut(0, n1).copy_from(&self.b);
+        let (p1, p2) = (self.c.nrows(), next.c.nrows());
+        let mut c = DMatrix::zeros(p1 + p2, n);
+        c.view_mut((0, 0), (p1, n1)).copy_from(&self.c);
+        c.view_mut((p1, n1), (p2, n2)).copy_from(&next.c);
+        StateSpace { a, b, c }
+    }
+
+    /// Exact discretisation for an input held constant over a step of
+    /// `step_s` seconds: x[k+1] = Ad x[k] + Bd u[k], with
+    /// exp([[A, B], [0, 0]] h) = [[Ad, Bd], [0, 1]].
+    pub fn discretize_zoh(&self, step_s: f64) -> Discretized {
+        let n = self.states();
+        let mut m = DMatrix::zeros(n + 1, n + 1);
+        m.view_mut((0, 0), (n, n)).copy_from(&(&self.a * step_s));
+        m.view_mut((0, n), (n, 1)).copy_from(&(&self.b * step_s));
+        let e = m.exp();
+        Discretized {
+            step_s,
+            ad: e.view((0, 0), (n, n)).into_owned(),
+            bd: e.view((0, n), (n, 1)).column(0).into_owned(),
+        }
+    }
+}
+
+/// The ZOH-discretised system for one step length.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Discretized {
+    pub step_s: f64,
+    pub ad: DMatrix<f64>,
+    pub bd: DVector<f64>,
+}
+
+/// A few recently used discretisations, so that a fixed step (or a master that
+/// alternates between a few step sizes) costs one matrix exponential per step
+/// size rather than one per step.
+#[derive(Debug, Clone, Default)]
+pub struct DiscretizationCache {
+    entries: Vec<Discretized>,
+}
+
+impl DiscretizationCache {
+    const CAPACITY: usize = 8;
+
+    pub fn get(&mut self, system: &StateSpace, step_s: f64) -> &Discretized {
+        if let Some(i) = self
+            .entries
+            .iter()
+            .position(|d| d.step_s.to_bits() == step_s.to_bits())
+        {
+            // Move to the front: the most recent step size is found first.
+            self.entries[..=i].rotate_right(1);
+        } else {
+            if self.entries.len() == Self::CAPACITY {
+                self.entries.pop();
+            }
+            self.entries.insert(0, system.discretize_zoh(step_s));
+        }
+        &self.entries[0]
+    }
+
+    pub fn clear(&mut self) {
+        self.entries.clear();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn refuses_degenerate_polynomials() {
+        assert!(matches!(
+            TransferFunction::new("G", &[1.0], &[0.0, 0.0]),
+            Err(ModelError::ZeroDenominator { .. })
+        ));
+        assert!(matches!(
+            TransferFunction::new("G", &[1.0, 1.0], &[1.0, 1.0]),
+            Err(ModelError::NotStrictlyProper { .. })
+        ));
+        assert!(matches!(
+            TransferFunction::new("G", &[1.0], &[f64::NAN, 1.0]),
+            Err(ModelError::NotFinite { .. })
+        ));
+        // A zero leading coefficient lowers the degree: (s+1)/(0 s^2 + s + 1) is not strictly proper.
+        assert!(TransferFunction::new("G", &[1.0, 1.0], &[1.0, 1.0, 0.0]).is_err());
+        // Unstable plants are accepted (a controller may stabilise them).
+        assert!(TransferFunction::new("G", &[1.0], &[-1.0, 1.0]).is_ok());
+    }
+
+    #[test]
+    fn first_order_lag_discretises_exactly() {
+        // G = 2 / (s + 3): step response 2/3 (1 - e^{-3t}).
+        let g = TransferFunction::new("G", &[2.0], &[3.0, 1.0]).unwrap();
+        let d = g.to_state_space().discretize_zoh(0.1);
+        let ss = g.to_state_space();
+        let mut x = DVector::zeros(1);
+        for _ in 0..10 {
+            x = &d.ad * &x + &d.bd * 1.0;
+        }
+        let y = (&ss.c * &x)[0];
+        let exact = 2.0 / 3.0 * (1.0 - (-3.0f64).exp());
+        assert!((y - exact).abs() < 1e-14, "{y} vs {exact}");
+    }
+
+    #[test]
+    fn series_dc_gain_is_product() {
+        let g1 = TransferFunction::new("G1", &[43.54, 1265.0], &[0.05389, 1.615, 1.0]).unwrap();
+        let g2 = TransferFunction::new("G2", &[1.815, 36.73], &[58.55, 5442.0, 818200.0, 3646.0, 4.1]).unwrap();
+        let s = g1.to_state_space().series(0, &g2.to_state_space());
+        // DC gain from the state space: -C A^-1 B.
+        let x = s.a.clone().lu().solve(&s.b).unwrap();
+        let dc = -(&s.c * x);
+        assert!((dc[0] - g1.dc_gain()).abs() < 1e-9 * g1.dc_gain());
+        assert!((dc[1] - g1.dc_gain() * g2.dc_gain()).abs() < 1e-9 * dc[1].abs());
+    }
+
+    #[test]
+    fn cache_reuses_and_bounds_entries() {
+        let g = TransferFunction::new("G", &[1.0], &[1.0, 1.0]).unwrap().to_state_space();
+        let mut cache = DiscretizationCache::default();
+        for k in 0..20 {
+            let h = 0.01 * (k % 10 + 1) as f64;
+            assert_eq!(cache.get(&g, h).step_s, h);
+        }
+        assert!(cache.entries.len() <= DiscretizationCache::CAPACITY);
+        let first = cache.get(&g, 0.1).ad.clone();
+        assert_eq!(first, g.discretize_zoh(0.1).ad);
+    }
+}

@@ -1,0 +1,215 @@
+//! The PID controller of the paper's Figure 11, sampled at the communication
+//! points of a co-simulation.
+//!
+//! Discretisation, at sample k taken at time t_k, with h_k the step that
+//! follows it:
+//!
+//! * error e_k = r_k - y_k;
+//! * proportional term Kp e_k;
+//! * integral term I_k: forward Euler, I_{k+1} = I_k + Ki e_k h_k. It holds
+//!   the integral of the sampled-and-held error, so the output at t_k does not
+//!   depend on e_k through the integral, and changing Ki during a run does not
+//!   make the output jump (the term is stored already multiplied by Ki);
+//! * derivative term D_k: backward difference with an optional first-order
+//!   filter of time constant Tf, discretised by backward Euler (stable for any
+//!   step): D_k = (Tf D_{k-1} + Kd (d_k - d_{k-1})) / (Tf + h_{k-1}), where
+//!   d_k = -y_k (derivative on measurement, the default, no kick when the
+//!   setpoint steps) or d_k = e_k (derivative on error). With Tf = 0 this is
+//!   the plain backward difference Kd (d_k - d_{k-1}) / h_{k-1}. At the first
+//!   sample there is no previous one and D_0 = 0;
+//! * output u_k = Kp e_k + I_k + D_k, clamped to [u_min, u_max] when limiting.
+//!   Anti-windup by conditional integration: while the unclamped output is
+//!   beyond a limit, the integral is not advanced in the direction that would
+//!   push it further out.
+
+/// Gains and options of the controller.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PidConfig {
+    pub kp: f64,
+    pub ki: f64,
+    pub kd: f64,
+    /// true: D acts on -measurement; false: D acts on the error.
+    pub derivative_on_measurement: bool,
+    /// Time constant of the derivative filter [s]; 0 = no filter.
+    pub derivative_filter_time_s: f64,
+    /// Output limits [A] (min, max), or None for an unlimited output.
+    pub output_limits: Option<(f64, f64)>,
+}
+
+impl PidConfig {
+    /// The paper's IGWO-PID (Table 4), derivative on the measurement, no limit.
+    pub fn paper_igwo() -> Self {
+        let row = crate::paper::IGWO;
+        Self {
+            kp: row.kp,
+            ki: row.ki,
+            kd: row.kd,
+            derivative_on_measurement: true,
+            derivative_filter_time_s: 0.0,
+            output_limits: None,
+        }
+    }
+}
+
+/// The value the controller puts out at one sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PidSample {
+    /// Kp e + I + D before the limit.
+    pub unlimited: f64,
+    /// What is applied: `unlimited` clamped to the limits.
+    pub output: f64,
+    error: f64,
+    derivative_input: f64,
+    derivative_term: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct PreviousSample {
+    derivative_input: f64,
+    derivative_term: f64,
+    step_s: f64,
+}
+
+/// Controller memory between samples.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Pid {
+    integral_term: f64,
+    previous: Option<PreviousSample>,
+}
+
+impl Pid {
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The output for the sample (setpoint, measurement) taken now, given the
+    /// memory of earlier samples. Does not change the memory.
+    pub fn sample(&self, config: &PidConfig, setpoint: f64, measurement: f64) -> PidSample {
+        let error = setpoint - measurement;
+        let derivative_input = if config.derivative_on_measurement {
+            -measurement
+        } else {
+            error
+        };
+        let derivative_term = match self.previous {
+            None => 0.0,
+            Some(prev) => {
+                let tf = config.derivative_filter_time_s;
+                (tf * prev.derivative_term + config.kd * (derivative_input - prev.derivative_input))
+                    / (tf + prev.step_s)
+            }
+        };
+        let unlimited = config.kp * error + self.integral_term + derivative_term;
+        let output = match config.output_limits {
+            Some((lo, hi)) => unlimited.clamp(lo, hi),
+            None => unlimited,
+        };
+        PidSample {
+            unlimited,
+            output,
+            error,
+            derivative_input,
+            derivative_term,
+        }
+    }
+
+    /// Takes the sample (setpoint, measurement) as the one at the start of a
+    /// step of `step_s` seconds and advances the memory over that step.
+    /// Returns the output held during the step.
+    pub fn commit(&mut self, config: &PidConfig, setpoint: f64, measurement: f64, step_s: f64) -> PidSample {
+        let s = self.sample(config, setpoint, measurement);
+        let increment = config.ki * s.error * step_s;
+        let winding_up = match config.output_limits {
+            Some((lo, hi)) => (s.unlimited > hi && increment > 0.0) || (s.unlimited < lo && increment < 0.0),
+            None => false,
+        };
+        if !winding_up {
+            self.integral_term += increment;
+        }
+        self.previous = Some(PreviousSample {
+            derivative_input: s.derivative_input,
+            derivative_term: s.derivative_term,
+            step_s,
+        });
+        s
+    }
+
+    /// The integral term Ki * integral(e dt) accumulated so far.
+    pub fn integral_term(&self) -> f64 {
+        self.integral_term
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn config(kp: f64, ki: f64, kd: f64) -> PidConfig {
+        PidConfig {
+            kp,
+            ki,
+            kd,
+            derivative_on_measurement: true,
+            derivative_filter_time_s: 0.0,
+            output_limits: None,
+        }
+    }
+
+    #[test]
+    fn proportional_and_integral() {
+        let c = config(2.0, 3.0, 0.0);
+        let mut pid = Pid::new();
+        assert_eq!(pid.sample(&c, 1.0, 0.0).output, 2.0);
+        pid.commit(&c, 1.0, 0.0, 0.5);
+        // I = 3 * 1 * 0.5 = 1.5 after one step of error 1.
+        assert_eq!(pid.sample(&c, 1.0, 0.0).output, 2.0 + 1.5);
+    }
+
+    #[test]
+    fn derivative_on_measurement_has_no_kick() {
+        let mut on_meas = config(0.0, 0.0, 1.0);
+        let mut pid = Pid::new();
+        pid.commit(&on_meas, 0.0, 0.0, 0.1);
+        // Setpoint steps, measurement does not move: no derivative action.
+        assert_eq!(pid.sample(&on_meas, 5.0, 0.0).output, 0.0);
+        // Measurement rises 0.2 in 0.1 s: D = -Kd * 2.
+        assert!((pid.sample(&on_meas, 5.0, 0.2).output + 2.0).abs() < 1e-12);
+        on_meas.derivative_on_measurement = false;
+        // On the error the setpoint step kicks: Kd * 5 / 0.1 = 50.
+        assert!((pid.sample(&on_meas, 5.0, 0.0).output - 50.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn filtered_derivative_tends_to_the_unfiltered_slope() {
+        let mut c = config(0.0, 0.0, 1.0);
+        c.derivative_filter_time_s = 0.01;
+        let mut pid = Pid::new();
+        // Measurement ramps at -1 per second: D -> Kd * 1 = 1 after a few Tf.
+        let h = 1e-3;
+        let mut last = 0.0;
+        for k in 0..200 {
+            last = pid.commit(&c, 0.0, -(k as f64) * h, h).output;
+        }
+        assert!((last - 1.0).abs() < 1e-6, "{last}");
+    }
+
+    #[test]
+    fn limit_and_anti_windup() {
+        let mut c = config(10.0, 100.0, 0.0);
+        c.output_limits = Some((-2.0, 2.0));
+        let mut pid = Pid::new();
+        for _ in 0..100 {
+            let s = pid.commit(&c, 1.0, 0.0, 0.01);
+            assert_eq!(s.output, 2.0);
+        }
+        // Saturated high with positive error the whole time: no wind-up.
+        assert_eq!(pid.integral_term(), 0.0);
+        // Without the limit the integral winds up: 100 * 1 * 0.01 * 100 = 100.
+        c.output_limits = None;
+        let mut free = Pid::new();
+        for _ in 0..100 {
+            free.commit(&c, 1.0, 0.0, 0.01);
+        }
+        assert!((free.integral_term() - 100.0).abs() < 1e-9);
+    }
+}
