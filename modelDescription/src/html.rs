@@ -1,0 +1,46 @@
+//! `documentation/index.html`: the variables, their units and limits, and
+//! the model's own notes, from the same table as the XML.
+
+use crate::{Kind, ModelDescription};
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+}
+
+fn opt(v: Option<f64>) -> String {
+    v.map_or_else(String::new, |v| v.to_string())
+}
+
+pub(crate) fn write(md: &ModelDescription) -> String {
+    let mut rows = String::new();
+    for v in &md.variables {
+        let (ty, unit, start, min, max) = match &v.kind {
+            Kind::Real { unit, start, min, max } => ("Real", *unit, opt(*start), opt(*min), opt(*max)),
+            Kind::Boolean { start } => ("Boolean", "", start.map_or_else(String::new, |b| b.to_string()), String::new(), String::new()),
+        };
+        rows.push_str(&format!(
+            "<tr><td><code>{}</code></td><td>{}</td><td>{:?}</td><td>{:?}</td><td>{ty}</td><td>{}</td><td>{start}</td><td>{min}</td><td>{max}</td><td>{}</td></tr>\n",
+            escape(&v.name),
+            v.value_reference,
+            v.causality,
+            v.variability,
+            escape(unit),
+            escape(&v.description)
+        ));
+    }
+    format!(
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{name}</title>\n\
+         <style>body{{font-family:sans-serif;max-width:70em;margin:auto}}td,th{{border:1px solid #ccc;padding:2px 6px}}table{{border-collapse:collapse}}</style></head><body>\n\
+         <h1>{name}</h1>\n<p>{desc}</p>\n<p>FMI 2.0 Co-Simulation, model identifier <code>{id}</code>, GUID <code>{guid}</code>.</p>\n\
+         {doc}\n<h2>Variables</h2>\n<table><tr><th>name</th><th>vr</th><th>causality</th><th>variability</th><th>type</th><th>unit</th><th>start</th><th>min</th><th>max</th><th>description</th></tr>\n{rows}</table>\n\
+         <h2>Default experiment</h2><p>start {} s, stop {} s, communication step {} s.</p>\n</body></html>\n",
+        md.default_experiment.start_time_s,
+        md.default_experiment.stop_time_s,
+        md.default_experiment.step_size_s,
+        name = escape(&md.model_name),
+        desc = escape(&md.description),
+        id = escape(&md.model_identifier),
+        guid = md.guid(),
+        doc = md.documentation_html,
+    )
+}

@@ -1,0 +1,317 @@
+//! serde mirror of the FMI 2.0 schema (fmi2ModelDescription.xsd), written
+//! with quick-xml. Attributes are the `@` fields; element order follows the
+//! schema's sequence.
+
+use crate::{Causality, Initial, Kind, ModelDescription, Variability, LOG_CATEGORIES};
+use serde::Serialize;
+
+#[derive(Serialize)]
+#[serde(rename = "fmiModelDescription")]
+struct Root<'a> {
+    #[serde(rename = "@fmiVersion")]
+    fmi_version: &'a str,
+    #[serde(rename = "@modelName")]
+    model_name: &'a str,
+    #[serde(rename = "@guid")]
+    guid: String,
+    #[serde(rename = "@description")]
+    description: &'a str,
+    #[serde(rename = "@version")]
+    version: &'a str,
+    #[serde(rename = "@generationTool")]
+    generation_tool: String,
+    #[serde(rename = "@variableNamingConvention")]
+    variable_naming_convention: &'a str,
+    #[serde(rename = "@numberOfEventIndicators")]
+    number_of_event_indicators: u32,
+    #[serde(rename = "CoSimulation")]
+    co_simulation: CoSimulation<'a>,
+    #[serde(rename = "UnitDefinitions")]
+    unit_definitions: UnitDefinitions<'a>,
+    #[serde(rename = "LogCategories")]
+    log_categories: LogCategories<'a>,
+    #[serde(rename = "DefaultExperiment")]
+    default_experiment: DefaultExperiment,
+    #[serde(rename = "ModelVariables")]
+    model_variables: ModelVariables<'a>,
+    #[serde(rename = "ModelStructure")]
+    model_structure: ModelStructure,
+}
+
+#[derive(Serialize)]
+struct CoSimulation<'a> {
+    #[serde(rename = "@modelIdentifier")]
+    model_identifier: &'a str,
+    #[serde(rename = "@needsExecutionTool")]
+    needs_execution_tool: bool,
+    #[serde(rename = "@canHandleVariableCommunicationStepSize")]
+    can_handle_variable_communication_step_size: bool,
+    #[serde(rename = "@canInterpolateInputs")]
+    can_interpolate_inputs: bool,
+    #[serde(rename = "@maxOutputDerivativeOrder")]
+    max_output_derivative_order: u32,
+    // The FMI 2.0 schema spells it this way.
+    #[serde(rename = "@canRunAsynchronuously")]
+    can_run_asynchronuously: bool,
+    #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
+    can_be_instantiated_only_once_per_process: bool,
+    #[serde(rename = "@canNotUseMemoryManagementFunctions")]
+    can_not_use_memory_management_functions: bool,
+    #[serde(rename = "@canGetAndSetFMUstate")]
+    can_get_and_set_fmu_state: bool,
+    #[serde(rename = "@canSerializeFMUstate")]
+    can_serialize_fmu_state: bool,
+    #[serde(rename = "@providesDirectionalDerivative")]
+    provides_directional_derivative: bool,
+}
+
+#[derive(Serialize)]
+struct UnitDefinitions<'a> {
+    #[serde(rename = "Unit")]
+    units: Vec<Unit<'a>>,
+}
+
+#[derive(Serialize)]
+struct Unit<'a> {
+    #[serde(rename = "@name")]
+    name: &'a str,
+    #[serde(rename = "BaseUnit")]
+    base_unit: BaseUnit,
+}
+
+#[derive(Serialize)]
+struct BaseUnit {
+    #[serde(rename = "@kg", skip_serializing_if = "is_zero")]
+    kg: i32,
+    #[serde(rename = "@m", skip_serializing_if = "is_zero")]
+    m: i32,
+    #[serde(rename = "@s", skip_serializing_if = "is_zero")]
+    s: i32,
+    #[serde(rename = "@A", skip_serializing_if = "is_zero")]
+    a: i32,
+    #[serde(rename = "@factor", skip_serializing_if = "is_one")]
+    factor: f64,
+}
+
+fn is_zero(v: &i32) -> bool {
+    *v == 0
+}
+
+fn is_one(v: &f64) -> bool {
+    *v == 1.0
+}
+
+#[derive(Serialize)]
+struct LogCategories<'a> {
+    #[serde(rename = "Category")]
+    categories: Vec<Category<'a>>,
+}
+
+#[derive(Serialize)]
+struct Category<'a> {
+    #[serde(rename = "@name")]
+    name: &'a str,
+    #[serde(rename = "@description")]
+    description: &'a str,
+}
+
+#[derive(Serialize)]
+struct DefaultExperiment {
+    #[serde(rename = "@startTime")]
+    start_time: f64,
+    #[serde(rename = "@stopTime")]
+    stop_time: f64,
+    #[serde(rename = "@stepSize")]
+    step_size: f64,
+}
+
+#[derive(Serialize)]
+struct ModelVariables<'a> {
+    #[serde(rename = "ScalarVariable")]
+    variables: Vec<ScalarVariable<'a>>,
+}
+
+#[derive(Serialize)]
+struct ScalarVariable<'a> {
+    #[serde(rename = "@name")]
+    name: &'a str,
+    #[serde(rename = "@valueReference")]
+    value_reference: u32,
+    #[serde(rename = "@description")]
+    description: &'a str,
+    #[serde(rename = "@causality")]
+    causality: &'static str,
+    #[serde(rename = "@variability")]
+    variability: &'static str,
+    #[serde(rename = "@initial", skip_serializing_if = "Option::is_none")]
+    initial: Option<&'static str>,
+    #[serde(rename = "$value")]
+    kind: TypeElement<'a>,
+}
+
+#[derive(Serialize)]
+enum TypeElement<'a> {
+    Real {
+        #[serde(rename = "@unit")]
+        unit: &'a str,
+        #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+        start: Option<f64>,
+        #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
+        min: Option<f64>,
+        #[serde(rename = "@max", skip_serializing_if = "Option::is_none")]
+        max: Option<f64>,
+    },
+    Boolean {
+        #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+        start: Option<bool>,
+    },
+}
+
+#[derive(Serialize)]
+struct ModelStructure {
+    #[serde(rename = "Outputs")]
+    outputs: Unknowns,
+    #[serde(rename = "InitialUnknowns")]
+    initial_unknowns: Unknowns,
+}
+
+#[derive(Serialize)]
+struct Unknowns {
+    #[serde(rename = "Unknown")]
+    unknowns: Vec<Unknown>,
+}
+
+#[derive(Serialize)]
+struct Unknown {
+    #[serde(rename = "@index")]
+    index: usize,
+    /// Always written: `dependencies=""` says "depends on nothing", whereas a
+    /// missing attribute would mean "may depend on everything".
+    #[serde(rename = "@dependencies")]
+    dependencies: String,
+}
+
+fn causality(c: Causality) -> &'static str {
+    match c {
+        Causality::Parameter => "parameter",
+        Causality::CalculatedParameter => "calculatedParameter",
+        Causality::Input => "input",
+        Causality::Output => "output",
+        Causality::Local => "local",
+        Causality::Independent => "independent",
+    }
+}
+
+fn variability(v: Variability) -> &'static str {
+    match v {
+        Variability::Constant => "constant",
+        Variability::Fixed => "fixed",
+        Variability::Tunable => "tunable",
+        Variability::Discrete => "discrete",
+        Variability::Continuous => "continuous",
+    }
+}
+
+fn initial(i: Initial) -> &'static str {
+    match i {
+        Initial::Exact => "exact",
+        Initial::Approx => "approx",
+        Initial::Calculated => "calculated",
+    }
+}
+
+fn indices(md: &ModelDescription, vrs: &[u32]) -> String {
+    let mut idx: Vec<usize> = vrs.iter().filter_map(|&vr| md.index_of(vr)).collect();
+    idx.sort_unstable();
+    idx.iter().map(|i| i.to_string()).collect::<Vec<_>>().join(" ")
+}
+
+pub(crate) fn write(md: &ModelDescription) -> String {
+    let variables = md
+        .variables
+        .iter()
+        .map(|v| ScalarVariable {
+            name: &v.name,
+            value_reference: v.value_reference,
+            description: &v.description,
+            causality: causality(v.causality),
+            variability: variability(v.variability),
+            initial: v.initial.map(initial),
+            kind: match v.kind {
+                Kind::Real { unit, start, min, max } => TypeElement::Real { unit, start, min, max },
+                Kind::Boolean { start } => TypeElement::Boolean { start },
+            },
+        })
+        .collect();
+    let outputs: Vec<_> = md
+        .variables
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == Causality::Output)
+        .collect();
+    let root = Root {
+        fmi_version: "2.0",
+        model_name: &md.model_name,
+        guid: md.guid(),
+        description: &md.description,
+        version: &md.version,
+        generation_tool: format!("mrf-bearing-igwo-pid model-description {}", env!("CARGO_PKG_VERSION")),
+        variable_naming_convention: "structured",
+        number_of_event_indicators: 0,
+        co_simulation: CoSimulation {
+            model_identifier: &md.model_identifier,
+            needs_execution_tool: false,
+            can_handle_variable_communication_step_size: md.capabilities.can_handle_variable_communication_step_size,
+            can_interpolate_inputs: md.capabilities.can_interpolate_inputs,
+            max_output_derivative_order: md.capabilities.max_output_derivative_order,
+            can_run_asynchronuously: false,
+            can_be_instantiated_only_once_per_process: false,
+            can_not_use_memory_management_functions: true,
+            can_get_and_set_fmu_state: md.capabilities.can_get_and_set_fmu_state,
+            can_serialize_fmu_state: md.capabilities.can_serialize_fmu_state,
+            provides_directional_derivative: md.capabilities.provides_directional_derivative,
+        },
+        unit_definitions: UnitDefinitions {
+            units: md
+                .units
+                .iter()
+                .map(|u| Unit {
+                    name: u.name,
+                    base_unit: BaseUnit { kg: u.kg, m: u.m, s: u.s, a: u.a, factor: u.factor },
+                })
+                .collect(),
+        },
+        log_categories: LogCategories {
+            categories: LOG_CATEGORIES
+                .iter()
+                .map(|&(name, description)| Category { name, description })
+                .collect(),
+        },
+        default_experiment: DefaultExperiment {
+            start_time: md.default_experiment.start_time_s,
+            stop_time: md.default_experiment.stop_time_s,
+            step_size: md.default_experiment.step_size_s,
+        },
+        model_variables: ModelVariables { variables },
+        model_structure: ModelStructure {
+            outputs: Unknowns {
+                unknowns: outputs
+                    .iter()
+                    .map(|(i, v)| Unknown { index: i + 1, dependencies: indices(md, &v.depends_on) })
+                    .collect(),
+            },
+            initial_unknowns: Unknowns {
+                unknowns: outputs
+                    .iter()
+                    .filter(|(_, v)| v.initial == Some(Initial::Calculated))
+                    .map(|(i, v)| Unknown { index: i + 1, dependencies: indices(md, &v.initial_depends_on) })
+                    .collect(),
+            },
+        },
+    };
+    let mut body = String::new();
+    let mut ser = quick_xml::se::Serializer::new(&mut body);
+    ser.indent(' ', 2);
+    root.serialize(ser).expect("the model description serialises");
+    format!("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n{body}\n")
+}
