@@ -4,7 +4,10 @@
 use crate::{Kind, ModelDescription};
 
 fn escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }
 
 fn opt(v: Option<f64>) -> String {
@@ -15,8 +18,19 @@ pub(crate) fn write(md: &ModelDescription) -> String {
     let mut rows = String::new();
     for v in &md.variables {
         let (ty, unit, start, min, max) = match &v.kind {
-            Kind::Real { unit, start, min, max } => ("Real", *unit, opt(*start), opt(*min), opt(*max)),
-            Kind::Boolean { start } => ("Boolean", "", start.map_or_else(String::new, |b| b.to_string()), String::new(), String::new()),
+            Kind::Real {
+                unit,
+                start,
+                min,
+                max,
+            } => ("Real", *unit, opt(*start), opt(*min), opt(*max)),
+            Kind::Boolean { start } => (
+                "Boolean",
+                "",
+                start.map_or_else(String::new, |b| b.to_string()),
+                String::new(),
+                String::new(),
+            ),
         };
         rows.push_str(&format!(
             "<tr><td><code>{}</code></td><td>{}</td><td>{:?}</td><td>{:?}</td><td>{ty}</td><td>{}</td><td>{start}</td><td>{min}</td><td>{max}</td><td>{}</td></tr>\n",

@@ -98,7 +98,14 @@ pub struct Variable {
 }
 
 impl Variable {
-    fn new(vr: u32, name: &str, description: &str, causality: Causality, variability: Variability, kind: Kind) -> Self {
+    fn new(
+        vr: u32,
+        name: &str,
+        description: &str,
+        causality: Causality,
+        variability: Variability,
+        kind: Kind,
+    ) -> Self {
         Self {
             name: name.to_owned(),
             value_reference: vr,
@@ -113,15 +120,45 @@ impl Variable {
     }
 
     /// A continuous Real input.
-    pub fn real_input(vr: u32, name: &str, unit: &'static str, start: f64, description: &str) -> Self {
-        let kind = Kind::Real { unit, start: Some(start), min: None, max: None };
-        Self::new(vr, name, description, Causality::Input, Variability::Continuous, kind)
+    pub fn real_input(
+        vr: u32,
+        name: &str,
+        unit: &'static str,
+        start: f64,
+        description: &str,
+    ) -> Self {
+        let kind = Kind::Real {
+            unit,
+            start: Some(start),
+            min: None,
+            max: None,
+        };
+        Self::new(
+            vr,
+            name,
+            description,
+            Causality::Input,
+            Variability::Continuous,
+            kind,
+        )
     }
 
     /// A continuous Real output, calculated by the model.
     pub fn real_output(vr: u32, name: &str, unit: &'static str, description: &str) -> Self {
-        let kind = Kind::Real { unit, start: None, min: None, max: None };
-        let mut v = Self::new(vr, name, description, Causality::Output, Variability::Continuous, kind);
+        let kind = Kind::Real {
+            unit,
+            start: None,
+            min: None,
+            max: None,
+        };
+        let mut v = Self::new(
+            vr,
+            name,
+            description,
+            Causality::Output,
+            Variability::Continuous,
+            kind,
+        );
         v.initial = Some(Initial::Calculated);
         v
     }
@@ -135,16 +172,41 @@ impl Variable {
         variability: Variability,
         description: &str,
     ) -> Self {
-        let kind = Kind::Real { unit, start: Some(start), min: None, max: None };
-        let mut v = Self::new(vr, name, description, Causality::Parameter, variability, kind);
+        let kind = Kind::Real {
+            unit,
+            start: Some(start),
+            min: None,
+            max: None,
+        };
+        let mut v = Self::new(
+            vr,
+            name,
+            description,
+            Causality::Parameter,
+            variability,
+            kind,
+        );
         v.initial = Some(Initial::Exact);
         v
     }
 
     /// A Boolean parameter (initial = exact).
-    pub fn boolean_parameter(vr: u32, name: &str, start: bool, variability: Variability, description: &str) -> Self {
+    pub fn boolean_parameter(
+        vr: u32,
+        name: &str,
+        start: bool,
+        variability: Variability,
+        description: &str,
+    ) -> Self {
         let kind = Kind::Boolean { start: Some(start) };
-        let mut v = Self::new(vr, name, description, Causality::Parameter, variability, kind);
+        let mut v = Self::new(
+            vr,
+            name,
+            description,
+            Causality::Parameter,
+            variability,
+            kind,
+        );
         v.initial = Some(Initial::Exact);
         v
     }
@@ -196,7 +258,10 @@ impl Variable {
     pub fn check_real(&self, value: f64) -> Result<(), String> {
         let unit = self.unit().unwrap_or("");
         if !value.is_finite() {
-            return Err(format!("{} = {value} refused: not a finite number", self.name));
+            return Err(format!(
+                "{} = {value} refused: not a finite number",
+                self.name
+            ));
         }
         let (lo, hi) = self.limits();
         let below = lo.is_some_and(|lo| value < lo);
@@ -216,7 +281,8 @@ impl Variable {
     /// The FMI 2.0 rules for when fmi2SetXXX may change this variable.
     pub fn settable_before_initialization(&self) -> bool {
         self.variability != Variability::Constant
-            && (self.causality == Causality::Input || self.initial.is_some_and(|i| i != Initial::Calculated))
+            && (self.causality == Causality::Input
+                || self.initial.is_some_and(|i| i != Initial::Calculated))
     }
 
     pub fn settable_during_initialization(&self) -> bool {
@@ -244,7 +310,14 @@ pub struct Unit {
 
 impl Unit {
     pub const fn new(name: &'static str, kg: i32, m: i32, s: i32, a: i32, factor: f64) -> Self {
-        Self { name, kg, m, s, a, factor }
+        Self {
+            name,
+            kg,
+            m,
+            s,
+            a,
+            factor,
+        }
     }
 }
 
@@ -284,12 +357,24 @@ pub struct Capabilities {
 /// The log categories of the FMI 2.0 standard (section 2.1.5), which every
 /// FMU of this project declares and honours.
 pub const LOG_CATEGORIES: [(&str, &str); 7] = [
-    ("logEvents", "Events: initialization, steps, reset, termination"),
-    ("logStatusWarning", "Messages of calls that return fmi2Warning"),
-    ("logStatusDiscard", "Messages of calls that return fmi2Discard"),
+    (
+        "logEvents",
+        "Events: initialization, steps, reset, termination",
+    ),
+    (
+        "logStatusWarning",
+        "Messages of calls that return fmi2Warning",
+    ),
+    (
+        "logStatusDiscard",
+        "Messages of calls that return fmi2Discard",
+    ),
     ("logStatusError", "Messages of calls that return fmi2Error"),
     ("logStatusFatal", "Messages of calls that return fmi2Fatal"),
-    ("logStatusPending", "Messages of calls that return fmi2Pending"),
+    (
+        "logStatusPending",
+        "Messages of calls that return fmi2Pending",
+    ),
     ("logAll", "Every call into the FMU, with its arguments"),
 ];
 
@@ -321,16 +406,27 @@ impl ModelDescription {
 
     /// 1-based position in ModelVariables, as ModelStructure counts.
     pub fn index_of(&self, vr: u32) -> Option<usize> {
-        self.variables.iter().position(|v| v.value_reference == vr).map(|i| i + 1)
+        self.variables
+            .iter()
+            .position(|v| v.value_reference == vr)
+            .map(|i| i + 1)
     }
 
     /// Checks the table for mistakes a generator must not write to XML.
     pub fn validate(&self) -> Result<(), String> {
         let is_c_identifier = !self.model_identifier.is_empty()
-            && !self.model_identifier.starts_with(|c: char| c.is_ascii_digit())
-            && self.model_identifier.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+            && !self
+                .model_identifier
+                .starts_with(|c: char| c.is_ascii_digit())
+            && self
+                .model_identifier
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '_');
         if !is_c_identifier {
-            return Err(format!("modelIdentifier {:?} is not a C identifier", self.model_identifier));
+            return Err(format!(
+                "modelIdentifier {:?} is not a C identifier",
+                self.model_identifier
+            ));
         }
         let mut names = HashMap::new();
         let mut vrs = HashMap::new();
@@ -339,7 +435,10 @@ impl ModelDescription {
                 return Err(format!("variable name {} is used twice", v.name));
             }
             if vrs.insert(v.value_reference, ()).is_some() {
-                return Err(format!("value reference {} is used twice", v.value_reference));
+                return Err(format!(
+                    "value reference {} is used twice",
+                    v.value_reference
+                ));
             }
             if v.description.is_empty() {
                 return Err(format!("variable {} has no description", v.name));
@@ -358,7 +457,11 @@ impl ModelDescription {
                 return Err(format!(
                     "variable {}: a start value is {} for its causality and initial",
                     v.name,
-                    if needs_start { "required" } else { "not allowed" }
+                    if needs_start {
+                        "required"
+                    } else {
+                        "not allowed"
+                    }
                 ));
             }
             if let (Kind::Real { start: Some(s), .. }, true) = (&v.kind, has_start) {
@@ -367,7 +470,12 @@ impl ModelDescription {
             for &d in v.depends_on.iter() {
                 match self.variable(d) {
                     Some(dep) if dep.causality == Causality::Input => {}
-                    _ => return Err(format!("output {} depends on vr {d}, which is not an input", v.name)),
+                    _ => {
+                        return Err(format!(
+                            "output {} depends on vr {d}, which is not an input",
+                            v.name
+                        ))
+                    }
                 }
             }
             for &d in v.initial_depends_on.iter() {
@@ -389,7 +497,11 @@ impl ModelDescription {
     /// hash, so any change of the interface changes the GUID.
     pub fn interface_fingerprint(&self) -> String {
         let mut s = String::new();
-        let _ = writeln!(s, "fmi 2.0 cs {} {} {}", self.model_identifier, self.model_name, self.version);
+        let _ = writeln!(
+            s,
+            "fmi 2.0 cs {} {} {}",
+            self.model_identifier, self.model_name, self.version
+        );
         let _ = writeln!(s, "{:?}", self.capabilities);
         for u in &self.units {
             let _ = writeln!(s, "{u:?}");
@@ -398,7 +510,14 @@ impl ModelDescription {
             let _ = writeln!(
                 s,
                 "{}|{}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}",
-                v.name, v.value_reference, v.causality, v.variability, v.initial, v.kind, v.depends_on, v.initial_depends_on
+                v.name,
+                v.value_reference,
+                v.causality,
+                v.variability,
+                v.initial,
+                v.kind,
+                v.depends_on,
+                v.initial_depends_on
             );
         }
         s
@@ -408,7 +527,8 @@ impl ModelDescription {
     /// interface fingerprint.
     pub fn guid(&self) -> String {
         // The namespace is fixed for this project: the same interface gives the same GUID.
-        let namespace = uuid::Uuid::new_v5(&uuid::Uuid::NAMESPACE_URL, b"urn:mrf-bearing-igwo-pid:fmi2");
+        let namespace =
+            uuid::Uuid::new_v5(&uuid::Uuid::NAMESPACE_URL, b"urn:mrf-bearing-igwo-pid:fmi2");
         let id = uuid::Uuid::new_v5(&namespace, self.interface_fingerprint().as_bytes());
         format!("{{{id}}}")
     }

@@ -9,12 +9,22 @@ fn sample() -> ModelDescription {
         units: vec![units::AMPERE, units::MICROMETRE],
         variables: vec![
             Variable::real_input(0, "u", "A", 0.0, "input"),
-            Variable::real_output(1, "y", "um", "output").depends_on(&[0]).initial_depends_on(&[0, 2]),
-            Variable::real_parameter(2, "k", "A", 1.0, Variability::Fixed, "gain").range(Some(0.0), Some(10.0)),
+            Variable::real_output(1, "y", "um", "output")
+                .depends_on(&[0])
+                .initial_depends_on(&[0, 2]),
+            Variable::real_parameter(2, "k", "A", 1.0, Variability::Fixed, "gain")
+                .range(Some(0.0), Some(10.0)),
             Variable::boolean_parameter(3, "flag", true, Variability::Fixed, "a flag"),
         ],
-        default_experiment: DefaultExperiment { start_time_s: 0.0, stop_time_s: 5.0, step_size_s: 1e-4 },
-        capabilities: Capabilities { can_handle_variable_communication_step_size: true, ..Default::default() },
+        default_experiment: DefaultExperiment {
+            start_time_s: 0.0,
+            stop_time_s: 5.0,
+            step_size_s: 1e-4,
+        },
+        capabilities: Capabilities {
+            can_handle_variable_communication_step_size: true,
+            ..Default::default()
+        },
         documentation_html: "<p>doc</p>".into(),
     }
 }
@@ -24,19 +34,41 @@ fn xml_has_the_fmi2_structure() {
     let md = sample();
     md.validate().unwrap();
     let xml = md.to_xml();
-    assert!(xml.starts_with("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<fmiModelDescription fmiVersion=\"2.0\""));
+    assert!(xml.starts_with(
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<fmiModelDescription fmiVersion=\"2.0\""
+    ));
     assert!(xml.contains(&format!("guid=\"{}\"", md.guid())));
     assert!(xml.contains("<CoSimulation modelIdentifier=\"sample\""));
     assert!(xml.contains("canHandleVariableCommunicationStepSize=\"true\""));
     assert!(xml.contains("<Unit name=\"um\">"));
-    assert!(xml.contains("<BaseUnit m=\"1\" factor=\"0.000001\"/>") || xml.contains("<BaseUnit m=\"1\" factor=\"1e-6\"/>"), "{xml}");
-    assert!(xml.contains("<Real unit=\"A\" start=\"1\" min=\"0\" max=\"10\"/>"), "{xml}");
+    assert!(
+        xml.contains("<BaseUnit m=\"1\" factor=\"0.000001\"/>")
+            || xml.contains("<BaseUnit m=\"1\" factor=\"1e-6\"/>"),
+        "{xml}"
+    );
+    assert!(
+        xml.contains("<Real unit=\"A\" start=\"1\" min=\"0\" max=\"10\"/>"),
+        "{xml}"
+    );
     assert!(xml.contains("<Boolean start=\"true\"/>"));
     // ModelStructure counts 1-based positions: y is variable 2, u is 1, k is 3.
-    assert!(xml.contains("<Outputs>\n      <Unknown index=\"2\" dependencies=\"1\"/>"), "{xml}");
-    assert!(xml.contains("<InitialUnknowns>\n      <Unknown index=\"2\" dependencies=\"1 3\"/>"), "{xml}");
+    assert!(
+        xml.contains("<Outputs>\n      <Unknown index=\"2\" dependencies=\"1\"/>"),
+        "{xml}"
+    );
+    assert!(
+        xml.contains("<InitialUnknowns>\n      <Unknown index=\"2\" dependencies=\"1 3\"/>"),
+        "{xml}"
+    );
     // Element order of the schema's sequence.
-    let order = ["<CoSimulation", "<UnitDefinitions", "<LogCategories", "<DefaultExperiment", "<ModelVariables", "<ModelStructure"];
+    let order = [
+        "<CoSimulation",
+        "<UnitDefinitions",
+        "<LogCategories",
+        "<DefaultExperiment",
+        "<ModelVariables",
+        "<ModelStructure",
+    ];
     let pos: Vec<usize> = order.iter().map(|e| xml.find(e).unwrap()).collect();
     assert!(pos.windows(2).all(|w| w[0] < w[1]));
 }
@@ -75,8 +107,14 @@ fn range_check_names_variable_value_and_limits() {
     let md = sample();
     let k = md.variable(2).unwrap();
     let msg = k.check_real(12.5).unwrap_err();
-    assert!(msg.contains("k = 12.5 A") && msg.contains("[0, 10]"), "{msg}");
-    assert!(k.check_real(f64::NAN).unwrap_err().contains("not a finite number"));
+    assert!(
+        msg.contains("k = 12.5 A") && msg.contains("[0, 10]"),
+        "{msg}"
+    );
+    assert!(k
+        .check_real(f64::NAN)
+        .unwrap_err()
+        .contains("not a finite number"));
     assert!(k.check_real(10.0).is_ok());
 }
 

@@ -223,7 +223,10 @@ fn initial(i: Initial) -> &'static str {
 fn indices(md: &ModelDescription, vrs: &[u32]) -> String {
     let mut idx: Vec<usize> = vrs.iter().filter_map(|&vr| md.index_of(vr)).collect();
     idx.sort_unstable();
-    idx.iter().map(|i| i.to_string()).collect::<Vec<_>>().join(" ")
+    idx.iter()
+        .map(|i| i.to_string())
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 pub(crate) fn write(md: &ModelDescription) -> String {
@@ -238,7 +241,17 @@ pub(crate) fn write(md: &ModelDescription) -> String {
             variability: variability(v.variability),
             initial: v.initial.map(initial),
             kind: match v.kind {
-                Kind::Real { unit, start, min, max } => TypeElement::Real { unit, start, min, max },
+                Kind::Real {
+                    unit,
+                    start,
+                    min,
+                    max,
+                } => TypeElement::Real {
+                    unit,
+                    start,
+                    min,
+                    max,
+                },
                 Kind::Boolean { start } => TypeElement::Boolean { start },
             },
         })
@@ -255,13 +268,18 @@ pub(crate) fn write(md: &ModelDescription) -> String {
         guid: md.guid(),
         description: &md.description,
         version: &md.version,
-        generation_tool: format!("mrf-bearing-igwo-pid model-description {}", env!("CARGO_PKG_VERSION")),
+        generation_tool: format!(
+            "mrf-bearing-igwo-pid model-description {}",
+            env!("CARGO_PKG_VERSION")
+        ),
         variable_naming_convention: "structured",
         number_of_event_indicators: 0,
         co_simulation: CoSimulation {
             model_identifier: &md.model_identifier,
             needs_execution_tool: false,
-            can_handle_variable_communication_step_size: md.capabilities.can_handle_variable_communication_step_size,
+            can_handle_variable_communication_step_size: md
+                .capabilities
+                .can_handle_variable_communication_step_size,
             can_interpolate_inputs: md.capabilities.can_interpolate_inputs,
             max_output_derivative_order: md.capabilities.max_output_derivative_order,
             can_run_asynchronuously: false,
@@ -277,7 +295,13 @@ pub(crate) fn write(md: &ModelDescription) -> String {
                 .iter()
                 .map(|u| Unit {
                     name: u.name,
-                    base_unit: BaseUnit { kg: u.kg, m: u.m, s: u.s, a: u.a, factor: u.factor },
+                    base_unit: BaseUnit {
+                        kg: u.kg,
+                        m: u.m,
+                        s: u.s,
+                        a: u.a,
+                        factor: u.factor,
+                    },
                 })
                 .collect(),
         },
@@ -297,14 +321,20 @@ pub(crate) fn write(md: &ModelDescription) -> String {
             outputs: Unknowns {
                 unknowns: outputs
                     .iter()
-                    .map(|(i, v)| Unknown { index: i + 1, dependencies: indices(md, &v.depends_on) })
+                    .map(|(i, v)| Unknown {
+                        index: i + 1,
+                        dependencies: indices(md, &v.depends_on),
+                    })
                     .collect(),
             },
             initial_unknowns: Unknowns {
                 unknowns: outputs
                     .iter()
                     .filter(|(_, v)| v.initial == Some(Initial::Calculated))
-                    .map(|(i, v)| Unknown { index: i + 1, dependencies: indices(md, &v.initial_depends_on) })
+                    .map(|(i, v)| Unknown {
+                        index: i + 1,
+                        dependencies: indices(md, &v.initial_depends_on),
+                    })
                     .collect(),
             },
         },
@@ -312,6 +342,7 @@ pub(crate) fn write(md: &ModelDescription) -> String {
     let mut body = String::new();
     let mut ser = quick_xml::se::Serializer::new(&mut body);
     ser.indent(' ', 2);
-    root.serialize(ser).expect("the model description serialises");
+    root.serialize(ser)
+        .expect("the model description serialises");
     format!("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n{body}\n")
 }

@@ -60,7 +60,11 @@ impl StepExperiment {
 }
 
 /// Runs the loop in-process.
-pub fn simulate(plant: &mut IdentifiedPlant, config: &PidConfig, experiment: &StepExperiment) -> LoopTrajectory {
+pub fn simulate(
+    plant: &mut IdentifiedPlant,
+    config: &PidConfig,
+    experiment: &StepExperiment,
+) -> LoopTrajectory {
     let mut pid = Pid::new();
     let mut out = LoopTrajectory::default();
     let n = experiment.step_count();
@@ -108,11 +112,20 @@ mod tests {
                 ..PidConfig::paper_igwo()
             };
             let traj = simulate(&mut IdentifiedPlant::paper(), &config, &exp);
-            let m = StepMetrics::from_response(&traj.time_s, &traj.rotor_y_um, exp.setpoint_um, 0.0);
+            let m =
+                StepMetrics::from_response(&traj.time_s, &traj.rotor_y_um, exp.setpoint_um, 0.0);
             let tr = m.rise_time_s.unwrap();
             let ts = m.settling_time_s.unwrap();
-            assert!((tr / row.reference_rise_time_s - 1.0).abs() < 0.02, "{} tr {tr}", row.controller);
-            assert!((ts / row.reference_settling_time_s - 1.0).abs() < 0.02, "{} ts {ts}", row.controller);
+            assert!(
+                (tr / row.reference_rise_time_s - 1.0).abs() < 0.02,
+                "{} tr {tr}",
+                row.controller
+            );
+            assert!(
+                (ts / row.reference_settling_time_s - 1.0).abs() < 0.02,
+                "{} ts {ts}",
+                row.controller
+            );
             assert!(
                 (m.overshoot_percent - row.reference_overshoot_percent).abs() < 0.3,
                 "{} Mp {}",
@@ -130,7 +143,11 @@ mod tests {
 
     #[test]
     fn step_count_covers_stop_time() {
-        let e = StepExperiment { stop_time_s: 1.0, step_s: 0.3, ..Default::default() };
+        let e = StepExperiment {
+            stop_time_s: 1.0,
+            step_s: 0.3,
+            ..Default::default()
+        };
         assert_eq!(e.step_count(), 4);
         assert_eq!(e.time_at(4), 1.0);
         assert_eq!(StepExperiment::default().step_count(), 50_000);

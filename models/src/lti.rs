@@ -69,10 +69,17 @@ impl TransferFunction {
     /// An unstable denominator is accepted on purpose: an open-loop unstable
     /// plant is a legitimate control problem and the closed loop may be
     /// stable.
-    pub fn new(what: &str, num_ascending: &[f64], den_ascending: &[f64]) -> Result<Self, ModelError> {
+    pub fn new(
+        what: &str,
+        num_ascending: &[f64],
+        den_ascending: &[f64],
+    ) -> Result<Self, ModelError> {
         for &v in num_ascending.iter().chain(den_ascending) {
             if !v.is_finite() {
-                return Err(ModelError::NotFinite { what: what.into(), value: v });
+                return Err(ModelError::NotFinite {
+                    what: what.into(),
+                    value: v,
+                });
             }
         }
         let num = trim_high_zeros(num_ascending);
@@ -267,7 +274,12 @@ mod tests {
     #[test]
     fn series_dc_gain_is_product() {
         let g1 = TransferFunction::new("G1", &[43.54, 1265.0], &[0.05389, 1.615, 1.0]).unwrap();
-        let g2 = TransferFunction::new("G2", &[1.815, 36.73], &[58.55, 5442.0, 818200.0, 3646.0, 4.1]).unwrap();
+        let g2 = TransferFunction::new(
+            "G2",
+            &[1.815, 36.73],
+            &[58.55, 5442.0, 818200.0, 3646.0, 4.1],
+        )
+        .unwrap();
         let s = g1.to_state_space().series(0, &g2.to_state_space());
         // DC gain from the state space: -C A^-1 B.
         let x = s.a.clone().lu().solve(&s.b).unwrap();
@@ -278,7 +290,9 @@ mod tests {
 
     #[test]
     fn cache_reuses_and_bounds_entries() {
-        let g = TransferFunction::new("G", &[1.0], &[1.0, 1.0]).unwrap().to_state_space();
+        let g = TransferFunction::new("G", &[1.0], &[1.0, 1.0])
+            .unwrap()
+            .to_state_space();
         let mut cache = DiscretizationCache::default();
         for k in 0..20 {
             let h = 0.01 * (k % 10 + 1) as f64;

@@ -36,7 +36,10 @@ impl StepMetrics {
     /// `setpoint` applied at `step_time_s` (samples before it are ignored).
     pub fn from_response(time: &[f64], y: &[f64], setpoint: f64, step_time_s: f64) -> Self {
         assert_eq!(time.len(), y.len(), "time and response differ in length");
-        let start = time.iter().position(|&t| t >= step_time_s).unwrap_or(time.len());
+        let start = time
+            .iter()
+            .position(|&t| t >= step_time_s)
+            .unwrap_or(time.len());
         let t: Vec<f64> = time[start..].iter().map(|&t| t - step_time_s).collect();
         // Work on the response normalised to a positive unit step.
         let y: Vec<f64> = y[start..].iter().map(|&v| v / setpoint).collect();
@@ -48,7 +51,10 @@ impl StepMetrics {
                 itae: f64::NAN,
             };
         }
-        let rise_time_s = match (first_rise_crossing(&t, &y, 0.1), first_rise_crossing(&t, &y, 0.9)) {
+        let rise_time_s = match (
+            first_rise_crossing(&t, &y, 0.1),
+            first_rise_crossing(&t, &y, 0.9),
+        ) {
             (Some(a), Some(b)) => Some(b - a),
             _ => None,
         };
@@ -63,7 +69,11 @@ impl StepMetrics {
             Some(k) => {
                 // Interpolate where the error re-enters the band between k and k+1.
                 let (e0, e1) = ((y[k] - 1.0).abs(), (y[k + 1] - 1.0).abs());
-                let frac = if e0 == e1 { 1.0 } else { (e0 - band) / (e0 - e1) };
+                let frac = if e0 == e1 {
+                    1.0
+                } else {
+                    (e0 - band) / (e0 - e1)
+                };
                 Some(t[k] + frac.clamp(0.0, 1.0) * (t[k + 1] - t[k]))
             }
         };
@@ -115,7 +125,13 @@ mod tests {
         let time: Vec<f64> = (0..=8000).map(|k| k as f64 * 1e-3).collect();
         let y: Vec<f64> = time
             .iter()
-            .map(|&t| if t < 1.0 { 0.0 } else { 1.0 - (-(t - 1.0)).exp() })
+            .map(|&t| {
+                if t < 1.0 {
+                    0.0
+                } else {
+                    1.0 - (-(t - 1.0)).exp()
+                }
+            })
             .collect();
         let m = StepMetrics::from_response(&time, &y, 1.0, 1.0);
         assert!((m.rise_time_s.unwrap() - 9f64.ln()).abs() < 1e-5);

@@ -116,11 +116,19 @@ impl Pid {
     /// Takes the sample (setpoint, measurement) as the one at the start of a
     /// step of `step_s` seconds and advances the memory over that step.
     /// Returns the output held during the step.
-    pub fn commit(&mut self, config: &PidConfig, setpoint: f64, measurement: f64, step_s: f64) -> PidSample {
+    pub fn commit(
+        &mut self,
+        config: &PidConfig,
+        setpoint: f64,
+        measurement: f64,
+        step_s: f64,
+    ) -> PidSample {
         let s = self.sample(config, setpoint, measurement);
         let increment = config.ki * s.error * step_s;
         let winding_up = match config.output_limits {
-            Some((lo, hi)) => (s.unlimited > hi && increment > 0.0) || (s.unlimited < lo && increment < 0.0),
+            Some((lo, hi)) => {
+                (s.unlimited > hi && increment > 0.0) || (s.unlimited < lo && increment < 0.0)
+            }
             None => false,
         };
         if !winding_up {

@@ -38,8 +38,13 @@ impl IdentifiedPlant {
 
     /// The plant of eqs. 19 and 20.
     pub fn paper() -> Self {
-        Self::from_coefficients(&paper::G1_NUM, &paper::G1_DEN, &paper::G2_NUM, &paper::G2_DEN)
-            .expect("the paper's transfer functions are valid")
+        Self::from_coefficients(
+            &paper::G1_NUM,
+            &paper::G1_DEN,
+            &paper::G2_NUM,
+            &paper::G2_DEN,
+        )
+        .expect("the paper's transfer functions are valid")
     }
 
     /// Builds the plant from coefficients in ascending powers of s.
@@ -79,7 +84,10 @@ impl IdentifiedPlant {
 
     /// Film force deviation [N].
     pub fn film_force_n(&self) -> f64 {
-        self.system.c.row(FILM_FORCE_ROW).dot(&self.state.transpose())
+        self.system
+            .c
+            .row(FILM_FORCE_ROW)
+            .dot(&self.state.transpose())
     }
 
     /// Rotor Y displacement deviation [um].
@@ -105,7 +113,11 @@ mod tests {
         for _ in 0..300 {
             p.step(1.0, 1.0);
         }
-        assert!((p.film_force_n() - 807.9).abs() < 0.1, "{}", p.film_force_n());
+        assert!(
+            (p.film_force_n() - 807.9).abs() < 0.1,
+            "{}",
+            p.film_force_n()
+        );
         assert!((p.g1().dc_gain() - 807.9).abs() < 0.05);
         assert!((p.g2().dc_gain() - 0.0310).abs() < 0.00005);
     }

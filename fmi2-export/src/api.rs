@@ -1,0 +1,860 @@
+//! The FMI 2.0 functions, generic over the model. `export_fmu!` forwards
+//! each exported C symbol to the function of the same name here.
+//!
+//! Every function: catches panics, checks the instance pointer, the call
+//! sequence and every argument, and logs why it refused a call.
+
+use crate::ffi::*;
+use crate::instance::{FmuStatics, Instance, State, MAGIC};
+use crate::model::Model;
+use model_description::{Causality, ScalarType, Variable};
+use std::ffi::{c_char, CStr, CString};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+enum CallError {
+    /// The call was refused: fmi2Error, nothing changed.
+    Refused(String),
+    /// The model failed: fmi2Error and the instance enters the error state.
+    Failed(String),
+}
+
+use CallError::{Failed, Refused};
+
+type CallResult = Result<Fmi2Status, CallError>;
+
+fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
+    p.downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| p.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic".into())
+}
+
+/// Runs `f` on the instance behind `c`, turning refusals, failures and panics
+/// into fmi2Error with a log message that names the function.
+unsafe fn call<M: Model>(
+    c: Fmi2Component,
+    function: &str,
+    f: impl FnOnce(&mut Instance<M>) -> CallResult,
+) -> Fmi2Status {
+    if c.is_null() {
+        // No instance, hence no logger to tell.
+        return FMI2_ERROR;
+    }
+    let instance = c as *mut Instance<M>;
+    // SAFETY: c is non-NULL and, per the standard, was returned by
+    // fmi2Instantiate; the magic number catches most pointers that were not.
+    if unsafe { (*instance).magic } != MAGIC {
+        return FMI2_ERROR;
+    }
+    let result = catch_unwind(AssertUnwindSafe(|| f(unsafe { &mut *instance })));
+    let inst = unsafe { &mut *instance };
+    let outcome = catch_unwind(AssertUnwindSafe(|| match result {
+        Ok(Ok(status)) => status,
+        Ok(Err(Refused(msg))) => {
+            inst.log_error(&format!("{function}: {msg}"));
+            FMI2_ERROR
+        }
+        Ok(Err(Failed(msg))) => {
+            inst.state = State::Error;
+            inst.log_error(&format!("{function}: {msg}; the instance is now in the error state (fmi2Reset or fmi2FreeInstance)"));
+            FMI2_ERROR
+        }
+        Err(p) => {
+            inst.state = State::Error;
+            inst.log_error(&format!(
+                "{function}: internal error ({}); the instance is now in the error state (fmi2Reset or fmi2FreeInstance)",
+                panic_text(p.as_ref())
+            ));
+            FMI2_ERROR
+        }
+    }));
+    outcome.unwrap_or(FMI2_ERROR)
+}
+
+/// A pointer-returning helper symbol that must not unwind either.
+pub fn guarded_ptr(f: impl FnOnce() -> *const c_char) -> *const c_char {
+    catch_unwind(AssertUnwindSafe(f)).unwrap_or(std::ptr::null())
+}
+
+fn require<M: Model>(inst: &Instance<M>, allowed: &[State]) -> Result<(), CallError> {
+    if allowed.contains(&inst.state) {
+        Ok(())
+    } else {
+        Err(Refused(format!(
+            "not allowed in state {:?} (allowed in {})",
+            inst.state,
+            allowed
+                .iter()
+                .map(|s| format!("{s:?}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )))
+    }
+}
+
+/// A C array as a slice. NULL is accepted only with length 0, and a length
+/// of 0 never touches the pointer (from_raw_parts(NULL, 0) would be UB).
+unsafe fn slice<'a, T>(ptr: *const T, len: usize, what: &str) -> Result<&'a [T], CallError> {
+    if len == 0 {
+        return Ok(&[]);
+    }
+    if ptr.is_null() {
+        return Err(Refused(format!("{what} is NULL but the length is {len}")));
+    }
+    if len > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
+        return Err(Refused(format!("length {len} of {what} is impossible")));
+    }
+    Ok(unsafe { std::slice::from_raw_parts(ptr, len) })
+}
+
+unsafe fn slice_mut<'a, T>(ptr: *mut T, len: usize, what: &str) -> Result<&'a mut [T], CallError> {
+    let s = unsafe { slice(ptr as *const T, len, what)? };
+    Ok(unsafe { std::slice::from_raw_parts_mut(s.as_ptr() as *mut T, s.len()) })
+}
+
+fn variable<M: Model>(
+    inst: &Instance<M>,
+    vr: Fmi2ValueReference,
+    expected: ScalarType,
+) -> Result<&'static Variable, CallError> {
+    let index = inst
+        .statics
+        .index_of_vr
+        .get(vr as usize)
+        .copied()
+        .flatten()
+        .ok_or_else(|| Refused(format!("unknown value reference {vr}")))?;
+    let v = &inst.description().variables[index];
+    let actual = v.scalar_type();
+    if actual != expected {
+        return Err(Refused(format!(
+            "variable {} (value reference {vr}) is a {actual}, not a{} {expected}",
+            v.name,
+            if expected == ScalarType::Integer {
+                "n"
+            } else {
+                ""
+            }
+        )));
+    }
+    Ok(v)
+}
+
+/// Whether `v` may be set in the instance's current state; the error says why not.
+fn check_settable<M: Model>(inst: &Instance<M>, v: &Variable) -> Result<(), CallError> {
+    let ok = match inst.state {
+        State::Instantiated => v.settable_before_initialization(),
+        State::InitializationMode => v.settable_during_initialization(),
+        State::StepComplete => v.settable_between_steps(),
+        _ => false,
+    };
+    if ok {
+        return Ok(());
+    }
+    let why = match (v.causality, inst.state) {
+        (Causality::Output, _) => "it is an output, computed by the FMU".to_owned(),
+        (Causality::Parameter, State::StepComplete) => format!(
+            "it is a {:?} parameter, which can only be set before fmi2ExitInitializationMode",
+            v.variability
+        )
+        .to_lowercase(),
+        _ => format!("it cannot be set in state {:?}", inst.state),
+    };
+    Err(Refused(format!(
+        "cannot set {} (value reference {}): {why}",
+        v.name, v.value_reference
+    )))
+}
+
+/// Brings outputs up to date before they are read.
+fn refresh_outputs<M: Model>(inst: &mut Instance<M>) {
+    if inst.outputs_stale && matches!(inst.state, State::InitializationMode | State::StepComplete) {
+        inst.model.update_outputs(&mut inst.values);
+        inst.outputs_stale = false;
+    }
+}
+
+pub fn types_platform() -> *const c_char {
+    c"default".as_ptr()
+}
+
+pub fn version() -> *const c_char {
+    c"2.0".as_ptr()
+}
+
+/// # Safety
+/// The arguments follow fmi2Instantiate of the FMI 2.0 standard.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn instantiate<M: Model>(
+    statics: fn() -> &'static FmuStatics,
+    name: Fmi2String,
+    fmu_type: Fmi2Type,
+    guid: Fmi2String,
+    _resource_location: Fmi2String,
+    functions: *const Fmi2CallbackFunctions,
+    _visible: Fmi2Boolean,
+    logging_on: Fmi2Boolean,
+) -> Fmi2Component {
+    let build = || -> Fmi2Component {
+        if functions.is_null() {
+            return std::ptr::null_mut();
+        }
+        // Copied: the importer may free its struct after this call.
+        let callbacks = unsafe { *functions };
+        let name_c: Option<CString> =
+            (!name.is_null()).then(|| unsafe { CStr::from_ptr(name) }.to_owned());
+        let refuse = |msg: &str| -> Fmi2Component {
+            if let Some(logger) = callbacks.logger {
+                let instance_name = name_c.clone().unwrap_or_else(|| c"?".to_owned());
+                let text = CString::new(format!("fmi2Instantiate: {msg}").replace('\0', " "))
+                    .expect("no NUL");
+                unsafe {
+                    logger(
+                        callbacks.component_environment,
+                        instance_name.as_ptr(),
+                        FMI2_ERROR,
+                        c"logStatusError".as_ptr(),
+                        c"%s".as_ptr(),
+                        text.as_ptr(),
+                    )
+                };
+            }
+            std::ptr::null_mut()
+        };
+        let Some(name_c) = name_c.clone().filter(|n| !n.as_bytes().is_empty()) else {
+            return refuse("instanceName must be a non-empty string");
+        };
+        let statics = statics();
+        if fmu_type != FMI2_CO_SIMULATION {
+            return refuse(&format!(
+                "fmuType {fmu_type} is not supported: this FMU provides Co-Simulation (fmi2CoSimulation = 1) only"
+            ));
+        }
+        if guid.is_null() {
+            return refuse(&format!("fmuGUID is NULL; expected {}", statics.guid));
+        }
+        let given = unsafe { CStr::from_ptr(guid) }.to_string_lossy();
+        if given != statics.guid {
+            return refuse(&format!(
+                "fmuGUID {given} does not match this binary's {}: the modelDescription.xml belongs to another build of the FMU",
+                statics.guid
+            ));
+        }
+        let inst = Instance::<M>::new(
+            statics,
+            name_c,
+            callbacks.component_environment,
+            callbacks.logger,
+            logging_on != FMI2_FALSE,
+        );
+        inst.log_event(&format!(
+            "fmi2Instantiate: instance of {} created",
+            statics.description.model_identifier
+        ));
+        Box::into_raw(Box::new(inst)) as Fmi2Component
+    };
+    catch_unwind(AssertUnwindSafe(build)).unwrap_or(std::ptr::null_mut())
+}
+
+/// # Safety
+/// `c` is NULL or was returned by fmi2Instantiate and not freed yet.
+pub unsafe fn free_instance<M: Model>(c: Fmi2Component) {
+    if c.is_null() {
+        return;
+    }
+    let _ = catch_unwind(AssertUnwindSafe(|| {
+        let instance = c as *mut Instance<M>;
+        if unsafe { (*instance).magic } != MAGIC {
+            return;
+        }
+        unsafe { (*instance).log_event("fmi2FreeInstance") };
+        unsafe { (*instance).magic = 0 };
+        drop(unsafe { Box::from_raw(instance) });
+    }));
+}
+
+/// # Safety
+/// FMI 2.0 fmi2SetDebugLogging.
+pub unsafe fn set_debug_logging<M: Model>(
+    c: Fmi2Component,
+    on: Fmi2Boolean,
+    n: usize,
+    categories: *const Fmi2String,
+) -> Fmi2Status {
+    unsafe {
+        call::<M>(c, "fmi2SetDebugLogging", |inst| {
+            let ptrs = slice(categories, n, "categories")?;
+            let mut names = Vec::with_capacity(n);
+            for (i, &p) in ptrs.iter().enumerate() {
+                if p.is_null() {
+                    return Err(Refused(format!("categories[{i}] is NULL")));
+                }
+                names.push(CStr::from_ptr(p));
+            }
+            inst.set_debug_logging(on != FMI2_FALSE, &names)
+                .map_err(Refused)?;
+            Ok(FMI2_OK)
+        })
+    }
+}
+
+/// # Safety
+/// FMI 2.0 fmi2SetupExperiment.
+pub unsafe fn setup_experiment<M: Model>(
+    c: Fmi2Component,
+    _tolerance_defined: Fmi2Boolean,
+    tolerance: Fmi2Real,
+    start: Fmi2Real,
+    stop_defined: Fmi2Boolean,
+    stop: Fmi2Real,
+) -> Fmi2Status {
+    unsafe {
+        call::<M>(c, "fmi2SetupExperiment", |inst| {
+            require(inst, &[State::Instantiated])?;
+            if !start.is_finite() {
+                return Err(Refused(format!(
+                    "startTime = {start} is not a finite number"
+                )));
+            }
+            let stop_time = if stop_defined != FMI2_FALSE {
+                if !stop.is_finite() || stop < start {
+                    return Err(Refused(format!(
+                        "stopTime = {stop} must be a finite number not below startTime = {start}"
+                    )));
+                }
+                Some(stop)
+            } else {
+                None
+            };
+            inst.log_call(|| format!("fmi2SetupExperiment(tolerance = {tolerance}, start = {start}, stop = {stop_time:?})"));
+            inst.start_time = start;
+            inst.time = start;
+            inst.stop_time = stop_time;
+            Ok(FMI2_OK)
+        })
+    }
+}
+
+/// # Safety
+/// FMI 2.0 fmi2EnterInitializationMode.
+pub unsafe fn enter_initialization_mode<M: Model>(c: Fmi2Component) -> Fmi2Status {
+    unsafe {
+        call::<M>(c, "fmi2EnterInitializationMode", |inst| {
+            require(inst, &[State::Instantiated])?;
+            inst.state = State::InitializationMode;
+            inst.outputs_stale = true;
+            inst.log_event("fmi2EnterInitializationMode");
+            Ok(FMI2_OK)
+        })
+    }
+}
+
+/// # Safety
+/// FMI 2.0 fmi2ExitInitializationMode.
+pub unsafe fn exit_initialization_mode<M: Model>(c: Fmi2Component) -> Fmi2Status {
+    unsafe {
+        call::<M>(c, "fmi2ExitInitializationMode", |inst| {
+            require(inst, &[State::InitializationMode])?;
+            let start = inst.start_time;
+            inst.model
+                .initialize(&mut inst.values, start)
+                .map_err(|e| {
+                    Refused(format!(
+                        "parameters refused: {e}; the instance stays in initialization mode"
+                    ))
+                })?;
+            inst.state = State::StepComplete;
+            inst.time = start;
+            inst.model.update_outputs(&mut inst.values);
+            inst.outputs_stale = false;
+            inst.log_event(&format!(
+                "fmi2ExitInitializationMode: initialized at t = {start} s"
+            ));
+            Ok(FMI2_OK)
+        })
+    }
+}
+
+/// # Safety
+/// FMI 2.0 fmi2Terminate.
+pub unsafe fn terminate<M: Model>(c: Fmi2Component) -> Fmi2Status {
+    unsafe {
+        call::<M>(c, "fmi2Terminate", |inst| {
+            require(inst, &[State::StepComplete])?;
+            inst.state = State::Terminated;
+            inst.log_event(&format!("fmi2Terminate at t = {} s", inst.time));
+            Ok(FMI2_OK)
+        })
+    }
+}
+
+/// # Safety
+/// FMI 2.0 fmi2Reset.
+pub unsafe fn reset<M: Model>(c: Fmi2Component) -> Fmi2Status {
+    unsafe {
+        call::<M>(c, "fmi2Reset", |inst| {
+            inst.reset();
+            inst.log_event("fmi2Reset: back to the instantiated state");
+            Ok(FMI2_OK)
+        })
+    }
+}
+
+const READABLE: [State; 4] = [
+    State::InitializationMode,
+    State::StepComplete,
+    State::Terminated,
+    State::Error,
+];
+const WRITABLE: [State; 3] = [
+    State::Instantiated,
+    State::InitializationMode,
+    State::StepComplete,
+];
+
+/// # Safety
+/// FMI 2.0 fmi2GetReal.
+pub unsafe fn get_real<M: Model>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    n: usize,
+    value: *mut Fmi2Real,
+) -> Fmi2Status {
+    unsafe {
+        call::<M>(c, "fmi2GetReal", |inst| {
+            require(inst, &READABLE)?;
+            let vrs = slice(vr, n, "vr")?;
+            let out = slice_mut(value, n, "value")?;
+            for &r in vrs {
+                variable(inst, r, ScalarType::Real)?;
+            }
+            refresh_outputs(inst);
+            for (o, &r) in out.iter_mut().zip(vrs) {
+                *o = inst.values.real(r);
+            }
+            Ok(FMI2_OK)
+        })
+    }
+}
+
+/// # Safety
+/// FMI 2.0 fmi2GetBoolean.
+pub unsafe fn get_boolean<M: Model>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    n: usize,
+    value: *mut Fmi2Boolean,
+) -> Fmi2Status {
+    unsafe {
+        call::<M>(c, "fmi2GetBoolean", |inst| {
+            require(inst, &READABLE)?;
+            let vrs = slice(vr, n, "vr")?;
+            let out = slice_mut(value, n, "value")?;
+            for &r in vrs {
+                variable(inst, r, ScalarType::Boolean)?;
+            }
+            refresh_outputs(inst);
+            for (o, &r) in out.iter_mut().zip(vrs) {
+                *o = if inst.values.boolean(r) {
+                    FMI2_TRUE
+                } else {
+                    FMI2_FALSE
+                };
+            }
+            Ok(FMI2_OK)
+        })
+    }
+}
+
+/// Integer and String: these models have none, so every value reference is
+/// refused with the variable's real type.
+unsafe fn no_variables_of_type<M: Model>(
+    c: Fmi2Component,
+    function: &str,
+    vr: *const Fmi2ValueReference,
+    n: usize,
+    value_is_null: bool,
+    expected: ScalarType,
+    allowed: &[State],
+) -> Fmi2Status {
+    unsafe {
+        call::<M>(c, function, |inst| {
+            require(inst, allowed)?;
+            let vrs = slice(vr, n, "vr")?;
+            if n > 0 && value_is_null {
+                return Err(Refused(format!("value is NULL but the length is {n}")));
+            }
+            for &r in vrs {
+                variable(inst, r, expected)?;
+            }
+            Ok(FMI2_OK)
+        })
+    }
+}
+
+/// # Safety
+/// FMI 2.0 fmi2GetInteger.
+pub unsafe fn get_integer<M: Model>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    n: usize,
+    value: *mut Fmi2Integer,
+) -> Fmi2Status {
+    unsafe {
+        no_variables_of_type::<M>(
+            c,
+            "fmi2GetInteger",
+            vr,
+            n,
+            value.is_null(),
+            ScalarType::Integer,
+            &READABLE,
+        )
+    }
+}
+
+/// # Safety
+/// FMI 2.0 fmi2GetString.
+pub unsafe fn get_string<M: Model>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    n: usize,
+    value: *mut Fmi2String,
+) -> Fmi2Status {
+    unsafe {
+        no_variables_of_type::<M>(
+            c,
+            "fmi2GetString",
+            vr,
+            n,
+            value.is_null(),
+            ScalarType::String,
+            &READABLE,
+        )
+    }
+}
+
+/// # Safety
+/// FMI 2.0 fmi2SetInteger.
+pub unsafe fn set_integer<M: Model>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    n: usize,
+    value: *const Fmi2Integer,
+) -> Fmi2Status {
+    unsafe {
+        no_variables_of_type::<M>(
+            c,
+            "fmi2SetInteger",
+            vr,
+            n,
+            value.is_null(),
+            ScalarType::Integer,
+            &WRITABLE,
+        )
+    }
+}
+
+/// # Safety
+/// FMI 2.0 fmi2SetString.
+pub unsafe fn set_string<M: Model>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    n: usize,
+    value: *const Fmi2String,
+) -> Fmi2Status {
+    unsafe {
+        no_variables_of_type::<M>(
+            c,
+            "fmi2SetString",
+            vr,
+            n,
+            value.is_null(),
+            ScalarType::String,
+            &WRITABLE,
+        )
+    }
+}
+
+/// Applies checked new values; a model that refuses a tunable-parameter
+/// change gets the old values back.
+fn apply<M: Model>(
+    inst: &mut Instance<M>,
+    vars: &[&Variable],
+    write: impl Fn(&mut crate::Values),
+) -> CallResult {
+    let inputs_changed = vars.iter().any(|v| v.causality == Causality::Input);
+    let parameters_changed = inst.state == State::StepComplete
+        && vars.iter().any(|v| v.causality == Causality::Parameter);
+    let before = parameters_changed.then(|| inst.values.clone());
+    write(&mut inst.values);
+    if let Some(before) = before {
+        if let Err(e) = inst.model.parameters_changed(&inst.values) {
+            inst.values = before;
+            return Err(Refused(format!("parameter change refused: {e}")));
+        }
+    }
+    if inputs_changed || parameters_changed {
+        inst.outputs_stale = true;
+    }
+    Ok(FMI2_OK)
+}
+
+/// # Safety
+/// FMI 2.0 fmi2SetReal.
+pub unsafe fn set_real<M: Model>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    n: usize,
+    value: *const Fmi2Real,
+) -> Fmi2Status {
+    unsafe {
+        call::<M>(c, "fmi2SetReal", |inst| {
+            require(inst, &WRITABLE)?;
+            let vrs = slice(vr, n, "vr")?;
+            let vals = slice(value, n, "value")?;
+            // Check everything first: a refused call changes nothing.
+            let mut vars = Vec::with_capacity(n);
+            for (&r, &x) in vrs.iter().zip(vals) {
+                let v = variable(inst, r, ScalarType::Real)?;
+                check_settable(inst, v)?;
+                v.check_real(x).map_err(Refused)?;
+                vars.push(v);
+            }
+            inst.log_call(|| {
+                format!(
+                    "fmi2SetReal({})",
+                    vars.iter()
+                        .zip(vals)
+                        .map(|(v, x)| format!("{} = {x}", v.name))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )
+            });
+            apply(inst, &vars, |values| {
+                for (&r, &x) in vrs.iter().zip(vals) {
+                    values.set_real(r, x);
+                }
+            })
+        })
+    }
+}
+
+/// # Safety
+/// FMI 2.0 fmi2SetBoolean.
+pub unsafe fn set_boolean<M: Model>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    n: usize,
+    value: *const Fmi2Boolean,
+) -> Fmi2Status {
+    unsafe {
+        call::<M>(c, "fmi2SetBoolean", |inst| {
+            require(inst, &WRITABLE)?;
+            let vrs = slice(vr, n, "vr")?;
+            let vals = slice(value, n, "value")?;
+            let mut vars = Vec::with_capacity(n);
+            for &r in vrs {
+                let v = variable(inst, r, ScalarType::Boolean)?;
+                check_settable(inst, v)?;
+                vars.push(v);
+            }
+            inst.log_call(|| {
+                format!(
+                    "fmi2SetBoolean({})",
+                    vars.iter()
+                        .zip(vals)
+                        .map(|(v, x)| format!("{} = {}", v.name, *x != 0))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )
+            });
+            apply(inst, &vars, |values| {
+                for (&r, &x) in vrs.iter().zip(vals) {
+                    values.set_boolean(r, x != FMI2_FALSE);
+                }
+            })
+        })
+    }
+}
+
+/// # Safety
+/// FMI 2.0 fmi2DoStep.
+pub unsafe fn do_step<M: Model>(
+    c: Fmi2Component,
+    t: Fmi2Real,
+    h: Fmi2Real,
+    _no_set_fmu_state_prior: Fmi2Boolean,
+) -> Fmi2Status {
+    unsafe {
+        call::<M>(c, "fmi2DoStep", |inst| {
+            require(inst, &[State::StepComplete])?;
+            if !(h.is_finite() && h > 0.0) {
+                return Err(Refused(format!(
+                    "communicationStepSize = {h} s refused: it must be a positive finite number"
+                )));
+            }
+            // Masters compute t as n*h or by summing h: allow rounding, no more.
+            let tolerance = 1e-9 * inst.time.abs().max(1.0);
+            if !t.is_finite() || (t - inst.time).abs() > tolerance {
+                return Err(Refused(format!(
+                    "currentCommunicationPoint = {t} s is not the current time {} s of this instance",
+                    inst.time
+                )));
+            }
+            if let Some(stop) = inst.stop_time {
+                if t + h > stop + 1e-9 * stop.abs().max(1.0) {
+                    return Err(Refused(format!(
+                        "a step to {} s would pass the stopTime {stop} s given to fmi2SetupExperiment",
+                        t + h
+                    )));
+                }
+            }
+            inst.log_call(|| format!("fmi2DoStep(t = {t} s, h = {h} s)"));
+            inst.model
+                .do_step(&mut inst.values, t, h)
+                .map_err(|e| Failed(format!("step from {t} s by {h} s failed: {e}")))?;
+            inst.time = t + h;
+            inst.outputs_stale = false;
+            Ok(FMI2_OK)
+        })
+    }
+}
+
+/// Functions whose capability flag is false.
+///
+/// # Safety
+/// `c` is NULL or an instance.
+pub unsafe fn unsupported<M: Model>(c: Fmi2Component, function: &str, why: &str) -> Fmi2Status {
+    unsafe {
+        call::<M>(c, function, |_| {
+            Err(Refused(format!("not supported by this FMU: {why}")))
+        })
+    }
+}
+
+fn status_kind_name(kind: Fmi2StatusKind) -> String {
+    match kind {
+        FMI2_DO_STEP_STATUS => "fmi2DoStepStatus".into(),
+        FMI2_PENDING_STATUS => "fmi2PendingStatus".into(),
+        FMI2_LAST_SUCCESSFUL_TIME => "fmi2LastSuccessfulTime".into(),
+        FMI2_TERMINATED => "fmi2Terminated".into(),
+        other => format!("unknown status kind {other}"),
+    }
+}
+
+enum StatusValue {
+    Real(f64),
+    Boolean(bool),
+    /// Not available: fmi2Discard, as the standard prescribes.
+    Unavailable(&'static str),
+}
+
+fn status_value<M: Model>(
+    inst: &Instance<M>,
+    kind: Fmi2StatusKind,
+) -> Result<StatusValue, CallError> {
+    Ok(match kind {
+        FMI2_DO_STEP_STATUS | FMI2_PENDING_STATUS => StatusValue::Unavailable(
+            "no asynchronous fmi2DoStep is pending: this FMU never returns fmi2Pending",
+        ),
+        FMI2_LAST_SUCCESSFUL_TIME => StatusValue::Real(inst.time),
+        FMI2_TERMINATED => StatusValue::Boolean(false),
+        other => return Err(Refused(status_kind_name(other))),
+    })
+}
+
+unsafe fn get_status_as<M: Model, T>(
+    c: Fmi2Component,
+    function: &str,
+    kind: Fmi2StatusKind,
+    value: *mut T,
+    pick: impl Fn(StatusValue) -> Option<T>,
+) -> Fmi2Status {
+    unsafe {
+        call::<M>(c, function, |inst| {
+            if value.is_null() {
+                return Err(Refused("value is NULL".into()));
+            }
+            match status_value(inst, kind)? {
+                StatusValue::Unavailable(why) => {
+                    inst.log_discard(&format!("{function}({}): {why}", status_kind_name(kind)));
+                    Ok(FMI2_DISCARD)
+                }
+                v => match pick(v) {
+                    Some(x) => {
+                        *value = x;
+                        Ok(FMI2_OK)
+                    }
+                    None => Err(Refused(format!(
+                        "{} is not available through {function}",
+                        status_kind_name(kind)
+                    ))),
+                },
+            }
+        })
+    }
+}
+
+/// # Safety
+/// FMI 2.0 fmi2GetStatus.
+pub unsafe fn get_status<M: Model>(
+    c: Fmi2Component,
+    kind: Fmi2StatusKind,
+    value: *mut Fmi2Status,
+) -> Fmi2Status {
+    unsafe {
+        // No status kind answers with a status: fmi2DoStepStatus is unavailable.
+        get_status_as::<M, Fmi2Status>(c, "fmi2GetStatus", kind, value, |_| None)
+    }
+}
+
+/// # Safety
+/// FMI 2.0 fmi2GetRealStatus.
+pub unsafe fn get_real_status<M: Model>(
+    c: Fmi2Component,
+    kind: Fmi2StatusKind,
+    value: *mut Fmi2Real,
+) -> Fmi2Status {
+    unsafe {
+        get_status_as::<M, Fmi2Real>(c, "fmi2GetRealStatus", kind, value, |v| match v {
+            StatusValue::Real(x) => Some(x),
+            _ => None,
+        })
+    }
+}
+
+/// # Safety
+/// FMI 2.0 fmi2GetIntegerStatus.
+pub unsafe fn get_integer_status<M: Model>(
+    c: Fmi2Component,
+    kind: Fmi2StatusKind,
+    value: *mut Fmi2Integer,
+) -> Fmi2Status {
+    unsafe { get_status_as::<M, Fmi2Integer>(c, "fmi2GetIntegerStatus", kind, value, |_| None) }
+}
+
+/// # Safety
+/// FMI 2.0 fmi2GetBooleanStatus.
+pub unsafe fn get_boolean_status<M: Model>(
+    c: Fmi2Component,
+    kind: Fmi2StatusKind,
+    value: *mut Fmi2Boolean,
+) -> Fmi2Status {
+    unsafe {
+        get_status_as::<M, Fmi2Boolean>(c, "fmi2GetBooleanStatus", kind, value, |v| match v {
+            StatusValue::Boolean(b) => Some(if b { FMI2_TRUE } else { FMI2_FALSE }),
+            _ => None,
+        })
+    }
+}
+
+/// # Safety
+/// FMI 2.0 fmi2GetStringStatus.
+pub unsafe fn get_string_status<M: Model>(
+    c: Fmi2Component,
+    kind: Fmi2StatusKind,
+    value: *mut Fmi2String,
+) -> Fmi2Status {
+    unsafe { get_status_as::<M, Fmi2String>(c, "fmi2GetStringStatus", kind, value, |_| None) }
+}

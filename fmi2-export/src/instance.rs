@@ -1,0 +1,216 @@
+//! One FMU instance: its state machine, values, model and logger.
+
+use crate::ffi::*;
+use crate::model::Model;
+use crate::values::Values;
+use model_description::{ModelDescription, LOG_CATEGORIES};
+use std::ffi::{CStr, CString};
+
+/// Write-once data of an FMU type: the variable table and what is derived
+/// from it. Built on first use, never changed afterwards.
+pub struct FmuStatics {
+    pub description: ModelDescription,
+    pub guid: String,
+    pub xml: CString,
+    pub html: CString,
+    pub model_identifier: CString,
+    /// Position of each value reference in `description.variables`.
+    pub index_of_vr: Vec<Option<usize>>,
+}
+
+fn c_string(s: String) -> CString {
+    CString::new(s.replace('\0', " ")).expect("NULs were replaced")
+}
+
+impl FmuStatics {
+    pub fn new<M: Model>() -> Self {
+        let description = M::description();
+        if let Err(e) = description.validate() {
+            panic!("model bug: invalid variable table: {e}");
+        }
+        let len = description
+            .variables
+            .iter()
+            .map(|v| v.value_reference as usize + 1)
+            .max()
+            .unwrap_or(0);
+        let mut index_of_vr = vec![None; len];
+        for (i, v) in description.variables.iter().enumerate() {
+            index_of_vr[v.value_reference as usize] = Some(i);
+        }
+        Self {
+            guid: description.guid(),
+            xml: c_string(description.to_xml()),
+            html: c_string(description.to_html()),
+            model_identifier: c_string(description.model_identifier.clone()),
+            index_of_vr,
+            description,
+        }
+    }
+}
+
+/// The FMI 2.0 co-simulation states (section 4.2.4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum State {
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    Terminated,
+    Error,
+}
+
+/// Log category indices into [`LOG_CATEGORIES`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Category {
+    Events = 0,
+    Discard = 2,
+    Error = 3,
+    All = 6,
+}
+
+/// Guards against a pointer that is not one of our instances (or one already
+/// freed, as far as that can be detected).
+pub(crate) const MAGIC: u64 = 0x4d52_465f_464d_5532; // "MRF_FMU2"
+
+pub(crate) struct Instance<M: Model> {
+    pub magic: u64,
+    pub statics: &'static FmuStatics,
+    pub name: CString,
+    pub environment: Fmi2ComponentEnvironment,
+    pub logger: Option<Fmi2CallbackLogger>,
+    pub logging_on_at_instantiation: bool,
+    pub logging_on: bool,
+    pub categories: [bool; LOG_CATEGORIES.len()],
+    pub state: State,
+    pub values: Values,
+    pub model: M,
+    pub time: f64,
+    pub start_time: f64,
+    pub stop_time: Option<f64>,
+    /// An input changed since the outputs were last computed.
+    pub outputs_stale: bool,
+}
+
+impl<M: Model> Instance<M> {
+    pub fn new(
+        statics: &'static FmuStatics,
+        name: CString,
+        environment: Fmi2ComponentEnvironment,
+        logger: Option<Fmi2CallbackLogger>,
+        logging_on: bool,
+    ) -> Self {
+        let values = Values::from_description(&statics.description);
+        let model = M::new(&values);
+        Self {
+            magic: MAGIC,
+            statics,
+            name,
+            environment,
+            logger,
+            logging_on_at_instantiation: logging_on,
+            logging_on,
+            categories: [logging_on; LOG_CATEGORIES.len()],
+            state: State::Instantiated,
+            values,
+            model,
+            time: 0.0,
+            start_time: 0.0,
+            stop_time: None,
+            outputs_stale: true,
+        }
+    }
+
+    /// Back to the state right after fmi2Instantiate.
+    pub fn reset(&mut self) {
+        self.values = Values::from_description(&self.statics.description);
+        self.model = M::new(&self.values);
+        self.state = State::Instantiated;
+        self.time = 0.0;
+        self.start_time = 0.0;
+        self.stop_time = None;
+        self.outputs_stale = true;
+        self.logging_on = self.logging_on_at_instantiation;
+        self.categories = [self.logging_on; LOG_CATEGORIES.len()];
+    }
+
+    pub fn description(&self) -> &'static ModelDescription {
+        &self.statics.description
+    }
+
+    pub fn enabled(&self, category: Category) -> bool {
+        self.logger.is_some() && self.logging_on && self.categories[category as usize]
+    }
+
+    /// Sends `message` to the importer's logger. Errors are always sent;
+    /// other messages only when their category is enabled.
+    pub fn log(&self, status: Fmi2Status, category: Category, message: &str) {
+        let always = category == Category::Error;
+        let Some(logger) = self.logger else { return };
+        if !always && !self.enabled(category) {
+            return;
+        }
+        let category_name = LOG_CATEGORIES[category as usize].0;
+        let category_c = c_string(category_name.to_owned());
+        let message_c = c_string(message.to_owned());
+        // The text goes in as the argument of "%s", never as the format: a
+        // '%' in a message must not be read by printf.
+        unsafe {
+            logger(
+                self.environment,
+                self.name.as_ptr(),
+                status,
+                category_c.as_ptr(),
+                c"%s".as_ptr(),
+                message_c.as_ptr(),
+            )
+        };
+    }
+
+    pub fn log_error(&self, message: &str) {
+        self.log(FMI2_ERROR, Category::Error, message);
+    }
+
+    pub fn log_event(&self, message: &str) {
+        self.log(FMI2_OK, Category::Events, message);
+    }
+
+    pub fn log_call(&self, message: impl FnOnce() -> String) {
+        if self.enabled(Category::All) {
+            self.log(FMI2_OK, Category::All, &message());
+        }
+    }
+
+    pub fn log_discard(&self, message: &str) {
+        self.log(FMI2_DISCARD, Category::Discard, message);
+    }
+
+    /// Sets the categories of fmi2SetDebugLogging; unknown names are refused
+    /// before anything changes.
+    pub fn set_debug_logging(&mut self, on: bool, names: &[&CStr]) -> Result<(), String> {
+        let mut idx = Vec::with_capacity(names.len());
+        for n in names {
+            let s = n.to_string_lossy();
+            match LOG_CATEGORIES.iter().position(|(c, _)| *c == s) {
+                Some(i) => idx.push(i),
+                None => {
+                    let known: Vec<&str> = LOG_CATEGORIES.iter().map(|(c, _)| *c).collect();
+                    return Err(format!(
+                        "unknown log category {s:?}; the categories are {}",
+                        known.join(", ")
+                    ));
+                }
+            }
+        }
+        self.logging_on = on;
+        if idx.is_empty() {
+            self.categories = [on; LOG_CATEGORIES.len()];
+        } else {
+            for i in idx {
+                self.categories[i] = on;
+            }
+            // Logging stays on while any category is on.
+            self.logging_on = self.categories.iter().any(|&c| c);
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,446 @@
+//! FMI 2.0 Co-Simulation export layer, written once and used by every FMU of
+//! the project.
+//!
+//! A model implements [`Model`]; one line, `fmi2_export::export_fmu!(MyModel);`,
+//! stamps out every function of the FMI 2.0 common and co-simulation API (and
+//! the model-exchange ones, which answer fmi2Error) for it. This layer:
+//!
+//! * keeps the instance state machine (instantiated, initialization mode,
+//!   step complete, terminated, error) and refuses calls that are not allowed
+//!   in the current state;
+//! * checks every argument: NULL pointers, unknown value references, the type
+//!   of each variable, whether it may be set now, NaN and infinities, the
+//!   min/max of the table, step sizes and communication points;
+//! * catches every panic at the C boundary, so nothing unwinds into the
+//!   importer;
+//! * logs through the importer's logger under the standard categories, with
+//!   the instance name and component environment handed back.
+//!
+//! A refused call returns fmi2Error, logs why, and changes nothing: the
+//! instance keeps its state and values. A failure inside the model during a
+//! step puts the instance into the error state (only fmi2Get*, fmi2Reset and
+//! fmi2FreeInstance are then allowed), as FMI 2.0 section 4.2.4 prescribes.
+//!
+//! There is no mutable global state: every instance owns its data, so several
+//! instances may run in one process on several threads. The only statics are
+//! write-once ([`FmuStatics`]: the table, its XML and GUID).
+
+pub mod api;
+pub mod ffi;
+mod instance;
+mod model;
+mod values;
+
+pub use instance::{FmuStatics, State};
+pub use model::Model;
+pub use model_description;
+pub use values::Values;
+
+/// Exports the FMI 2.0 C API for the model type `$model`, plus three helper
+/// symbols that the bundler reads (`mrf_fmu_model_description_xml`,
+/// `mrf_fmu_documentation_html`, `mrf_fmu_model_identifier`).
+#[macro_export]
+macro_rules! export_fmu {
+    ($model:ty) => {
+        mod __fmi2_exports {
+            #![allow(non_snake_case, clippy::missing_safety_doc)]
+            use super::*;
+            use std::ffi::c_char;
+            use $crate::api;
+            use $crate::ffi::*;
+
+            fn statics() -> &'static $crate::FmuStatics {
+                static STATICS: std::sync::OnceLock<$crate::FmuStatics> =
+                    std::sync::OnceLock::new();
+                STATICS.get_or_init($crate::FmuStatics::new::<$model>)
+            }
+
+            #[no_mangle]
+            pub extern "C" fn mrf_fmu_model_description_xml() -> *const c_char {
+                api::guarded_ptr(|| statics().xml.as_ptr())
+            }
+            #[no_mangle]
+            pub extern "C" fn mrf_fmu_documentation_html() -> *const c_char {
+                api::guarded_ptr(|| statics().html.as_ptr())
+            }
+            #[no_mangle]
+            pub extern "C" fn mrf_fmu_model_identifier() -> *const c_char {
+                api::guarded_ptr(|| statics().model_identifier.as_ptr())
+            }
+
+            #[no_mangle]
+            pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+                api::types_platform()
+            }
+            #[no_mangle]
+            pub extern "C" fn fmi2GetVersion() -> *const c_char {
+                api::version()
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetDebugLogging(
+                c: Fmi2Component,
+                on: Fmi2Boolean,
+                n: usize,
+                cats: *const Fmi2String,
+            ) -> Fmi2Status {
+                api::set_debug_logging::<$model>(c, on, n, cats)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2Instantiate(
+                name: Fmi2String,
+                fmu_type: Fmi2Type,
+                guid: Fmi2String,
+                resources: Fmi2String,
+                functions: *const Fmi2CallbackFunctions,
+                visible: Fmi2Boolean,
+                logging_on: Fmi2Boolean,
+            ) -> Fmi2Component {
+                api::instantiate::<$model>(
+                    statics, name, fmu_type, guid, resources, functions, visible, logging_on,
+                )
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2FreeInstance(c: Fmi2Component) {
+                api::free_instance::<$model>(c)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetupExperiment(
+                c: Fmi2Component,
+                tolerance_defined: Fmi2Boolean,
+                tolerance: Fmi2Real,
+                start: Fmi2Real,
+                stop_defined: Fmi2Boolean,
+                stop: Fmi2Real,
+            ) -> Fmi2Status {
+                api::setup_experiment::<$model>(
+                    c,
+                    tolerance_defined,
+                    tolerance,
+                    start,
+                    stop_defined,
+                    stop,
+                )
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2EnterInitializationMode(c: Fmi2Component) -> Fmi2Status {
+                api::enter_initialization_mode::<$model>(c)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2ExitInitializationMode(c: Fmi2Component) -> Fmi2Status {
+                api::exit_initialization_mode::<$model>(c)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2Terminate(c: Fmi2Component) -> Fmi2Status {
+                api::terminate::<$model>(c)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2Reset(c: Fmi2Component) -> Fmi2Status {
+                api::reset::<$model>(c)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetReal(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *mut Fmi2Real,
+            ) -> Fmi2Status {
+                api::get_real::<$model>(c, vr, n, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetInteger(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *mut Fmi2Integer,
+            ) -> Fmi2Status {
+                api::get_integer::<$model>(c, vr, n, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetBoolean(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *mut Fmi2Boolean,
+            ) -> Fmi2Status {
+                api::get_boolean::<$model>(c, vr, n, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetString(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *mut Fmi2String,
+            ) -> Fmi2Status {
+                api::get_string::<$model>(c, vr, n, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetReal(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *const Fmi2Real,
+            ) -> Fmi2Status {
+                api::set_real::<$model>(c, vr, n, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetInteger(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *const Fmi2Integer,
+            ) -> Fmi2Status {
+                api::set_integer::<$model>(c, vr, n, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetBoolean(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *const Fmi2Boolean,
+            ) -> Fmi2Status {
+                api::set_boolean::<$model>(c, vr, n, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetString(
+                c: Fmi2Component,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                v: *const Fmi2String,
+            ) -> Fmi2Status {
+                api::set_string::<$model>(c, vr, n, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetFMUstate(
+                c: Fmi2Component,
+                _s: *mut Fmi2FmuState,
+            ) -> Fmi2Status {
+                api::unsupported::<$model>(c, "fmi2GetFMUstate", "canGetAndSetFMUstate is false")
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetFMUstate(
+                c: Fmi2Component,
+                _s: Fmi2FmuState,
+            ) -> Fmi2Status {
+                api::unsupported::<$model>(c, "fmi2SetFMUstate", "canGetAndSetFMUstate is false")
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2FreeFMUstate(
+                c: Fmi2Component,
+                _s: *mut Fmi2FmuState,
+            ) -> Fmi2Status {
+                api::unsupported::<$model>(c, "fmi2FreeFMUstate", "canGetAndSetFMUstate is false")
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+                c: Fmi2Component,
+                _s: Fmi2FmuState,
+                _n: *mut usize,
+            ) -> Fmi2Status {
+                api::unsupported::<$model>(
+                    c,
+                    "fmi2SerializedFMUstateSize",
+                    "canSerializeFMUstate is false",
+                )
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SerializeFMUstate(
+                c: Fmi2Component,
+                _s: Fmi2FmuState,
+                _b: *mut Fmi2Byte,
+                _n: usize,
+            ) -> Fmi2Status {
+                api::unsupported::<$model>(
+                    c,
+                    "fmi2SerializeFMUstate",
+                    "canSerializeFMUstate is false",
+                )
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+                c: Fmi2Component,
+                _b: *const Fmi2Byte,
+                _n: usize,
+                _s: *mut Fmi2FmuState,
+            ) -> Fmi2Status {
+                api::unsupported::<$model>(
+                    c,
+                    "fmi2DeSerializeFMUstate",
+                    "canSerializeFMUstate is false",
+                )
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
+                c: Fmi2Component,
+                _u: *const Fmi2ValueReference,
+                _nu: usize,
+                _z: *const Fmi2ValueReference,
+                _nz: usize,
+                _dv: *const Fmi2Real,
+                _dz: *mut Fmi2Real,
+            ) -> Fmi2Status {
+                api::unsupported::<$model>(
+                    c,
+                    "fmi2GetDirectionalDerivative",
+                    "providesDirectionalDerivative is false",
+                )
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+                c: Fmi2Component,
+                _vr: *const Fmi2ValueReference,
+                _n: usize,
+                _order: *const Fmi2Integer,
+                _v: *const Fmi2Real,
+            ) -> Fmi2Status {
+                api::unsupported::<$model>(
+                    c,
+                    "fmi2SetRealInputDerivatives",
+                    "canInterpolateInputs is false",
+                )
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
+                c: Fmi2Component,
+                _vr: *const Fmi2ValueReference,
+                _n: usize,
+                _order: *const Fmi2Integer,
+                _v: *mut Fmi2Real,
+            ) -> Fmi2Status {
+                api::unsupported::<$model>(
+                    c,
+                    "fmi2GetRealOutputDerivatives",
+                    "maxOutputDerivativeOrder is 0",
+                )
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2DoStep(
+                c: Fmi2Component,
+                t: Fmi2Real,
+                h: Fmi2Real,
+                no_prior: Fmi2Boolean,
+            ) -> Fmi2Status {
+                api::do_step::<$model>(c, t, h, no_prior)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2CancelStep(c: Fmi2Component) -> Fmi2Status {
+                api::unsupported::<$model>(
+                    c,
+                    "fmi2CancelStep",
+                    "fmi2DoStep never runs asynchronously (canRunAsynchronuously is false)",
+                )
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetStatus(
+                c: Fmi2Component,
+                kind: Fmi2StatusKind,
+                v: *mut Fmi2Status,
+            ) -> Fmi2Status {
+                api::get_status::<$model>(c, kind, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetRealStatus(
+                c: Fmi2Component,
+                kind: Fmi2StatusKind,
+                v: *mut Fmi2Real,
+            ) -> Fmi2Status {
+                api::get_real_status::<$model>(c, kind, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetIntegerStatus(
+                c: Fmi2Component,
+                kind: Fmi2StatusKind,
+                v: *mut Fmi2Integer,
+            ) -> Fmi2Status {
+                api::get_integer_status::<$model>(c, kind, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetBooleanStatus(
+                c: Fmi2Component,
+                kind: Fmi2StatusKind,
+                v: *mut Fmi2Boolean,
+            ) -> Fmi2Status {
+                api::get_boolean_status::<$model>(c, kind, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetStringStatus(
+                c: Fmi2Component,
+                kind: Fmi2StatusKind,
+                v: *mut Fmi2String,
+            ) -> Fmi2Status {
+                api::get_string_status::<$model>(c, kind, v)
+            }
+
+            // Model Exchange: not provided by these FMUs; exported so that
+            // importers which resolve every symbol still load them.
+            const ME: &str = "this FMU supports Co-Simulation only";
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2EnterEventMode(c: Fmi2Component) -> Fmi2Status {
+                api::unsupported::<$model>(c, "fmi2EnterEventMode", ME)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2NewDiscreteStates(
+                c: Fmi2Component,
+                _e: *mut Fmi2EventInfo,
+            ) -> Fmi2Status {
+                api::unsupported::<$model>(c, "fmi2NewDiscreteStates", ME)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: Fmi2Component) -> Fmi2Status {
+                api::unsupported::<$model>(c, "fmi2EnterContinuousTimeMode", ME)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
+                c: Fmi2Component,
+                _no_prior: Fmi2Boolean,
+                _enter_event: *mut Fmi2Boolean,
+                _terminate: *mut Fmi2Boolean,
+            ) -> Fmi2Status {
+                api::unsupported::<$model>(c, "fmi2CompletedIntegratorStep", ME)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetTime(c: Fmi2Component, _t: Fmi2Real) -> Fmi2Status {
+                api::unsupported::<$model>(c, "fmi2SetTime", ME)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetContinuousStates(
+                c: Fmi2Component,
+                _x: *const Fmi2Real,
+                _n: usize,
+            ) -> Fmi2Status {
+                api::unsupported::<$model>(c, "fmi2SetContinuousStates", ME)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetDerivatives(
+                c: Fmi2Component,
+                _dx: *mut Fmi2Real,
+                _n: usize,
+            ) -> Fmi2Status {
+                api::unsupported::<$model>(c, "fmi2GetDerivatives", ME)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetEventIndicators(
+                c: Fmi2Component,
+                _z: *mut Fmi2Real,
+                _n: usize,
+            ) -> Fmi2Status {
+                api::unsupported::<$model>(c, "fmi2GetEventIndicators", ME)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetContinuousStates(
+                c: Fmi2Component,
+                _x: *mut Fmi2Real,
+                _n: usize,
+            ) -> Fmi2Status {
+                api::unsupported::<$model>(c, "fmi2GetContinuousStates", ME)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
+                c: Fmi2Component,
+                _x: *mut Fmi2Real,
+                _n: usize,
+            ) -> Fmi2Status {
+                api::unsupported::<$model>(c, "fmi2GetNominalsOfContinuousStates", ME)
+            }
+        }
+    };
+}

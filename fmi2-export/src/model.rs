@@ -1,0 +1,40 @@
+//! What a model provides to the export layer.
+
+use crate::values::Values;
+use model_description::ModelDescription;
+
+/// A co-simulation model. The export layer owns the FMI state machine, the
+/// argument and range checks and the values of all variables; the model only
+/// computes.
+///
+/// Errors are plain text: the export layer adds the function name, logs the
+/// text and returns fmi2Error.
+pub trait Model: Sized + 'static {
+    /// The variable table. Called once per process; the result is kept.
+    fn description() -> ModelDescription;
+
+    /// A fresh model, as just instantiated. `values` holds the start values.
+    fn new(values: &Values) -> Self;
+
+    /// fmi2ExitInitializationMode: check the parameters together (single
+    /// values were range-checked when set) and build what they define. On
+    /// error the instance stays in initialization mode, so the importer can
+    /// correct the parameters and try again.
+    fn initialize(&mut self, values: &mut Values, start_time_s: f64) -> Result<(), String>;
+
+    /// Brings the outputs up to date with the inputs and the state, e.g.
+    /// after an input was set (direct feedthrough).
+    fn update_outputs(&mut self, values: &mut Values);
+
+    /// Advances from `time_s` by `step_s` > 0 using the inputs in `values`,
+    /// and writes the outputs at `time_s + step_s`. An error puts the
+    /// instance into the error state.
+    fn do_step(&mut self, values: &mut Values, time_s: f64, step_s: f64) -> Result<(), String>;
+
+    /// A tunable parameter was changed between steps; `values` holds the new
+    /// values. An error undoes the change.
+    fn parameters_changed(&mut self, values: &Values) -> Result<(), String> {
+        let _ = values;
+        Ok(())
+    }
+}

@@ -1,0 +1,211 @@
+//! The IGWO-PID controller of the paper's Figure 11 as an FMI 2.0
+//! Co-Simulation FMU, sampled at the communication points.
+//!
+//! Output semantics: at a communication point the output is computed from the
+//! inputs set there (direct feedthrough, so a Gauss-Seidel master that sets
+//! `measurement` before reading `coil_current` closes the loop without
+//! delay). If no input was set since the last step, the output is the value
+//! held over that step (a Jacobi master sees the usual one-step delay).
+
+use fmi2_export::model_description::{
+    units, Capabilities, DefaultExperiment, ModelDescription, Unit, Variability, Variable,
+};
+use fmi2_export::{Model, Values};
+use mrf_models::paper;
+use mrf_models::pid::{Pid, PidConfig};
+
+/// Value references: the contract other tools script against.
+pub mod vr {
+    pub const SETPOINT: u32 = 0;
+    pub const MEASUREMENT: u32 = 1;
+    pub const COIL_CURRENT: u32 = 2;
+    pub const KP: u32 = 10;
+    pub const KI: u32 = 11;
+    pub const KD: u32 = 12;
+    pub const DERIVATIVE_ON_MEASUREMENT: u32 = 13;
+    pub const DERIVATIVE_FILTER_TIME: u32 = 14;
+    pub const LIMIT_CURRENT: u32 = 15;
+    pub const CURRENT_MIN: u32 = 16;
+    pub const CURRENT_MAX: u32 = 17;
+}
+
+const A_PER_UM: Unit = Unit::new("A/um", 0, -1, 0, 1, 1e6);
+const A_PER_UM_S: Unit = Unit::new("A/(um.s)", 0, -1, -1, 1, 1e6);
+const A_S_PER_UM: Unit = Unit::new("A.s/um", 0, -1, 1, 1, 1e6);
+
+const DOCUMENTATION: &str = "\
+<h2>Controller</h2>
+<p>The PID of the paper's Figure 11, with the IGWO gains of Table 4 as defaults (Kp = 800, Ki = 0.001, Kd = 144.66).
+With the derivative on the measurement (the default) and the paper's identified plant it reproduces Table 4:
+u = (Kp + Ki/s)(r - y) - Kd s y.</p>
+<h2>Discretisation</h2>
+<p>The controller is sampled at the communication points t_k; h_k is the step that follows t_k.</p>
+<ul>
+<li>error e_k = setpoint_k - measurement_k; proportional term Kp e_k;</li>
+<li>integral term, forward Euler: I_{k+1} = I_k + Ki e_k h_k (stored multiplied by Ki, so changing Ki between steps
+does not make the output jump);</li>
+<li>derivative term, backward difference with an optional first-order filter of time constant Tf
+(<code>derivative_filter_time</code>, backward Euler): D_k = (Tf D_{k-1} + Kd (d_k - d_{k-1})) / (Tf + h_{k-1}),
+with d = -measurement (<code>derivative_on_measurement</code> = true) or d = error; D_0 = 0 at the first sample;</li>
+<li>u_k = Kp e_k + I_k + D_k, clamped to [<code>current_min</code>, <code>current_max</code>] when <code>limit_current</code>
+is true, with anti-windup by conditional integration (the integral does not grow further into saturation).</li>
+</ul>
+<p>The output at a communication point is computed from the inputs set there (direct feedthrough from
+<code>setpoint</code> and <code>measurement</code>); if no input was set since the last fmi2DoStep, the output held over
+that step is returned.</p>";
+
+pub struct ControllerFmu {
+    pid: Pid,
+}
+
+fn config(values: &Values) -> PidConfig {
+    PidConfig {
+        kp: values.real(vr::KP),
+        ki: values.real(vr::KI),
+        kd: values.real(vr::KD),
+        derivative_on_measurement: values.boolean(vr::DERIVATIVE_ON_MEASUREMENT),
+        derivative_filter_time_s: values.real(vr::DERIVATIVE_FILTER_TIME),
+        output_limits: values
+            .boolean(vr::LIMIT_CURRENT)
+            .then(|| (values.real(vr::CURRENT_MIN), values.real(vr::CURRENT_MAX))),
+    }
+}
+
+impl Model for ControllerFmu {
+    fn description() -> ModelDescription {
+        let igwo = paper::IGWO;
+        let variables = vec![
+            Variable::real_input(vr::SETPOINT, "setpoint", "um", 0.0, "Desired rotor Y displacement r(t)"),
+            Variable::real_input(vr::MEASUREMENT, "measurement", "um", 0.0, "Measured rotor Y displacement y(t)"),
+            Variable::real_output(vr::COIL_CURRENT, "coil_current", "A", "Coil current command u(t)")
+                .depends_on(&[vr::SETPOINT, vr::MEASUREMENT])
+                .initial_depends_on(&[vr::SETPOINT, vr::MEASUREMENT, vr::KP, vr::LIMIT_CURRENT, vr::CURRENT_MIN, vr::CURRENT_MAX]),
+            Variable::real_parameter(vr::KP, "Kp", "A/um", igwo.kp, Variability::Tunable, "Proportional gain (paper Table 4, IGWO-PID)"),
+            Variable::real_parameter(vr::KI, "Ki", "A/(um.s)", igwo.ki, Variability::Tunable, "Integral gain (paper Table 4, IGWO-PID)"),
+            Variable::real_parameter(vr::KD, "Kd", "A.s/um", igwo.kd, Variability::Tunable, "Derivative gain (paper Table 4, IGWO-PID)"),
+            Variable::boolean_parameter(
+                vr::DERIVATIVE_ON_MEASUREMENT,
+                "derivative_on_measurement",
+                true,
+                Variability::Fixed,
+                "true: the derivative acts on -measurement (no kick at setpoint steps; reproduces Table 4); false: on the error",
+            ),
+            Variable::real_parameter(
+                vr::DERIVATIVE_FILTER_TIME,
+                "derivative_filter_time",
+                "s",
+                0.0,
+                Variability::Fixed,
+                "Time constant of the first-order derivative filter; 0 = no filter",
+            )
+            .range(Some(0.0), None),
+            Variable::boolean_parameter(vr::LIMIT_CURRENT, "limit_current", false, Variability::Fixed, "Clamp coil_current to [current_min, current_max], with anti-windup"),
+            Variable::real_parameter(vr::CURRENT_MIN, "current_min", "A", -2.0, Variability::Fixed, "Lower current limit, used when limit_current is true"),
+            Variable::real_parameter(vr::CURRENT_MAX, "current_max", "A", 2.0, Variability::Fixed, "Upper current limit, used when limit_current is true"),
+        ];
+        ModelDescription {
+            model_name: "IGWO-PID controller of the active MRF bearing".into(),
+            model_identifier: "IgwoPidController".into(),
+            description: "PID controller sampled at the communication points: setpoint, measurement -> coil current".into(),
+            version: env!("CARGO_PKG_VERSION").into(),
+            units: vec![units::AMPERE, units::MICROMETRE, units::SECOND, A_PER_UM, A_PER_UM_S, A_S_PER_UM],
+            variables,
+            default_experiment: DefaultExperiment { start_time_s: 0.0, stop_time_s: 5.0, step_size_s: 1e-4 },
+            capabilities: Capabilities { can_handle_variable_communication_step_size: true, ..Default::default() },
+            documentation_html: DOCUMENTATION.into(),
+        }
+    }
+
+    fn new(_values: &Values) -> Self {
+        Self { pid: Pid::new() }
+    }
+
+    fn initialize(&mut self, values: &mut Values, _start_time_s: f64) -> Result<(), String> {
+        let c = config(values);
+        if let Some((lo, hi)) = c.output_limits {
+            if lo >= hi {
+                return Err(format!(
+                    "current_min = {lo} A must be below current_max = {hi} A when limit_current is true"
+                ));
+            }
+        }
+        self.pid = Pid::new();
+        Ok(())
+    }
+
+    fn update_outputs(&mut self, values: &mut Values) {
+        let u = self
+            .pid
+            .sample(
+                &config(values),
+                values.real(vr::SETPOINT),
+                values.real(vr::MEASUREMENT),
+            )
+            .output;
+        values.set_real(vr::COIL_CURRENT, u);
+    }
+
+    fn do_step(&mut self, values: &mut Values, _time_s: f64, step_s: f64) -> Result<(), String> {
+        let sample = self.pid.commit(
+            &config(values),
+            values.real(vr::SETPOINT),
+            values.real(vr::MEASUREMENT),
+            step_s,
+        );
+        if !sample.output.is_finite() {
+            return Err(format!("the coil current became {}", sample.output));
+        }
+        // Held over the step just taken, until new inputs arrive.
+        values.set_real(vr::COIL_CURRENT, sample.output);
+        Ok(())
+    }
+}
+
+fmi2_export::export_fmu!(ControllerFmu);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn table_is_valid_with_paper_defaults() {
+        let md = ControllerFmu::description();
+        md.validate().unwrap();
+        let values = Values::from_description(&md);
+        let c = config(&values);
+        assert_eq!(c, PidConfig::paper_igwo());
+    }
+
+    #[test]
+    fn refuses_inverted_limits() {
+        let md = ControllerFmu::description();
+        let mut values = Values::from_description(&md);
+        values.set_boolean(vr::LIMIT_CURRENT, true);
+        values.set_real(vr::CURRENT_MIN, 3.0);
+        let err = ControllerFmu::new(&values)
+            .initialize(&mut values, 0.0)
+            .unwrap_err();
+        assert!(
+            err.contains("current_min = 3 A") && err.contains("current_max = 2 A"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn held_output_versus_fresh_inputs() {
+        let md = ControllerFmu::description();
+        let mut values = Values::from_description(&md);
+        let mut m = ControllerFmu::new(&values);
+        m.initialize(&mut values, 0.0).unwrap();
+        values.set_real(vr::SETPOINT, 10.0);
+        m.update_outputs(&mut values);
+        assert_eq!(values.real(vr::COIL_CURRENT), 8000.0); // Kp * 10 um
+        m.do_step(&mut values, 0.0, 1e-4).unwrap();
+        assert_eq!(values.real(vr::COIL_CURRENT), 8000.0);
+        values.set_real(vr::MEASUREMENT, 1.0);
+        m.update_outputs(&mut values);
+        // Kp e + Ki e h - Kd (1 - 0) / h
+        let expected = 800.0 * 9.0 + 0.001 * 10.0 * 1e-4 - 144.66 * 1.0 / 1e-4;
+        assert!((values.real(vr::COIL_CURRENT) - expected).abs() < 1e-6);
+    }
+}

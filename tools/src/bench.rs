@@ -1,0 +1,65 @@
+//! Speed figures through the C API of the bundled FMUs (printed, never
+//! asserted in tests).
+
+use crate::importer::Fmu;
+use crate::master::{initialize, ClosedLoop};
+use anyhow::Result;
+use mrf_models::closed_loop::{simulate, StepExperiment};
+use mrf_models::{IdentifiedPlant, PidConfig};
+use std::time::{Duration, Instant};
+
+fn median(mut v: Vec<Duration>) -> Duration {
+    v.sort();
+    v[v.len() / 2]
+}
+
+/// ns per fmi2DoStep of one FMU, over `steps` steps of 1e-4 s, median of `repeats`.
+pub fn ns_per_do_step(fmu: &Fmu, steps: usize, repeats: usize) -> Result<f64> {
+    let mut slave = fmu.instantiate("bench", false)?;
+    let h = 1e-4;
+    let mut times = Vec::with_capacity(repeats);
+    for _ in 0..repeats {
+        slave.reset()?;
+        initialize(&mut slave, steps as f64 * h * 2.0, &[])?;
+        let start = Instant::now();
+        for k in 0..steps {
+            slave.do_step(k as f64 * h, h)?;
+        }
+        times.push(start.elapsed());
+    }
+    Ok(median(times).as_nanos() as f64 / steps as f64)
+}
+
+pub struct BenchReport {
+    pub plant_ns_per_step: f64,
+    pub controller_ns_per_step: f64,
+    pub closed_loop_fmu_s: f64,
+    pub closed_loop_in_process_s: f64,
+}
+
+pub fn run(plant: &Fmu, controller: &Fmu, repeats: usize) -> Result<BenchReport> {
+    let plant_ns_per_step = ns_per_do_step(plant, 100_000, repeats)?;
+    let controller_ns_per_step = ns_per_do_step(controller, 100_000, repeats)?;
+    let experiment = StepExperiment::default();
+    let mut closed_loop = ClosedLoop::new(plant, controller, false)?;
+    let mut fmu_times = Vec::new();
+    let mut in_process_times = Vec::new();
+    for _ in 0..repeats {
+        let start = Instant::now();
+        closed_loop.run(&experiment, &[], &[])?;
+        fmu_times.push(start.elapsed());
+        let start = Instant::now();
+        std::hint::black_box(simulate(
+            &mut IdentifiedPlant::paper(),
+            &PidConfig::paper_igwo(),
+            &experiment,
+        ));
+        in_process_times.push(start.elapsed());
+    }
+    Ok(BenchReport {
+        plant_ns_per_step,
+        controller_ns_per_step,
+        closed_loop_fmu_s: median(fmu_times).as_secs_f64(),
+        closed_loop_in_process_s: median(in_process_times).as_secs_f64(),
+    })
+}

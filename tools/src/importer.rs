@@ -1,0 +1,459 @@
+//! A small FMI 2.0 Co-Simulation importer over the C API (libloading): what
+//! the master and the benchmarks use, so they exercise exactly the shipped
+//! binaries and never link the model crates.
+
+use anyhow::{anyhow, bail, Context, Result};
+use libloading::Library;
+use quick_xml::events::Event;
+use std::ffi::{c_char, c_int, c_uint, c_void, CStr, CString};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+pub type Component = *mut c_void;
+type Status = c_int;
+type ValueRef = c_uint;
+
+pub const OK: Status = 0;
+pub const WARNING: Status = 1;
+
+/// Causality as written in the model description.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ImportedVariable {
+    pub name: String,
+    pub value_reference: u32,
+    pub causality: String,
+    pub variability: String,
+    /// "Real", "Integer", "Boolean" or "String".
+    pub type_name: String,
+    pub start: Option<String>,
+}
+
+/// What the importer reads from modelDescription.xml.
+#[derive(Debug, Clone, Default)]
+pub struct ImportedDescription {
+    pub fmi_version: String,
+    pub guid: String,
+    pub model_name: String,
+    pub model_identifier: String,
+    pub variables: Vec<ImportedVariable>,
+    pub default_stop_time: Option<f64>,
+    pub default_step_size: Option<f64>,
+}
+
+fn attribute(e: &quick_xml::events::BytesStart<'_>, name: &str) -> Result<Option<String>> {
+    for a in e.attributes() {
+        let a = a?;
+        if a.key.as_ref() == name.as_bytes() {
+            return Ok(Some(a.unescape_value()?.into_owned()));
+        }
+    }
+    Ok(None)
+}
+
+impl ImportedDescription {
+    pub fn parse(xml: &str) -> Result<Self> {
+        let mut reader = quick_xml::Reader::from_str(xml);
+        let mut md = ImportedDescription::default();
+        let mut current: Option<ImportedVariable> = None;
+        loop {
+            let (e, is_empty) = match reader.read_event()? {
+                Event::Start(e) => (e, false),
+                Event::Empty(e) => (e, true),
+                Event::End(e) => {
+                    if e.name().as_ref() == b"ScalarVariable" {
+                        md.variables.extend(current.take());
+                    }
+                    continue;
+                }
+                Event::Eof => break,
+                _ => continue,
+            };
+            match e.name().as_ref() {
+                b"fmiModelDescription" => {
+                    md.fmi_version = attribute(&e, "fmiVersion")?.unwrap_or_default();
+                    md.guid = attribute(&e, "guid")?.context("no guid")?;
+                    md.model_name = attribute(&e, "modelName")?.unwrap_or_default();
+                }
+                b"CoSimulation" => {
+                    md.model_identifier =
+                        attribute(&e, "modelIdentifier")?.context("no modelIdentifier")?
+                }
+                b"DefaultExperiment" => {
+                    md.default_stop_time = attribute(&e, "stopTime")?.and_then(|s| s.parse().ok());
+                    md.default_step_size = attribute(&e, "stepSize")?.and_then(|s| s.parse().ok());
+                }
+                b"ScalarVariable" => {
+                    let v = ImportedVariable {
+                        name: attribute(&e, "name")?.context("variable without name")?,
+                        value_reference: attribute(&e, "valueReference")?
+                            .context("variable without valueReference")?
+                            .parse()?,
+                        causality: attribute(&e, "causality")?.unwrap_or_else(|| "local".into()),
+                        variability: attribute(&e, "variability")?
+                            .unwrap_or_else(|| "continuous".into()),
+                        type_name: String::new(),
+                        start: None,
+                    };
+                    if is_empty {
+                        md.variables.push(v);
+                    } else {
+                        current = Some(v);
+                    }
+                }
+                name @ (b"Real" | b"Integer" | b"Boolean" | b"String" | b"Enumeration") => {
+                    if let Some(v) = current.as_mut() {
+                        v.type_name = String::from_utf8_lossy(name).into_owned();
+                        v.start = attribute(&e, "start")?;
+                    }
+                }
+                _ => {}
+            }
+        }
+        if md.fmi_version != "2.0" {
+            bail!("fmiVersion {:?} is not 2.0", md.fmi_version);
+        }
+        Ok(md)
+    }
+
+    pub fn variable(&self, name: &str) -> Result<&ImportedVariable> {
+        self.variables
+            .iter()
+            .find(|v| v.name == name)
+            .ok_or_else(|| anyhow!("{} has no variable {name:?}", self.model_identifier))
+    }
+
+    pub fn outputs(&self) -> impl Iterator<Item = &ImportedVariable> {
+        self.variables.iter().filter(|v| v.causality == "output")
+    }
+}
+
+#[repr(C)]
+struct CallbackFunctions {
+    logger:
+        unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, ...),
+    allocate_memory: Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>,
+    free_memory: Option<unsafe extern "C" fn(*mut c_void)>,
+    step_finished: Option<unsafe extern "C" fn(*mut c_void, c_int)>,
+    component_environment: *mut c_void,
+}
+
+unsafe extern "C" {
+    fn mrf_tools_logger(
+        env: *mut c_void,
+        instance: *const c_char,
+        status: c_int,
+        category: *const c_char,
+        format: *const c_char,
+        ...
+    );
+}
+
+unsafe extern "C" fn allocate(n: usize, size: usize) -> *mut c_void {
+    unsafe { libc_calloc(n, size) }
+}
+
+unsafe extern "C" fn free(p: *mut c_void) {
+    unsafe { libc_free(p) }
+}
+
+unsafe extern "C" {
+    #[link_name = "calloc"]
+    fn libc_calloc(n: usize, size: usize) -> *mut c_void;
+    #[link_name = "free"]
+    fn libc_free(p: *mut c_void);
+}
+
+/// Where one instance's log messages go: kept for error reports, and echoed
+/// to stderr when `echo` is set.
+pub struct LogSink {
+    pub echo: bool,
+    pub messages: Mutex<Vec<String>>,
+}
+
+#[unsafe(no_mangle)]
+extern "C" fn mrf_tools_log_sink(
+    env: *mut c_void,
+    instance: *const c_char,
+    status: c_int,
+    category: *const c_char,
+    message: *const c_char,
+) {
+    let _ = std::panic::catch_unwind(|| {
+        if env.is_null() {
+            return;
+        }
+        let text = |p: *const c_char| {
+            if p.is_null() {
+                String::new()
+            } else {
+                unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
+            }
+        };
+        let line = format!(
+            "[{}] {} status {status}: {}",
+            text(instance),
+            text(category),
+            text(message)
+        );
+        // SAFETY: env is the LogSink this importer handed to fmi2Instantiate.
+        let sink = unsafe { &*(env as *const LogSink) };
+        if sink.echo {
+            eprintln!("{line}");
+        }
+        if let Ok(mut m) = sink.messages.lock() {
+            m.push(line);
+        }
+    });
+}
+
+macro_rules! fmi_functions {
+    ($($field:ident : $symbol:literal => fn($($arg:ty),*) $(-> $ret:ty)?;)*) => {
+        /// The FMI 2.0 functions the importer uses, resolved once per load.
+        #[allow(non_snake_case)]
+        struct Functions { $($field: unsafe extern "C" fn($($arg),*) $(-> $ret)?,)* }
+        impl Functions {
+            unsafe fn load(lib: &Library) -> Result<Self> {
+                Ok(Self { $($field: unsafe { *lib.get::<unsafe extern "C" fn($($arg),*) $(-> $ret)?>($symbol).with_context(|| format!("symbol {} missing", String::from_utf8_lossy($symbol)))? },)* })
+            }
+        }
+    };
+}
+
+fmi_functions! {
+    instantiate: b"fmi2Instantiate" => fn(*const c_char, c_int, *const c_char, *const c_char, *const CallbackFunctions, c_int, c_int) -> Component;
+    free_instance: b"fmi2FreeInstance" => fn(Component);
+    setup_experiment: b"fmi2SetupExperiment" => fn(Component, c_int, f64, f64, c_int, f64) -> Status;
+    enter_initialization_mode: b"fmi2EnterInitializationMode" => fn(Component) -> Status;
+    exit_initialization_mode: b"fmi2ExitInitializationMode" => fn(Component) -> Status;
+    terminate: b"fmi2Terminate" => fn(Component) -> Status;
+    reset: b"fmi2Reset" => fn(Component) -> Status;
+    get_real: b"fmi2GetReal" => fn(Component, *const ValueRef, usize, *mut f64) -> Status;
+    set_real: b"fmi2SetReal" => fn(Component, *const ValueRef, usize, *const f64) -> Status;
+    set_boolean: b"fmi2SetBoolean" => fn(Component, *const ValueRef, usize, *const c_int) -> Status;
+    do_step: b"fmi2DoStep" => fn(Component, f64, f64, c_int) -> Status;
+}
+
+/// An FMU unpacked and its binary loaded.
+pub struct Fmu {
+    pub description: ImportedDescription,
+    pub path: PathBuf,
+    functions: Functions,
+    _library: Library,
+    _dir: tempfile::TempDir,
+}
+
+impl Fmu {
+    /// Unpacks `path` (a .fmu) into a temporary folder and loads
+    /// `binaries/linux64/<modelIdentifier>.so`.
+    pub fn load(path: &Path) -> Result<Self> {
+        let file =
+            std::fs::File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
+        let mut archive = zip::ZipArchive::new(file)
+            .with_context(|| format!("{} is not a zip archive", path.display()))?;
+        let dir = tempfile::tempdir()?;
+        archive.extract(dir.path())?;
+        let xml = std::fs::read_to_string(dir.path().join("modelDescription.xml"))
+            .context("no modelDescription.xml in the FMU")?;
+        let description = ImportedDescription::parse(&xml)?;
+        let so = dir
+            .path()
+            .join("binaries/linux64")
+            .join(format!("{}.so", description.model_identifier));
+        let library = unsafe { Library::new(&so) }
+            .with_context(|| format!("cannot load {}", so.display()))?;
+        let functions = unsafe { Functions::load(&library)? };
+        Ok(Self {
+            description,
+            path: path.to_owned(),
+            functions,
+            _library: library,
+            _dir: dir,
+        })
+    }
+
+    pub fn vr(&self, name: &str) -> Result<u32> {
+        Ok(self.description.variable(name)?.value_reference)
+    }
+
+    /// A new co-simulation instance.
+    pub fn instantiate(&self, instance_name: &str, echo_log: bool) -> Result<Slave<'_>> {
+        let sink = Box::new(LogSink {
+            echo: echo_log,
+            messages: Mutex::new(Vec::new()),
+        });
+        let callbacks = Box::new(CallbackFunctions {
+            logger: mrf_tools_logger,
+            allocate_memory: Some(allocate),
+            free_memory: Some(free),
+            step_finished: None,
+            component_environment: &*sink as *const LogSink as *mut c_void,
+        });
+        let name = CString::new(instance_name)?;
+        let guid = CString::new(self.description.guid.clone())?;
+        let c = unsafe {
+            (self.functions.instantiate)(
+                name.as_ptr(),
+                1,
+                guid.as_ptr(),
+                std::ptr::null(),
+                &*callbacks,
+                0,
+                c_int::from(echo_log),
+            )
+        };
+        if c.is_null() {
+            bail!(
+                "fmi2Instantiate of {} failed: {}",
+                self.description.model_identifier,
+                sink.messages.lock().unwrap().join("; ")
+            );
+        }
+        Ok(Slave {
+            fmu: self,
+            component: c,
+            sink,
+            _callbacks: callbacks,
+        })
+    }
+}
+
+/// One instance. Freed on drop.
+pub struct Slave<'a> {
+    fmu: &'a Fmu,
+    component: Component,
+    sink: Box<LogSink>,
+    _callbacks: Box<CallbackFunctions>,
+}
+
+impl Slave<'_> {
+    fn check(&self, function: &str, status: Status) -> Result<()> {
+        if status == OK || status == WARNING {
+            return Ok(());
+        }
+        let log = self
+            .sink
+            .messages
+            .lock()
+            .map(|m| m.last().cloned().unwrap_or_default())
+            .unwrap_or_default();
+        bail!(
+            "{function} of {} returned status {status}: {log}",
+            self.fmu.description.model_identifier
+        )
+    }
+
+    pub fn fmu(&self) -> &Fmu {
+        self.fmu
+    }
+
+    pub fn log_messages(&self) -> Vec<String> {
+        self.sink
+            .messages
+            .lock()
+            .map(|m| m.clone())
+            .unwrap_or_default()
+    }
+
+    pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<()> {
+        let s = unsafe {
+            (self.fmu.functions.setup_experiment)(
+                self.component,
+                0,
+                0.0,
+                start,
+                c_int::from(stop.is_some()),
+                stop.unwrap_or(0.0),
+            )
+        };
+        self.check("fmi2SetupExperiment", s)
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> Result<()> {
+        let s = unsafe { (self.fmu.functions.enter_initialization_mode)(self.component) };
+        self.check("fmi2EnterInitializationMode", s)
+    }
+
+    pub fn exit_initialization_mode(&mut self) -> Result<()> {
+        let s = unsafe { (self.fmu.functions.exit_initialization_mode)(self.component) };
+        self.check("fmi2ExitInitializationMode", s)
+    }
+
+    pub fn terminate(&mut self) -> Result<()> {
+        let s = unsafe { (self.fmu.functions.terminate)(self.component) };
+        self.check("fmi2Terminate", s)
+    }
+
+    pub fn reset(&mut self) -> Result<()> {
+        let s = unsafe { (self.fmu.functions.reset)(self.component) };
+        self.check("fmi2Reset", s)
+    }
+
+    pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<()> {
+        assert_eq!(vrs.len(), values.len());
+        let s = unsafe {
+            (self.fmu.functions.get_real)(
+                self.component,
+                vrs.as_ptr(),
+                vrs.len(),
+                values.as_mut_ptr(),
+            )
+        };
+        self.check("fmi2GetReal", s)
+    }
+
+    pub fn get_real1(&mut self, vr: u32) -> Result<f64> {
+        let mut v = [0.0];
+        self.get_real(&[vr], &mut v)?;
+        Ok(v[0])
+    }
+
+    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<()> {
+        assert_eq!(vrs.len(), values.len());
+        let s = unsafe {
+            (self.fmu.functions.set_real)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr())
+        };
+        self.check("fmi2SetReal", s)
+    }
+
+    pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<()> {
+        let v: Vec<c_int> = values.iter().map(|&b| c_int::from(b)).collect();
+        let s = unsafe {
+            (self.fmu.functions.set_boolean)(self.component, vrs.as_ptr(), vrs.len(), v.as_ptr())
+        };
+        self.check("fmi2SetBoolean", s)
+    }
+
+    /// Sets a parameter by name from text: "true"/"false" for Booleans,
+    /// a number for Reals.
+    pub fn set_by_name(&mut self, name: &str, value: &str) -> Result<()> {
+        let v = self.fmu.description.variable(name)?.clone();
+        match v.type_name.as_str() {
+            "Real" => {
+                let x: f64 = value
+                    .parse()
+                    .with_context(|| format!("{name}: {value:?} is not a number"))?;
+                self.set_real(&[v.value_reference], &[x])
+            }
+            "Boolean" => {
+                let b = match value {
+                    "true" | "1" => true,
+                    "false" | "0" => false,
+                    _ => bail!("{name}: {value:?} is not true or false"),
+                };
+                self.set_boolean(&[v.value_reference], &[b])
+            }
+            other => bail!("{name}: setting a {other} is not supported by the tools"),
+        }
+    }
+
+    pub fn do_step(&mut self, t: f64, h: f64) -> Result<()> {
+        let s = unsafe { (self.fmu.functions.do_step)(self.component, t, h, 1) };
+        self.check("fmi2DoStep", s)
+    }
+}
+
+impl Drop for Slave<'_> {
+    fn drop(&mut self) {
+        unsafe { (self.fmu.functions.free_instance)(self.component) };
+    }
+}

@@ -1,0 +1,9 @@
+//! The tools of the project: bundle the FMUs, import them through their C
+//! API, co-simulate the closed loop, reproduce the paper, benchmark.
+
+pub mod bench;
+pub mod bundle;
+pub mod importer;
+pub mod master;
+pub mod plot;
+pub mod reproduce;
