@@ -127,8 +127,9 @@ impl ImportedDescription {
     }
 }
 
+/// `fmi2CallbackFunctions`, with the tools' logger.
 #[repr(C)]
-struct CallbackFunctions {
+pub struct CallbackFunctions {
     logger:
         unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, ...),
     allocate_memory: Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>,
@@ -168,6 +169,37 @@ unsafe extern "C" {
 pub struct LogSink {
     pub echo: bool,
     pub messages: Mutex<Vec<String>>,
+}
+
+impl LogSink {
+    pub fn new(echo: bool) -> Box<Self> {
+        Box::new(Self {
+            echo,
+            messages: Mutex::new(Vec::new()),
+        })
+    }
+
+    /// Every message so far, and forgets them.
+    pub fn take(&self) -> Vec<String> {
+        self.messages
+            .lock()
+            .map(|mut m| std::mem::take(&mut *m))
+            .unwrap_or_default()
+    }
+}
+
+impl CallbackFunctions {
+    /// Callbacks that log into `sink`, which must outlive every instance
+    /// created with them.
+    pub fn new(sink: &LogSink) -> Self {
+        Self {
+            logger: mrf_tools_logger,
+            allocate_memory: Some(allocate),
+            free_memory: Some(free),
+            step_finished: None,
+            component_environment: sink as *const LogSink as *mut c_void,
+        }
+    }
 }
 
 #[unsafe(no_mangle)]
@@ -268,6 +300,19 @@ impl Fmu {
             functions,
             _library: library,
             _dir: dir,
+        })
+    }
+
+    /// A symbol of the FMU's binary, for tests that call the C API directly.
+    ///
+    /// # Safety
+    /// `T` must be the symbol's true type.
+    pub unsafe fn raw_symbol<T: Copy>(&self, name: &str) -> Result<T> {
+        Ok(unsafe {
+            *self
+                ._library
+                .get::<T>(name.as_bytes())
+                .with_context(|| format!("symbol {name} missing"))?
         })
     }
 

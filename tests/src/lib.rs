@@ -1,0 +1,58 @@
+//! Helpers of the integration tests: where the bundled FMUs are.
+//!
+//! The tests load the `.fmu` files that `mrf-tools bundle` writes (the
+//! README's test command bundles first). `MRF_FMU_DIR` points elsewhere.
+
+use mrf_models::paper::Table4Row;
+use mrf_models::StepMetrics;
+use std::path::PathBuf;
+
+pub fn fmu_dir() -> PathBuf {
+    std::env::var_os("MRF_FMU_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(mrf_tools::bundle::default_fmu_dir)
+}
+
+fn existing(name: &str) -> PathBuf {
+    let p = fmu_dir().join(name);
+    assert!(
+        p.exists(),
+        "{} is missing: run `cargo run -p mrf-tools -- bundle` first (./test.sh does)",
+        p.display()
+    );
+    p
+}
+
+pub fn plant_fmu() -> PathBuf {
+    existing("MrfBearingPlant.fmu")
+}
+
+pub fn controller_fmu() -> PathBuf {
+    existing("IgwoPidController.fmu")
+}
+
+/// Issue 2's acceptance: within 2 % of REFERENCE.md section 1 on tr and ts
+/// and within 0.3 percentage points on Mp.
+pub fn assert_matches_reference(row: &Table4Row, m: &StepMetrics) {
+    let tr = m.rise_time_s.expect("rise time reached");
+    let ts = m.settling_time_s.expect("settled");
+    assert!(
+        (tr / row.reference_rise_time_s - 1.0).abs() < 0.02,
+        "{}: tr {tr} vs {}",
+        row.controller,
+        row.reference_rise_time_s
+    );
+    assert!(
+        (ts / row.reference_settling_time_s - 1.0).abs() < 0.02,
+        "{}: ts {ts} vs {}",
+        row.controller,
+        row.reference_settling_time_s
+    );
+    assert!(
+        (m.overshoot_percent - row.reference_overshoot_percent).abs() < 0.3,
+        "{}: Mp {} vs {}",
+        row.controller,
+        m.overshoot_percent,
+        row.reference_overshoot_percent
+    );
+}

@@ -1,0 +1,460 @@
+//! Bad input through the C API of the shipped binaries: every refused call
+//! returns fmi2Error (never a crash) and logs a message naming the problem.
+
+use integration_tests::{controller_fmu, plant_fmu};
+use mrf_tools::importer::{CallbackFunctions, Fmu, LogSink};
+use std::ffi::{c_char, c_int, c_uint, c_void, CString};
+use std::ptr::{null, null_mut};
+
+type Component = *mut c_void;
+type Status = c_int;
+const OK: Status = 0;
+const DISCARD: Status = 2;
+const ERROR: Status = 3;
+
+/// The raw C API of one loaded FMU, with a logger that records messages.
+struct Api {
+    fmu: Fmu,
+    sink: Box<LogSink>,
+    callbacks: Box<CallbackFunctions>,
+    instantiate: unsafe extern "C" fn(
+        *const c_char,
+        c_int,
+        *const c_char,
+        *const c_char,
+        *const CallbackFunctions,
+        c_int,
+        c_int,
+    ) -> Component,
+    free: unsafe extern "C" fn(Component),
+    setup: unsafe extern "C" fn(Component, c_int, f64, f64, c_int, f64) -> Status,
+    enter: unsafe extern "C" fn(Component) -> Status,
+    exit: unsafe extern "C" fn(Component) -> Status,
+    reset: unsafe extern "C" fn(Component) -> Status,
+    get_real: unsafe extern "C" fn(Component, *const c_uint, usize, *mut f64) -> Status,
+    set_real: unsafe extern "C" fn(Component, *const c_uint, usize, *const f64) -> Status,
+    get_integer: unsafe extern "C" fn(Component, *const c_uint, usize, *mut c_int) -> Status,
+    set_boolean: unsafe extern "C" fn(Component, *const c_uint, usize, *const c_int) -> Status,
+    do_step: unsafe extern "C" fn(Component, f64, f64, c_int) -> Status,
+    set_debug_logging:
+        unsafe extern "C" fn(Component, c_int, usize, *const *const c_char) -> Status,
+    get_real_status: unsafe extern "C" fn(Component, c_int, *mut f64) -> Status,
+    get_status: unsafe extern "C" fn(Component, c_int, *mut Status) -> Status,
+    get_fmu_state: unsafe extern "C" fn(Component, *mut *mut c_void) -> Status,
+}
+
+impl Api {
+    fn load(path: std::path::PathBuf) -> Self {
+        let fmu = Fmu::load(&path).unwrap();
+        let sink = LogSink::new(false);
+        let callbacks = Box::new(CallbackFunctions::new(&sink));
+        unsafe {
+            Self {
+                instantiate: fmu.raw_symbol("fmi2Instantiate").unwrap(),
+                free: fmu.raw_symbol("fmi2FreeInstance").unwrap(),
+                setup: fmu.raw_symbol("fmi2SetupExperiment").unwrap(),
+                enter: fmu.raw_symbol("fmi2EnterInitializationMode").unwrap(),
+                exit: fmu.raw_symbol("fmi2ExitInitializationMode").unwrap(),
+                reset: fmu.raw_symbol("fmi2Reset").unwrap(),
+                get_real: fmu.raw_symbol("fmi2GetReal").unwrap(),
+                set_real: fmu.raw_symbol("fmi2SetReal").unwrap(),
+                get_integer: fmu.raw_symbol("fmi2GetInteger").unwrap(),
+                set_boolean: fmu.raw_symbol("fmi2SetBoolean").unwrap(),
+                do_step: fmu.raw_symbol("fmi2DoStep").unwrap(),
+                set_debug_logging: fmu.raw_symbol("fmi2SetDebugLogging").unwrap(),
+                get_real_status: fmu.raw_symbol("fmi2GetRealStatus").unwrap(),
+                get_status: fmu.raw_symbol("fmi2GetStatus").unwrap(),
+                get_fmu_state: fmu.raw_symbol("fmi2GetFMUstate").unwrap(),
+                fmu,
+                sink,
+                callbacks,
+            }
+        }
+    }
+
+    fn guid(&self) -> CString {
+        CString::new(self.fmu.description.guid.clone()).unwrap()
+    }
+
+    fn new_instance(&self) -> Component {
+        let c = unsafe {
+            (self.instantiate)(
+                c"test".as_ptr(),
+                1,
+                self.guid().as_ptr(),
+                null(),
+                &*self.callbacks,
+                0,
+                0,
+            )
+        };
+        assert!(!c.is_null(), "{:?}", self.sink.take());
+        c
+    }
+
+    fn initialized(&self) -> Component {
+        let c = self.new_instance();
+        unsafe {
+            assert_eq!((self.setup)(c, 0, 0.0, 0.0, 0, 0.0), OK);
+            assert_eq!((self.enter)(c), OK);
+            assert_eq!((self.exit)(c), OK, "{:?}", self.sink.take());
+        }
+        c
+    }
+
+    fn vr(&self, name: &str) -> c_uint {
+        self.fmu.vr(name).unwrap()
+    }
+
+    /// Asserts the call returned fmi2Error and the log names `needle`.
+    fn assert_refused(&self, status: Status, needle: &str) {
+        let log = self.sink.take().join("\n");
+        assert_eq!(status, ERROR, "expected fmi2Error; log: {log}");
+        assert!(log.contains(needle), "log should mention {needle:?}: {log}");
+        assert!(
+            log.contains("logStatusError"),
+            "logged under logStatusError: {log}"
+        );
+    }
+
+    fn get1(&self, c: Component, vr: c_uint) -> f64 {
+        let mut v = f64::NAN;
+        assert_eq!(
+            unsafe { (self.get_real)(c, &vr, 1, &mut v) },
+            OK,
+            "{:?}",
+            self.sink.take()
+        );
+        v
+    }
+}
+
+#[test]
+fn instantiate_refuses_wrong_guid_null_arguments_and_model_exchange() {
+    let api = Api::load(plant_fmu());
+    let bad = c"{00000000-0000-0000-0000-000000000000}";
+    let c = unsafe {
+        (api.instantiate)(
+            c"p".as_ptr(),
+            1,
+            bad.as_ptr(),
+            null(),
+            &*api.callbacks,
+            0,
+            0,
+        )
+    };
+    assert!(c.is_null());
+    let log = api.sink.take().join("\n");
+    assert!(
+        log.contains("does not match") && log.contains(&api.fmu.description.guid),
+        "{log}"
+    );
+
+    let c = unsafe { (api.instantiate)(c"p".as_ptr(), 1, null(), null(), &*api.callbacks, 0, 0) };
+    assert!(c.is_null());
+    assert!(api.sink.take().join("").contains("fmuGUID is NULL"));
+
+    let c = unsafe {
+        (api.instantiate)(
+            null(),
+            1,
+            api.guid().as_ptr(),
+            null(),
+            &*api.callbacks,
+            0,
+            0,
+        )
+    };
+    assert!(c.is_null());
+    assert!(api.sink.take().join("").contains("instanceName"));
+
+    let c = unsafe {
+        (api.instantiate)(
+            c"".as_ptr(),
+            1,
+            api.guid().as_ptr(),
+            null(),
+            &*api.callbacks,
+            0,
+            0,
+        )
+    };
+    assert!(c.is_null());
+    assert!(api.sink.take().join("").contains("instanceName"));
+
+    let c = unsafe {
+        (api.instantiate)(
+            c"p".as_ptr(),
+            0,
+            api.guid().as_ptr(),
+            null(),
+            &*api.callbacks,
+            0,
+            0,
+        )
+    };
+    assert!(c.is_null());
+    assert!(api.sink.take().join("").contains("Co-Simulation"));
+
+    // No callbacks at all: nobody to tell, but no crash either.
+    let c =
+        unsafe { (api.instantiate)(c"p".as_ptr(), 1, api.guid().as_ptr(), null(), null(), 0, 0) };
+    assert!(c.is_null());
+}
+
+#[test]
+fn null_pointers_and_unknown_value_references() {
+    let api = Api::load(plant_fmu());
+    let c = api.initialized();
+    let vr_y = api.vr("rotor_y");
+    let mut v = 0.0;
+    unsafe {
+        assert_eq!((api.get_real)(null_mut(), &vr_y, 1, &mut v), ERROR);
+        api.assert_refused((api.get_real)(c, null(), 1, &mut v), "vr is NULL");
+        api.assert_refused((api.get_real)(c, &vr_y, 1, null_mut()), "value is NULL");
+        // NULL with length 0 is legal.
+        assert_eq!((api.get_real)(c, null(), 0, null_mut()), OK);
+        api.assert_refused(
+            (api.get_real)(c, &999, 1, &mut v),
+            "unknown value reference 999",
+        );
+        let mut i = 0;
+        api.assert_refused(
+            (api.get_integer)(c, &vr_y, 1, &mut i),
+            "rotor_y (value reference 1) is a Real, not an Integer",
+        );
+        api.assert_refused(
+            (api.set_boolean)(c, &vr_y, 1, &1),
+            "is a Real, not a Boolean",
+        );
+        api.assert_refused(
+            (api.set_debug_logging)(c, 1, 1, null()),
+            "categories is NULL",
+        );
+        let bogus = [c"logNothing".as_ptr()];
+        api.assert_refused(
+            (api.set_debug_logging)(c, 1, 1, bogus.as_ptr()),
+            "unknown log category \"logNothing\"",
+        );
+        // Freeing NULL is a no-op.
+        (api.free)(null_mut());
+        // The instance still works after all these refusals.
+        assert_eq!((api.do_step)(c, 0.0, 1e-4, 1), OK);
+        (api.free)(c);
+    }
+}
+
+#[test]
+fn fixed_parameters_cannot_change_after_initialization() {
+    let api = Api::load(plant_fmu());
+    let c = api.initialized();
+    let vr = api.vr("G1.num.s0");
+    unsafe {
+        api.assert_refused(
+            (api.set_real)(c, &vr, 1, &1.0),
+            "cannot set G1.num.s0 (value reference 10)",
+        );
+        // Outputs can never be set.
+        let y = api.vr("rotor_y");
+        api.assert_refused((api.set_real)(c, &y, 1, &1.0), "it is an output");
+        (api.free)(c);
+    }
+    // A tunable controller gain can.
+    let api = Api::load(controller_fmu());
+    let c = api.initialized();
+    let (kp, r, u) = (api.vr("Kp"), api.vr("setpoint"), api.vr("coil_current"));
+    unsafe {
+        assert_eq!((api.set_real)(c, &r, 1, &10.0), OK);
+        assert_eq!(api.get1(c, u), 8000.0);
+        assert_eq!((api.set_real)(c, &kp, 1, &100.0), OK);
+        assert_eq!(api.get1(c, u), 1000.0);
+        let filter = api.vr("derivative_filter_time");
+        api.assert_refused((api.set_real)(c, &filter, 1, &0.1), "fixed parameter");
+        (api.free)(c);
+    }
+}
+
+#[test]
+fn out_of_range_and_non_finite_values_are_refused_and_change_nothing() {
+    let api = Api::load(controller_fmu());
+    let c = api.new_instance();
+    let (filter, r) = (api.vr("derivative_filter_time"), api.vr("setpoint"));
+    unsafe {
+        api.assert_refused(
+            (api.set_real)(c, &filter, 1, &-1.0),
+            "derivative_filter_time = -1 s refused: outside its range [0, unbounded] s",
+        );
+        // All values of a refused call are rejected, including the valid ones.
+        let vrs = [r, filter];
+        api.assert_refused(
+            (api.set_real)(c, vrs.as_ptr(), 2, [5.0, f64::NAN].as_ptr()),
+            "not a finite number",
+        );
+        assert_eq!((api.enter)(c), OK);
+        assert_eq!(api.get1(c, r), 0.0, "the refused call set nothing");
+        api.assert_refused(
+            (api.set_real)(c, &r, 1, &f64::INFINITY),
+            "setpoint = inf refused",
+        );
+        // Inconsistent limits are refused at exit, and the instance stays in initialization mode.
+        let (limit, lo) = (api.vr("limit_current"), api.vr("current_min"));
+        assert_eq!((api.set_boolean)(c, &limit, 1, &1), OK);
+        assert_eq!((api.set_real)(c, &lo, 1, &5.0), OK);
+        api.assert_refused(
+            (api.exit)(c),
+            "current_min = 5 A must be below current_max = 2 A",
+        );
+        assert_eq!((api.set_real)(c, &lo, 1, &-2.0), OK);
+        assert_eq!((api.exit)(c), OK);
+        (api.free)(c);
+    }
+}
+
+#[test]
+fn nan_input_is_refused() {
+    let api = Api::load(plant_fmu());
+    let c = api.initialized();
+    let u = api.vr("coil_current");
+    unsafe {
+        api.assert_refused(
+            (api.set_real)(c, &u, 1, &f64::NAN),
+            "coil_current = NaN refused: not a finite number",
+        );
+        (api.free)(c);
+    }
+}
+
+#[test]
+fn bad_steps_and_call_sequence() {
+    let api = Api::load(plant_fmu());
+    let c = api.new_instance();
+    let y = api.vr("rotor_y");
+    let mut v = 0.0;
+    unsafe {
+        api.assert_refused(
+            (api.do_step)(c, 0.0, 1e-4, 1),
+            "not allowed in state Instantiated",
+        );
+        api.assert_refused(
+            (api.get_real)(c, &y, 1, &mut v),
+            "not allowed in state Instantiated",
+        );
+        api.assert_refused((api.exit)(c), "not allowed in state Instantiated");
+        assert_eq!((api.setup)(c, 0, 0.0, 0.0, 1, 1.0), OK);
+        assert_eq!((api.enter)(c), OK);
+        api.assert_refused(
+            (api.setup)(c, 0, 0.0, 0.0, 0, 0.0),
+            "not allowed in state InitializationMode",
+        );
+        assert_eq!((api.exit)(c), OK);
+        api.assert_refused(
+            (api.do_step)(c, 0.0, 0.0, 1),
+            "communicationStepSize = 0 s refused",
+        );
+        api.assert_refused(
+            (api.do_step)(c, 0.0, -1e-4, 1),
+            "communicationStepSize = -0.0001 s refused",
+        );
+        api.assert_refused(
+            (api.do_step)(c, 0.0, f64::NAN, 1),
+            "communicationStepSize = NaN s refused",
+        );
+        api.assert_refused(
+            (api.do_step)(c, 0.5, 1e-4, 1),
+            "currentCommunicationPoint = 0.5 s is not the current time 0 s",
+        );
+        api.assert_refused((api.do_step)(c, 0.0, 2.0, 1), "would pass the stopTime 1 s");
+        assert_eq!((api.do_step)(c, 0.0, 0.25, 1), OK);
+        // Variable communication steps are fine.
+        assert_eq!((api.do_step)(c, 0.25, 0.5, 1), OK);
+        let mut t = 0.0;
+        assert_eq!((api.get_real_status)(c, 2, &mut t), OK);
+        assert_eq!(t, 0.75);
+        let mut s = 0;
+        assert_eq!(
+            (api.get_status)(c, 0, &mut s),
+            DISCARD,
+            "no asynchronous step pending"
+        );
+        api.assert_refused(
+            (api.get_real_status)(c, 42, &mut t),
+            "unknown status kind 42",
+        );
+        let mut state = null_mut();
+        api.assert_refused(
+            (api.get_fmu_state)(c, &mut state),
+            "canGetAndSetFMUstate is false",
+        );
+        (api.free)(c);
+    }
+}
+
+#[test]
+fn a_failing_step_enters_the_error_state_and_reset_recovers() {
+    let api = Api::load(plant_fmu());
+    let c = api.new_instance();
+    // G1 = 1 / (s - 1000): unstable, a 10 s step overflows.
+    let names = [
+        "G1.num.s0",
+        "G1.num.s1",
+        "G1.den.s0",
+        "G1.den.s1",
+        "G1.den.s2",
+    ];
+    let vrs: Vec<c_uint> = names.iter().map(|n| api.vr(n)).collect();
+    unsafe {
+        assert_eq!(
+            (api.set_real)(c, vrs.as_ptr(), 5, [1.0, 0.0, -1000.0, 1.0, 0.0].as_ptr()),
+            OK
+        );
+        assert_eq!((api.setup)(c, 0, 0.0, 0.0, 0, 0.0), OK);
+        assert_eq!((api.enter)(c), OK);
+        assert_eq!((api.exit)(c), OK, "unstable plants are accepted");
+        let u = api.vr("coil_current");
+        assert_eq!((api.set_real)(c, &u, 1, &1.0), OK);
+        api.assert_refused((api.do_step)(c, 0.0, 10.0, 1), "overflowed");
+        api.assert_refused((api.do_step)(c, 10.0, 1.0, 1), "not allowed in state Error");
+        // Values can still be read for diagnosis, and reset brings the instance back.
+        let _ = api.get1(c, api.vr("rotor_y"));
+        assert_eq!((api.reset)(c), OK);
+        assert_eq!((api.setup)(c, 0, 0.0, 0.0, 0, 0.0), OK);
+        assert_eq!((api.enter)(c), OK);
+        assert_eq!((api.exit)(c), OK);
+        assert_eq!(
+            (api.do_step)(c, 0.0, 10.0, 1),
+            OK,
+            "back to the paper's defaults"
+        );
+        (api.free)(c);
+    }
+}
+
+#[test]
+fn debug_logging_follows_categories() {
+    let api = Api::load(controller_fmu());
+    let c = api.initialized();
+    let r = api.vr("setpoint");
+    unsafe {
+        assert_eq!((api.set_real)(c, &r, 1, &1.0), OK);
+        assert!(api.sink.take().is_empty(), "logging is off");
+        let cats = [c"logAll".as_ptr()];
+        assert_eq!((api.set_debug_logging)(c, 1, 1, cats.as_ptr()), OK);
+        assert_eq!((api.set_real)(c, &r, 1, &2.0), OK);
+        let log = api.sink.take().join("\n");
+        assert!(
+            log.contains("[test] logAll status 0: fmi2SetReal(setpoint = 2)"),
+            "{log}"
+        );
+        assert_eq!((api.do_step)(c, 0.0, 1e-3, 1), OK);
+        assert!(api
+            .sink
+            .take()
+            .join("")
+            .contains("fmi2DoStep(t = 0 s, h = 0.001 s)"));
+        assert_eq!((api.set_debug_logging)(c, 0, 0, null()), OK);
+        assert_eq!((api.do_step)(c, 1e-3, 1e-3, 1), OK);
+        assert!(api.sink.take().is_empty());
+        (api.free)(c);
+    }
+}
