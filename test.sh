@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# Every test of the project: installs the test dependencies, bundles the two
+# FMUs, runs the Rust tests (unit, the fmi crate, the C API) and the Python
+# tests (fmpy validate, fmpy co-simulation, scipy oracles).
+set -euo pipefail
+cd "$(dirname "$0")"
+scripts/install-test-deps.sh
+cargo run -q -p mrf-tools -- bundle
+cargo test -q --workspace
+.venv/bin/python -m pytest -q tests/python

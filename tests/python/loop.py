@@ -1,0 +1,126 @@
+"""The paper's loop three ways, written independently of the Rust code:
+fmpy driving the two FMUs, a continuous LTI oracle (scipy), and an exact
+sampled-data oracle (scipy's zero-order-hold discretisation plus the PID
+difference equations)."""
+
+import numpy as np
+import scipy.signal as sig
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+
+# Eqs. 19 and 20 of the paper, descending powers of s.
+G1_NUM, G1_DEN = [1265.0, 43.54], [1.0, 1.615, 0.05389]
+G2_NUM, G2_DEN = [36.73, 1.815], [4.1, 3646.0, 818200.0, 5442.0, 58.55]
+
+# Table 4 of the paper, and REFERENCE.md section 1 (python-control, continuous
+# loop with the derivative on the measurement): tr [s], Mp [%], ts [s].
+TABLE4 = [
+    # name,       Kp,    Ki,    Kd,     paper tr, Mp,  ts,   reference tr, Mp,   ts
+    ("GA-PID", 300.0, 0.001, 76.8, 0.517, 4.4, 1.48, 0.5174, 4.47, 1.487),
+    ("PSO-PID", 299.2, 4.59, 61.48, 0.446, 10.0, 1.5, 0.4461, 10.04, 1.508),
+    ("GWO-PID", 500.0, 0.001, 106.56, 0.399, 4.3, 1.12, 0.3983, 4.43, 1.132),
+    ("IGWO-PID", 800.0, 0.001, 144.66, 0.320, 3.8, 0.87, 0.3189, 3.91, 0.879),
+]
+
+SETPOINT = 10.0
+STOP = 5.0
+STEP = 1e-4
+
+
+def metrics(t, y, r):
+    """tr (10-90 %), Mp [%] and ts (2 %) relative to the setpoint, with linear
+    interpolation of the crossings, and the ITAE by the trapezoidal rule."""
+    yn = np.asarray(y) / r
+
+    def crossing(level):
+        k = int(np.argmax(yn >= level))
+        if k == 0:
+            return t[0]
+        return t[k - 1] + (level - yn[k - 1]) / (yn[k] - yn[k - 1]) * (t[k] - t[k - 1])
+
+    tr = crossing(0.9) - crossing(0.1)
+    mp = max(0.0, (yn.max() - 1.0) * 100.0)
+    outside = np.nonzero(np.abs(yn - 1.0) > 0.02)[0]
+    k = outside[-1]
+    e0, e1 = abs(yn[k] - 1.0), abs(yn[k + 1] - 1.0)
+    ts = t[k] + (e0 - 0.02) / (e0 - e1) * (t[k + 1] - t[k])
+    itae = np.trapezoid(t * np.abs(r - np.asarray(y)), t)
+    return tr, mp, ts, itae
+
+
+def time_grid():
+    n = int(round(STOP / STEP))
+    return np.arange(n + 1) * STEP
+
+
+def fmpy_closed_loop(plant_path, controller_path, kp, ki, kd):
+    """Gauss-Seidel co-simulation of the two FMUs through fmpy."""
+    slaves = []
+    vrs = []
+    for path, name in [(plant_path, "plant"), (controller_path, "controller")]:
+        md = read_model_description(path)
+        unzipdir = extract(path)
+        slave = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir, modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
+        slave.instantiate()
+        slave.setupExperiment(startTime=0.0, stopTime=STOP)
+        slave.enterInitializationMode()
+        slaves.append(slave)
+        vrs.append({v.name: v.valueReference for v in md.modelVariables})
+    plant, controller = slaves
+    pv, cv = vrs
+    controller.setReal([cv["Kp"], cv["Ki"], cv["Kd"]], [kp, ki, kd])
+    plant.exitInitializationMode()
+    controller.exitInitializationMode()
+    t = time_grid()
+    y = np.empty_like(t)
+    u = np.empty_like(t)
+    for k, tk in enumerate(t):
+        y[k] = plant.getReal([pv["rotor_y"]])[0]
+        controller.setReal([cv["setpoint"], cv["measurement"]], [SETPOINT, y[k]])
+        u[k] = controller.getReal([cv["coil_current"]])[0]
+        plant.setReal([pv["coil_current"]], [u[k]])
+        if k + 1 < len(t):
+            h = t[k + 1] - tk
+            plant.doStep(tk, h)
+            controller.doStep(tk, h)
+    for s in slaves:
+        s.terminate()
+        s.freeInstance()
+    return t, y, u
+
+
+def plant_tf():
+    return np.polymul(G2_NUM, G1_NUM), np.polymul(G2_DEN, G1_DEN)
+
+
+def continuous_oracle(t, kp, ki, kd):
+    """y for u = (Kp + Ki/s)(r - y) - Kd s y: Y/R = Np (Kp s + Ki) / (Dp s + Np (Kd s^2 + Kp s + Ki))."""
+    num_p, den_p = plant_tf()
+    num = np.polymul(num_p, [kp, ki])
+    den = np.polyadd(np.polymul(den_p, [1.0, 0.0]), np.polymul(num_p, [kd, kp, ki]))
+    _, y = sig.step((num, den), T=t)
+    return SETPOINT * y
+
+
+def sampled_oracle(t, kp, ki, kd):
+    """The same loop sampled at STEP with the current held over each step:
+    plant discretised exactly (zero-order hold), PID with forward-Euler
+    integral and backward-difference derivative on the measurement, D = 0 at
+    the first sample."""
+    a, b, c, _ = sig.tf2ss(*plant_tf())
+    ad, bd, _, _, _ = sig.cont2discrete((a, b, c, np.zeros((1, 1))), STEP, method="zoh")
+    x = np.zeros(a.shape[0])
+    bd = bd[:, 0]
+    c = c[0]
+    integral = 0.0
+    y_prev = None
+    y = np.empty_like(t)
+    for k in range(len(t)):
+        y[k] = c @ x
+        e = SETPOINT - y[k]
+        d = 0.0 if y_prev is None else -kd * (y[k] - y_prev) / STEP
+        u = kp * e + integral + d
+        integral += ki * e * STEP
+        y_prev = y[k]
+        x = ad @ x + bd * u
+    return y

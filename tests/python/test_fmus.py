@@ -1,0 +1,85 @@
+"""The bundled FMUs as fmpy, an importer we did not write, sees them."""
+
+import numpy as np
+import pytest
+import scipy.signal as sig
+from fmpy import read_model_description, simulate_fmu
+from fmpy.validation import validate_fmu
+
+import loop
+
+
+@pytest.mark.parametrize("which", ["plant_fmu", "controller_fmu"])
+def test_fmpy_validate_reports_no_problems(which, request):
+    path = request.getfixturevalue(which)
+    assert validate_fmu(path) == []
+
+
+def test_model_descriptions_carry_units_and_structure(plant_fmu, controller_fmu):
+    plant = read_model_description(plant_fmu)
+    assert plant.fmiVersion == "2.0"
+    assert plant.coSimulation.canHandleVariableCommunicationStepSize
+    by_name = {v.name: v for v in plant.modelVariables}
+    assert by_name["coil_current"].causality == "input" and by_name["coil_current"].unit == "A"
+    assert by_name["rotor_y"].causality == "output" and by_name["rotor_y"].unit == "um"
+    assert by_name["film_force"].unit == "N"
+    assert all(v.description for v in plant.modelVariables)
+    # rotor_y has no direct feedthrough from the coil current.
+    (y_out,) = [u for u in plant.outputs if u.variable.name == "rotor_y"]
+    assert y_out.dependencies == []
+    assert plant.defaultExperiment.stopTime == "5" or float(plant.defaultExperiment.stopTime) == 5.0
+    assert float(plant.defaultExperiment.stepSize) == 1e-4
+
+    controller = read_model_description(controller_fmu)
+    by_name = {v.name: v for v in controller.modelVariables}
+    assert float(by_name["Kp"].start) == 800 and float(by_name["Ki"].start) == 0.001 and float(by_name["Kd"].start) == 144.66
+    (u_out,) = controller.outputs
+    assert sorted(d.name for d in u_out.dependencies) == ["measurement", "setpoint"]
+    assert controller.guid != plant.guid
+
+
+def test_plant_alone_follows_g1(plant_fmu):
+    """fmpy simulate of the plant alone with a 1 A current step: the film force
+    is the step response of G1 (eq. 19), exactly, since the input is held."""
+    signal = np.array([(0.0, 1.0), (5.0, 1.0)], dtype=[("time", np.float64), ("coil_current", np.float64)])
+    result = simulate_fmu(plant_fmu, input=signal, output_interval=0.01, output=["film_force", "rotor_y"])
+    t = result["time"]
+    _, f = sig.step((loop.G1_NUM, loop.G1_DEN), T=t)
+    np.testing.assert_allclose(result["film_force"], f, rtol=1e-6, atol=1e-6)
+    # The rotor follows G2 G1: positive, small, and far from its 25 um DC value after 5 s.
+    assert 0 < result["rotor_y"][-1] < 25.0
+
+
+def test_controller_alone(controller_fmu):
+    """setpoint 10 um, measurement 0: u_k = Kp e + Ki e t_k = 8000 + 0.01 t_k.
+    fmpy sets no input between steps, so after the step from t_k to t_k+1 the
+    FMU reports the current held over that step, u_k (documented behaviour:
+    a master that sets new inputs first gets the new sample)."""
+    h = 0.5
+    result = simulate_fmu(controller_fmu, start_values={"setpoint": 10.0}, output_interval=h)
+    held_since = np.maximum(result["time"] - h, 0.0)
+    np.testing.assert_allclose(result["coil_current"], 8000.0 + 0.001 * 10.0 * held_since, rtol=1e-12)
+
+
+@pytest.mark.parametrize("row", loop.TABLE4, ids=[r[0] for r in loop.TABLE4])
+def test_fmpy_closed_loop_reproduces_table4(plant_fmu, controller_fmu, row):
+    name, kp, ki, kd, _, _, _, ref_tr, ref_mp, ref_ts = row
+    t, y, _ = loop.fmpy_closed_loop(plant_fmu, controller_fmu, kp, ki, kd)
+    tr, mp, ts, itae = loop.metrics(t, y, loop.SETPOINT)
+    # Issue 2's acceptance against REFERENCE.md section 1.
+    assert tr == pytest.approx(ref_tr, rel=0.02)
+    assert ts == pytest.approx(ref_ts, rel=0.02)
+    assert mp == pytest.approx(ref_mp, abs=0.3)
+
+    # The independent continuous LTI oracle of the same loop.
+    y_c = loop.continuous_oracle(t, kp, ki, kd)
+    tr_c, mp_c, ts_c, itae_c = loop.metrics(t, y_c, loop.SETPOINT)
+    assert np.max(np.abs(y - y_c)) < 0.01 * loop.SETPOINT
+    assert tr == pytest.approx(tr_c, rel=0.01)
+    assert ts == pytest.approx(ts_c, rel=0.01)
+    assert mp == pytest.approx(mp_c, abs=0.1)
+    assert itae == pytest.approx(itae_c, rel=0.01)
+
+    # The exact sampled-data oracle: the FMUs integrate exactly.
+    y_d = loop.sampled_oracle(t, kp, ki, kd)
+    assert np.max(np.abs(y - y_d)) < 1e-8 * loop.SETPOINT
