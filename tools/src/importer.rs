@@ -370,6 +370,11 @@ pub struct Slave<'a> {
     _callbacks: Box<CallbackFunctions>,
 }
 
+// SAFETY: an FMU instance may be called from any thread as long as calls do
+// not overlap (FMI 2.0 forbids only concurrent calls on one instance); a
+// Slave is used through &mut self, so calls on it never overlap.
+unsafe impl Send for Slave<'_> {}
+
 impl Slave<'_> {
     fn check(&self, function: &str, status: Status) -> Result<()> {
         if status == OK || status == WARNING {

@@ -7,3 +7,4 @@ pub mod importer;
 pub mod master;
 pub mod plot;
 pub mod reproduce;
+pub mod tune;
