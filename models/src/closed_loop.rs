@@ -66,8 +66,8 @@ pub fn simulate(
     experiment: &StepExperiment,
 ) -> LoopTrajectory {
     let mut pid = Pid::new();
-    let mut out = LoopTrajectory::default();
     let n = experiment.step_count();
+    let mut out = LoopTrajectory::with_capacity(n + 1);
     for k in 0..n {
         let t = experiment.time_at(k);
         let h = experiment.time_at(k + 1) - t;
@@ -84,6 +84,17 @@ pub fn simulate(
 }
 
 impl LoopTrajectory {
+    fn with_capacity(n: usize) -> Self {
+        let v = || Vec::with_capacity(n);
+        Self {
+            time_s: v(),
+            setpoint_um: v(),
+            rotor_y_um: v(),
+            film_force_n: v(),
+            coil_current_a: v(),
+        }
+    }
+
     fn push(&mut self, t: f64, r: f64, y: f64, f: f64, u: f64) {
         self.time_s.push(t);
         self.setpoint_um.push(r);

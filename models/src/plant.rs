@@ -77,8 +77,17 @@ impl IdentifiedPlant {
     /// `coil_current_a` (zero-order hold), exactly for this linear system.
     pub fn step(&mut self, coil_current_a: f64, step_s: f64) {
         let d = self.cache.get(&self.system, step_s);
-        self.scratch.gemv(1.0, &d.ad, &self.state, 0.0);
-        self.scratch.axpy(coil_current_a, &d.bd, 1.0);
+        // x' = Ad x + Bd u over the column-major storage: a few dozen
+        // multiply-adds, faster by hand than a general matrix-vector product.
+        let n = self.state.len();
+        let next = self.scratch.as_mut_slice();
+        next.copy_from_slice(d.bd.as_slice());
+        next.iter_mut().for_each(|v| *v *= coil_current_a);
+        for (column, &x) in d.ad.as_slice().chunks_exact(n).zip(self.state.iter()) {
+            for (v, &a) in next.iter_mut().zip(column) {
+                *v += a * x;
+            }
+        }
         std::mem::swap(&mut self.state, &mut self.scratch);
     }
 

@@ -173,8 +173,8 @@ fn run_pack(
                 // Eq. 28 (his code: a = 2 - l * 2 / Max_iter).
                 let a = 2.0 - t as f64 * 2.0 / budget.iterations as f64;
                 for x in wolves.iter_mut() {
-                    for j in 0..dim {
-                        x[j] = leaders.hunt(x[j], j, a, &mut rng);
+                    for (j, xj) in x.iter_mut().enumerate() {
+                        *xj = leaders.hunt(*xj, j, a, &mut rng);
                     }
                 }
             }

@@ -63,3 +63,52 @@ pub fn run(plant: &Fmu, controller: &Fmu, repeats: usize) -> Result<BenchReport>
         closed_loop_in_process_s: median(in_process_times).as_secs_f64(),
     })
 }
+
+/// Time per ITAE evaluation and of a full 30 x 100 IGWO tuning run, in-process
+/// and through the FMUs, on 1 and 2 threads. Returns printable lines.
+pub fn tuning(plant: &Fmu, controller: &Fmu) -> Result<Vec<String>> {
+    use crate::tune::{Backend, GainBounds, ItaeObjective, Scenario};
+    use mrf_optim::{Budget, Igwo, Optimizer, Problem};
+    let mut lines = Vec::new();
+    for fmu_backend in [false, true] {
+        let make = || {
+            let backend = if fmu_backend {
+                Backend::fmu(plant, controller)
+            } else {
+                Backend::InProcess
+            };
+            ItaeObjective::new(Scenario::default(), backend, GainBounds::default())
+        };
+        let name = if fmu_backend {
+            "through the FMUs"
+        } else {
+            "in-process"
+        };
+        let objective = make();
+        let x = [800.0, 0.001, 144.66];
+        objective.evaluate(&x);
+        let n = 20;
+        let start = Instant::now();
+        for _ in 0..n {
+            std::hint::black_box(objective.evaluate(&x));
+        }
+        lines.push(format!(
+            "ITAE evaluation (5 s at 1e-4 s), {name}: {:8.2} ms",
+            start.elapsed().as_secs_f64() * 1e3 / n as f64
+        ));
+        for threads in [1, 2] {
+            let objective = make();
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()?;
+            let start = Instant::now();
+            let r = pool.install(|| Igwo::default().minimize(&objective, Budget::PID, 1));
+            lines.push(format!(
+                "IGWO tuning 30 x 100, {name}, {threads} thread(s): {:8.2} s (ITAE {:.6})",
+                start.elapsed().as_secs_f64(),
+                r.best_f
+            ));
+        }
+    }
+    Ok(lines)
+}

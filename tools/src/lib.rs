@@ -7,4 +7,5 @@ pub mod importer;
 pub mod master;
 pub mod plot;
 pub mod reproduce;
+pub mod studies;
 pub mod tune;

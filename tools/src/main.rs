@@ -2,8 +2,12 @@ use anyhow::{bail, Context, Result};
 use clap::{Args, Parser, Subcommand};
 use mrf_models::closed_loop::StepExperiment;
 use mrf_models::StepMetrics;
-use mrf_tools::{bench, bundle, importer::Fmu, master, reproduce};
-use std::path::PathBuf;
+use mrf_optim::{paper_optimizers, Budget, Optimizer, Problem};
+use mrf_tools::tune::{
+    exhaustive_minimum, Backend, GainBounds, ItaeObjective, PlantVariant, Scenario,
+};
+use mrf_tools::{bench, bundle, importer::Fmu, master, reproduce, studies};
+use std::path::{Path, PathBuf};
 
 /// Tools of the active MRF journal bearing with IGWO-PID control: build the
 /// FMI 2.0 FMUs, co-simulate them, reproduce the paper.
@@ -26,8 +30,9 @@ enum Command {
     /// Co-simulate the closed loop of the two FMUs through their C API and
     /// print tr, Mp, ts and ITAE.
     Simulate(SimulateArgs),
-    /// Bundle the FMUs, then reproduce the paper's Table 4 and Figure 12 by
-    /// co-simulation (writes table4.md, table4.csv, figure12.png).
+    /// Bundle the FMUs, then reproduce the paper: Table 4 and Figure 12 by
+    /// co-simulation, Table 3 and Figure 7 (benchmark functions), and Table 4
+    /// again by tuning with GA, PSO, GWO and IGWO.
     Reproduce {
         #[command(flatten)]
         fmus: FmuArgs,
@@ -37,6 +42,50 @@ enum Command {
         /// Use the FMUs already in --fmu-dir instead of building them
         #[arg(long)]
         no_bundle: bool,
+        /// Seeds of the tuning study (0 skips it)
+        #[arg(long, default_value_t = 10)]
+        tuning_seeds: usize,
+        /// Seeds of the benchmark-function study (0 skips it)
+        #[arg(long, default_value_t = 30)]
+        function_seeds: usize,
+    },
+    /// Tune the controller's gains by minimising the ITAE of the closed loop.
+    Tune(TuneArgs),
+    /// Tune with every optimizer over several seeds: Table 4 by tuning, with
+    /// rank-sum tests of IGWO against the others.
+    TuneStudy {
+        #[command(flatten)]
+        objective: ObjectiveArgs,
+        /// Seeds per optimizer
+        #[arg(long, default_value_t = 10)]
+        seeds: usize,
+        #[arg(long, default_value_t = 30)]
+        population: usize,
+        #[arg(long, default_value_t = 100)]
+        iterations: usize,
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+    },
+    /// The benchmark functions of Table 3 (plain and shifted) with every
+    /// optimizer; writes table3.md, table3.csv and the Figure 7 curves.
+    Functions {
+        #[arg(long, default_value_t = 30)]
+        seeds: usize,
+        #[arg(long, default_value_t = 30)]
+        population: usize,
+        #[arg(long, default_value_t = 500)]
+        iterations: usize,
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+    },
+    /// The best ITAE in the bounds by a grid and golden-section refinement,
+    /// to check what the optimizers find.
+    Exhaustive {
+        #[command(flatten)]
+        objective: ObjectiveArgs,
+        /// Grid points on Kp, Ki and Kd
+        #[arg(long, num_args = 3, default_values_t = [17, 11, 41])]
+        grid: Vec<usize>,
     },
     /// Time fmi2DoStep of each FMU and the 5 s closed loop through the C API.
     Bench {
@@ -45,10 +94,293 @@ enum Command {
         /// Repetitions (the median is reported)
         #[arg(long, default_value_t = 5)]
         repeats: usize,
+        /// Also time ITAE evaluations and a full 30 x 100 IGWO tuning, in-process
+        /// and through the FMUs, on 1 and 2 threads (a few minutes)
+        #[arg(long)]
+        tuning: bool,
     },
 }
 
+#[derive(Args, Clone)]
+struct ObjectiveArgs {
+    #[command(flatten)]
+    fmus: FmuArgs,
+    /// Evaluate the ITAE through the FMUs' C API or in-process (same model code)
+    #[arg(long, value_parser = ["fmu", "in-process"], default_value = "in-process")]
+    backend: String,
+    /// Bounds of Kp [A/um]
+    #[arg(long, num_args = 2, default_values_t = [0.001, 800.0])]
+    kp_bounds: Vec<f64>,
+    /// Bounds of Ki [A/(um s)]
+    #[arg(long, num_args = 2, default_values_t = [0.001, 10.0])]
+    ki_bounds: Vec<f64>,
+    /// Bounds of Kd [A s/um]
+    #[arg(long, num_args = 2, default_values_t = [0.001, 200.0])]
+    kd_bounds: Vec<f64>,
+    /// Limit the coil current to +/- this many A (anti-windup on)
+    #[arg(long)]
+    limit_current: Option<f64>,
+    /// Minimise the worst ITAE over the plant with G1 and G2 gains scaled by
+    /// +/- this fraction (e.g. 0.3)
+    #[arg(long)]
+    robust: Option<f64>,
+    /// Stop time of each run [s]
+    #[arg(long, default_value_t = 5.0)]
+    stop_time: f64,
+    /// Communication step [s]
+    #[arg(long, default_value_t = 1e-4)]
+    step: f64,
+}
+
+impl ObjectiveArgs {
+    fn scenario(&self) -> Result<Scenario> {
+        if !(self.step > 0.0 && self.stop_time > self.step) {
+            bail!("--step must be positive and below --stop-time");
+        }
+        let variants = match self.robust {
+            Some(s) if !(0.0..1.0).contains(&s) => {
+                bail!("--robust {s}: the spread must be in [0, 1)")
+            }
+            Some(s) => PlantVariant::robust_set(s),
+            None => vec![PlantVariant::NOMINAL],
+        };
+        if let Some(l) = self.limit_current {
+            if !(l > 0.0 && l.is_finite()) {
+                bail!("--limit-current {l}: must be a positive number of A");
+            }
+        }
+        Ok(Scenario {
+            experiment: StepExperiment {
+                stop_time_s: self.stop_time,
+                step_s: self.step,
+                ..Default::default()
+            },
+            current_limit_a: self.limit_current,
+            variants,
+        })
+    }
+
+    fn bounds(&self) -> Result<GainBounds> {
+        let pair = |v: &[f64], name: &str| -> Result<(f64, f64)> {
+            if v.len() != 2 || v[0] >= v[1] || !v.iter().all(|x| x.is_finite()) {
+                bail!("--{name}-bounds {v:?}: give two finite numbers, low below high");
+            }
+            Ok((v[0], v[1]))
+        };
+        Ok(GainBounds {
+            kp: pair(&self.kp_bounds, "kp")?,
+            ki: pair(&self.ki_bounds, "ki")?,
+            kd: pair(&self.kd_bounds, "kd")?,
+        })
+    }
+
+    fn title(&self) -> String {
+        let mut t = String::from("PID tuning");
+        if let Some(l) = self.limit_current {
+            t += &format!(", current limited to +/- {l} A");
+        }
+        if let Some(s) = self.robust {
+            t += &format!(", worst case over G1 and G2 gains +/- {:.0} %", s * 100.0);
+        }
+        t + &format!(" ({} backend)", self.backend)
+    }
+}
+
 #[derive(Args)]
+struct TuneArgs {
+    #[command(flatten)]
+    objective: ObjectiveArgs,
+    /// ga, pso, gwo, igwo or igwo-literal
+    #[arg(long, default_value = "igwo")]
+    optimizer: String,
+    #[arg(long, default_value_t = 30)]
+    population: usize,
+    #[arg(long, default_value_t = 100)]
+    iterations: usize,
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Output folder (convergence.csv, step_response.csv, step_response.png)
+    #[arg(long, default_value = "out/tune")]
+    out: PathBuf,
+}
+
+fn progress_bar(total: usize) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new(total as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{spinner} [{elapsed_precise}] {bar:40} {pos}/{len} evaluations (eta {eta})",
+        )
+        .expect("valid template"),
+    );
+    bar
+}
+
+/// Loads the FMUs when the FMU backend is asked for.
+fn load_for(args: &ObjectiveArgs) -> Result<Option<(Fmu, Fmu)>> {
+    if args.backend == "fmu" {
+        Ok(Some(args.fmus.load()?))
+    } else {
+        Ok(None)
+    }
+}
+
+fn objective<'a>(args: &ObjectiveArgs, fmus: &'a Option<(Fmu, Fmu)>) -> Result<ItaeObjective<'a>> {
+    let backend = match fmus {
+        Some((p, c)) => Backend::fmu(p, c),
+        None => Backend::InProcess,
+    };
+    Ok(ItaeObjective::new(
+        args.scenario()?,
+        backend,
+        args.bounds()?,
+    ))
+}
+
+fn budget(population: usize, iterations: usize) -> Result<Budget> {
+    if population < 4 || iterations < 1 {
+        bail!("--population must be at least 4 and --iterations at least 1");
+    }
+    Ok(Budget {
+        population,
+        iterations,
+    })
+}
+
+fn tune(args: TuneArgs) -> Result<()> {
+    let optimizer = studies::optimizer_by_name(&args.optimizer)?;
+    let budget = budget(args.population, args.iterations)?;
+    let fmus = load_for(&args.objective)?;
+    let mut objective = objective(&args.objective, &fmus)?;
+    let bar = progress_bar(budget.population * budget.iterations);
+    let tick = bar.clone();
+    objective.on_evaluation = Some(Box::new(move |_| tick.inc(1)));
+    let result = optimizer.minimize(&objective, budget, args.seed);
+    bar.finish_and_clear();
+    let x = &result.best_x;
+    let m = studies::step_metrics(&objective, x);
+    println!(
+        "{} with {}, seed {}, {} evaluations",
+        args.objective.title(),
+        optimizer.name(),
+        args.seed,
+        result.evaluations
+    );
+    println!(
+        "Kp = {:.6} A/um, Ki = {:.6} A/(um s), Kd = {:.6} A s/um",
+        x[0], x[1], x[2]
+    );
+    println!("ITAE = {:.6} um s^2", result.best_f);
+    println!(
+        "tr = {}, Mp = {:.2} %, ts = {}",
+        fmt_opt(m.rise_time_s),
+        m.overshoot_percent,
+        fmt_opt(m.settling_time_s)
+    );
+    std::fs::create_dir_all(&args.out)?;
+    let mut csv = String::from("iteration,best_itae_um_s2\n");
+    for (k, v) in result.history.iter().enumerate() {
+        csv += &format!("{},{v}\n", k + 1);
+    }
+    std::fs::write(args.out.join("convergence.csv"), csv)?;
+    let exp = objective.scenario.experiment;
+    let traj = mrf_models::closed_loop::simulate(
+        &mut PlantVariant::NOMINAL.plant(),
+        &objective.scenario.pid_config(x),
+        &exp,
+    );
+    let rec = master::Recording {
+        names: vec!["rotor_y".into(), "film_force".into(), "coil_current".into()],
+        time_s: traj.time_s.clone(),
+        columns: vec![
+            traj.rotor_y_um.clone(),
+            traj.film_force_n.clone(),
+            traj.coil_current_a.clone(),
+        ],
+    };
+    rec.write_csv(&args.out.join("step_response.csv"))?;
+    let peak = traj
+        .rotor_y_um
+        .iter()
+        .copied()
+        .fold(exp.setpoint_um, f64::max);
+    mrf_tools::plot::line_plot(
+        &args.out.join("step_response.png"),
+        &mrf_tools::plot::LinePlot {
+            title: &format!("Step response with the {} gains", optimizer.name()),
+            x_label: "time (s)",
+            y_label: "rotor_y (um)",
+            x_range: (0.0, exp.stop_time_s),
+            y_range: (
+                0.0_f64.min(traj.rotor_y_um.iter().copied().fold(0.0, f64::min)),
+                peak * 1.1,
+            ),
+            reference: Some((exp.setpoint_um, "setpoint")),
+        },
+        &[mrf_tools::plot::Series {
+            label: optimizer.name(),
+            points: mrf_tools::plot::decimate(&traj.time_s, &traj.rotor_y_um, 2500),
+        }],
+    )?;
+    println!(
+        "wrote {}/convergence.csv, step_response.csv, step_response.png",
+        args.out.display()
+    );
+    Ok(())
+}
+
+fn tune_study(
+    objective_args: &ObjectiveArgs,
+    seeds: usize,
+    budget: Budget,
+    out: &Path,
+    name: &str,
+) -> Result<String> {
+    let fmus = load_for(objective_args)?;
+    let mut objective = objective(objective_args, &fmus)?;
+    let optimizers = paper_optimizers();
+    let bar = progress_bar(
+        optimizers.len()
+            * seeds
+            * budget.population
+            * budget.iterations
+            * objective.scenario.variants.len().max(1)
+            / objective.scenario.variants.len().max(1),
+    );
+    let tick = bar.clone();
+    objective.on_evaluation = Some(Box::new(move |_| tick.inc(1)));
+    let results = studies::tuning_study(&objective, &optimizers, budget, seeds);
+    bar.finish_and_clear();
+    objective.on_evaluation = None;
+    let md = studies::tuning_markdown(&objective, &results, budget, seeds, &objective_args.title());
+    std::fs::create_dir_all(out)?;
+    std::fs::write(out.join(format!("{name}.md")), &md)?;
+    std::fs::write(
+        out.join(format!("{name}_history.csv")),
+        studies::tuning_history_csv(&results),
+    )?;
+    println!("{md}");
+    println!("wrote {}/{name}.md and {name}_history.csv", out.display());
+    Ok(md)
+}
+
+fn functions_study(seeds: usize, budget: Budget, out: &Path) -> Result<()> {
+    let optimizers: Vec<Box<dyn Optimizer>> = paper_optimizers();
+    let results = studies::table3(&optimizers, budget, seeds);
+    let md = studies::table3_markdown(&results, budget, seeds);
+    std::fs::create_dir_all(out)?;
+    std::fs::write(out.join("table3.md"), &md)?;
+    std::fs::write(out.join("table3.csv"), studies::table3_csv(&results))?;
+    let figures = studies::plot_figure7(&results, out)?;
+    println!("{md}");
+    println!(
+        "wrote {}/table3.md, table3.csv and {} Figure 7 plots",
+        out.display(),
+        figures.len()
+    );
+    Ok(())
+}
+
+#[derive(Args, Clone)]
 struct FmuArgs {
     /// Folder holding MrfBearingPlant.fmu and IgwoPidController.fmu [default: target/fmu]
     #[arg(long)]
@@ -185,6 +517,8 @@ fn main() -> Result<()> {
             fmus,
             out,
             no_bundle,
+            tuning_seeds,
+            function_seeds,
         } => {
             if !no_bundle {
                 for p in bundle::build_and_bundle(&fmus.dir())? {
@@ -199,8 +533,81 @@ fn main() -> Result<()> {
             for p in written {
                 println!("wrote {}", p.display());
             }
+            if function_seeds > 0 {
+                functions_study(function_seeds, Budget::BENCHMARK, &out)?;
+            }
+            if tuning_seeds > 0 {
+                let args = ObjectiveArgs {
+                    fmus,
+                    backend: "in-process".into(),
+                    kp_bounds: vec![0.001, 800.0],
+                    ki_bounds: vec![0.001, 10.0],
+                    kd_bounds: vec![0.001, 200.0],
+                    limit_current: None,
+                    robust: None,
+                    stop_time: 5.0,
+                    step: 1e-4,
+                };
+                tune_study(&args, tuning_seeds, Budget::PID, &out, "table4_tuned")?;
+            }
         }
-        Command::Bench { fmus, repeats } => {
+        Command::Tune(args) => tune(args)?,
+        Command::TuneStudy {
+            objective,
+            seeds,
+            population,
+            iterations,
+            out,
+        } => {
+            let name = match (
+                objective.limit_current.is_some(),
+                objective.robust.is_some(),
+            ) {
+                (false, false) => "tuning",
+                (true, false) => "tuning_limited",
+                (false, true) => "tuning_robust",
+                (true, true) => "tuning_limited_robust",
+            };
+            tune_study(
+                &objective,
+                seeds.max(1),
+                budget(population, iterations)?,
+                &out,
+                name,
+            )?;
+        }
+        Command::Functions {
+            seeds,
+            population,
+            iterations,
+            out,
+        } => functions_study(seeds.max(1), budget(population, iterations)?, &out)?,
+        Command::Exhaustive {
+            objective: args,
+            grid,
+        } => {
+            let fmus = load_for(&args)?;
+            let objective = objective(&args, &fmus)?;
+            let (x, f) = exhaustive_minimum(&objective, [grid[0], grid[1], grid[2]], 3);
+            println!(
+                "{}: best of a {}x{}x{} grid refined by golden sections ({} evaluations)",
+                args.title(),
+                grid[0],
+                grid[1],
+                grid[2],
+                objective.evaluations()
+            );
+            println!(
+                "Kp = {:.6}, Ki = {:.6}, Kd = {:.6}, ITAE = {:.7} um s^2",
+                x[0], x[1], x[2], f
+            );
+            let _ = objective.evaluate(&x);
+        }
+        Command::Bench {
+            fmus,
+            repeats,
+            tuning,
+        } => {
             let (plant, controller) = fmus.load()?;
             let r = bench::run(&plant, &controller, repeats.max(1))?;
             println!(
@@ -219,6 +626,11 @@ fn main() -> Result<()> {
                 "closed loop 5 s at h = 1e-4 s, in-process:    {:8.2} ms",
                 r.closed_loop_in_process_s * 1e3
             );
+            if tuning {
+                for t in bench::tuning(&plant, &controller)? {
+                    println!("{t}");
+                }
+            }
         }
     }
     Ok(())

@@ -1,0 +1,377 @@
+//! The paper's optimizer studies: Table 3 and Figure 7 (benchmark functions),
+//! Table 4 by tuning (every optimizer, several seeds, rank-sum tests).
+
+use crate::plot::{line_plot, LinePlot, Series};
+use crate::tune::{ItaeObjective, PlantVariant};
+use anyhow::{bail, Result};
+use mrf_models::closed_loop::simulate;
+use mrf_models::paper::TABLE4;
+use mrf_models::StepMetrics;
+use mrf_optim::functions::{Benchmark, Function};
+use mrf_optim::stats::{rank_sum, summary, Summary};
+use mrf_optim::{Budget, Ga, Gwo, Igwo, OptimizationResult, Optimizer, Problem, Pso};
+use rayon::prelude::*;
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// Optimizers by command-line name.
+pub fn optimizer_by_name(name: &str) -> Result<Box<dyn Optimizer>> {
+    Ok(match name.to_ascii_lowercase().as_str() {
+        "ga" => Box::new(Ga::default()),
+        "pso" => Box::new(Pso::default()),
+        "gwo" => Box::new(Gwo),
+        "igwo" => Box::new(Igwo::default()),
+        "igwo-literal" => Box::new(Igwo::literal()),
+        other => bail!("unknown optimizer {other:?}: choose ga, pso, gwo, igwo or igwo-literal"),
+    })
+}
+
+/// Runs `optimizer` once per seed 1..=seeds, seeds in parallel.
+pub fn runs(
+    optimizer: &dyn Optimizer,
+    problem: &dyn Problem,
+    budget: Budget,
+    seeds: usize,
+) -> Vec<OptimizationResult> {
+    (1..=seeds as u64)
+        .into_par_iter()
+        .map(|seed| optimizer.minimize(problem, budget, seed))
+        .collect()
+}
+
+fn mean_history(runs: &[OptimizationResult]) -> Vec<f64> {
+    let n = runs[0].history.len();
+    (0..n)
+        .map(|k| runs.iter().map(|r| r.history[k]).sum::<f64>() / runs.len() as f64)
+        .collect()
+}
+
+/// One cell group of Table 3.
+pub struct FunctionResult {
+    pub problem: String,
+    pub function: Function,
+    pub shifted: bool,
+    pub optimizer: String,
+    pub summary: Summary,
+    pub finals: Vec<f64>,
+    pub mean_history: Vec<f64>,
+}
+
+/// The four functions of Table 3, plain and shifted, 30 dimensions.
+pub fn table3_problems() -> Vec<Benchmark> {
+    let fs = [
+        Function::Sphere,
+        Function::Step,
+        Function::Griewank,
+        Function::Rastrigin,
+    ];
+    fs.iter()
+        .map(|&f| Benchmark::new(f, 30))
+        .chain(fs.iter().map(|&f| Benchmark::shifted(f, 30)))
+        .collect()
+}
+
+pub fn table3(
+    optimizers: &[Box<dyn Optimizer>],
+    budget: Budget,
+    seeds: usize,
+) -> Vec<FunctionResult> {
+    let mut out = Vec::new();
+    for p in table3_problems() {
+        for opt in optimizers {
+            let rs = runs(opt.as_ref(), &p, budget, seeds);
+            let finals: Vec<f64> = rs.iter().map(|r| r.best_f).collect();
+            out.push(FunctionResult {
+                problem: p.name(),
+                function: p.function,
+                shifted: p.shift.is_some(),
+                optimizer: opt.name(),
+                summary: summary(&finals),
+                mean_history: mean_history(&rs),
+                finals,
+            });
+        }
+    }
+    out
+}
+
+pub fn table3_markdown(results: &[FunctionResult], budget: Budget, seeds: usize) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "Benchmark functions, 30 dimensions, {} agents x {} iterations, {seeds} seeds (paper Table 3; Step as in Mirjalili's released code).\n",
+        budget.population, budget.iterations
+    );
+    let _ = writeln!(s, "| function | optimizer | best | mean | std | median | paper Table 3 (best) | Mirjalili GWO mean |");
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|");
+    for r in results {
+        let paper = match (r.shifted, r.function.paper_table3(), r.optimizer.as_str()) {
+            (false, Some((g, _)), "GWO") => format!("{g:.4e}"),
+            (false, Some((_, i)), "IGWO") => format!("{i:.4e}"),
+            _ => String::new(),
+        };
+        let mirjalili = match (
+            r.shifted,
+            r.optimizer.as_str(),
+            r.function.mirjalili_gwo_mean(),
+        ) {
+            (false, "GWO", Some(m)) => format!("{m:.4e}"),
+            _ => String::new(),
+        };
+        let m = &r.summary;
+        let _ = writeln!(
+            s,
+            "| {} | {} | {:.4e} | {:.4e} | {:.4e} | {:.4e} | {paper} | {mirjalili} |",
+            r.problem, r.optimizer, m.best, m.mean, m.std, m.median
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\nIGWO against GWO (mean of the final values, Wilcoxon rank-sum over the seeds):\n"
+    );
+    let problems: Vec<&str> =
+        results
+            .iter()
+            .map(|r| r.problem.as_str())
+            .fold(Vec::new(), |mut v, p| {
+                if !v.contains(&p) {
+                    v.push(p);
+                }
+                v
+            });
+    for p in problems {
+        let find = |o: &str| results.iter().find(|r| r.problem == p && r.optimizer == o);
+        if let (Some(i), Some(g)) = (find("IGWO"), find("GWO")) {
+            let test = rank_sum(&i.finals, &g.finals);
+            let verdict = if test.p_value >= 0.05 {
+                "no significant difference"
+            } else if i.summary.median < g.summary.median {
+                "IGWO better"
+            } else {
+                "GWO better"
+            };
+            let _ = writeln!(
+                s,
+                "- {p}: IGWO mean {:.3e}, GWO mean {:.3e}: {verdict} (p = {:.2e})",
+                i.summary.mean, g.summary.mean, test.p_value
+            );
+        }
+    }
+    s
+}
+
+pub fn table3_csv(results: &[FunctionResult]) -> String {
+    let mut s = String::from("function,optimizer,best,mean,std,median\n");
+    for r in results {
+        let m = &r.summary;
+        let _ = writeln!(
+            s,
+            "{},{},{:e},{:e},{:e},{:e}",
+            r.problem, r.optimizer, m.best, m.mean, m.std, m.median
+        );
+    }
+    s
+}
+
+/// Figure 7: mean best-so-far (log10) against iteration, one PNG per problem.
+pub fn plot_figure7(results: &[FunctionResult], out_dir: &Path) -> Result<Vec<std::path::PathBuf>> {
+    let mut written = Vec::new();
+    let mut problems: Vec<&str> = Vec::new();
+    for r in results {
+        if !problems.contains(&r.problem.as_str()) {
+            problems.push(&r.problem);
+        }
+    }
+    for p in problems {
+        let series: Vec<Series> = results
+            .iter()
+            .filter(|r| r.problem == p)
+            .map(|r| Series {
+                label: r.optimizer.clone(),
+                points: r
+                    .mean_history
+                    .iter()
+                    .enumerate()
+                    .map(|(k, v)| ((k + 1) as f64, v.max(1e-300).log10()))
+                    .collect(),
+            })
+            .collect();
+        let ys = series.iter().flat_map(|s| s.points.iter().map(|p| p.1));
+        let (lo, hi) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        });
+        let n = series[0].points.len() as f64;
+        let path = out_dir.join(format!(
+            "figure7_{}.png",
+            p.to_lowercase().replace([' ', '(', ')'], "_")
+        ));
+        line_plot(
+            &path,
+            &LinePlot {
+                title: &format!("Convergence on {p} (mean over seeds, paper Figure 7)"),
+                x_label: "iteration",
+                y_label: "log10 best value",
+                x_range: (1.0, n),
+                y_range: (lo - 1.0, hi + 1.0),
+                reference: None,
+            },
+            &series,
+        )?;
+        written.push(path);
+    }
+    Ok(written)
+}
+
+/// One optimizer's tuning runs.
+pub struct TuningResult {
+    pub optimizer: String,
+    pub runs: Vec<OptimizationResult>,
+    pub best: OptimizationResult,
+    pub metrics: StepMetrics,
+}
+
+/// Step metrics of gains on the nominal plant of the objective's scenario.
+pub fn step_metrics(objective: &ItaeObjective<'_>, x: &[f64]) -> StepMetrics {
+    let exp = &objective.scenario.experiment;
+    let traj = simulate(
+        &mut PlantVariant::NOMINAL.plant(),
+        &objective.scenario.pid_config(x),
+        exp,
+    );
+    StepMetrics::from_response(
+        &traj.time_s,
+        &traj.rotor_y_um,
+        exp.setpoint_um,
+        exp.step_time_s,
+    )
+}
+
+pub fn tuning_study(
+    objective: &ItaeObjective<'_>,
+    optimizers: &[Box<dyn Optimizer>],
+    budget: Budget,
+    seeds: usize,
+) -> Vec<TuningResult> {
+    optimizers
+        .iter()
+        .map(|opt| {
+            // Seeds one after the other: the population is evaluated in parallel.
+            let runs: Vec<OptimizationResult> = (1..=seeds as u64)
+                .map(|seed| opt.minimize(objective, budget, seed))
+                .collect();
+            let best = runs
+                .iter()
+                .min_by(|a, b| a.best_f.total_cmp(&b.best_f))
+                .expect("at least one seed")
+                .clone();
+            let metrics = step_metrics(objective, &best.best_x);
+            TuningResult {
+                optimizer: opt.name(),
+                runs,
+                best,
+                metrics,
+            }
+        })
+        .collect()
+}
+
+fn opt_s(v: Option<f64>) -> String {
+    v.map_or_else(|| "n/a".into(), |v| format!("{v:.3}"))
+}
+
+pub fn tuning_markdown(
+    objective: &ItaeObjective<'_>,
+    results: &[TuningResult],
+    budget: Budget,
+    seeds: usize,
+    title: &str,
+) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{title}: {} agents x {} iterations, {seeds} seeds; ITAE in um s^2 (10 um step, 0-5 s).\n",
+        budget.population, budget.iterations
+    );
+    let _ = writeln!(s, "| optimizer | Kp | Ki | Kd | best ITAE | median ITAE | worst ITAE | tr (s) | Mp (%) | ts (s) |");
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|");
+    for r in results {
+        let finals: Vec<f64> = r.runs.iter().map(|x| x.best_f).collect();
+        let sm = summary(&finals);
+        let worst = finals.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let x = &r.best.best_x;
+        let _ = writeln!(
+            s,
+            "| {} | {:.2} | {:.4} | {:.2} | {:.5} | {:.5} | {:.5} | {} | {:.2} | {} |",
+            r.optimizer,
+            x[0],
+            x[1],
+            x[2],
+            sm.best,
+            sm.median,
+            worst,
+            opt_s(r.metrics.rise_time_s),
+            r.metrics.overshoot_percent,
+            opt_s(r.metrics.settling_time_s)
+        );
+    }
+    let _ = writeln!(s, "\nThe paper's gains (Table 4) in the same objective:\n");
+    let _ = writeln!(s, "| row | Kp | Ki | Kd | ITAE |");
+    let _ = writeln!(s, "|---|---|---|---|---|");
+    for row in TABLE4 {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {:.5} |",
+            row.controller,
+            row.kp,
+            row.ki,
+            row.kd,
+            objective.evaluate(&[row.kp, row.ki, row.kd])
+        );
+    }
+    if let Some(igwo) = results.iter().find(|r| r.optimizer == "IGWO") {
+        let _ = writeln!(
+            s,
+            "\nWilcoxon rank-sum test of IGWO's final ITAE against each optimizer's (two-sided):\n"
+        );
+        let a: Vec<f64> = igwo.runs.iter().map(|r| r.best_f).collect();
+        for r in results.iter().filter(|r| r.optimizer != "IGWO") {
+            let b: Vec<f64> = r.runs.iter().map(|x| x.best_f).collect();
+            let t = rank_sum(&a, &b);
+            let verdict = if t.p_value >= 0.05 {
+                "no significant difference"
+            } else if t.z < 0.0 {
+                "IGWO lower"
+            } else {
+                "IGWO higher"
+            };
+            let _ = writeln!(
+                s,
+                "- IGWO vs {}: z = {:.3}, p = {:.3e}: {verdict}",
+                r.optimizer, t.z, t.p_value
+            );
+        }
+    }
+    s
+}
+
+/// Convergence of every run, one column per optimizer and seed.
+pub fn tuning_history_csv(results: &[TuningResult]) -> String {
+    let mut s = String::from("iteration");
+    for r in results {
+        for k in 0..r.runs.len() {
+            let _ = write!(s, ",{}_seed{}", r.optimizer, k + 1);
+        }
+    }
+    s.push('\n');
+    let n = results.first().map_or(0, |r| r.best.history.len());
+    for i in 0..n {
+        let _ = write!(s, "{}", i + 1);
+        for r in results {
+            for run in &r.runs {
+                let _ = write!(s, ",{}", run.history[i]);
+            }
+        }
+        s.push('\n');
+    }
+    s
+}
