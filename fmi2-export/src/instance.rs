@@ -1,6 +1,7 @@
 //! One FMU instance: its state machine, values, model and logger.
 
 use crate::ffi::*;
+use crate::fmu_state::Snapshot;
 use crate::model::Model;
 use crate::values::Values;
 use model_description::{ModelDescription, LOG_CATEGORIES};
@@ -118,6 +119,48 @@ impl<M: Model> Instance<M> {
             stop_time: None,
             outputs_stale: true,
         }
+    }
+
+    /// The instance's state as a value (fmi2GetFMUstate).
+    pub fn snapshot(&self) -> Snapshot {
+        Snapshot {
+            state: self.state,
+            time: self.time,
+            start_time: self.start_time,
+            stop_time: self.stop_time,
+            outputs_stale: self.outputs_stale,
+            values: self.values.clone(),
+            model: self.model.save_state(),
+        }
+    }
+
+    /// Checks that `snapshot` can be restored: every parameter and input within
+    /// its range, and a model the memory can be rebuilt from.
+    pub fn check_snapshot(&self, snapshot: &Snapshot) -> Result<M, String> {
+        for v in &self.description().variables {
+            if matches!(
+                v.causality,
+                model_description::Causality::Parameter | model_description::Causality::Input
+            ) {
+                if let model_description::Kind::Real { .. } = v.kind {
+                    v.check_real(snapshot.values.real(v.value_reference))?;
+                }
+            }
+        }
+        M::restore_state(&snapshot.values, &snapshot.model)
+    }
+
+    /// fmi2SetFMUstate: everything as it was when the state was taken.
+    pub fn restore(&mut self, snapshot: &Snapshot) -> Result<(), String> {
+        let model = self.check_snapshot(snapshot)?;
+        self.model = model;
+        self.values = snapshot.values.clone();
+        self.state = snapshot.state;
+        self.time = snapshot.time;
+        self.start_time = snapshot.start_time;
+        self.stop_time = snapshot.stop_time;
+        self.outputs_stale = snapshot.outputs_stale;
+        Ok(())
     }
 
     /// Back to the state right after fmi2Instantiate.

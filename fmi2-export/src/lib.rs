@@ -27,6 +27,7 @@
 
 pub mod api;
 pub mod ffi;
+mod fmu_state;
 mod instance;
 mod model;
 mod values;
@@ -212,61 +213,49 @@ macro_rules! export_fmu {
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetFMUstate(
                 c: Fmi2Component,
-                _s: *mut Fmi2FmuState,
+                s: *mut Fmi2FmuState,
             ) -> Fmi2Status {
-                api::unsupported::<$model>(c, "fmi2GetFMUstate", "canGetAndSetFMUstate is false")
+                api::get_fmu_state::<$model>(c, s)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetFMUstate(
                 c: Fmi2Component,
-                _s: Fmi2FmuState,
+                s: Fmi2FmuState,
             ) -> Fmi2Status {
-                api::unsupported::<$model>(c, "fmi2SetFMUstate", "canGetAndSetFMUstate is false")
+                api::set_fmu_state::<$model>(c, s)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2FreeFMUstate(
                 c: Fmi2Component,
-                _s: *mut Fmi2FmuState,
+                s: *mut Fmi2FmuState,
             ) -> Fmi2Status {
-                api::unsupported::<$model>(c, "fmi2FreeFMUstate", "canGetAndSetFMUstate is false")
+                api::free_fmu_state::<$model>(c, s)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
                 c: Fmi2Component,
-                _s: Fmi2FmuState,
-                _n: *mut usize,
+                s: Fmi2FmuState,
+                n: *mut usize,
             ) -> Fmi2Status {
-                api::unsupported::<$model>(
-                    c,
-                    "fmi2SerializedFMUstateSize",
-                    "canSerializeFMUstate is false",
-                )
+                api::serialized_fmu_state_size::<$model>(c, s, n)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SerializeFMUstate(
                 c: Fmi2Component,
-                _s: Fmi2FmuState,
-                _b: *mut Fmi2Byte,
-                _n: usize,
+                s: Fmi2FmuState,
+                b: *mut Fmi2Byte,
+                n: usize,
             ) -> Fmi2Status {
-                api::unsupported::<$model>(
-                    c,
-                    "fmi2SerializeFMUstate",
-                    "canSerializeFMUstate is false",
-                )
+                api::serialize_fmu_state::<$model>(c, s, b, n)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
                 c: Fmi2Component,
-                _b: *const Fmi2Byte,
-                _n: usize,
-                _s: *mut Fmi2FmuState,
+                b: *const Fmi2Byte,
+                n: usize,
+                s: *mut Fmi2FmuState,
             ) -> Fmi2Status {
-                api::unsupported::<$model>(
-                    c,
-                    "fmi2DeSerializeFMUstate",
-                    "canSerializeFMUstate is false",
-                )
+                api::deserialize_fmu_state::<$model>(c, b, n, s)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetDirectionalDerivative(

@@ -31,6 +31,14 @@ pub trait Model: Sized + 'static {
     /// instance into the error state.
     fn do_step(&mut self, values: &mut Values, time_s: f64, step_s: f64) -> Result<(), String>;
 
+    /// The model's own memory (beyond the variable values, which the export
+    /// layer saves itself) as numbers, for FMU states.
+    fn save_state(&self) -> Vec<f64>;
+
+    /// Rebuilds the model from variable values and numbers written by
+    /// [`Model::save_state`]. An error refuses the FMU state.
+    fn restore_state(values: &Values, saved: &[f64]) -> Result<Self, String>;
+
     /// A tunable parameter was changed between steps; `values` holds the new
     /// values. An error undoes the change.
     fn parameters_changed(&mut self, values: &Values) -> Result<(), String> {

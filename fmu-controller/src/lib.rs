@@ -111,7 +111,12 @@ impl Model for ControllerFmu {
             units: vec![units::AMPERE, units::MICROMETRE, units::SECOND, A_PER_UM, A_PER_UM_S, A_S_PER_UM],
             variables,
             default_experiment: DefaultExperiment { start_time_s: 0.0, stop_time_s: 5.0, step_size_s: 1e-4 },
-            capabilities: Capabilities { can_handle_variable_communication_step_size: true, ..Default::default() },
+            capabilities: Capabilities {
+                can_handle_variable_communication_step_size: true,
+                can_get_and_set_fmu_state: true,
+                can_serialize_fmu_state: true,
+                ..Default::default()
+            },
             documentation_html: DOCUMENTATION.into(),
         }
     }
@@ -131,6 +136,16 @@ impl Model for ControllerFmu {
         }
         self.pid = Pid::new();
         Ok(())
+    }
+
+    fn save_state(&self) -> Vec<f64> {
+        self.pid.to_values().to_vec()
+    }
+
+    fn restore_state(_values: &Values, saved: &[f64]) -> Result<Self, String> {
+        Pid::from_values(saved)
+            .map(|pid| Self { pid })
+            .ok_or_else(|| format!("{saved:?} is not a PID memory"))
     }
 
     fn update_outputs(&mut self, values: &mut Values) {

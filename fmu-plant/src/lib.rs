@@ -85,6 +85,12 @@ highest non-zero coefficient. Both transfer functions must be strictly proper (n
 and have a non-zero denominator; this is checked at fmi2ExitInitializationMode. Unstable denominators are accepted:
 an open-loop unstable plant is a legitimate control problem.</p>";
 
+fn build_plant(values: &Values) -> Result<IdentifiedPlant, String> {
+    let [g1n, g1d, g2n, g2d] = POLYNOMIALS.each_ref().map(|p| coefficients(values, p));
+    IdentifiedPlant::from_coefficients(&g1n, &g1d, &g2n, &g2d)
+        .map_err(|e| format!("{e} (parameters G1.num.s*, G1.den.s*, G2.num.s*, G2.den.s*)"))
+}
+
 pub struct PlantFmu {
     plant: Option<IdentifiedPlant>,
 }
@@ -128,7 +134,12 @@ impl Model for PlantFmu {
             units: vec![units::AMPERE, units::NEWTON, units::MICROMETRE, units::SECOND, units::COEFFICIENT],
             variables,
             default_experiment: DefaultExperiment { start_time_s: 0.0, stop_time_s: 5.0, step_size_s: 1e-4 },
-            capabilities: Capabilities { can_handle_variable_communication_step_size: true, ..Default::default() },
+            capabilities: Capabilities {
+                can_handle_variable_communication_step_size: true,
+                can_get_and_set_fmu_state: true,
+                can_serialize_fmu_state: true,
+                ..Default::default()
+            },
             documentation_html: DOCUMENTATION.into(),
         }
     }
@@ -138,12 +149,25 @@ impl Model for PlantFmu {
     }
 
     fn initialize(&mut self, values: &mut Values, _start_time_s: f64) -> Result<(), String> {
-        let [g1n, g1d, g2n, g2d] = POLYNOMIALS.each_ref().map(|p| coefficients(values, p));
-        let plant = IdentifiedPlant::from_coefficients(&g1n, &g1d, &g2n, &g2d)
-            .map_err(|e| format!("{e} (parameters G1.num.s*, G1.den.s*, G2.num.s*, G2.den.s*)"))?;
-        self.plant = Some(plant);
+        self.plant = Some(build_plant(values)?);
         self.write_outputs(values);
         Ok(())
+    }
+
+    /// The plant's state vector once initialized; nothing before.
+    fn save_state(&self) -> Vec<f64> {
+        self.plant
+            .as_ref()
+            .map_or_else(Vec::new, |p| p.state().to_vec())
+    }
+
+    fn restore_state(values: &Values, saved: &[f64]) -> Result<Self, String> {
+        if saved.is_empty() {
+            return Ok(Self { plant: None });
+        }
+        let mut plant = build_plant(values)?;
+        plant.set_state(saved).map_err(|e| e.to_string())?;
+        Ok(Self { plant: Some(plant) })
     }
 
     fn update_outputs(&mut self, values: &mut Values) {

@@ -146,6 +146,40 @@ impl Pid {
     pub fn integral_term(&self) -> f64 {
         self.integral_term
     }
+
+    /// The memory as numbers: [integral term, 1 if a previous sample exists,
+    /// its derivative input, its derivative term, the step after it].
+    pub fn to_values(&self) -> [f64; 5] {
+        match self.previous {
+            None => [self.integral_term, 0.0, 0.0, 0.0, 0.0],
+            Some(p) => [
+                self.integral_term,
+                1.0,
+                p.derivative_input,
+                p.derivative_term,
+                p.step_s,
+            ],
+        }
+    }
+
+    /// The inverse of [`Self::to_values`]; None if the numbers cannot be a memory.
+    pub fn from_values(v: &[f64]) -> Option<Self> {
+        if v.len() != 5 || v.iter().any(|x| !x.is_finite()) || !(v[1] == 0.0 || v[1] == 1.0) {
+            return None;
+        }
+        let previous = (v[1] == 1.0).then_some(PreviousSample {
+            derivative_input: v[2],
+            derivative_term: v[3],
+            step_s: v[4],
+        });
+        if previous.is_some_and(|p| p.step_s <= 0.0) {
+            return None;
+        }
+        Some(Self {
+            integral_term: v[0],
+            previous,
+        })
+    }
 }
 
 #[cfg(test)]
@@ -161,6 +195,18 @@ mod tests {
             derivative_filter_time_s: 0.0,
             output_limits: None,
         }
+    }
+
+    #[test]
+    fn memory_round_trips_through_values() {
+        let c = config(1.0, 2.0, 3.0);
+        let mut pid = Pid::new();
+        assert_eq!(Pid::from_values(&pid.to_values()), Some(pid));
+        pid.commit(&c, 1.0, 0.5, 0.01);
+        assert_eq!(Pid::from_values(&pid.to_values()), Some(pid));
+        assert_eq!(Pid::from_values(&[0.0, 2.0, 0.0, 0.0, 0.0]), None);
+        assert_eq!(Pid::from_values(&[0.0, 1.0, 0.0, 0.0, -1.0]), None);
+        assert_eq!(Pid::from_values(&[f64::NAN, 0.0, 0.0, 0.0, 0.0]), None);
     }
 
     #[test]

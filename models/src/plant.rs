@@ -108,6 +108,25 @@ impl IdentifiedPlant {
     pub fn state(&self) -> &[f64] {
         self.state.as_slice()
     }
+
+    /// Puts the plant into a state saved with [`Self::state`].
+    pub fn set_state(&mut self, state: &[f64]) -> Result<(), ModelError> {
+        if state.len() != self.state.len() {
+            return Err(ModelError::Invalid(format!(
+                "a plant state has {} values, this plant has {} states",
+                state.len(),
+                self.state.len()
+            )));
+        }
+        if let Some(v) = state.iter().find(|v| !v.is_finite()) {
+            return Err(ModelError::NotFinite {
+                what: "plant state".into(),
+                value: *v,
+            });
+        }
+        self.state.as_mut_slice().copy_from_slice(state);
+        Ok(())
+    }
 }
 
 #[cfg(test)]

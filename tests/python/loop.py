@@ -124,3 +124,50 @@ def sampled_oracle(t, kp, ki, kd):
         y_prev = y[k]
         x = ad @ x + bd * u
     return y
+
+
+class CoupledLoop:
+    """The two FMUs coupled through fmpy, steppable in pieces, with FMU states."""
+
+    def __init__(self, plant_path, controller_path):
+        self.slaves = []
+        self.vrs = []
+        for path, name in [(plant_path, "plant"), (controller_path, "controller")]:
+            md = read_model_description(path)
+            slave = FMU2Slave(guid=md.guid, unzipDirectory=extract(path), modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
+            slave.instantiate()
+            slave.setupExperiment(startTime=0.0)
+            slave.enterInitializationMode()
+            slave.exitInitializationMode()
+            self.slaves.append(slave)
+            self.vrs.append({v.name: v.valueReference for v in md.modelVariables})
+
+    def run(self, k0, k1):
+        (plant, controller), (pv, cv) = self.slaves, self.vrs
+        ys = []
+        for k in range(k0, k1):
+            y = plant.getReal([pv["rotor_y"]])[0]
+            controller.setReal([cv["setpoint"], cv["measurement"]], [SETPOINT, y])
+            plant.setReal([pv["coil_current"]], controller.getReal([cv["coil_current"]]))
+            plant.doStep(k * STEP, STEP)
+            controller.doStep(k * STEP, STEP)
+            ys.append(y)
+        return ys
+
+    def serialize(self):
+        out = []
+        for s in self.slaves:
+            state = s.getFMUstate()
+            out.append(bytes(s.serializeFMUstate(state)))
+            s.freeFMUstate(state)
+        return out
+
+    def restore(self, serialized):
+        for s, data in zip(self.slaves, serialized):
+            state = s.deSerializeFMUstate(data)
+            s.setFMUstate(state)
+            s.freeFMUstate(state)
+
+    def free(self):
+        for s in self.slaves:
+            s.freeInstance()

@@ -83,3 +83,32 @@ def test_fmpy_closed_loop_reproduces_table4(plant_fmu, controller_fmu, row):
     # The exact sampled-data oracle: the FMUs integrate exactly.
     y_d = loop.sampled_oracle(t, kp, ki, kd)
     assert np.max(np.abs(y - y_d)) < 1e-8 * loop.SETPOINT
+
+
+def test_state_serialized_in_one_process_continues_in_another(plant_fmu, controller_fmu, tmp_path):
+    """A checkpoint written by another process, restored into fresh instances,
+    continues bit-identically with an uninterrupted run."""
+    import pathlib
+    import subprocess
+    import sys
+
+    here = pathlib.Path(__file__).parent
+    script = (
+        "import sys, loop\n"
+        "l = loop.CoupledLoop(sys.argv[1], sys.argv[2])\n"
+        "l.run(0, 3000)\n"
+        "p, c = l.serialize()\n"
+        "open(sys.argv[3], 'wb').write(p)\n"
+        "open(sys.argv[4], 'wb').write(c)\n"
+    )
+    p_file, c_file = tmp_path / "plant.state", tmp_path / "controller.state"
+    subprocess.run([sys.executable, "-c", script, plant_fmu, controller_fmu, str(p_file), str(c_file)], cwd=here, check=True)
+
+    uninterrupted = loop.CoupledLoop(plant_fmu, controller_fmu)
+    expected = uninterrupted.run(0, 6000)[3000:]
+    uninterrupted.free()
+
+    fresh = loop.CoupledLoop(plant_fmu, controller_fmu)
+    fresh.restore([p_file.read_bytes(), c_file.read_bytes()])
+    assert fresh.run(3000, 6000) == expected
+    fresh.free()

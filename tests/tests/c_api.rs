@@ -381,10 +381,9 @@ fn bad_steps_and_call_sequence() {
             (api.get_real_status)(c, 42, &mut t),
             "unknown status kind 42",
         );
-        let mut state = null_mut();
         api.assert_refused(
-            (api.get_fmu_state)(c, &mut state),
-            "canGetAndSetFMUstate is false",
+            (api.get_fmu_state)(c, null_mut()),
+            "the FMUstate pointer is NULL",
         );
         (api.free)(c);
     }

@@ -375,3 +375,66 @@ pub fn tuning_history_csv(results: &[TuningResult]) -> String {
     }
     s
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tune::{Backend, GainBounds, Scenario};
+    use mrf_models::closed_loop::StepExperiment;
+
+    #[test]
+    fn table3_covers_every_problem_and_optimizer() {
+        let optimizers = mrf_optim::paper_optimizers();
+        let budget = Budget {
+            population: 10,
+            iterations: 20,
+        };
+        let results = table3(&optimizers, budget, 3);
+        assert_eq!(results.len(), 8 * 4);
+        let md = table3_markdown(&results, budget, 3);
+        // The paper's Table 3 sits beside our GWO and IGWO rows of the plain functions.
+        assert!(
+            md.contains("| Sphere | GWO |") && md.contains("| 1.4123e-24 | 6.5900e-28 |"),
+            "{md}"
+        );
+        assert!(md.contains("| 3.1471e-244 |"));
+        assert_eq!(
+            md.matches("- shifted ").count(),
+            4,
+            "a verdict per shifted function"
+        );
+        assert!(results
+            .iter()
+            .all(|r| r.finals.len() == 3 && r.mean_history.len() == 20));
+    }
+
+    #[test]
+    fn tuning_study_reports_gains_and_rank_sums() {
+        let scenario = Scenario {
+            experiment: StepExperiment {
+                stop_time_s: 1.0,
+                step_s: 1e-3,
+                ..Default::default()
+            },
+            ..Default::default()
+        };
+        let objective = ItaeObjective::new(scenario, Backend::InProcess, GainBounds::default());
+        let optimizers = mrf_optim::paper_optimizers();
+        let budget = Budget {
+            population: 6,
+            iterations: 4,
+        };
+        let results = tuning_study(&objective, &optimizers, budget, 3);
+        assert_eq!(results.len(), 4);
+        for r in &results {
+            assert_eq!(r.runs.len(), 3);
+            assert!(r.runs.iter().all(|x| x.best_f >= r.best.best_f));
+        }
+        let md = tuning_markdown(&objective, &results, budget, 3, "test");
+        assert_eq!(md.matches("- IGWO vs ").count(), 3);
+        assert!(md.contains("| IGWO-PID | 800 | 0.001 | 144.66 |"));
+        let csv = tuning_history_csv(&results);
+        assert_eq!(csv.lines().count(), 1 + 4);
+        assert!(csv.starts_with("iteration,GA_seed1,GA_seed2,GA_seed3,PSO_seed1"));
+    }
+}
