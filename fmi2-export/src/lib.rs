@@ -260,46 +260,34 @@ macro_rules! export_fmu {
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
                 c: Fmi2Component,
-                _u: *const Fmi2ValueReference,
-                _nu: usize,
-                _z: *const Fmi2ValueReference,
-                _nz: usize,
-                _dv: *const Fmi2Real,
-                _dz: *mut Fmi2Real,
+                u: *const Fmi2ValueReference,
+                nu: usize,
+                z: *const Fmi2ValueReference,
+                nz: usize,
+                dv: *const Fmi2Real,
+                dz: *mut Fmi2Real,
             ) -> Fmi2Status {
-                api::unsupported::<$model>(
-                    c,
-                    "fmi2GetDirectionalDerivative",
-                    "providesDirectionalDerivative is false",
-                )
+                api::get_directional_derivative::<$model>(c, u, nu, z, nz, dv, dz)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
                 c: Fmi2Component,
-                _vr: *const Fmi2ValueReference,
-                _n: usize,
-                _order: *const Fmi2Integer,
-                _v: *const Fmi2Real,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                order: *const Fmi2Integer,
+                v: *const Fmi2Real,
             ) -> Fmi2Status {
-                api::unsupported::<$model>(
-                    c,
-                    "fmi2SetRealInputDerivatives",
-                    "canInterpolateInputs is false",
-                )
+                api::set_real_input_derivatives::<$model>(c, vr, n, order, v)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
                 c: Fmi2Component,
-                _vr: *const Fmi2ValueReference,
-                _n: usize,
-                _order: *const Fmi2Integer,
-                _v: *mut Fmi2Real,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                order: *const Fmi2Integer,
+                v: *mut Fmi2Real,
             ) -> Fmi2Status {
-                api::unsupported::<$model>(
-                    c,
-                    "fmi2GetRealOutputDerivatives",
-                    "maxOutputDerivativeOrder is 0",
-                )
+                api::get_real_output_derivatives::<$model>(c, vr, n, order, v)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2DoStep(

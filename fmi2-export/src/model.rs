@@ -39,6 +39,24 @@ pub trait Model: Sized + 'static {
     /// [`Model::save_state`]. An error refuses the FMU state.
     fn restore_state(values: &Values, saved: &[f64]) -> Result<Self, String>;
 
+    /// The partial derivative of the Real output `output` with respect to the
+    /// Real input `input` at the current point (fmi2GetDirectionalDerivative).
+    fn partial_derivative(&self, values: &Values, output: u32, input: u32) -> f64;
+
+    /// The `order`-th time derivative (1 ..= maxOutputDerivativeOrder) of the
+    /// Real output `output` at the current time (fmi2GetRealOutputDerivatives).
+    fn output_derivative(&self, values: &Values, output: u32, order: u32) -> Result<f64, String> {
+        let _ = (values, output, order);
+        Err("this model provides no output derivatives".into())
+    }
+
+    /// The `order`-th time derivative of the Real input `input`, to be used
+    /// over the next communication step (fmi2SetRealInputDerivatives).
+    fn set_input_derivative(&mut self, input: u32, order: u32, value: f64) -> Result<(), String> {
+        let _ = (input, order, value);
+        Err("this model does not interpolate its inputs".into())
+    }
+
     /// A tunable parameter was changed between steps; `values` holds the new
     /// values. An error undoes the change.
     fn parameters_changed(&mut self, values: &Values) -> Result<(), String> {

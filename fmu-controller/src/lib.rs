@@ -115,6 +115,7 @@ impl Model for ControllerFmu {
                 can_handle_variable_communication_step_size: true,
                 can_get_and_set_fmu_state: true,
                 can_serialize_fmu_state: true,
+                provides_directional_derivative: true,
                 ..Default::default()
             },
             documentation_html: DOCUMENTATION.into(),
@@ -146,6 +147,21 @@ impl Model for ControllerFmu {
         Pid::from_values(saved)
             .map(|pid| Self { pid })
             .ok_or_else(|| format!("{saved:?} is not a PID memory"))
+    }
+
+    /// d coil_current / d setpoint and / d measurement of the output computed
+    /// from the current inputs (zero while the current is clamped).
+    fn partial_derivative(&self, values: &Values, _output: u32, input: u32) -> f64 {
+        let (d_setpoint, d_measurement) = self.pid.sensitivity(
+            &config(values),
+            values.real(vr::SETPOINT),
+            values.real(vr::MEASUREMENT),
+        );
+        if input == vr::SETPOINT {
+            d_setpoint
+        } else {
+            d_measurement
+        }
     }
 
     fn update_outputs(&mut self, values: &mut Values) {

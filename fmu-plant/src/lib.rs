@@ -93,6 +93,8 @@ fn build_plant(values: &Values) -> Result<IdentifiedPlant, String> {
 
 pub struct PlantFmu {
     plant: Option<IdentifiedPlant>,
+    /// d coil_current / dt [A/s] over the next step (fmi2SetRealInputDerivatives).
+    current_rate: f64,
 }
 
 impl PlantFmu {
@@ -136,16 +138,21 @@ impl Model for PlantFmu {
             default_experiment: DefaultExperiment { start_time_s: 0.0, stop_time_s: 5.0, step_size_s: 1e-4 },
             capabilities: Capabilities {
                 can_handle_variable_communication_step_size: true,
+                can_interpolate_inputs: true,
+                max_output_derivative_order: 1,
                 can_get_and_set_fmu_state: true,
                 can_serialize_fmu_state: true,
-                ..Default::default()
+                provides_directional_derivative: true,
             },
             documentation_html: DOCUMENTATION.into(),
         }
     }
 
     fn new(_values: &Values) -> Self {
-        Self { plant: None }
+        Self {
+            plant: None,
+            current_rate: 0.0,
+        }
     }
 
     fn initialize(&mut self, values: &mut Values, _start_time_s: f64) -> Result<(), String> {
@@ -154,20 +161,57 @@ impl Model for PlantFmu {
         Ok(())
     }
 
-    /// The plant's state vector once initialized; nothing before.
+    /// The current rate, then the plant's state vector once initialized.
     fn save_state(&self) -> Vec<f64> {
-        self.plant
-            .as_ref()
-            .map_or_else(Vec::new, |p| p.state().to_vec())
+        let mut v = vec![self.current_rate];
+        if let Some(p) = &self.plant {
+            v.extend_from_slice(p.state());
+        }
+        v
     }
 
     fn restore_state(values: &Values, saved: &[f64]) -> Result<Self, String> {
-        if saved.is_empty() {
-            return Ok(Self { plant: None });
+        let (&current_rate, state) = saved.split_first().ok_or("an empty plant memory")?;
+        if !current_rate.is_finite() {
+            return Err(format!("current rate {current_rate} is not finite"));
+        }
+        if state.is_empty() {
+            return Ok(Self {
+                plant: None,
+                current_rate,
+            });
         }
         let mut plant = build_plant(values)?;
-        plant.set_state(saved).map_err(|e| e.to_string())?;
-        Ok(Self { plant: Some(plant) })
+        plant.set_state(state).map_err(|e| e.to_string())?;
+        Ok(Self {
+            plant: Some(plant),
+            current_rate,
+        })
+    }
+
+    /// No direct feedthrough: every output-input partial is zero.
+    fn partial_derivative(&self, _values: &Values, _output: u32, _input: u32) -> f64 {
+        0.0
+    }
+
+    /// First derivatives: the rotor velocity and the rate of the film force.
+    fn output_derivative(&self, values: &Values, output: u32, order: u32) -> Result<f64, String> {
+        let u = values.real(vr::COIL_CURRENT);
+        match (&self.plant, order, output) {
+            (None, _, _) => Ok(0.0),
+            (Some(p), 1, vr::ROTOR_Y) => Ok(p.rotor_y_rate(u)),
+            (Some(p), 1, vr::FILM_FORCE) => Ok(p.film_force_rate(u)),
+            _ => Err(format!(
+                "no derivative of order {order} for value reference {output}"
+            )),
+        }
+    }
+
+    /// The coil current moves linearly over the next step at this rate
+    /// (first-order hold, integrated exactly); it applies to one step.
+    fn set_input_derivative(&mut self, _input: u32, _order: u32, value: f64) -> Result<(), String> {
+        self.current_rate = value;
+        Ok(())
     }
 
     fn update_outputs(&mut self, values: &mut Values) {
@@ -178,7 +222,8 @@ impl Model for PlantFmu {
     fn do_step(&mut self, values: &mut Values, _time_s: f64, step_s: f64) -> Result<(), String> {
         let current = values.real(vr::COIL_CURRENT);
         let plant = self.plant.as_mut().ok_or("the plant was not initialized")?;
-        plant.step(current, step_s);
+        plant.step_ramp(current, self.current_rate, step_s);
+        self.current_rate = 0.0;
         if !(plant.rotor_y_um().is_finite() && plant.film_force_n().is_finite()) {
             return Err("the plant state overflowed (is the closed loop unstable?)".into());
         }

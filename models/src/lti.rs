@@ -174,29 +174,33 @@ impl StateSpace {
         StateSpace { a, b, c }
     }
 
-    /// Exact discretisation for an input held constant over a step of
-    /// `step_s` seconds: x[k+1] = Ad x[k] + Bd u[k], with
-    /// exp([[A, B], [0, 0]] h) = [[Ad, Bd], [0, 1]].
-    pub fn discretize_zoh(&self, step_s: f64) -> Discretized {
+    /// Exact discretisation for an input that moves linearly over a step of
+    /// `step_s` seconds, u(t_k + tau) = u_k + du_k tau (du_k = 0 is the
+    /// zero-order hold): x[k+1] = Ad x[k] + Bd u_k + Bd_slope du_k, from
+    /// exp([[A, B, 0], [0, 0, 1], [0, 0, 0]] h) = [[Ad, Bd, Bd_slope], [0, 1, h], [0, 0, 1]].
+    pub fn discretize(&self, step_s: f64) -> Discretized {
         let n = self.states();
-        let mut m = DMatrix::zeros(n + 1, n + 1);
+        let mut m = DMatrix::zeros(n + 2, n + 2);
         m.view_mut((0, 0), (n, n)).copy_from(&(&self.a * step_s));
         m.view_mut((0, n), (n, 1)).copy_from(&(&self.b * step_s));
+        m[(n, n + 1)] = step_s;
         let e = m.exp();
         Discretized {
             step_s,
             ad: e.view((0, 0), (n, n)).into_owned(),
             bd: e.view((0, n), (n, 1)).column(0).into_owned(),
+            bd_slope: e.view((0, n + 1), (n, 1)).column(0).into_owned(),
         }
     }
 }
 
-/// The ZOH-discretised system for one step length.
+/// The discretised system for one step length.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Discretized {
     pub step_s: f64,
     pub ad: DMatrix<f64>,
     pub bd: DVector<f64>,
+    pub bd_slope: DVector<f64>,
 }
 
 /// A few recently used discretisations, so that a fixed step (or a master that
@@ -222,7 +226,7 @@ impl DiscretizationCache {
             if self.entries.len() == Self::CAPACITY {
                 self.entries.pop();
             }
-            self.entries.insert(0, system.discretize_zoh(step_s));
+            self.entries.insert(0, system.discretize(step_s));
         }
         &self.entries[0]
     }
@@ -260,7 +264,7 @@ mod tests {
     fn first_order_lag_discretises_exactly() {
         // G = 2 / (s + 3): step response 2/3 (1 - e^{-3t}).
         let g = TransferFunction::new("G", &[2.0], &[3.0, 1.0]).unwrap();
-        let d = g.to_state_space().discretize_zoh(0.1);
+        let d = g.to_state_space().discretize(0.1);
         let ss = g.to_state_space();
         let mut x = DVector::zeros(1);
         for _ in 0..10 {
@@ -269,6 +273,17 @@ mod tests {
         let y = (&ss.c * &x)[0];
         let exact = 2.0 / 3.0 * (1.0 - (-3.0f64).exp());
         assert!((y - exact).abs() < 1e-14, "{y} vs {exact}");
+    }
+
+    #[test]
+    fn ramp_input_discretises_exactly() {
+        // G = 1 / s (an integrator) driven by u = 2 + 3 t: x(h) = 2 h + 1.5 h^2.
+        let g = TransferFunction::new("G", &[1.0], &[0.0, 1.0])
+            .unwrap()
+            .to_state_space();
+        let d = g.discretize(0.5);
+        let x = d.bd[0] * 2.0 + d.bd_slope[0] * 3.0;
+        assert!((x - (2.0 * 0.5 + 1.5 * 0.25)).abs() < 1e-14, "{x}");
     }
 
     #[test]
@@ -300,6 +315,6 @@ mod tests {
         }
         assert!(cache.entries.len() <= DiscretizationCache::CAPACITY);
         let first = cache.get(&g, 0.1).ad.clone();
-        assert_eq!(first, g.discretize_zoh(0.1).ad);
+        assert_eq!(first, g.discretize(0.1).ad);
     }
 }

@@ -113,6 +113,25 @@ impl Pid {
         }
     }
 
+    /// Partial derivatives (d output / d setpoint, d output / d measurement) of
+    /// [`Self::sample`]'s output: zero while the output is clamped.
+    pub fn sensitivity(&self, config: &PidConfig, setpoint: f64, measurement: f64) -> (f64, f64) {
+        let s = self.sample(config, setpoint, measurement);
+        if s.output != s.unlimited {
+            return (0.0, 0.0);
+        }
+        let d = match self.previous {
+            None => 0.0,
+            Some(prev) => config.kd / (config.derivative_filter_time_s + prev.step_s),
+        };
+        let d_setpoint = if config.derivative_on_measurement {
+            0.0
+        } else {
+            d
+        };
+        (config.kp + d_setpoint, -config.kp - d)
+    }
+
     /// Takes the sample (setpoint, measurement) as the one at the start of a
     /// step of `step_s` seconds and advances the memory over that step.
     /// Returns the output held during the step.
@@ -207,6 +226,25 @@ mod tests {
         assert_eq!(Pid::from_values(&[0.0, 2.0, 0.0, 0.0, 0.0]), None);
         assert_eq!(Pid::from_values(&[0.0, 1.0, 0.0, 0.0, -1.0]), None);
         assert_eq!(Pid::from_values(&[f64::NAN, 0.0, 0.0, 0.0, 0.0]), None);
+    }
+
+    #[test]
+    fn sensitivity_matches_differences() {
+        for on_measurement in [true, false] {
+            let mut c = config(3.0, 2.0, 0.5);
+            c.derivative_on_measurement = on_measurement;
+            c.derivative_filter_time_s = 0.02;
+            let mut pid = Pid::new();
+            pid.commit(&c, 1.0, 0.2, 0.01);
+            let (dr, dy) = pid.sensitivity(&c, 1.5, 0.4);
+            let e = 1e-6;
+            let f = |r, y| pid.sample(&c, r, y).output;
+            assert!(((f(1.5 + e, 0.4) - f(1.5 - e, 0.4)) / (2.0 * e) - dr).abs() < 1e-6);
+            assert!(((f(1.5, 0.4 + e) - f(1.5, 0.4 - e)) / (2.0 * e) - dy).abs() < 1e-6);
+        }
+        let mut c = config(10.0, 0.0, 0.0);
+        c.output_limits = Some((-1.0, 1.0));
+        assert_eq!(Pid::new().sensitivity(&c, 5.0, 0.0), (0.0, 0.0));
     }
 
     #[test]

@@ -76,13 +76,21 @@ impl IdentifiedPlant {
     /// Advances by `step_s` seconds with the coil current held at
     /// `coil_current_a` (zero-order hold), exactly for this linear system.
     pub fn step(&mut self, coil_current_a: f64, step_s: f64) {
+        self.step_ramp(coil_current_a, 0.0, step_s);
+    }
+
+    /// Advances by `step_s` seconds with the coil current moving linearly
+    /// from `coil_current_a` at the rate `current_rate_a_per_s` (first-order
+    /// hold), exactly.
+    pub fn step_ramp(&mut self, coil_current_a: f64, current_rate_a_per_s: f64, step_s: f64) {
         let d = self.cache.get(&self.system, step_s);
         // x' = Ad x + Bd u over the column-major storage: a few dozen
         // multiply-adds, faster by hand than a general matrix-vector product.
         let n = self.state.len();
         let next = self.scratch.as_mut_slice();
-        next.copy_from_slice(d.bd.as_slice());
-        next.iter_mut().for_each(|v| *v *= coil_current_a);
+        for ((v, &b), &b1) in next.iter_mut().zip(d.bd.iter()).zip(d.bd_slope.iter()) {
+            *v = b * coil_current_a + b1 * current_rate_a_per_s;
+        }
         for (column, &x) in d.ad.as_slice().chunks_exact(n).zip(self.state.iter()) {
             for (v, &a) in next.iter_mut().zip(column) {
                 *v += a * x;
@@ -91,17 +99,47 @@ impl IdentifiedPlant {
         std::mem::swap(&mut self.state, &mut self.scratch);
     }
 
-    /// Film force deviation [N].
-    pub fn film_force_n(&self) -> f64 {
+    fn output(&self, row: usize) -> f64 {
+        // An explicit dot product: no temporary transposed vector per call.
         self.system
             .c
-            .row(FILM_FORCE_ROW)
-            .dot(&self.state.transpose())
+            .row(row)
+            .iter()
+            .zip(self.state.iter())
+            .map(|(c, x)| c * x)
+            .sum()
+    }
+
+    /// Film force deviation [N].
+    pub fn film_force_n(&self) -> f64 {
+        self.output(FILM_FORCE_ROW)
     }
 
     /// Rotor Y displacement deviation [um].
     pub fn rotor_y_um(&self) -> f64 {
-        self.system.c.row(ROTOR_Y_ROW).dot(&self.state.transpose())
+        self.output(ROTOR_Y_ROW)
+    }
+
+    /// Time derivative of an output row for the current `coil_current_a`:
+    /// C (A x + B u).
+    fn output_rate(&self, row: usize, coil_current_a: f64) -> f64 {
+        let ax = &self.system.a * &self.state;
+        let c = self.system.c.row(row);
+        c.iter()
+            .zip(ax.iter().zip(self.system.b.iter()))
+            .map(|(c, (ax, b))| c * (ax + b * coil_current_a))
+            .sum()
+    }
+
+    /// d(film force)/dt [N/s] at the current state and coil current.
+    pub fn film_force_rate(&self, coil_current_a: f64) -> f64 {
+        self.output_rate(FILM_FORCE_ROW, coil_current_a)
+    }
+
+    /// d(rotor y)/dt [um/s], the rotor velocity (independent of the current:
+    /// G2 G1 has relative degree 3).
+    pub fn rotor_y_rate(&self, coil_current_a: f64) -> f64 {
+        self.output_rate(ROTOR_Y_ROW, coil_current_a)
     }
 
     /// Internal state (controllable canonical coordinates of G1, then G2).
@@ -157,6 +195,24 @@ mod tests {
         // One short step of current moves the force but barely the rotor.
         assert!(p.film_force_n() > 0.0);
         assert!(p.rotor_y_um().abs() < 1e-9);
+    }
+
+    #[test]
+    fn ramped_steps_compose_and_rates_match_differences() {
+        let (mut a, mut b) = (IdentifiedPlant::paper(), IdentifiedPlant::paper());
+        a.step_ramp(1.0, 4.0, 0.2);
+        b.step_ramp(1.0, 4.0, 0.1);
+        b.step_ramp(1.4, 4.0, 0.1);
+        assert!((a.rotor_y_um() - b.rotor_y_um()).abs() < 1e-12 * a.rotor_y_um().abs());
+        assert!((a.film_force_n() - b.film_force_n()).abs() < 1e-10 * a.film_force_n().abs());
+        // Rates against a central difference of tiny steps with the current held.
+        let u = 1.8;
+        let (f_rate, y_rate) = (a.film_force_rate(u), a.rotor_y_rate(u));
+        let h = 1e-6;
+        let mut fwd = a.clone();
+        fwd.step(u, h);
+        assert!(((fwd.film_force_n() - a.film_force_n()) / h - f_rate).abs() < 1e-4 * f_rate.abs());
+        assert!(((fwd.rotor_y_um() - a.rotor_y_um()) / h - y_rate).abs() < 1e-4 * y_rate.abs());
     }
 
     #[test]

@@ -56,3 +56,4 @@ pub fn assert_matches_reference(row: &Table4Row, m: &StepMetrics) {
         row.reference_overshoot_percent
     );
 }
+pub mod raw_api;
