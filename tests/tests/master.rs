@@ -151,8 +151,9 @@ fn instances_on_threads_are_independent() {
         stop_time_s: 1.0,
         ..Default::default()
     };
-    let gain_sets: Vec<_> = (0..4)
-        .map(|i| gains(IGWO.kp - 100.0 * i as f64, IGWO.ki, IGWO.kd))
+    // Eight instances of each FMU on eight threads (issue 5).
+    let gain_sets: Vec<_> = (0..8)
+        .map(|i| gains(IGWO.kp - 50.0 * i as f64, IGWO.ki, IGWO.kd))
         .collect();
     let sequential: Vec<_> = gain_sets
         .iter()

@@ -130,6 +130,9 @@ struct ObjectiveArgs {
     /// Communication step [s]
     #[arg(long, default_value_t = 1e-4)]
     step: f64,
+    /// Setpoint step height [um]
+    #[arg(long, default_value_t = 10.0)]
+    setpoint: f64,
 }
 
 impl ObjectiveArgs {
@@ -149,10 +152,14 @@ impl ObjectiveArgs {
                 bail!("--limit-current {l}: must be a positive number of A");
             }
         }
+        if !(self.setpoint.is_finite() && self.setpoint != 0.0) {
+            bail!("--setpoint {}: must be a non-zero number of um", self.setpoint);
+        }
         Ok(Scenario {
             experiment: StepExperiment {
                 stop_time_s: self.stop_time,
                 step_s: self.step,
+                setpoint_um: self.setpoint,
                 ..Default::default()
             },
             current_limit_a: self.limit_current,
@@ -547,6 +554,7 @@ fn main() -> Result<()> {
                     robust: None,
                     stop_time: 5.0,
                     step: 1e-4,
+                    setpoint: 10.0,
                 };
                 tune_study(&args, tuning_seeds, Budget::PID, &out, "table4_tuned")?;
             }

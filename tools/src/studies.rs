@@ -289,8 +289,11 @@ pub fn tuning_markdown(
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "{title}: {} agents x {} iterations, {seeds} seeds; ITAE in um s^2 (10 um step, 0-5 s).\n",
-        budget.population, budget.iterations
+        "{title}: {} agents x {} iterations, {seeds} seeds; ITAE in um s^2 ({} um step, 0-{} s).\n",
+        budget.population,
+        budget.iterations,
+        objective.scenario.experiment.setpoint_um,
+        objective.scenario.experiment.stop_time_s
     );
     let _ = writeln!(s, "| optimizer | Kp | Ki | Kd | best ITAE | median ITAE | worst ITAE | tr (s) | Mp (%) | ts (s) |");
     let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|");
