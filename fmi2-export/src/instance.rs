@@ -187,7 +187,8 @@ impl<M: Model> Instance<M> {
     /// Sends `message` to the importer's logger. Errors are always sent;
     /// other messages only when their category is enabled.
     pub fn log(&self, status: Fmi2Status, category: Category, message: &str) {
-        let always = category == Category::Error;
+        // Why a call was refused is always told, whatever the categories.
+        let always = matches!(category, Category::Error | Category::Discard);
         let Some(logger) = self.logger else { return };
         if !always && !self.enabled(category) {
             return;

@@ -222,7 +222,9 @@ impl Model for PlantFmu {
     fn do_step(&mut self, values: &mut Values, _time_s: f64, step_s: f64) -> Result<(), String> {
         let current = values.real(vr::COIL_CURRENT);
         let plant = self.plant.as_mut().ok_or("the plant was not initialized")?;
-        plant.step_ramp(current, self.current_rate, step_s);
+        plant
+            .try_step_ramp(current, self.current_rate, step_s)
+            .map_err(|e| e.to_string())?;
         self.current_rate = 0.0;
         if !(plant.rotor_y_um().is_finite() && plant.film_force_n().is_finite()) {
             return Err("the plant state overflowed (is the closed loop unstable?)".into());

@@ -178,19 +178,33 @@ impl StateSpace {
     /// `step_s` seconds, u(t_k + tau) = u_k + du_k tau (du_k = 0 is the
     /// zero-order hold): x[k+1] = Ad x[k] + Bd u_k + Bd_slope du_k, from
     /// exp([[A, B, 0], [0, 0, 1], [0, 0, 0]] h) = [[Ad, Bd, Bd_slope], [0, 1, h], [0, 0, 1]].
-    pub fn discretize(&self, step_s: f64) -> Discretized {
+    ///
+    /// A step so long that A h is not representable is refused (the matrix
+    /// exponential's scaling would never end).
+    pub fn discretize(&self, step_s: f64) -> Result<Discretized, ModelError> {
         let n = self.states();
+        let scale = self.a.amax() * step_s.abs();
+        if !(step_s.is_finite() && scale.is_finite() && scale < 1e200) {
+            return Err(ModelError::Invalid(format!(
+                "a step of {step_s} s is too long for this system (max |a_ij| h = {scale:e})"
+            )));
+        }
         let mut m = DMatrix::zeros(n + 2, n + 2);
         m.view_mut((0, 0), (n, n)).copy_from(&(&self.a * step_s));
         m.view_mut((0, n), (n, 1)).copy_from(&(&self.b * step_s));
         m[(n, n + 1)] = step_s;
         let e = m.exp();
-        Discretized {
+        if e.iter().any(|v| !v.is_finite()) {
+            return Err(ModelError::Invalid(format!(
+                "the transition matrix over {step_s} s overflows"
+            )));
+        }
+        Ok(Discretized {
             step_s,
             ad: e.view((0, 0), (n, n)).into_owned(),
             bd: e.view((0, n), (n, 1)).column(0).into_owned(),
             bd_slope: e.view((0, n + 1), (n, 1)).column(0).into_owned(),
-        }
+        })
     }
 }
 
@@ -214,7 +228,7 @@ pub struct DiscretizationCache {
 impl DiscretizationCache {
     const CAPACITY: usize = 8;
 
-    pub fn get(&mut self, system: &StateSpace, step_s: f64) -> &Discretized {
+    pub fn get(&mut self, system: &StateSpace, step_s: f64) -> Result<&Discretized, ModelError> {
         if let Some(i) = self
             .entries
             .iter()
@@ -223,12 +237,13 @@ impl DiscretizationCache {
             // Move to the front: the most recent step size is found first.
             self.entries[..=i].rotate_right(1);
         } else {
+            let d = system.discretize(step_s)?;
             if self.entries.len() == Self::CAPACITY {
                 self.entries.pop();
             }
-            self.entries.insert(0, system.discretize(step_s));
+            self.entries.insert(0, d);
         }
-        &self.entries[0]
+        Ok(&self.entries[0])
     }
 
     pub fn clear(&mut self) {
@@ -264,7 +279,7 @@ mod tests {
     fn first_order_lag_discretises_exactly() {
         // G = 2 / (s + 3): step response 2/3 (1 - e^{-3t}).
         let g = TransferFunction::new("G", &[2.0], &[3.0, 1.0]).unwrap();
-        let d = g.to_state_space().discretize(0.1);
+        let d = g.to_state_space().discretize(0.1).unwrap();
         let ss = g.to_state_space();
         let mut x = DVector::zeros(1);
         for _ in 0..10 {
@@ -281,7 +296,7 @@ mod tests {
         let g = TransferFunction::new("G", &[1.0], &[0.0, 1.0])
             .unwrap()
             .to_state_space();
-        let d = g.discretize(0.5);
+        let d = g.discretize(0.5).unwrap();
         let x = d.bd[0] * 2.0 + d.bd_slope[0] * 3.0;
         assert!((x - (2.0 * 0.5 + 1.5 * 0.25)).abs() < 1e-14, "{x}");
     }
@@ -311,10 +326,11 @@ mod tests {
         let mut cache = DiscretizationCache::default();
         for k in 0..20 {
             let h = 0.01 * (k % 10 + 1) as f64;
-            assert_eq!(cache.get(&g, h).step_s, h);
+            assert_eq!(cache.get(&g, h).unwrap().step_s, h);
         }
         assert!(cache.entries.len() <= DiscretizationCache::CAPACITY);
-        let first = cache.get(&g, 0.1).ad.clone();
-        assert_eq!(first, g.discretize(0.1).ad);
+        let first = cache.get(&g, 0.1).unwrap().ad.clone();
+        assert!(cache.get(&g, 1e300).is_err() && g.discretize(f64::INFINITY).is_err());
+        assert_eq!(first, g.discretize(0.1).unwrap().ad);
     }
 }

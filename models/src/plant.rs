@@ -82,8 +82,27 @@ impl IdentifiedPlant {
     /// Advances by `step_s` seconds with the coil current moving linearly
     /// from `coil_current_a` at the rate `current_rate_a_per_s` (first-order
     /// hold), exactly.
+    /// A step that cannot be taken (see [`Self::try_step_ramp`]) leaves the
+    /// state NaN, so that the failure shows in every output.
     pub fn step_ramp(&mut self, coil_current_a: f64, current_rate_a_per_s: f64, step_s: f64) {
-        let d = self.cache.get(&self.system, step_s);
+        if self
+            .try_step_ramp(coil_current_a, current_rate_a_per_s, step_s)
+            .is_err()
+        {
+            self.state.fill(f64::NAN);
+        }
+    }
+
+    /// As [`Self::step_ramp`], but says why a step cannot be taken (a step so
+    /// long that the transition matrix is not representable) and then leaves
+    /// the state as it was.
+    pub fn try_step_ramp(
+        &mut self,
+        coil_current_a: f64,
+        current_rate_a_per_s: f64,
+        step_s: f64,
+    ) -> Result<(), ModelError> {
+        let d = self.cache.get(&self.system, step_s)?;
         // x' = Ad x + Bd u over the column-major storage: a few dozen
         // multiply-adds, faster by hand than a general matrix-vector product.
         let n = self.state.len();
@@ -97,6 +116,7 @@ impl IdentifiedPlant {
             }
         }
         std::mem::swap(&mut self.state, &mut self.scratch);
+        Ok(())
     }
 
     fn output(&self, row: usize) -> f64 {

@@ -1,7 +1,11 @@
 //! The raw FMI 2.0 C API of a bundled FMU, for tests that call it directly
 //! with bad arguments.
 
-#![allow(clippy::missing_safety_doc, clippy::type_complexity, clippy::not_unsafe_ptr_arg_deref)]
+#![allow(
+    clippy::missing_safety_doc,
+    clippy::type_complexity,
+    clippy::not_unsafe_ptr_arg_deref
+)]
 
 use mrf_tools::importer::{CallbackFunctions, Fmu, LogSink};
 use std::ffi::{c_char, c_int, c_uint, c_void, CString};

@@ -334,3 +334,15 @@ fn debug_logging_follows_categories() {
         (api.free)(c);
     }
 }
+
+/// Found by the fuzzer: a huge communication step used to hang in the matrix
+/// exponential; it is now refused with a reason.
+#[test]
+fn absurdly_long_step_is_refused_not_hung() {
+    let api = Api::load(plant_fmu());
+    let c = api.initialized();
+    unsafe {
+        api.assert_refused((api.do_step)(c, 0.0, 1e300, 1), "too long for this system");
+        (api.free)(c);
+    }
+}

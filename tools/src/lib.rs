@@ -3,6 +3,7 @@
 
 pub mod bench;
 pub mod bundle;
+pub mod fuzz;
 pub mod importer;
 pub mod master;
 pub mod plot;

@@ -87,6 +87,16 @@ enum Command {
         #[arg(long, num_args = 3, default_values_t = [17, 11, 41])]
         grid: Vec<usize>,
     },
+    /// Fuzz the C API of both FMUs with random call sequences; exits non-zero
+    /// on any caught panic or refusal without a log message (a crash ends the process).
+    Fuzz {
+        #[command(flatten)]
+        fmus: FmuArgs,
+        #[arg(long, default_value_t = 100_000)]
+        sequences: usize,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+    },
     /// Time fmi2DoStep of each FMU and the 5 s closed loop through the C API.
     Bench {
         #[command(flatten)]
@@ -153,7 +163,10 @@ impl ObjectiveArgs {
             }
         }
         if !(self.setpoint.is_finite() && self.setpoint != 0.0) {
-            bail!("--setpoint {}: must be a non-zero number of um", self.setpoint);
+            bail!(
+                "--setpoint {}: must be a non-zero number of um",
+                self.setpoint
+            );
         }
         Ok(Scenario {
             experiment: StepExperiment {
@@ -560,6 +573,27 @@ fn main() -> Result<()> {
             }
         }
         Command::Tune(args) => tune(args)?,
+        Command::Fuzz {
+            fmus,
+            sequences,
+            seed,
+        } => {
+            let (plant, controller) = fmus.load()?;
+            let start = std::time::Instant::now();
+            let r = mrf_tools::fuzz::run(&[&plant, &controller], sequences, seed)?;
+            println!(
+                "{} sequences, {} calls, {} refused, {} refusals without a message, {} panics caught, 0 crashes ({:.1} s)",
+                r.sequences,
+                r.calls,
+                r.refused,
+                r.unexplained_refusals,
+                r.panics_caught,
+                start.elapsed().as_secs_f64()
+            );
+            if let Some(p) = &r.first_problem {
+                bail!("first problem: {p}");
+            }
+        }
         Command::TuneStudy {
             objective,
             seeds,

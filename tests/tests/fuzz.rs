@@ -1,0 +1,19 @@
+//! A short seeded fuzzing campaign of both FMUs' C API (issue 5); the long
+//! one is `mrf-tools fuzz --sequences 100000`.
+
+use integration_tests::{controller_fmu, plant_fmu};
+use mrf_tools::importer::Fmu;
+
+#[test]
+fn random_call_sequences_never_crash_and_always_explain() {
+    let (plant, controller) = (
+        Fmu::load(&plant_fmu()).unwrap(),
+        Fmu::load(&controller_fmu()).unwrap(),
+    );
+    let report = mrf_tools::fuzz::run(&[&plant, &controller], 3000, 20261213).unwrap();
+    assert_eq!(report.panics_caught, 0, "{:?}", report.first_problem);
+    assert_eq!(report.unexplained_refusals, 0, "{:?}", report.first_problem);
+    // The campaign exercised the refusals it is meant to.
+    assert!(report.calls > 30_000, "{report:?}");
+    assert!(report.refused > report.calls / 10, "{report:?}");
+}

@@ -1,0 +1,493 @@
+//! A fuzzer of the FMUs' C API: random call sequences with random
+//! arguments (NULL pointers, NULL with non-zero lengths, NaN and infinities,
+//! unknown value references, wrong types, bad steps, calls in the wrong
+//! state, corrupt FMU states). It checks that nothing crashes (a crash ends
+//! the process), that no panic had to be caught, and that every refused call
+//! on an instance told the logger why.
+//!
+//! The caller's side of the contract is kept: buffers are as long as the
+//! lengths passed with them (or NULL), and freed instances or states are
+//! never used again, since no C function can detect those.
+
+use crate::importer::{CallbackFunctions, Fmu, LogSink};
+use anyhow::Result;
+use rand::Rng as _;
+use rand::SeedableRng;
+use std::ffi::{c_char, c_int, c_uint, c_void, CString};
+use std::ptr::{null, null_mut};
+
+type Component = *mut c_void;
+type Status = c_int;
+
+/// What a campaign found.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct FuzzReport {
+    pub sequences: usize,
+    pub calls: usize,
+    pub refused: usize,
+    /// Calls that returned fmi2Error or fmi2Discard without a log message.
+    pub unexplained_refusals: usize,
+    /// Log messages reporting a caught panic (a bug even though caught).
+    pub panics_caught: usize,
+    pub first_problem: Option<String>,
+}
+
+struct Target<'a> {
+    fmu: &'a Fmu,
+    f: Functions,
+    real_vrs: Vec<u32>,
+    boolean_vrs: Vec<u32>,
+}
+
+macro_rules! functions {
+    ($($field:ident : $symbol:literal => fn($($arg:ty),*) $(-> $ret:ty)?;)*) => {
+        struct Functions { $($field: unsafe extern "C" fn($($arg),*) $(-> $ret)?,)* }
+        impl Functions {
+            fn load(fmu: &Fmu) -> Result<Self> {
+                Ok(Self { $($field: unsafe { fmu.raw_symbol($symbol)? },)* })
+            }
+        }
+    };
+}
+
+functions! {
+    instantiate: "fmi2Instantiate" => fn(*const c_char, c_int, *const c_char, *const c_char, *const CallbackFunctions, c_int, c_int) -> Component;
+    free_instance: "fmi2FreeInstance" => fn(Component);
+    set_debug_logging: "fmi2SetDebugLogging" => fn(Component, c_int, usize, *const *const c_char) -> Status;
+    setup: "fmi2SetupExperiment" => fn(Component, c_int, f64, f64, c_int, f64) -> Status;
+    enter: "fmi2EnterInitializationMode" => fn(Component) -> Status;
+    exit: "fmi2ExitInitializationMode" => fn(Component) -> Status;
+    terminate: "fmi2Terminate" => fn(Component) -> Status;
+    reset: "fmi2Reset" => fn(Component) -> Status;
+    get_real: "fmi2GetReal" => fn(Component, *const c_uint, usize, *mut f64) -> Status;
+    set_real: "fmi2SetReal" => fn(Component, *const c_uint, usize, *const f64) -> Status;
+    get_integer: "fmi2GetInteger" => fn(Component, *const c_uint, usize, *mut c_int) -> Status;
+    set_integer: "fmi2SetInteger" => fn(Component, *const c_uint, usize, *const c_int) -> Status;
+    get_boolean: "fmi2GetBoolean" => fn(Component, *const c_uint, usize, *mut c_int) -> Status;
+    set_boolean: "fmi2SetBoolean" => fn(Component, *const c_uint, usize, *const c_int) -> Status;
+    get_string: "fmi2GetString" => fn(Component, *const c_uint, usize, *mut *const c_char) -> Status;
+    set_string: "fmi2SetString" => fn(Component, *const c_uint, usize, *const *const c_char) -> Status;
+    do_step: "fmi2DoStep" => fn(Component, f64, f64, c_int) -> Status;
+    cancel_step: "fmi2CancelStep" => fn(Component) -> Status;
+    get_status: "fmi2GetStatus" => fn(Component, c_int, *mut c_int) -> Status;
+    get_real_status: "fmi2GetRealStatus" => fn(Component, c_int, *mut f64) -> Status;
+    get_boolean_status: "fmi2GetBooleanStatus" => fn(Component, c_int, *mut c_int) -> Status;
+    get_fmu_state: "fmi2GetFMUstate" => fn(Component, *mut *mut c_void) -> Status;
+    set_fmu_state: "fmi2SetFMUstate" => fn(Component, *mut c_void) -> Status;
+    free_fmu_state: "fmi2FreeFMUstate" => fn(Component, *mut *mut c_void) -> Status;
+    state_size: "fmi2SerializedFMUstateSize" => fn(Component, *mut c_void, *mut usize) -> Status;
+    serialize: "fmi2SerializeFMUstate" => fn(Component, *mut c_void, *mut c_char, usize) -> Status;
+    deserialize: "fmi2DeSerializeFMUstate" => fn(Component, *const c_char, usize, *mut *mut c_void) -> Status;
+    directional: "fmi2GetDirectionalDerivative" => fn(Component, *const c_uint, usize, *const c_uint, usize, *const f64, *mut f64) -> Status;
+    output_derivatives: "fmi2GetRealOutputDerivatives" => fn(Component, *const c_uint, usize, *const c_int, *mut f64) -> Status;
+    input_derivatives: "fmi2SetRealInputDerivatives" => fn(Component, *const c_uint, usize, *const c_int, *const f64) -> Status;
+}
+
+type Rng = rand_chacha::ChaCha8Rng;
+
+fn real(rng: &mut Rng) -> f64 {
+    match rng.random_range(0..10) {
+        0 => f64::NAN,
+        1 => f64::INFINITY,
+        2 => f64::NEG_INFINITY,
+        3 => 0.0,
+        4 => -rng.random::<f64>() * 1e3,
+        5 => rng.random::<f64>() * 1e-6,
+        6 => 1e300,
+        _ => rng.random::<f64>() * 20.0 - 5.0,
+    }
+}
+
+impl Target<'_> {
+    fn vr(&self, rng: &mut Rng) -> u32 {
+        match rng.random_range(0..8) {
+            0 => rng.random(),
+            1 => rng.random_range(0..64),
+            2 | 3 if !self.boolean_vrs.is_empty() => {
+                self.boolean_vrs[rng.random_range(0..self.boolean_vrs.len())]
+            }
+            _ => self.real_vrs[rng.random_range(0..self.real_vrs.len())],
+        }
+    }
+
+    fn vrs(&self, rng: &mut Rng) -> Vec<u32> {
+        let n = rng.random_range(0..4);
+        (0..n).map(|_| self.vr(rng)).collect()
+    }
+}
+
+/// A pointer to `v`'s data, or NULL (then the callee must refuse a non-zero length).
+fn ptr_or_null<T>(v: &[T], rng: &mut Rng) -> *const T {
+    if !v.is_empty() && rng.random_range(0..10) == 0 {
+        null()
+    } else {
+        v.as_ptr()
+    }
+}
+
+fn mut_or_null<T>(v: &mut [T], rng: &mut Rng) -> *mut T {
+    if !v.is_empty() && rng.random_range(0..10) == 0 {
+        null_mut()
+    } else {
+        v.as_mut_ptr()
+    }
+}
+
+/// Runs `sequences` random call sequences against both FMUs.
+pub fn run(fmus: &[&Fmu], sequences: usize, seed: u64) -> Result<FuzzReport> {
+    let mut rng = Rng::seed_from_u64(seed);
+    let targets: Vec<Target<'_>> = fmus
+        .iter()
+        .map(|fmu| {
+            let pick = |t: &str| {
+                fmu.description
+                    .variables
+                    .iter()
+                    .filter(|v| v.type_name == t)
+                    .map(|v| v.value_reference)
+                    .collect()
+            };
+            Ok(Target {
+                fmu,
+                f: Functions::load(fmu)?,
+                real_vrs: pick("Real"),
+                boolean_vrs: pick("Boolean"),
+            })
+        })
+        .collect::<Result<_>>()?;
+    let sink = LogSink::new(false);
+    let callbacks = CallbackFunctions::new(&sink);
+    let categories: Vec<CString> = ["logEvents", "logAll", "logStatusError", "logNothing"]
+        .iter()
+        .map(|s| CString::new(*s).unwrap())
+        .collect();
+    let mut report = FuzzReport {
+        sequences,
+        ..Default::default()
+    };
+    for _ in 0..sequences {
+        let t = &targets[rng.random_range(0..targets.len())];
+        let guid = CString::new(t.fmu.description.guid.clone())?;
+        let f = &t.f;
+        // Mostly a valid instance; sometimes a refused instantiation.
+        let c = unsafe {
+            match rng.random_range(0..20) {
+                0 => (f.instantiate)(null(), 1, guid.as_ptr(), null(), &callbacks, 0, 0),
+                1 => (f.instantiate)(c"x".as_ptr(), 0, guid.as_ptr(), null(), &callbacks, 0, 0),
+                2 => (f.instantiate)(
+                    c"x".as_ptr(),
+                    1,
+                    c"{bad}".as_ptr(),
+                    null(),
+                    &callbacks,
+                    0,
+                    0,
+                ),
+                3 => (f.instantiate)(c"x".as_ptr(), 1, guid.as_ptr(), null(), null(), 0, 0),
+                4 => (f.instantiate)(
+                    c"x".as_ptr(),
+                    rng.random(),
+                    guid.as_ptr(),
+                    null(),
+                    &callbacks,
+                    1,
+                    1,
+                ),
+                _ => (f.instantiate)(
+                    c"fuzz".as_ptr(),
+                    1,
+                    guid.as_ptr(),
+                    null(),
+                    &callbacks,
+                    0,
+                    c_int::from(rng.random_bool(0.3)),
+                ),
+            }
+        };
+        report.calls += 1;
+        sink.take();
+        if c.is_null() {
+            continue;
+        }
+        let mut states: Vec<*mut c_void> = Vec::new();
+        let mut time = 0.0;
+        for _ in 0..rng.random_range(1..40) {
+            let vrs = t.vrs(&mut rng);
+            let n = vrs.len();
+            let status = unsafe {
+                match rng.random_range(0..24) {
+                    0 => (f.setup)(
+                        c,
+                        rng.random_range(0..2),
+                        real(&mut rng),
+                        if rng.random_bool(0.7) {
+                            0.0
+                        } else {
+                            real(&mut rng)
+                        },
+                        rng.random_range(0..2),
+                        real(&mut rng).abs(),
+                    ),
+                    1 | 2 => (f.enter)(c),
+                    3 | 4 => (f.exit)(c),
+                    5 => (f.terminate)(c),
+                    6 => {
+                        time = 0.0;
+                        (f.reset)(c)
+                    }
+                    7 => {
+                        let mut out = vec![0.0; n];
+                        (f.get_real)(
+                            c,
+                            ptr_or_null(&vrs, &mut rng),
+                            n,
+                            mut_or_null(&mut out, &mut rng),
+                        )
+                    }
+                    8 | 9 => {
+                        let vals: Vec<f64> = (0..n).map(|_| real(&mut rng)).collect();
+                        (f.set_real)(
+                            c,
+                            ptr_or_null(&vrs, &mut rng),
+                            n,
+                            ptr_or_null(&vals, &mut rng),
+                        )
+                    }
+                    10 => {
+                        let mut out = vec![0; n];
+                        if rng.random_bool(0.5) {
+                            (f.get_integer)(
+                                c,
+                                ptr_or_null(&vrs, &mut rng),
+                                n,
+                                mut_or_null(&mut out, &mut rng),
+                            )
+                        } else {
+                            (f.get_boolean)(
+                                c,
+                                ptr_or_null(&vrs, &mut rng),
+                                n,
+                                mut_or_null(&mut out, &mut rng),
+                            )
+                        }
+                    }
+                    11 => {
+                        let vals: Vec<c_int> = (0..n).map(|_| rng.random_range(-1..3)).collect();
+                        if rng.random_bool(0.5) {
+                            (f.set_integer)(
+                                c,
+                                ptr_or_null(&vrs, &mut rng),
+                                n,
+                                ptr_or_null(&vals, &mut rng),
+                            )
+                        } else {
+                            (f.set_boolean)(
+                                c,
+                                ptr_or_null(&vrs, &mut rng),
+                                n,
+                                ptr_or_null(&vals, &mut rng),
+                            )
+                        }
+                    }
+                    12 => {
+                        if rng.random_bool(0.5) {
+                            let mut out = vec![null(); n];
+                            (f.get_string)(
+                                c,
+                                ptr_or_null(&vrs, &mut rng),
+                                n,
+                                mut_or_null(&mut out, &mut rng),
+                            )
+                        } else {
+                            let vals = vec![c"s".as_ptr(); n];
+                            (f.set_string)(
+                                c,
+                                ptr_or_null(&vrs, &mut rng),
+                                n,
+                                ptr_or_null(&vals, &mut rng),
+                            )
+                        }
+                    }
+                    13..=16 => {
+                        let h = if rng.random_bool(0.7) {
+                            1e-3 * rng.random::<f64>() + 1e-6
+                        } else {
+                            real(&mut rng)
+                        };
+                        let at = if rng.random_bool(0.8) {
+                            time
+                        } else {
+                            real(&mut rng)
+                        };
+                        let s = (f.do_step)(c, at, h, 1);
+                        if s == 0 {
+                            time = at + h;
+                        }
+                        s
+                    }
+                    17 => match rng.random_range(0..4) {
+                        0 => (f.cancel_step)(c),
+                        1 => {
+                            let mut v = 0;
+                            (f.get_status)(
+                                c,
+                                rng.random_range(-1..5),
+                                if rng.random_bool(0.9) {
+                                    &mut v
+                                } else {
+                                    null_mut()
+                                },
+                            )
+                        }
+                        2 => {
+                            let mut v = 0.0;
+                            (f.get_real_status)(c, rng.random_range(-1..5), &mut v)
+                        }
+                        _ => {
+                            let mut v = 0;
+                            (f.get_boolean_status)(c, rng.random_range(-1..5), &mut v)
+                        }
+                    },
+                    18 => {
+                        let mut s = null_mut();
+                        let st = (f.get_fmu_state)(c, &mut s);
+                        if !s.is_null() {
+                            states.push(s);
+                        }
+                        st
+                    }
+                    19 => match states.last() {
+                        Some(&s) if rng.random_bool(0.9) => (f.set_fmu_state)(c, s),
+                        _ => (f.set_fmu_state)(c, null_mut()),
+                    },
+                    20 => match states.last().copied() {
+                        Some(s) => {
+                            let mut size = 0;
+                            let st = (f.state_size)(c, s, &mut size);
+                            if st != 0 {
+                                st
+                            } else {
+                                let mut buf = vec![0u8; size];
+                                let st = (f.serialize)(c, s, buf.as_mut_ptr() as *mut c_char, size);
+                                if st == 0 && !buf.is_empty() {
+                                    // Corrupt, truncate or keep, then read back.
+                                    match rng.random_range(0..4) {
+                                        0 => {
+                                            let i = rng.random_range(0..buf.len());
+                                            buf[i] ^= 1 << rng.random_range(0..8);
+                                        }
+                                        1 => buf.truncate(rng.random_range(0..buf.len())),
+                                        _ => {}
+                                    }
+                                    let mut restored = null_mut();
+                                    let st = (f.deserialize)(
+                                        c,
+                                        buf.as_ptr() as *const c_char,
+                                        buf.len(),
+                                        &mut restored,
+                                    );
+                                    if !restored.is_null() {
+                                        states.push(restored);
+                                    }
+                                    st
+                                } else {
+                                    st
+                                }
+                            }
+                        }
+                        None => {
+                            let junk: Vec<u8> =
+                                (0..rng.random_range(0..64)).map(|_| rng.random()).collect();
+                            let mut restored = null_mut();
+                            let st = (f.deserialize)(
+                                c,
+                                ptr_or_null(&junk, &mut rng) as *const c_char,
+                                junk.len(),
+                                &mut restored,
+                            );
+                            if !restored.is_null() {
+                                states.push(restored);
+                            }
+                            st
+                        }
+                    },
+                    21 => {
+                        let known = t.vrs(&mut rng);
+                        let seeds: Vec<f64> = known.iter().map(|_| real(&mut rng)).collect();
+                        let mut out = vec![0.0; n];
+                        (f.directional)(
+                            c,
+                            ptr_or_null(&vrs, &mut rng),
+                            n,
+                            ptr_or_null(&known, &mut rng),
+                            known.len(),
+                            ptr_or_null(&seeds, &mut rng),
+                            mut_or_null(&mut out, &mut rng),
+                        )
+                    }
+                    22 => {
+                        let orders: Vec<c_int> = (0..n).map(|_| rng.random_range(-1..4)).collect();
+                        if rng.random_bool(0.5) {
+                            let mut out = vec![0.0; n];
+                            (f.output_derivatives)(
+                                c,
+                                ptr_or_null(&vrs, &mut rng),
+                                n,
+                                ptr_or_null(&orders, &mut rng),
+                                mut_or_null(&mut out, &mut rng),
+                            )
+                        } else {
+                            let vals: Vec<f64> = (0..n).map(|_| real(&mut rng)).collect();
+                            (f.input_derivatives)(
+                                c,
+                                ptr_or_null(&vrs, &mut rng),
+                                n,
+                                ptr_or_null(&orders, &mut rng),
+                                ptr_or_null(&vals, &mut rng),
+                            )
+                        }
+                    }
+                    _ => {
+                        let k = rng.random_range(0..3);
+                        let chosen: Vec<*const c_char> = (0..k)
+                            .map(|_| categories[rng.random_range(0..categories.len())].as_ptr())
+                            .collect();
+                        (f.set_debug_logging)(
+                            c,
+                            rng.random_range(0..2),
+                            k,
+                            ptr_or_null(&chosen, &mut rng),
+                        )
+                    }
+                }
+            };
+            report.calls += 1;
+            let log = sink.take();
+            if log.iter().any(|m| m.contains("internal error")) {
+                report.panics_caught += 1;
+                report.first_problem.get_or_insert_with(|| log.join(" | "));
+            }
+            if status == 2 || status == 3 {
+                report.refused += 1;
+                if log.is_empty() {
+                    report.unexplained_refusals += 1;
+                    report.first_problem.get_or_insert_with(|| {
+                        format!(
+                            "{} returned {status} without a log message",
+                            t.fmu.description.model_identifier
+                        )
+                    });
+                }
+            }
+        }
+        unsafe {
+            for mut s in states {
+                (f.free_fmu_state)(c, &mut s);
+            }
+            (f.free_instance)(c);
+        }
+        report.calls += 1;
+        sink.take();
+    }
+    Ok(report)
+}
