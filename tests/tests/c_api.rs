@@ -289,7 +289,7 @@ fn a_failing_step_enters_the_error_state_and_reset_recovers() {
         assert_eq!((api.exit)(c), OK, "unstable plants are accepted");
         let u = api.vr("coil_current");
         assert_eq!((api.set_real)(c, &u, 1, &1.0), OK);
-        api.assert_refused((api.do_step)(c, 0.0, 10.0, 1), "overflowed");
+        api.assert_refused((api.do_step)(c, 0.0, 10.0, 1), "overflows");
         api.assert_refused((api.do_step)(c, 10.0, 1.0, 1), "not allowed in state Error");
         // Values can still be read for diagnosis, and reset brings the instance back.
         let _ = api.get1(c, api.vr("rotor_y"));
