@@ -26,6 +26,13 @@ if ! have_libclang; then
     echo "installing libclang-dev (for the fmi crate's bindgen)"
     apt_install libclang-dev
 fi
+missing=()
+command -v valgrind >/dev/null || missing+=(valgrind)   # the memcheck test
+command -v objdump >/dev/null || missing+=(binutils)    # the glibc-version test
+if [ ${#missing[@]} -gt 0 ]; then
+    echo "installing ${missing[*]}"
+    apt_install "${missing[@]}"
+fi
 
 if [ ! -x .venv/bin/python ]; then
     if ! python3 -m venv .venv 2>/dev/null; then

@@ -1,5 +1,7 @@
 """The bundled FMUs as fmpy, an importer we did not write, sees them."""
 
+import pathlib
+
 import numpy as np
 import pytest
 import scipy.signal as sig
@@ -112,3 +114,22 @@ def test_state_serialized_in_one_process_continues_in_another(plant_fmu, control
     fresh.restore([p_file.read_bytes(), c_file.read_bytes()])
     assert fresh.run(3000, 6000) == expected
     fresh.free()
+
+
+@pytest.mark.parametrize("which", ["plant_fmu", "controller_fmu"])
+def test_binary_loads_on_glibc_2_17(which, request, tmp_path):
+    """The shared library needs no GLIBC symbol version above 2.17 (built by
+    cargo-zigbuild; `mrf-tools bundle --native` would need this machine's)."""
+    import re
+    import subprocess
+    import zipfile
+
+    path = request.getfixturevalue(which)
+    with zipfile.ZipFile(path) as z:
+        (name,) = [n for n in z.namelist() if n.startswith("binaries/linux64/") and n.endswith(".so")]
+        so = tmp_path / pathlib.Path(name).name
+        so.write_bytes(z.read(name))
+    symbols = subprocess.run(["objdump", "-T", str(so)], capture_output=True, text=True, check=True).stdout
+    versions = {tuple(map(int, v)) for v in re.findall(r"GLIBC_(\d+)\.(\d+)", symbols)}
+    assert versions, "the library links against glibc"
+    assert max(versions) <= (2, 17), f"needs GLIBC_{max(versions)}"

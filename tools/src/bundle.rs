@@ -37,20 +37,64 @@ pub fn default_fmu_dir() -> PathBuf {
     target_dir(&workspace_root()).join("fmu")
 }
 
-/// `cargo build --release` of the FMU crates.
-pub fn build_release(workspace: &Path) -> Result<()> {
+/// The target that links against glibc 2.17, so the FMUs load on Linux
+/// systems from 2014 on (cargo-zigbuild's target syntax).
+pub const PORTABLE_TARGET: &str = "x86_64-unknown-linux-gnu.2.17";
+
+/// How the shared libraries were built.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BuildKind {
+    /// `cargo zigbuild` for glibc 2.17.
+    Portable,
+    /// `cargo build` for this machine's glibc.
+    Native,
+}
+
+fn cargo_command(workspace: &Path, subcommand: &str) -> Command {
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let mut cmd = Command::new(cargo);
     cmd.current_dir(workspace)
-        .args(["build", "--release", "--quiet"]);
+        .args([subcommand, "--release", "--quiet"]);
     for (package, _) in FMU_CRATES {
         cmd.args(["-p", package]);
     }
-    let status = cmd.status().context("cannot run cargo")?;
+    cmd
+}
+
+fn zigbuild_available() -> bool {
+    Command::new("cargo-zigbuild")
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success())
+}
+
+/// Builds the FMU crates in release; returns where the libraries are.
+/// `portable`: with cargo-zigbuild for glibc 2.17 when it is installed,
+/// else (or when that fails) natively, saying so.
+pub fn build_release(workspace: &Path, portable: bool) -> Result<(PathBuf, BuildKind)> {
+    let target = target_dir(workspace);
+    if portable {
+        if zigbuild_available() {
+            let mut cmd = cargo_command(workspace, "zigbuild");
+            cmd.args(["--target", PORTABLE_TARGET]);
+            match cmd.status() {
+                Ok(s) if s.success() => return Ok((target.join("x86_64-unknown-linux-gnu/release"), BuildKind::Portable)),
+                other => eprintln!("note: cargo zigbuild failed ({other:?}); building for this machine's glibc instead"),
+            }
+        } else {
+            eprintln!(
+                "note: cargo-zigbuild is not installed, so the FMUs need this machine's glibc or newer \
+                 (`pip install cargo-zigbuild ziglang` builds them for glibc 2.17)"
+            );
+        }
+    }
+    let status = cargo_command(workspace, "build")
+        .status()
+        .context("cannot run cargo")?;
     if !status.success() {
         bail!("cargo build of the FMU crates failed ({status})");
     }
-    Ok(())
+    Ok((target.join("release"), BuildKind::Native))
 }
 
 unsafe fn read_text(lib: &libloading::Library, symbol: &[u8]) -> Result<String> {
@@ -94,15 +138,15 @@ pub fn bundle_library(library: &Path, out_dir: &Path) -> Result<PathBuf> {
     Ok(path)
 }
 
-/// Builds both FMU crates in release and bundles them into `out_dir`.
-pub fn build_and_bundle(out_dir: &Path) -> Result<Vec<PathBuf>> {
-    let workspace = workspace_root();
-    build_release(&workspace)?;
-    let release = target_dir(&workspace).join("release");
-    FMU_CRATES
+/// Builds both FMU crates in release (portable unless `native`) and bundles
+/// them into `out_dir`.
+pub fn build_and_bundle(out_dir: &Path, native: bool) -> Result<(Vec<PathBuf>, BuildKind)> {
+    let (dir, kind) = build_release(&workspace_root(), !native)?;
+    let fmus = FMU_CRATES
         .iter()
-        .map(|(_, lib)| bundle_library(&release.join(format!("lib{lib}.so")), out_dir))
-        .collect()
+        .map(|(_, lib)| bundle_library(&dir.join(format!("lib{lib}.so")), out_dir))
+        .collect::<Result<Vec<_>>>()?;
+    Ok((fmus, kind))
 }
 
 /// Paths of the two bundled FMUs in `dir`.

@@ -263,6 +263,12 @@ fmi_functions! {
     set_real: b"fmi2SetReal" => fn(Component, *const ValueRef, usize, *const f64) -> Status;
     set_boolean: b"fmi2SetBoolean" => fn(Component, *const ValueRef, usize, *const c_int) -> Status;
     do_step: b"fmi2DoStep" => fn(Component, f64, f64, c_int) -> Status;
+    get_fmu_state: b"fmi2GetFMUstate" => fn(Component, *mut *mut c_void) -> Status;
+    set_fmu_state: b"fmi2SetFMUstate" => fn(Component, *mut c_void) -> Status;
+    free_fmu_state: b"fmi2FreeFMUstate" => fn(Component, *mut *mut c_void) -> Status;
+    state_size: b"fmi2SerializedFMUstateSize" => fn(Component, *mut c_void, *mut usize) -> Status;
+    serialize: b"fmi2SerializeFMUstate" => fn(Component, *mut c_void, *mut c_char, usize) -> Status;
+    deserialize: b"fmi2DeSerializeFMUstate" => fn(Component, *const c_char, usize, *mut *mut c_void) -> Status;
 }
 
 /// An FMU unpacked and its binary loaded.
@@ -494,6 +500,51 @@ impl Slave<'_> {
             }
             other => bail!("{name}: setting a {other} is not supported by the tools"),
         }
+    }
+
+    /// The instance's FMU state, serialized (a checkpoint).
+    pub fn serialize_state(&mut self) -> Result<Vec<u8>> {
+        let f = &self.fmu.functions;
+        let mut state = std::ptr::null_mut();
+        self.check("fmi2GetFMUstate", unsafe {
+            (f.get_fmu_state)(self.component, &mut state)
+        })?;
+        let mut size = 0;
+        let mut result = self.check("fmi2SerializedFMUstateSize", unsafe {
+            (f.state_size)(self.component, state, &mut size)
+        });
+        let mut bytes = vec![0u8; size];
+        if result.is_ok() {
+            result = self.check("fmi2SerializeFMUstate", unsafe {
+                (f.serialize)(
+                    self.component,
+                    state,
+                    bytes.as_mut_ptr() as *mut c_char,
+                    size,
+                )
+            });
+        }
+        unsafe { (f.free_fmu_state)(self.component, &mut state) };
+        result.map(|_| bytes)
+    }
+
+    /// Restores a checkpoint written by [`Self::serialize_state`], possibly by another process.
+    pub fn restore_serialized_state(&mut self, bytes: &[u8]) -> Result<()> {
+        let f = &self.fmu.functions;
+        let mut state = std::ptr::null_mut();
+        self.check("fmi2DeSerializeFMUstate", unsafe {
+            (f.deserialize)(
+                self.component,
+                bytes.as_ptr() as *const c_char,
+                bytes.len(),
+                &mut state,
+            )
+        })?;
+        let result = self.check("fmi2SetFMUstate", unsafe {
+            (f.set_fmu_state)(self.component, state)
+        });
+        unsafe { (f.free_fmu_state)(self.component, &mut state) };
+        result
     }
 
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<()> {

@@ -26,6 +26,9 @@ enum Command {
         /// Output folder [default: target/fmu]
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Build for this machine's glibc instead of glibc 2.17 (cargo-zigbuild)
+        #[arg(long)]
+        native: bool,
     },
     /// Co-simulate the closed loop of the two FMUs through their C API and
     /// print tr, Mp, ts and ITAE.
@@ -524,13 +527,21 @@ fn simulate(args: SimulateArgs) -> Result<()> {
     Ok(())
 }
 
+fn print_bundle((fmus, kind): (Vec<PathBuf>, bundle::BuildKind)) {
+    let built = match kind {
+        bundle::BuildKind::Portable => "for glibc 2.17 and newer",
+        bundle::BuildKind::Native => "for this machine's glibc",
+    };
+    for p in fmus {
+        println!("wrote {} ({built})", p.display());
+    }
+}
+
 fn main() -> Result<()> {
     match Cli::parse().command {
-        Command::Bundle { out } => {
+        Command::Bundle { out, native } => {
             let out = out.unwrap_or_else(bundle::default_fmu_dir);
-            for p in bundle::build_and_bundle(&out)? {
-                println!("wrote {}", p.display());
-            }
+            print_bundle(bundle::build_and_bundle(&out, native)?);
         }
         Command::Simulate(args) => simulate(args)?,
         Command::Reproduce {
@@ -541,9 +552,7 @@ fn main() -> Result<()> {
             function_seeds,
         } => {
             if !no_bundle {
-                for p in bundle::build_and_bundle(&fmus.dir())? {
-                    println!("wrote {}", p.display());
-                }
+                print_bundle(bundle::build_and_bundle(&fmus.dir(), false)?);
             }
             let (plant, controller) = fmus.load()?;
             let experiment = StepExperiment::default();
