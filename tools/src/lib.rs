@@ -8,5 +8,6 @@ pub mod importer;
 pub mod master;
 pub mod plot;
 pub mod reproduce;
+pub mod ssp;
 pub mod studies;
 pub mod tune;

@@ -90,6 +90,12 @@ enum Command {
         #[arg(long, num_args = 3, default_values_t = [17, 11, 41])]
         grid: Vec<usize>,
     },
+    /// Write an SSP package of the closed loop (SystemStructure.ssd and both
+    /// FMUs) for SSP importers such as libcosim.
+    Ssp {
+        #[command(flatten)]
+        fmus: FmuArgs,
+    },
     /// Fuzz the C API of both FMUs with random call sequences; exits non-zero
     /// on any caught panic or refusal without a log message (a crash ends the process).
     Fuzz {
@@ -463,6 +469,9 @@ struct SimulateArgs {
     /// Echo the FMUs' log messages to stderr
     #[arg(long)]
     log: bool,
+    /// gauss-seidel (no delay) or jacobi (outputs first, as libcosim)
+    #[arg(long, value_parser = ["gauss-seidel", "jacobi"], default_value = "gauss-seidel")]
+    coupling: String,
 }
 
 fn parse_assignment(s: &str) -> Result<(String, String), String> {
@@ -502,11 +511,11 @@ fn simulate(args: SimulateArgs) -> Result<()> {
         }
     }
     controller_params.extend(args.controller_params);
-    let rec = master::ClosedLoop::new(&plant, &controller, args.log)?.run(
-        &experiment,
-        &args.plant_params,
-        &controller_params,
-    )?;
+    let mut closed_loop = master::ClosedLoop::new(&plant, &controller, args.log)?;
+    if args.coupling == "jacobi" {
+        closed_loop.coupling = master::Coupling::Jacobi;
+    }
+    let rec = closed_loop.run(&experiment, &args.plant_params, &controller_params)?;
     rec.write_csv(&args.output)?;
     let y = rec.column("rotor_y").context("no rotor_y")?;
     let m = StepMetrics::from_response(
@@ -582,6 +591,11 @@ fn main() -> Result<()> {
             }
         }
         Command::Tune(args) => tune(args)?,
+        Command::Ssp { fmus } => {
+            let dir = fmus.dir();
+            let (archive, ssd) = mrf_tools::ssp::write(&dir, &dir)?;
+            println!("wrote {} and {}", archive.display(), ssd.display());
+        }
         Command::Fuzz {
             fmus,
             sequences,

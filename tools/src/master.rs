@@ -105,8 +105,24 @@ pub fn initialize(
     slave.exit_initialization_mode()
 }
 
+/// How outputs reach inputs at a communication point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Coupling {
+    /// The plant's output is passed to the controller, whose new current is
+    /// passed to the plant before either steps: the sampled loop without
+    /// delay (the default).
+    #[default]
+    GaussSeidel,
+    /// All outputs are read, then all inputs set, as libcosim's fixed-step
+    /// algorithm does: after the first point the plant gets the current held
+    /// over the previous step, one communication step late.
+    Jacobi,
+}
+
 /// Two instances coupled, reusable across runs through fmi2Reset.
 pub struct ClosedLoop<'a> {
+    /// The coupling scheme.
+    pub coupling: Coupling,
     plant: Slave<'a>,
     controller: Slave<'a>,
     wiring: Wiring,
@@ -133,6 +149,7 @@ impl<'a> ClosedLoop<'a> {
             }
         }
         Ok(Self {
+            coupling: Coupling::GaussSeidel,
             plant: plant.instantiate("plant", echo_log)?,
             controller: controller.instantiate("controller", echo_log)?,
             wiring,
@@ -167,13 +184,19 @@ impl<'a> ClosedLoop<'a> {
         let mut controller_out = vec![0.0; w.controller_outputs.len()];
         for k in 0..=n {
             let t = experiment.time_at(k);
-            let y = self.plant.get_real1(w.plant_output)?;
-            self.controller.set_real(
-                &[w.setpoint, w.measurement],
-                &[experiment.setpoint_at(t), y],
-            )?;
-            let u = self.controller.get_real1(w.controller_output)?;
-            self.plant.set_real(&[w.plant_input], &[u])?;
+            if self.coupling == Coupling::Jacobi && k > 0 {
+                // Every output read before any input is set: the current
+                // read is the one held over the last step.
+                let y = self.plant.get_real1(w.plant_output)?;
+                let u = self.controller.get_real1(w.controller_output)?;
+                self.controller.set_real(&[w.setpoint, w.measurement], &[experiment.setpoint_at(t), y])?;
+                self.plant.set_real(&[w.plant_input], &[u])?;
+            } else {
+                let y = self.plant.get_real1(w.plant_output)?;
+                self.controller.set_real(&[w.setpoint, w.measurement], &[experiment.setpoint_at(t), y])?;
+                let u = self.controller.get_real1(w.controller_output)?;
+                self.plant.set_real(&[w.plant_input], &[u])?;
+            }
             self.plant.get_real(&w.plant_outputs, &mut plant_out)?;
             self.controller
                 .get_real(&w.controller_outputs, &mut controller_out)?;
