@@ -167,6 +167,28 @@ fn check_settable<M: Model>(inst: &Instance<M>, v: &Variable) -> Result<(), Call
     )))
 }
 
+/// "name = value, ..." for a call trace.
+fn named_values<M: Model, T: std::fmt::Display>(
+    inst: &Instance<M>,
+    vrs: &[Fmi2ValueReference],
+    values: &[T],
+) -> String {
+    vrs.iter()
+        .zip(values)
+        .map(|(&r, v)| {
+            let name = inst
+                .statics
+                .index_of_vr
+                .get(r as usize)
+                .copied()
+                .flatten()
+                .map_or("?", |i| inst.description().variables[i].name.as_str());
+            format!("{name} = {v}")
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 /// Brings outputs up to date before they are read.
 fn refresh_outputs<M: Model>(inst: &mut Instance<M>) {
     if inst.outputs_stale && matches!(inst.state, State::InitializationMode | State::StepComplete) {
@@ -294,6 +316,12 @@ pub unsafe fn set_debug_logging<M: Model>(
             }
             inst.set_debug_logging(on != FMI2_FALSE, &names)
                 .map_err(Refused)?;
+            inst.log_call(|| {
+                format!(
+                    "fmi2SetDebugLogging(loggingOn = {}, categories = {names:?})",
+                    on != FMI2_FALSE
+                )
+            });
             Ok(FMI2_OK)
         })
     }
@@ -433,6 +461,7 @@ pub unsafe fn get_real<M: Model>(
             for (o, &r) in out.iter_mut().zip(vrs) {
                 *o = inst.values.real(r);
             }
+            inst.log_call(|| format!("fmi2GetReal({})", named_values(inst, vrs, out)));
             Ok(FMI2_OK)
         })
     }
@@ -462,6 +491,7 @@ pub unsafe fn get_boolean<M: Model>(
                     FMI2_FALSE
                 };
             }
+            inst.log_call(|| format!("fmi2GetBoolean({})", named_values(inst, vrs, out)));
             Ok(FMI2_OK)
         })
     }
@@ -947,6 +977,12 @@ pub unsafe fn get_directional_derivative<M: Model>(
                     .map(|(&k, &s)| inst.model.partial_derivative(&inst.values, u, k) * s)
                     .sum();
             }
+            inst.log_call(|| {
+                format!(
+                    "fmi2GetDirectionalDerivative(d[{}] = {out:?})",
+                    named_values(inst, knowns, seeds)
+                )
+            });
             Ok(FMI2_OK)
         })
     }
@@ -990,6 +1026,12 @@ pub unsafe fn get_real_output_derivatives<M: Model>(
                     .output_derivative(&inst.values, r, k as u32)
                     .map_err(Refused)?;
             }
+            inst.log_call(|| {
+                format!(
+                    "fmi2GetRealOutputDerivatives({})",
+                    named_values(inst, vrs, out)
+                )
+            });
             Ok(FMI2_OK)
         })
     }
@@ -1108,6 +1150,7 @@ unsafe fn get_status_as<M: Model, T>(
                 v => match pick(v) {
                     Some(x) => {
                         *value = x;
+                        inst.log_call(|| format!("{function}({})", status_kind_name(kind)));
                         Ok(FMI2_OK)
                     }
                     None => Err(Refused(format!(

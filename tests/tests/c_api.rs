@@ -346,3 +346,92 @@ fn absurdly_long_step_is_refused_not_hung() {
         (api.free)(c);
     }
 }
+
+#[test]
+fn reset_returns_to_the_just_instantiated_state() {
+    let api = Api::load(controller_fmu());
+    let c = api.initialized();
+    let (kp, r) = (api.vr("Kp"), api.vr("setpoint"));
+    unsafe {
+        assert_eq!((api.set_real)(c, &kp, 1, &1.0), OK);
+        assert_eq!((api.set_real)(c, &r, 1, &3.0), OK);
+        assert_eq!((api.do_step)(c, 0.0, 0.1, 1), OK);
+        let all = [c"logAll".as_ptr()];
+        assert_eq!((api.set_debug_logging)(c, 1, 1, all.as_ptr()), OK);
+        api.sink.take();
+        assert_eq!((api.reset)(c), OK);
+        // Instantiated again: reading is not allowed yet, time is 0 again.
+        let mut v = 0.0;
+        api.assert_refused(
+            (api.get_real)(c, &kp, 1, &mut v),
+            "not allowed in state Instantiated",
+        );
+        assert_eq!((api.setup)(c, 0, 0.0, 0.0, 0, 0.0), OK);
+        assert_eq!((api.enter)(c), OK);
+        // Start values are back, and so is the logging of instantiation (off).
+        assert_eq!(api.get1(c, kp), 800.0);
+        assert_eq!(api.get1(c, r), 0.0);
+        assert!(
+            api.sink.take().is_empty(),
+            "logAll was switched off by the reset"
+        );
+        assert_eq!((api.exit)(c), OK);
+        assert_eq!(
+            (api.do_step)(c, 0.0, 0.1, 1),
+            OK,
+            "the clock restarted at 0"
+        );
+        (api.free)(c);
+    }
+}
+
+#[test]
+fn every_call_is_traced_under_log_all() {
+    let api = Api::load(plant_fmu());
+    let c = api.initialized();
+    let y = api.vr("rotor_y");
+    unsafe {
+        let all = [c"logAll".as_ptr()];
+        assert_eq!((api.set_debug_logging)(c, 1, 1, all.as_ptr()), OK);
+        api.get1(c, y);
+        let mut t = 0.0;
+        assert_eq!((api.get_real_status)(c, 2, &mut t), OK);
+        let log = api.sink.take().join("\n");
+        assert!(
+            log.contains("logAll status 0: fmi2GetReal(rotor_y = 0)"),
+            "{log}"
+        );
+        assert!(
+            log.contains("fmi2GetRealStatus(fmi2LastSuccessfulTime)"),
+            "{log}"
+        );
+        (api.free)(c);
+    }
+}
+
+#[test]
+fn terminate_and_free_in_any_legal_order() {
+    let api = Api::load(plant_fmu());
+    let y = api.vr("rotor_y");
+    unsafe {
+        // Freed right after instantiation, or while initialized without terminating.
+        (api.free)(api.new_instance());
+        (api.free)(api.initialized());
+        // Terminated, read, freed; a second terminate is refused.
+        let c = api.initialized();
+        assert_eq!((api.do_step)(c, 0.0, 0.1, 1), OK);
+        assert_eq!((api.terminate)(c), OK);
+        let _ = api.get1(c, y);
+        api.assert_refused((api.terminate)(c), "not allowed in state Terminated");
+        api.assert_refused(
+            (api.do_step)(c, 0.1, 0.1, 1),
+            "not allowed in state Terminated",
+        );
+        (api.free)(c);
+        // Freed from the error state.
+        let c = api.initialized();
+        api.assert_refused((api.do_step)(c, 0.0, 1e300, 1), "too long");
+        api.assert_refused((api.terminate)(c), "not allowed in state Error");
+        (api.free)(c);
+    }
+}

@@ -189,11 +189,17 @@ impl<'a> ClosedLoop<'a> {
                 // read is the one held over the last step.
                 let y = self.plant.get_real1(w.plant_output)?;
                 let u = self.controller.get_real1(w.controller_output)?;
-                self.controller.set_real(&[w.setpoint, w.measurement], &[experiment.setpoint_at(t), y])?;
+                self.controller.set_real(
+                    &[w.setpoint, w.measurement],
+                    &[experiment.setpoint_at(t), y],
+                )?;
                 self.plant.set_real(&[w.plant_input], &[u])?;
             } else {
                 let y = self.plant.get_real1(w.plant_output)?;
-                self.controller.set_real(&[w.setpoint, w.measurement], &[experiment.setpoint_at(t), y])?;
+                self.controller.set_real(
+                    &[w.setpoint, w.measurement],
+                    &[experiment.setpoint_at(t), y],
+                )?;
                 let u = self.controller.get_real1(w.controller_output)?;
                 self.plant.set_real(&[w.plant_input], &[u])?;
             }

@@ -71,13 +71,22 @@ pub fn write(fmu_dir: &Path, out_dir: &Path) -> Result<(PathBuf, PathBuf)> {
     std::fs::create_dir_all(folder.join("resources"))?;
     std::fs::write(folder.join("SystemStructure.ssd"), &ssd)?;
     let archive = out_dir.join("closed_loop.ssp");
-    let mut zip = zip::ZipWriter::new(std::fs::File::create(&archive).with_context(|| format!("cannot write {}", archive.display()))?);
+    let mut zip = zip::ZipWriter::new(
+        std::fs::File::create(&archive)
+            .with_context(|| format!("cannot write {}", archive.display()))?,
+    );
     let options = zip::write::SimpleFileOptions::default();
     zip.start_file("SystemStructure.ssd", options)?;
     zip.write_all(ssd.as_bytes())?;
     for fmu in [&plant, &controller] {
-        let name = fmu.file_name().context("FMU path")?.to_string_lossy().into_owned();
-        let bytes = std::fs::read(fmu).with_context(|| format!("{} is missing: run `mrf-tools bundle` first", fmu.display()))?;
+        let name = fmu
+            .file_name()
+            .context("FMU path")?
+            .to_string_lossy()
+            .into_owned();
+        let bytes = std::fs::read(fmu).with_context(|| {
+            format!("{} is missing: run `mrf-tools bundle` first", fmu.display())
+        })?;
         std::fs::write(folder.join("resources").join(&name), &bytes)?;
         zip.start_file(format!("resources/{name}"), options)?;
         zip.write_all(&bytes)?;
