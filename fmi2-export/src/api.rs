@@ -441,6 +441,35 @@ const WRITABLE: [State; 3] = [
     State::StepComplete,
 ];
 
+/// fmi2GetReal and fmi2GetBoolean: check every value reference first, then
+/// bring the outputs up to date and copy the values out.
+unsafe fn get_values<M: Model, T: std::fmt::Display>(
+    c: Fmi2Component,
+    function: &str,
+    expected: ScalarType,
+    vr: *const Fmi2ValueReference,
+    n: usize,
+    value: *mut T,
+    read: impl Fn(&crate::Values, Fmi2ValueReference) -> T,
+) -> Fmi2Status {
+    unsafe {
+        call::<M>(c, function, |inst| {
+            require(inst, &READABLE)?;
+            let vrs = slice(vr, n, "vr")?;
+            let out = slice_mut(value, n, "value")?;
+            for &r in vrs {
+                variable(inst, r, expected)?;
+            }
+            refresh_outputs(inst);
+            for (o, &r) in out.iter_mut().zip(vrs) {
+                *o = read(&inst.values, r);
+            }
+            inst.log_call(|| format!("{function}({})", named_values(inst, vrs, out)));
+            Ok(FMI2_OK)
+        })
+    }
+}
+
 /// # Safety
 /// FMI 2.0 fmi2GetReal.
 pub unsafe fn get_real<M: Model>(
@@ -450,19 +479,8 @@ pub unsafe fn get_real<M: Model>(
     value: *mut Fmi2Real,
 ) -> Fmi2Status {
     unsafe {
-        call::<M>(c, "fmi2GetReal", |inst| {
-            require(inst, &READABLE)?;
-            let vrs = slice(vr, n, "vr")?;
-            let out = slice_mut(value, n, "value")?;
-            for &r in vrs {
-                variable(inst, r, ScalarType::Real)?;
-            }
-            refresh_outputs(inst);
-            for (o, &r) in out.iter_mut().zip(vrs) {
-                *o = inst.values.real(r);
-            }
-            inst.log_call(|| format!("fmi2GetReal({})", named_values(inst, vrs, out)));
-            Ok(FMI2_OK)
+        get_values::<M, Fmi2Real>(c, "fmi2GetReal", ScalarType::Real, vr, n, value, |v, r| {
+            v.real(r)
         })
     }
 }
@@ -476,24 +494,21 @@ pub unsafe fn get_boolean<M: Model>(
     value: *mut Fmi2Boolean,
 ) -> Fmi2Status {
     unsafe {
-        call::<M>(c, "fmi2GetBoolean", |inst| {
-            require(inst, &READABLE)?;
-            let vrs = slice(vr, n, "vr")?;
-            let out = slice_mut(value, n, "value")?;
-            for &r in vrs {
-                variable(inst, r, ScalarType::Boolean)?;
-            }
-            refresh_outputs(inst);
-            for (o, &r) in out.iter_mut().zip(vrs) {
-                *o = if inst.values.boolean(r) {
+        get_values::<M, Fmi2Boolean>(
+            c,
+            "fmi2GetBoolean",
+            ScalarType::Boolean,
+            vr,
+            n,
+            value,
+            |v, r| {
+                if v.boolean(r) {
                     FMI2_TRUE
                 } else {
                     FMI2_FALSE
-                };
-            }
-            inst.log_call(|| format!("fmi2GetBoolean({})", named_values(inst, vrs, out)));
-            Ok(FMI2_OK)
-        })
+                }
+            },
+        )
     }
 }
 
@@ -631,6 +646,42 @@ fn apply<M: Model>(
     Ok(FMI2_OK)
 }
 
+/// fmi2SetReal and fmi2SetBoolean: every value is checked (type, whether it
+/// may be set now, `check`) before any is applied, so a refused call changes
+/// nothing.
+#[allow(clippy::too_many_arguments)]
+unsafe fn set_values<M: Model, T: Copy + std::fmt::Display>(
+    c: Fmi2Component,
+    function: &str,
+    expected: ScalarType,
+    vr: *const Fmi2ValueReference,
+    n: usize,
+    value: *const T,
+    check: impl Fn(&Variable, T) -> Result<(), String>,
+    write: impl Fn(&mut crate::Values, Fmi2ValueReference, T),
+) -> Fmi2Status {
+    unsafe {
+        call::<M>(c, function, |inst| {
+            require(inst, &WRITABLE)?;
+            let vrs = slice(vr, n, "vr")?;
+            let vals = slice(value, n, "value")?;
+            let mut vars = Vec::with_capacity(n);
+            for (&r, &x) in vrs.iter().zip(vals) {
+                let v = variable(inst, r, expected)?;
+                check_settable(inst, v)?;
+                check(v, x).map_err(Refused)?;
+                vars.push(v);
+            }
+            inst.log_call(|| format!("{function}({})", named_values(inst, vrs, vals)));
+            apply(inst, &vars, |values| {
+                for (&r, &x) in vrs.iter().zip(vals) {
+                    write(values, r, x);
+                }
+            })
+        })
+    }
+}
+
 /// # Safety
 /// FMI 2.0 fmi2SetReal.
 pub unsafe fn set_real<M: Model>(
@@ -640,39 +691,21 @@ pub unsafe fn set_real<M: Model>(
     value: *const Fmi2Real,
 ) -> Fmi2Status {
     unsafe {
-        call::<M>(c, "fmi2SetReal", |inst| {
-            require(inst, &WRITABLE)?;
-            let vrs = slice(vr, n, "vr")?;
-            let vals = slice(value, n, "value")?;
-            // Check everything first: a refused call changes nothing.
-            let mut vars = Vec::with_capacity(n);
-            for (&r, &x) in vrs.iter().zip(vals) {
-                let v = variable(inst, r, ScalarType::Real)?;
-                check_settable(inst, v)?;
-                v.check_real(x).map_err(Refused)?;
-                vars.push(v);
-            }
-            inst.log_call(|| {
-                format!(
-                    "fmi2SetReal({})",
-                    vars.iter()
-                        .zip(vals)
-                        .map(|(v, x)| format!("{} = {x}", v.name))
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                )
-            });
-            apply(inst, &vars, |values| {
-                for (&r, &x) in vrs.iter().zip(vals) {
-                    values.set_real(r, x);
-                }
-            })
-        })
+        set_values::<M, Fmi2Real>(
+            c,
+            "fmi2SetReal",
+            ScalarType::Real,
+            vr,
+            n,
+            value,
+            |v, x| v.check_real(x),
+            |values, r, x| values.set_real(r, x),
+        )
     }
 }
 
 /// # Safety
-/// FMI 2.0 fmi2SetBoolean.
+/// FMI 2.0 fmi2SetBoolean (any non-zero value is true).
 pub unsafe fn set_boolean<M: Model>(
     c: Fmi2Component,
     vr: *const Fmi2ValueReference,
@@ -680,32 +713,16 @@ pub unsafe fn set_boolean<M: Model>(
     value: *const Fmi2Boolean,
 ) -> Fmi2Status {
     unsafe {
-        call::<M>(c, "fmi2SetBoolean", |inst| {
-            require(inst, &WRITABLE)?;
-            let vrs = slice(vr, n, "vr")?;
-            let vals = slice(value, n, "value")?;
-            let mut vars = Vec::with_capacity(n);
-            for &r in vrs {
-                let v = variable(inst, r, ScalarType::Boolean)?;
-                check_settable(inst, v)?;
-                vars.push(v);
-            }
-            inst.log_call(|| {
-                format!(
-                    "fmi2SetBoolean({})",
-                    vars.iter()
-                        .zip(vals)
-                        .map(|(v, x)| format!("{} = {}", v.name, *x != 0))
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                )
-            });
-            apply(inst, &vars, |values| {
-                for (&r, &x) in vrs.iter().zip(vals) {
-                    values.set_boolean(r, x != FMI2_FALSE);
-                }
-            })
-        })
+        set_values::<M, Fmi2Boolean>(
+            c,
+            "fmi2SetBoolean",
+            ScalarType::Boolean,
+            vr,
+            n,
+            value,
+            |_, _| Ok(()),
+            |values, r, x| values.set_boolean(r, x != FMI2_FALSE),
+        )
     }
 }
 

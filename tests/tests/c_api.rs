@@ -9,74 +9,26 @@ use std::ptr::{null, null_mut};
 #[test]
 fn instantiate_refuses_wrong_guid_null_arguments_and_model_exchange() {
     let api = Api::load(plant_fmu());
+    let guid = api.guid();
     let bad = c"{00000000-0000-0000-0000-000000000000}";
-    let c = unsafe {
-        (api.instantiate)(
-            c"p".as_ptr(),
-            1,
-            bad.as_ptr(),
-            null(),
-            &*api.callbacks,
-            0,
-            0,
-        )
-    };
-    assert!(c.is_null());
-    let log = api.sink.take().join("\n");
-    assert!(
-        log.contains("does not match") && log.contains(&api.fmu.description.guid),
-        "{log}"
-    );
-
-    let c = unsafe { (api.instantiate)(c"p".as_ptr(), 1, null(), null(), &*api.callbacks, 0, 0) };
-    assert!(c.is_null());
-    assert!(api.sink.take().join("").contains("fmuGUID is NULL"));
-
-    let c = unsafe {
-        (api.instantiate)(
-            null(),
-            1,
-            api.guid().as_ptr(),
-            null(),
-            &*api.callbacks,
-            0,
-            0,
-        )
-    };
-    assert!(c.is_null());
-    assert!(api.sink.take().join("").contains("instanceName"));
-
-    let c = unsafe {
-        (api.instantiate)(
-            c"".as_ptr(),
-            1,
-            api.guid().as_ptr(),
-            null(),
-            &*api.callbacks,
-            0,
-            0,
-        )
-    };
-    assert!(c.is_null());
-    assert!(api.sink.take().join("").contains("instanceName"));
-
-    let c = unsafe {
-        (api.instantiate)(
-            c"p".as_ptr(),
-            0,
-            api.guid().as_ptr(),
-            null(),
-            &*api.callbacks,
-            0,
-            0,
-        )
-    };
-    assert!(c.is_null());
-    assert!(api.sink.take().join("").contains("Co-Simulation"));
-
+    let own_guid = api.fmu.description.guid.clone();
+    // (instance name, fmuType, GUID, what the log must say)
+    let cases = [
+        (c"p".as_ptr(), 1, bad.as_ptr(), "does not match"),
+        (c"p".as_ptr(), 1, bad.as_ptr(), own_guid.as_str()),
+        (c"p".as_ptr(), 1, null(), "fmuGUID is NULL"),
+        (null(), 1, guid.as_ptr(), "instanceName"),
+        (c"".as_ptr(), 1, guid.as_ptr(), "instanceName"),
+        (c"p".as_ptr(), 0, guid.as_ptr(), "Co-Simulation"),
+    ];
+    for (name, fmu_type, guid, needle) in cases {
+        let c = unsafe { (api.instantiate)(name, fmu_type, guid, null(), &*api.callbacks, 0, 0) };
+        assert!(c.is_null());
+        let log = api.sink.take().join("\n");
+        assert!(log.contains(needle), "{needle}: {log}");
+    }
     // No callbacks at all: nobody to tell, but no crash either.
-    let c =
-        unsafe { (api.instantiate)(c"p".as_ptr(), 1, api.guid().as_ptr(), null(), null(), 0, 0) };
+    let c = unsafe { (api.instantiate)(c"p".as_ptr(), 1, guid.as_ptr(), null(), null(), 0, 0) };
     assert!(c.is_null());
 }
 
