@@ -101,7 +101,9 @@ impl Pid {
         };
         let unlimited = config.kp * error + self.integral_term + derivative_term;
         let output = match config.output_limits {
-            Some((lo, hi)) => unlimited.clamp(lo, hi),
+            // max/min rather than clamp: limits set inconsistently during
+            // initialization (refused at its end) must not panic meanwhile.
+            Some((lo, hi)) => unlimited.max(lo).min(hi),
             None => unlimited,
         };
         PidSample {

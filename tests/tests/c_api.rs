@@ -387,3 +387,33 @@ fn terminate_and_free_in_any_legal_order() {
         (api.free)(c);
     }
 }
+
+/// Found by the fuzzer: with limit_current on and current_min set above
+/// current_max during initialization, reading the output panicked (caught,
+/// but the instance was lost). Now the output is computed and the
+/// combination is refused at fmi2ExitInitializationMode.
+#[test]
+fn inconsistent_limits_during_initialization_do_not_break_the_instance() {
+    let api = Api::load(controller_fmu());
+    let c = api.new_instance();
+    let (limit, lo, r, u) = (
+        api.vr("limit_current"),
+        api.vr("current_min"),
+        api.vr("setpoint"),
+        api.vr("coil_current"),
+    );
+    unsafe {
+        assert_eq!((api.setup)(c, 0, 0.0, 0.0, 0, 0.0), OK);
+        assert_eq!((api.enter)(c), OK);
+        assert_eq!((api.set_boolean)(c, &limit, 1, &1), OK);
+        assert_eq!((api.set_real)(c, &lo, 1, &8.0), OK);
+        assert_eq!((api.set_real)(c, &r, 1, &10.0), OK);
+        assert!(api.get1(c, u).is_finite());
+        assert!(!api.sink.take().join("").contains("internal error"));
+        api.assert_refused(
+            (api.exit)(c),
+            "current_min = 8 A must be below current_max = 2 A",
+        );
+        (api.free)(c);
+    }
+}
