@@ -1,0 +1,258 @@
+//! The finite-length Reynolds equation (eq. 2) for an aligned journal,
+//! in the dimensionless form
+//!
+//! d/dtheta(H^3/mu dP/dtheta) + d/dZ(H^3/mu dP/dZ) = 6 dH/dtheta,
+//!
+//! with H = h/C = 1 + eps cos(theta) (theta from the maximum film, the
+//! journal turning towards increasing theta), Z = z/R in [-L/(2R), L/(2R)],
+//! P = p C^2 / (eta0 omega R^2) and mu = eta/eta0 the local relative
+//! viscosity. Ambient pressure (0) at both ends, periodic in theta. Central
+//! differences with H^3/mu on the cell faces; projected successive
+//! over-relaxation.
+
+use std::f64::consts::PI;
+
+/// How the film ruptures where the pressure would fall below ambient.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Cavitation {
+    /// Reynolds (Swift-Stieber): P >= 0 everywhere, imposed during the
+    /// iteration, so that the pressure gradient vanishes at the rupture line
+    /// and the flow stays continuous (the default).
+    #[default]
+    Reynolds,
+    /// Half-Sommerfeld: solve without the constraint, then clip negative
+    /// pressures (quick, and off at rupture).
+    HalfSommerfeld,
+}
+
+/// Grid and iteration settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SolverOptions {
+    /// Nodes around the circumference.
+    pub n_theta: usize,
+    /// Nodes along the length, both ends included.
+    pub n_z: usize,
+    pub cavitation: Cavitation,
+    /// Stop when the largest change of P in a sweep is below this fraction of the largest P.
+    pub tolerance: f64,
+    pub max_sweeps: usize,
+    pub relaxation: f64,
+}
+
+impl Default for SolverOptions {
+    fn default() -> Self {
+        Self {
+            n_theta: 180,
+            n_z: 31,
+            cavitation: Cavitation::Reynolds,
+            tolerance: 1e-9,
+            max_sweeps: 100_000,
+            relaxation: 1.85,
+        }
+    }
+}
+
+/// A solved film.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Film {
+    pub options: SolverOptions,
+    pub eccentricity: f64,
+    pub length_over_radius: f64,
+    /// P at node (i, j), index j * n_theta + i.
+    pub pressure: Vec<f64>,
+    /// Dimensionless force of the film on the journal along the line of
+    /// centres (positive from the journal centre towards the maximum film,
+    /// i.e. pushing the journal back to the bearing centre) and
+    /// perpendicular to it (positive in the direction of rotation at the
+    /// minimum film); both in units of eta0 omega R^4 / C^2.
+    pub force_radial: f64,
+    pub force_tangential: f64,
+    pub sweeps: usize,
+}
+
+impl Film {
+    /// The load the film carries, |F|, in units of eta0 omega R^4 / C^2.
+    pub fn load(&self) -> f64 {
+        self.force_radial.hypot(self.force_tangential)
+    }
+
+    /// Attitude angle [rad] between the load line and the line of centres.
+    pub fn attitude_angle(&self) -> f64 {
+        self.force_tangential.atan2(self.force_radial)
+    }
+
+    /// Sommerfeld number S = (R/C)^2 eta0 N / (W / (L D)), N in rev/s:
+    /// S = L / (pi R W_dimensionless).
+    pub fn sommerfeld_number(&self) -> f64 {
+        self.length_over_radius / (PI * self.load())
+    }
+
+    /// Largest dimensionless pressure.
+    pub fn max_pressure(&self) -> f64 {
+        self.pressure.iter().copied().fold(0.0, f64::max)
+    }
+}
+
+/// Solves the film at eccentricity ratio `eps` (0 <= eps < 1) for a bearing
+/// of length-to-radius ratio `length_over_radius`, with relative viscosity
+/// `mu(theta, z)` (1 for a Newtonian film at eta0).
+pub fn solve(
+    eps: f64,
+    length_over_radius: f64,
+    options: &SolverOptions,
+    mu: &dyn Fn(f64, f64) -> f64,
+) -> Result<Film, String> {
+    if !(0.0..1.0).contains(&eps) {
+        return Err(format!("eccentricity ratio {eps} must be in [0, 1)"));
+    }
+    if !(length_over_radius > 0.0 && length_over_radius.is_finite()) {
+        return Err(format!(
+            "length over radius {length_over_radius} must be positive"
+        ));
+    }
+    let (nt, nz) = (options.n_theta, options.n_z);
+    if nt < 8 || nz < 3 {
+        return Err(format!("grid {nt} x {nz} is too coarse (at least 8 x 3)"));
+    }
+    let dt = 2.0 * PI / nt as f64;
+    let dz = length_over_radius / (nz - 1) as f64;
+    let theta = |i: f64| i * dt;
+    let z = |j: usize| -0.5 * length_over_radius + j as f64 * dz;
+    let h = |t: f64| 1.0 + eps * t.cos();
+    // Coefficients per node: east, west, north/south, source.
+    let mut ae = vec![0.0; nt * nz];
+    let mut aw = vec![0.0; nt * nz];
+    let mut an = vec![0.0; nt * nz];
+    let mut asouth = vec![0.0; nt * nz];
+    let mut f = vec![0.0; nt * nz];
+    for j in 1..nz - 1 {
+        for i in 0..nt {
+            let k = j * nt + i;
+            let (t, ti) = (theta(i as f64), z(j));
+            let face = |tf: f64, zf: f64| h(tf).powi(3) / mu(tf, zf);
+            ae[k] = face(t + 0.5 * dt, ti) / (dt * dt);
+            aw[k] = face(t - 0.5 * dt, ti) / (dt * dt);
+            an[k] = face(t, ti + 0.5 * dz) / (dz * dz);
+            asouth[k] = face(t, ti - 0.5 * dz) / (dz * dz);
+            f[k] = 6.0 * (h(t + 0.5 * dt) - h(t - 0.5 * dt)) / dt;
+        }
+    }
+    let mut p = vec![0.0; nt * nz];
+    let clamp = options.cavitation == Cavitation::Reynolds;
+    let mut sweeps = 0;
+    loop {
+        sweeps += 1;
+        let mut max_change: f64 = 0.0;
+        let mut max_p: f64 = 0.0;
+        for j in 1..nz - 1 {
+            for i in 0..nt {
+                let k = j * nt + i;
+                let east = j * nt + (i + 1) % nt;
+                let west = j * nt + (i + nt - 1) % nt;
+                let gs =
+                    (ae[k] * p[east] + aw[k] * p[west] + an[k] * p[k + nt] + asouth[k] * p[k - nt]
+                        - f[k])
+                        / (ae[k] + aw[k] + an[k] + asouth[k]);
+                let mut new = p[k] + options.relaxation * (gs - p[k]);
+                if clamp {
+                    new = new.max(0.0);
+                }
+                max_change = max_change.max((new - p[k]).abs());
+                max_p = max_p.max(new.abs());
+                p[k] = new;
+            }
+        }
+        if max_change <= options.tolerance * max_p.max(1e-300) {
+            break;
+        }
+        if sweeps >= options.max_sweeps {
+            return Err(format!(
+                "no convergence in {sweeps} sweeps (last change {max_change:e} of {max_p:e})"
+            ));
+        }
+    }
+    if !clamp {
+        p.iter_mut().for_each(|v| *v = v.max(0.0));
+    }
+    // Forces on the journal: the pressure pushes along -n, n = (cos, sin) at theta.
+    let (mut fr, mut ft) = (0.0, 0.0);
+    for j in 1..nz - 1 {
+        for i in 0..nt {
+            let t = theta(i as f64);
+            let a = p[j * nt + i] * dt * dz;
+            fr += a * t.cos();
+            ft += a * t.sin();
+        }
+    }
+    Ok(Film {
+        options: *options,
+        eccentricity: eps,
+        length_over_radius,
+        pressure: p,
+        force_radial: -fr,
+        force_tangential: -ft,
+        sweeps,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn newtonian(_: f64, _: f64) -> f64 {
+        1.0
+    }
+
+    /// Raimondi and Boyd, L/D = 1 (REFERENCE.md section 3): S at eccentricity
+    /// ratio 0.1 ... 0.97, within 2 % with Reynolds cavitation.
+    #[test]
+    fn sommerfeld_numbers_match_raimondi_and_boyd() {
+        let table = [
+            (0.1, 1.33),
+            (0.2, 0.631),
+            (0.4, 0.264),
+            (0.6, 0.121),
+            (0.8, 0.0446),
+            (0.9, 0.0188),
+            (0.97, 0.00474),
+        ];
+        for (eps, s_ref) in table {
+            let n_theta = if eps > 0.85 { 720 } else { 180 };
+            let options = SolverOptions {
+                n_theta,
+                ..Default::default()
+            };
+            let film = solve(eps, 2.0, &options, &newtonian).unwrap();
+            let s = film.sommerfeld_number();
+            assert!(
+                (s / s_ref - 1.0).abs() < 0.02,
+                "eps {eps}: S = {s:.5} vs {s_ref} ({} sweeps)",
+                film.sweeps
+            );
+        }
+    }
+
+    #[test]
+    fn load_scales_with_viscosity_and_cavitation_matters() {
+        let options = SolverOptions::default();
+        let one = solve(0.6, 2.0, &options, &newtonian).unwrap();
+        let thick = solve(0.6, 2.0, &options, &|_, _| 2.0).unwrap();
+        assert!(
+            (thick.load() / one.load() - 2.0).abs() < 1e-6,
+            "the load scales linearly with the viscosity (REFERENCE.md section 3 acceptance)"
+        );
+        let half = solve(
+            0.6,
+            2.0,
+            &SolverOptions {
+                cavitation: Cavitation::HalfSommerfeld,
+                ..options
+            },
+            &newtonian,
+        )
+        .unwrap();
+        assert!((half.load() / one.load() - 1.0).abs() > 0.01);
+        assert!(one.pressure.iter().all(|&p| p >= 0.0));
+        assert!(solve(1.0, 2.0, &options, &newtonian).is_err());
+    }
+}
