@@ -8,5 +8,6 @@
 //! Work in progress towards issue 4: forces, coefficients, the rotor and the
 //! plant FMU's physics models are still to come.
 
+pub mod coefficients;
 pub mod mrf;
 pub mod reynolds;

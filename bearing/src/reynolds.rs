@@ -60,25 +60,17 @@ pub struct Film {
     pub length_over_radius: f64,
     /// P at node (i, j), index j * n_theta + i.
     pub pressure: Vec<f64>,
-    /// Dimensionless force of the film on the journal along the line of
-    /// centres (positive from the journal centre towards the maximum film,
-    /// i.e. pushing the journal back to the bearing centre) and
-    /// perpendicular to it (positive in the direction of rotation at the
-    /// minimum film); both in units of eta0 omega R^4 / C^2.
-    pub force_radial: f64,
-    pub force_tangential: f64,
+    /// The x and y components of the film force on the journal (eqs. 3-4),
+    /// in units of eta0 omega R^4 / C^2.
+    pub force_x: f64,
+    pub force_y: f64,
     pub sweeps: usize,
 }
 
 impl Film {
     /// The load the film carries, |F|, in units of eta0 omega R^4 / C^2.
     pub fn load(&self) -> f64 {
-        self.force_radial.hypot(self.force_tangential)
-    }
-
-    /// Attitude angle [rad] between the load line and the line of centres.
-    pub fn attitude_angle(&self) -> f64 {
-        self.force_tangential.atan2(self.force_radial)
+        self.force_x.hypot(self.force_y)
     }
 
     /// Sommerfeld number S = (R/C)^2 eta0 N / (W / (L D)), N in rev/s:
@@ -93,17 +85,64 @@ impl Film {
     }
 }
 
+/// Position and velocity of the journal centre, dimensionless: x, y in
+/// units of the radial clearance C (x horizontal, y vertical up), vx, vy =
+/// (dx/dt, dy/dt) / (C omega). The journal turns counter-clockwise, towards
+/// increasing theta, measured from +x.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct JournalState {
+    pub x: f64,
+    pub y: f64,
+    pub vx: f64,
+    pub vy: f64,
+}
+
+impl JournalState {
+    pub fn eccentricity(&self) -> f64 {
+        self.x.hypot(self.y)
+    }
+
+    /// H = h / C at angle theta: the gap closes in the direction of the displacement.
+    pub fn film(&self, theta: f64) -> f64 {
+        1.0 - self.x * theta.cos() - self.y * theta.sin()
+    }
+}
+
 /// Solves the film at eccentricity ratio `eps` (0 <= eps < 1) for a bearing
 /// of length-to-radius ratio `length_over_radius`, with relative viscosity
-/// `mu(theta, z)` (1 for a Newtonian film at eta0).
+/// `mu(theta, z, H)` (1 for a Newtonian film at eta0). The film starts at the
+/// maximum gap, theta = 0 (as Raimondi and Boyd's), i.e. the journal is
+/// displaced towards -x.
 pub fn solve(
     eps: f64,
     length_over_radius: f64,
     options: &SolverOptions,
-    mu: &dyn Fn(f64, f64) -> f64,
+    mu: &dyn Fn(f64, f64, f64) -> f64,
 ) -> Result<Film, String> {
+    solve_state(
+        &JournalState {
+            x: -eps,
+            ..Default::default()
+        },
+        length_over_radius,
+        options,
+        mu,
+    )
+}
+
+/// Solves the film for a journal at `state` (position and squeeze velocity).
+pub fn solve_state(
+    state: &JournalState,
+    length_over_radius: f64,
+    options: &SolverOptions,
+    mu: &dyn Fn(f64, f64, f64) -> f64,
+) -> Result<Film, String> {
+    let eps = state.eccentricity();
     if !(0.0..1.0).contains(&eps) {
         return Err(format!("eccentricity ratio {eps} must be in [0, 1)"));
+    }
+    if ![state.vx, state.vy].iter().all(|v| v.is_finite()) {
+        return Err("journal velocity is not finite".into());
     }
     if !(length_over_radius > 0.0 && length_over_radius.is_finite()) {
         return Err(format!(
@@ -118,8 +157,8 @@ pub fn solve(
     let dz = length_over_radius / (nz - 1) as f64;
     let theta = |i: f64| i * dt;
     let z = |j: usize| -0.5 * length_over_radius + j as f64 * dz;
-    let h = |t: f64| 1.0 + eps * t.cos();
-    // Coefficients per node: east, west, north/south, source.
+    let h = |t: f64| state.film(t);
+    // Coefficients per node: east, west, north, south, source.
     let mut ae = vec![0.0; nt * nz];
     let mut aw = vec![0.0; nt * nz];
     let mut an = vec![0.0; nt * nz];
@@ -128,13 +167,18 @@ pub fn solve(
     for j in 1..nz - 1 {
         for i in 0..nt {
             let k = j * nt + i;
-            let (t, ti) = (theta(i as f64), z(j));
-            let face = |tf: f64, zf: f64| h(tf).powi(3) / mu(tf, zf);
-            ae[k] = face(t + 0.5 * dt, ti) / (dt * dt);
-            aw[k] = face(t - 0.5 * dt, ti) / (dt * dt);
-            an[k] = face(t, ti + 0.5 * dz) / (dz * dz);
-            asouth[k] = face(t, ti - 0.5 * dz) / (dz * dz);
-            f[k] = 6.0 * (h(t + 0.5 * dt) - h(t - 0.5 * dt)) / dt;
+            let (t, zj) = (theta(i as f64), z(j));
+            let face = |tf: f64, zf: f64| {
+                let hf = h(tf);
+                hf.powi(3) / mu(tf, zf, hf)
+            };
+            ae[k] = face(t + 0.5 * dt, zj) / (dt * dt);
+            aw[k] = face(t - 0.5 * dt, zj) / (dt * dt);
+            an[k] = face(t, zj + 0.5 * dz) / (dz * dz);
+            asouth[k] = face(t, zj - 0.5 * dz) / (dz * dz);
+            // Wedge 6 dH/dtheta and squeeze 12 dH/dtau.
+            let squeeze = -(state.vx * t.cos() + state.vy * t.sin());
+            f[k] = 6.0 * (h(t + 0.5 * dt) - h(t - 0.5 * dt)) / dt + 12.0 * squeeze;
         }
     }
     let mut p = vec![0.0; nt * nz];
@@ -174,14 +218,14 @@ pub fn solve(
     if !clamp {
         p.iter_mut().for_each(|v| *v = v.max(0.0));
     }
-    // Forces on the journal: the pressure pushes along -n, n = (cos, sin) at theta.
-    let (mut fr, mut ft) = (0.0, 0.0);
+    // The pressure pushes the journal along -n, n = (cos, sin)(theta) (eqs. 3-4).
+    let (mut fx, mut fy) = (0.0, 0.0);
     for j in 1..nz - 1 {
         for i in 0..nt {
             let t = theta(i as f64);
             let a = p[j * nt + i] * dt * dz;
-            fr += a * t.cos();
-            ft += a * t.sin();
+            fx -= a * t.cos();
+            fy -= a * t.sin();
         }
     }
     Ok(Film {
@@ -189,8 +233,8 @@ pub fn solve(
         eccentricity: eps,
         length_over_radius,
         pressure: p,
-        force_radial: -fr,
-        force_tangential: -ft,
+        force_x: fx,
+        force_y: fy,
         sweeps,
     })
 }
@@ -199,7 +243,7 @@ pub fn solve(
 mod tests {
     use super::*;
 
-    fn newtonian(_: f64, _: f64) -> f64 {
+    fn newtonian(_: f64, _: f64, _: f64) -> f64 {
         1.0
     }
 
@@ -236,7 +280,7 @@ mod tests {
     fn load_scales_with_viscosity_and_cavitation_matters() {
         let options = SolverOptions::default();
         let one = solve(0.6, 2.0, &options, &newtonian).unwrap();
-        let thick = solve(0.6, 2.0, &options, &|_, _| 2.0).unwrap();
+        let thick = solve(0.6, 2.0, &options, &|_, _, _| 2.0).unwrap();
         assert!(
             (thick.load() / one.load() - 2.0).abs() < 1e-6,
             "the load scales linearly with the viscosity (REFERENCE.md section 3 acceptance)"

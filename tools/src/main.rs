@@ -90,6 +90,43 @@ enum Command {
         #[arg(long, num_args = 3, default_values_t = [17, 11, 41])]
         grid: Vec<usize>,
     },
+    /// Static equilibrium and the 8 stiffness and damping coefficients of the
+    /// MRF journal bearing, as JSON. Frame: x horizontal, y vertical up,
+    /// journal turning counter-clockwise seen from the drive end; K = -dF/dq,
+    /// C = -dF/dq_dot of the film force on the journal. Keys: eccentricity_ratio,
+    /// attitude_angle_deg, min_film_thickness_um, max_pressure_mpa,
+    /// friction_torque_nm, power_loss_w, flux_density_mt, k_n_per_m {xx, xy, yx, yy},
+    /// c_n_s_per_m {xx, xy, yx, yy}.
+    Bearing {
+        /// Journal diameter [mm]
+        #[arg(long, default_value_t = 60.0)]
+        diameter_mm: f64,
+        /// Bearing length [mm]
+        #[arg(long, default_value_t = 60.0)]
+        length_mm: f64,
+        /// Radial clearance [mm]
+        #[arg(long, default_value_t = 0.1)]
+        clearance_mm: f64,
+        /// MRF viscosity without field [Pa s]
+        #[arg(long, default_value_t = 0.11)]
+        viscosity: f64,
+        #[arg(long, default_value_t = 200.0)]
+        speed_rpm: f64,
+        /// Static load on the bearing [N], downwards
+        #[arg(long, default_value_t = 1000.0)]
+        load: f64,
+        /// Coil current [A] (25 mT/A in the loaded half)
+        #[arg(long, default_value_t = 0.0)]
+        current: f64,
+        /// reynolds or half-sommerfeld
+        #[arg(long, value_parser = ["reynolds", "half-sommerfeld"], default_value = "reynolds")]
+        cavitation: String,
+        /// Grid nodes around and along the film
+        #[arg(long, default_value_t = 120)]
+        n_theta: usize,
+        #[arg(long, default_value_t = 21)]
+        n_z: usize,
+    },
     /// Write an SSP package of the closed loop (SystemStructure.ssd and both
     /// FMUs) for SSP importers such as libcosim.
     Ssp {
@@ -591,6 +628,65 @@ fn main() -> Result<()> {
             }
         }
         Command::Tune(args) => tune(args)?,
+        Command::Bearing {
+            diameter_mm,
+            length_mm,
+            clearance_mm,
+            viscosity,
+            speed_rpm,
+            load,
+            current,
+            cavitation,
+            n_theta,
+            n_z,
+        } => {
+            use mrf_bearing::coefficients::{coefficients, equilibrium, Bearing, OperatingPoint};
+            use mrf_bearing::reynolds::{Cavitation, SolverOptions};
+            let bearing = Bearing {
+                diameter_m: diameter_mm * 1e-3,
+                length_m: length_mm * 1e-3,
+                radial_clearance_m: clearance_mm * 1e-3,
+                viscosity_pa_s: viscosity,
+            };
+            let b = mrf_bearing::mrf::CoilField::default().flux_density_t(current);
+            let op = OperatingPoint {
+                speed_rpm,
+                load_n: load,
+                flux_density_t: b,
+                zero_field: Default::default(),
+            };
+            let cav = if cavitation == "reynolds" {
+                Cavitation::Reynolds
+            } else {
+                Cavitation::HalfSommerfeld
+            };
+            let options = SolverOptions {
+                n_theta,
+                n_z,
+                cavitation: cav,
+                ..Default::default()
+            };
+            let eq = equilibrium(&bearing, &op, &options).map_err(anyhow::Error::msg)?;
+            let c = coefficients(&bearing, &op, &eq, &options).map_err(anyhow::Error::msg)?;
+            let m = |a: [[f64; 2]; 2]| {
+                format!(
+                    "{{\"xx\": {:.6e}, \"xy\": {:.6e}, \"yx\": {:.6e}, \"yy\": {:.6e}}}",
+                    a[0][0], a[0][1], a[1][0], a[1][1]
+                )
+            };
+            println!(
+                "{{\"eccentricity_ratio\": {:.6}, \"attitude_angle_deg\": {:.4}, \"min_film_thickness_um\": {:.4}, \"max_pressure_mpa\": {:.6}, \"friction_torque_nm\": {:.6}, \"power_loss_w\": {:.6}, \"flux_density_mt\": {:.3}, \"k_n_per_m\": {}, \"c_n_s_per_m\": {}}}",
+                eq.eccentricity_ratio,
+                eq.attitude_angle_deg,
+                eq.min_film_thickness_m * 1e6,
+                eq.max_pressure_pa * 1e-6,
+                eq.friction_torque_nm,
+                eq.power_loss_w,
+                b * 1e3,
+                m(c.stiffness),
+                m(c.damping)
+            );
+        }
         Command::Ssp { fmus } => {
             let dir = fmus.dir();
             let (archive, ssd) = mrf_tools::ssp::write(&dir, &dir)?;

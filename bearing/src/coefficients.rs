@@ -1,0 +1,370 @@
+//! Film forces in physical units, the static equilibrium under a load, and
+//! the eight stiffness and damping coefficients (eqs. 6-7).
+//!
+//! Frame: x horizontal, y vertical up, the journal turning counter-clockwise
+//! seen from the drive end; the static load pulls the journal down (-y).
+//! K = -dF/dq and C = -dF/dq_dot of the film force on the journal, so a
+//! stable film has positive direct terms. (The paper's eq. 12 has y downwards:
+//! there the cross terms change sign.)
+
+use crate::mrf::{yield_stress_pa, ZeroField};
+use crate::reynolds::{solve_state, Film, JournalState, SolverOptions};
+use std::f64::consts::PI;
+
+/// Geometry and fluid of a plain journal bearing.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bearing {
+    pub diameter_m: f64,
+    pub length_m: f64,
+    pub radial_clearance_m: f64,
+    /// Viscosity without field eta0 [Pa s].
+    pub viscosity_pa_s: f64,
+}
+
+impl Bearing {
+    /// The paper's Table 1: D = L = 60 mm, C = 0.1 mm, MRF-132DG at 0.11 Pa s.
+    pub const TABLE1: Bearing = Bearing {
+        diameter_m: 0.060,
+        length_m: 0.060,
+        radial_clearance_m: 0.1e-3,
+        viscosity_pa_s: 0.11,
+    };
+
+    pub fn radius_m(&self) -> f64 {
+        0.5 * self.diameter_m
+    }
+
+    pub fn validate(&self) -> Result<(), String> {
+        for (name, v) in [
+            ("diameter", self.diameter_m),
+            ("length", self.length_m),
+            ("radial clearance", self.radial_clearance_m),
+            ("viscosity", self.viscosity_pa_s),
+        ] {
+            if !(v > 0.0 && v.is_finite()) {
+                return Err(format!("{name} = {v} must be a positive number"));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Speed, static load and field.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OperatingPoint {
+    pub speed_rpm: f64,
+    /// Downward static load on this bearing [N].
+    pub load_n: f64,
+    /// Flux density in the loaded (lower) half of the film [T]; 0 above.
+    pub flux_density_t: f64,
+    pub zero_field: ZeroField,
+}
+
+impl OperatingPoint {
+    pub fn omega_rad_s(&self) -> f64 {
+        self.speed_rpm * 2.0 * PI / 60.0
+    }
+}
+
+/// Force scale eta0 omega R^4 / C^2 [N] of the dimensionless film forces.
+fn force_scale(b: &Bearing, op: &OperatingPoint) -> f64 {
+    b.viscosity_pa_s * op.omega_rad_s() * b.radius_m().powi(4) / b.radial_clearance_m.powi(2)
+}
+
+/// The relative viscosity mu = eta / eta0 of the Bingham film (eq. 11) with
+/// the shear rate of the journal surface over the local film, U / h: in the
+/// lower half (sin theta < 0) mu = 1 + tau0 C H / (eta0 omega R), above 1.
+fn relative_viscosity(b: &Bearing, op: &OperatingPoint) -> impl Fn(f64, f64, f64) -> f64 {
+    let tau0 = yield_stress_pa(op.flux_density_t, op.zero_field);
+    let k = tau0 * b.radial_clearance_m / (b.viscosity_pa_s * op.omega_rad_s() * b.radius_m());
+    move |theta: f64, _z: f64, h: f64| if theta.sin() < 0.0 { 1.0 + k * h } else { 1.0 }
+}
+
+/// The film at a dimensionless journal state, and its force [N] on the journal.
+pub fn film_force(
+    b: &Bearing,
+    op: &OperatingPoint,
+    state: &JournalState,
+    options: &SolverOptions,
+) -> Result<(Film, [f64; 2]), String> {
+    b.validate()?;
+    if !(op.speed_rpm > 0.0 && op.speed_rpm.is_finite()) {
+        return Err(format!("speed {} rpm must be positive", op.speed_rpm));
+    }
+    let film = solve_state(
+        state,
+        b.length_m / b.radius_m(),
+        options,
+        &relative_viscosity(b, op),
+    )?;
+    let s = force_scale(b, op);
+    let f = [film.force_x * s, film.force_y * s];
+    Ok((film, f))
+}
+
+/// The static equilibrium of the journal under the operating point's load.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Equilibrium {
+    pub state: JournalState,
+    pub eccentricity_ratio: f64,
+    /// Angle between the load line (-y) and the line of centres [deg], in the direction of rotation.
+    pub attitude_angle_deg: f64,
+    pub min_film_thickness_m: f64,
+    pub max_pressure_pa: f64,
+    /// Viscous friction torque on the journal, full film assumed [N m].
+    pub friction_torque_nm: f64,
+    pub power_loss_w: f64,
+    pub newton_iterations: usize,
+}
+
+/// Newton iteration on the journal position until the film force balances
+/// the load (to 1e-8 of it).
+pub fn equilibrium(
+    b: &Bearing,
+    op: &OperatingPoint,
+    options: &SolverOptions,
+) -> Result<Equilibrium, String> {
+    if !(op.load_n > 0.0 && op.load_n.is_finite()) {
+        return Err(format!("load {} N must be positive", op.load_n));
+    }
+    let force = |s: &JournalState| film_force(b, op, s, options).map(|(_, f)| f);
+    let target = [0.0, op.load_n];
+    let mut s = JournalState {
+        x: 0.0,
+        y: -0.3,
+        ..Default::default()
+    };
+    let delta = 1e-6;
+    for iteration in 1..=60 {
+        let f = force(&s)?;
+        let r = [f[0] - target[0], f[1] - target[1]];
+        if r[0].hypot(r[1]) <= 1e-8 * op.load_n {
+            return Ok(summarize(b, op, s, options, iteration)?);
+        }
+        let fx = force(&JournalState {
+            x: s.x + delta,
+            ..s
+        })?;
+        let fy = force(&JournalState {
+            y: s.y + delta,
+            ..s
+        })?;
+        let j = [
+            [(fx[0] - f[0]) / delta, (fy[0] - f[0]) / delta],
+            [(fx[1] - f[1]) / delta, (fy[1] - f[1]) / delta],
+        ];
+        let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+        if det == 0.0 || !det.is_finite() {
+            return Err("singular film stiffness during the equilibrium search".into());
+        }
+        let dx = -(j[1][1] * r[0] - j[0][1] * r[1]) / det;
+        let dy = -(-j[1][0] * r[0] + j[0][0] * r[1]) / det;
+        // Damped: stay inside the clearance.
+        let mut step = 1.0;
+        while (s.x + step * dx).hypot(s.y + step * dy) > 0.995 {
+            step *= 0.5;
+        }
+        s.x += step * dx;
+        s.y += step * dy;
+    }
+    Err(format!(
+        "no equilibrium found for {} N at {} rpm",
+        op.load_n, op.speed_rpm
+    ))
+}
+
+fn summarize(
+    b: &Bearing,
+    op: &OperatingPoint,
+    s: JournalState,
+    options: &SolverOptions,
+    newton_iterations: usize,
+) -> Result<Equilibrium, String> {
+    let (film, _) = film_force(b, op, &s, options)?;
+    let eps = s.eccentricity();
+    // The line of centres points along (x, y); the load along -y.
+    let attitude = s.x.atan2(-s.y).to_degrees();
+    let scale_p =
+        b.viscosity_pa_s * op.omega_rad_s() * b.radius_m().powi(2) / b.radial_clearance_m.powi(2);
+    // Couette shear eta U / h over the whole film with the local viscosity.
+    let mu = relative_viscosity(b, op);
+    let n = 720;
+    let mut torque = 0.0;
+    for i in 0..n {
+        let t = (i as f64 + 0.5) * 2.0 * PI / n as f64;
+        let h = s.film(t);
+        let shear = b.viscosity_pa_s * mu(t, 0.0, h) * op.omega_rad_s() * b.radius_m()
+            / (b.radial_clearance_m * h);
+        torque += shear * b.radius_m() * b.length_m * b.radius_m() * 2.0 * PI / n as f64;
+    }
+    Ok(Equilibrium {
+        state: s,
+        eccentricity_ratio: eps,
+        attitude_angle_deg: attitude,
+        min_film_thickness_m: b.radial_clearance_m * (1.0 - eps),
+        max_pressure_pa: film.max_pressure() * scale_p,
+        friction_torque_nm: torque,
+        power_loss_w: torque * op.omega_rad_s(),
+        newton_iterations,
+    })
+}
+
+/// K [N/m] and C [N s/m], row = force component (x, y), column = motion (x, y).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Coefficients {
+    pub stiffness: [[f64; 2]; 2],
+    pub damping: [[f64; 2]; 2],
+}
+
+/// The eight coefficients by central differences about the equilibrium
+/// (displacements and velocities of 1e-4 C and 1e-4 C omega).
+pub fn coefficients(
+    b: &Bearing,
+    op: &OperatingPoint,
+    eq: &Equilibrium,
+    options: &SolverOptions,
+) -> Result<Coefficients, String> {
+    let d = 1e-4;
+    let c = b.radial_clearance_m;
+    let w = op.omega_rad_s();
+    let force = |s: JournalState| film_force(b, op, &s, options).map(|(_, f)| f);
+    let s0 = eq.state;
+    let mut k = [[0.0; 2]; 2];
+    let mut damping = [[0.0; 2]; 2];
+    for col in 0..2 {
+        let shift = |s: JournalState, sign: f64, velocity: bool| -> JournalState {
+            let mut s = s;
+            match (col, velocity) {
+                (0, false) => s.x += sign * d,
+                (1, false) => s.y += sign * d,
+                (0, true) => s.vx += sign * d,
+                _ => s.vy += sign * d,
+            }
+            s
+        };
+        let (fp, fm) = (
+            force(shift(s0, 1.0, false))?,
+            force(shift(s0, -1.0, false))?,
+        );
+        let (vp, vm) = (force(shift(s0, 1.0, true))?, force(shift(s0, -1.0, true))?);
+        for row in 0..2 {
+            k[row][col] = -(fp[row] - fm[row]) / (2.0 * d * c);
+            damping[row][col] = -(vp[row] - vm[row]) / (2.0 * d * c * w);
+        }
+    }
+    Ok(Coefficients {
+        stiffness: k,
+        damping,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn newtonian_point() -> OperatingPoint {
+        OperatingPoint {
+            speed_rpm: 200.0,
+            load_n: 1000.0,
+            flux_density_t: 0.0,
+            zero_field: ZeroField::Newtonian,
+        }
+    }
+
+    #[test]
+    fn equilibrium_balances_the_load_and_damping_is_symmetric() {
+        let opts = SolverOptions {
+            n_theta: 120,
+            n_z: 21,
+            ..Default::default()
+        };
+        let op = newtonian_point();
+        let eq = equilibrium(&Bearing::TABLE1, &op, &opts).unwrap();
+        let (_, f) = film_force(&Bearing::TABLE1, &op, &eq.state, &opts).unwrap();
+        assert!(f[0].abs() < 1e-6 && (f[1] - 1000.0).abs() < 1e-5, "{f:?}");
+        assert!(eq.eccentricity_ratio > 0.1 && eq.eccentricity_ratio < 0.99);
+        assert!(eq.state.y < 0.0, "the load pushes the journal down");
+        assert!(
+            eq.attitude_angle_deg > 0.0,
+            "the journal moves with the rotation"
+        );
+        let k = coefficients(&Bearing::TABLE1, &op, &eq, &opts).unwrap();
+        assert!(k.stiffness[0][0] > 0.0 && k.stiffness[1][1] > 0.0);
+        assert!(k.damping[0][0] > 0.0 && k.damping[1][1] > 0.0);
+        // REFERENCE.md section 3: with Reynolds cavitation the damping matrix is symmetric.
+        let (cxy, cyx) = (k.damping[0][1], k.damping[1][0]);
+        assert!(
+            (cxy - cyx).abs() < 0.02 * cxy.abs().max(cyx.abs()),
+            "cxy {cxy} vs cyx {cyx}"
+        );
+    }
+
+    #[test]
+    fn equilibrium_depends_on_load_over_viscosity_times_speed() {
+        let opts = SolverOptions {
+            n_theta: 90,
+            n_z: 15,
+            ..Default::default()
+        };
+        let op = newtonian_point();
+        let base = equilibrium(&Bearing::TABLE1, &op, &opts).unwrap();
+        let double_visc = Bearing {
+            viscosity_pa_s: 0.22,
+            ..Bearing::TABLE1
+        };
+        let both = equilibrium(
+            &double_visc,
+            &OperatingPoint {
+                load_n: 2000.0,
+                ..op
+            },
+            &opts,
+        )
+        .unwrap();
+        assert!((both.eccentricity_ratio - base.eccentricity_ratio).abs() < 1e-7);
+        let fast = equilibrium(
+            &Bearing::TABLE1,
+            &OperatingPoint {
+                speed_rpm: 400.0,
+                load_n: 2000.0,
+                ..op
+            },
+            &opts,
+        )
+        .unwrap();
+        assert!((fast.eccentricity_ratio - base.eccentricity_ratio).abs() < 1e-7);
+    }
+
+    #[test]
+    fn field_in_the_loaded_half_lifts_the_journal() {
+        let opts = SolverOptions {
+            n_theta: 90,
+            n_z: 15,
+            ..Default::default()
+        };
+        let op = newtonian_point();
+        let e0 = equilibrium(&Bearing::TABLE1, &op, &opts)
+            .unwrap()
+            .eccentricity_ratio;
+        let e50 = equilibrium(
+            &Bearing::TABLE1,
+            &OperatingPoint {
+                flux_density_t: 0.05,
+                ..op
+            },
+            &opts,
+        )
+        .unwrap()
+        .eccentricity_ratio;
+        assert!(e50 < e0, "50 mT: {e50} vs 0 mT: {e0}");
+        assert!(equilibrium(
+            &Bearing {
+                radial_clearance_m: 0.0,
+                ..Bearing::TABLE1
+            },
+            &op,
+            &opts
+        )
+        .is_err());
+    }
+}
