@@ -139,7 +139,7 @@ pub fn equilibrium(
         let f = force(&s)?;
         let r = [f[0] - target[0], f[1] - target[1]];
         if r[0].hypot(r[1]) <= 1e-8 * op.load_n {
-            return Ok(summarize(b, op, s, options, iteration)?);
+            return summarize(b, op, s, options, iteration);
         }
         let fx = force(&JournalState {
             x: s.x + delta,
