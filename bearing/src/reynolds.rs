@@ -276,6 +276,30 @@ mod tests {
         }
     }
 
+    /// Grid convergence at eps = 0.6: the error shrinks as the grid is refined
+    /// (about second order) and the fine grid is within 1 % of Raimondi and Boyd.
+    #[test]
+    fn grid_convergence() {
+        let s = |n_theta, n_z| {
+            solve(
+                0.6,
+                2.0,
+                &SolverOptions {
+                    n_theta,
+                    n_z,
+                    ..Default::default()
+                },
+                &newtonian,
+            )
+            .unwrap()
+            .sommerfeld_number()
+        };
+        let (coarse, mid, fine) = (s(45, 11), s(90, 21), s(180, 41));
+        let (d1, d2) = ((coarse - mid).abs(), (mid - fine).abs());
+        assert!(d2 < 0.5 * d1, "changes {d1:e} then {d2:e}");
+        assert!((fine / 0.121 - 1.0).abs() < 0.01, "{fine}");
+    }
+
     #[test]
     fn load_scales_with_viscosity_and_cavitation_matters() {
         let options = SolverOptions::default();

@@ -1,6 +1,7 @@
 //! The tools of the project: bundle the FMUs, import them through their C
 //! API, co-simulate the closed loop, reproduce the paper, benchmark.
 
+pub mod bearing_study;
 pub mod bench;
 pub mod bundle;
 pub mod fuzz;

@@ -608,6 +608,20 @@ fn main() -> Result<()> {
             for p in written {
                 println!("wrote {}", p.display());
             }
+            let options = mrf_bearing::reynolds::SolverOptions {
+                n_theta: 120,
+                n_z: 21,
+                ..Default::default()
+            };
+            mrf_tools::bearing_study::write_figure9(&out, &options)?;
+            let table = mrf_tools::bearing_study::current_table_markdown(
+                &mrf_tools::bearing_study::current_table(&options)?,
+            );
+            std::fs::write(out.join("bearing_vs_current.md"), &table)?;
+            println!(
+                "{table}\nwrote {}/figure9.csv, figure9.png, bearing_vs_current.md",
+                out.display()
+            );
             if function_seeds > 0 {
                 functions_study(function_seeds, Budget::BENCHMARK, &out)?;
             }

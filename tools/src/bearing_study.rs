@@ -1,0 +1,149 @@
+//! The bearing results of the paper: Figure 9 (load capacity against
+//! eccentricity) and a table of equilibrium, stiffness and damping against
+//! coil current for the Table 1 bearing.
+
+use crate::plot::{line_plot, LinePlot, Series};
+use anyhow::{anyhow, Result};
+use mrf_bearing::coefficients::{
+    coefficients, equilibrium, Bearing, Coefficients, Equilibrium, OperatingPoint,
+};
+use mrf_bearing::mrf::{CoilField, ZeroField};
+use mrf_bearing::reynolds::{solve, SolverOptions};
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// Figure 9's bearing: D = L = 50 mm, C = 0.1 mm, 200 rpm, MRF-122-2ED with no
+/// field. Its base viscosity is not in the paper; 0.042 Pa s is the
+/// manufacturer's nominal value at 40 C (REFERENCE.md / issue 4).
+pub const FIGURE9_BEARING: Bearing = Bearing {
+    diameter_m: 0.050,
+    length_m: 0.050,
+    radial_clearance_m: 0.1e-3,
+    viscosity_pa_s: 0.042,
+};
+
+/// (eccentricity ratio, load [N], attitude angle [deg]) for Figure 9.
+pub fn load_curve(
+    bearing: &Bearing,
+    speed_rpm: f64,
+    options: &SolverOptions,
+) -> Result<Vec<(f64, f64, f64)>> {
+    let r = bearing.radius_m();
+    let omega = speed_rpm * std::f64::consts::PI / 30.0;
+    let scale = bearing.viscosity_pa_s * omega * r.powi(4) / bearing.radial_clearance_m.powi(2);
+    (1..=9)
+        .map(|k| {
+            let eps = k as f64 / 10.0;
+            let film = solve(eps, bearing.length_m / r, options, &|_, _, _| 1.0)
+                .map_err(|e| anyhow!(e))?;
+            // Journal displaced towards -x; the film pushes it back along +x and across.
+            let attitude = film.force_y.atan2(film.force_x).to_degrees().abs();
+            Ok((eps, film.load() * scale, attitude))
+        })
+        .collect()
+}
+
+pub fn write_figure9(out_dir: &Path, options: &SolverOptions) -> Result<String> {
+    let curve = load_curve(&FIGURE9_BEARING, 200.0, options)?;
+    std::fs::create_dir_all(out_dir)?;
+    let mut csv = String::from("eccentricity_ratio,load_n,attitude_angle_deg\n");
+    for (e, w, a) in &curve {
+        let _ = writeln!(csv, "{e},{w},{a}");
+    }
+    std::fs::write(out_dir.join("figure9.csv"), &csv)?;
+    let peak = curve.iter().map(|c| c.1).fold(0.0, f64::max);
+    line_plot(
+        &out_dir.join("figure9.png"),
+        &LinePlot {
+            title: "Load capacity, D = L = 50 mm, C = 0.1 mm, 200 rpm, no field (paper Figure 9)",
+            x_label: "eccentricity ratio",
+            y_label: "load capacity (N)",
+            x_range: (0.0, 1.0),
+            y_range: (0.0, peak * 1.1),
+            reference: None,
+        },
+        &[Series {
+            label: "finite-length Reynolds, Swift-Stieber".into(),
+            points: curve.iter().map(|c| (c.0, c.1)).collect(),
+        }],
+    )?;
+    Ok(csv)
+}
+
+/// Equilibrium and coefficients of the Table 1 bearing at 200 rpm, 1000 N,
+/// for 0, 1 and 2 A.
+pub fn current_table(options: &SolverOptions) -> Result<Vec<(f64, Equilibrium, Coefficients)>> {
+    let coil = CoilField::default();
+    [0.0, 1.0, 2.0]
+        .iter()
+        .map(|&i| {
+            let op = OperatingPoint {
+                speed_rpm: 200.0,
+                load_n: 1000.0,
+                flux_density_t: coil.flux_density_t(i),
+                zero_field: ZeroField::Newtonian,
+            };
+            let eq = equilibrium(&Bearing::TABLE1, &op, options).map_err(|e| anyhow!(e))?;
+            let c = coefficients(&Bearing::TABLE1, &op, &eq, options).map_err(|e| anyhow!(e))?;
+            Ok((i, eq, c))
+        })
+        .collect()
+}
+
+pub fn current_table_markdown(rows: &[(f64, Equilibrium, Coefficients)]) -> String {
+    let mut s = String::from(
+        "Table 1 bearing (D = L = 60 mm, C = 0.1 mm, eta0 = 0.11 Pa s) at 200 rpm and 1000 N, Reynolds cavitation; \
+         x horizontal, y up, K = -dF/dq [N/m], C = -dF/dq_dot [N s/m].\n\n\
+         | current (A) | B (mT) | eps | attitude (deg) | h_min (um) | p_max (MPa) | kxx | kxy | kyx | kyy | cxx | cxy | cyx | cyy |\n\
+         |---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+    );
+    for (i, eq, c) in rows {
+        let k = c.stiffness;
+        let d = c.damping;
+        let _ = writeln!(
+            s,
+            "| {i} | {:.0} | {:.4} | {:.2} | {:.2} | {:.4} | {:.4e} | {:.4e} | {:.4e} | {:.4e} | {:.4e} | {:.4e} | {:.4e} | {:.4e} |",
+            i * 25.0,
+            eq.eccentricity_ratio,
+            eq.attitude_angle_deg,
+            eq.min_film_thickness_m * 1e6,
+            eq.max_pressure_pa * 1e-6,
+            k[0][0],
+            k[0][1],
+            k[1][0],
+            k[1][1],
+            d[0][0],
+            d[0][1],
+            d[1][0],
+            d[1][1]
+        );
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn figure9_load_rises_with_eccentricity_and_current_lifts_the_journal() {
+        let options = SolverOptions {
+            n_theta: 90,
+            n_z: 15,
+            ..Default::default()
+        };
+        let curve = load_curve(&FIGURE9_BEARING, 200.0, &options).unwrap();
+        assert_eq!(curve.len(), 9);
+        assert!(
+            curve.windows(2).all(|w| w[1].1 > w[0].1 && w[1].2 < w[0].2),
+            "{curve:?}"
+        );
+        let rows = current_table(&options).unwrap();
+        // The paper: more current, larger minimum film thickness.
+        assert!(rows
+            .windows(2)
+            .all(|w| w[1].1.min_film_thickness_m > w[0].1.min_film_thickness_m));
+        let md = current_table_markdown(&rows);
+        assert_eq!(md.matches("\n| ").count(), 4, "header and three rows: {md}");
+    }
+}
