@@ -209,7 +209,6 @@ pub fn version() -> *const c_char {
 /// The arguments follow fmi2Instantiate of the FMI 2.0 standard.
 #[allow(clippy::too_many_arguments)]
 pub unsafe fn instantiate<M: Model>(
-    statics: fn() -> &'static FmuStatics,
     name: Fmi2String,
     fmu_type: Fmi2Type,
     guid: Fmi2String,
@@ -247,7 +246,7 @@ pub unsafe fn instantiate<M: Model>(
         let Some(name_c) = name_c.clone().filter(|n| !n.as_bytes().is_empty()) else {
             return refuse("instanceName must be a non-empty string");
         };
-        let statics = statics();
+        let statics = FmuStatics::new::<M>();
         if fmu_type != FMI2_CO_SIMULATION {
             return refuse(&format!(
                 "fmuType {fmu_type} is not supported: this FMU provides Co-Simulation (fmi2CoSimulation = 1) only"
@@ -263,6 +262,8 @@ pub unsafe fn instantiate<M: Model>(
                 statics.guid
             ));
         }
+        // Owned by the instance, freed with it in fmi2FreeInstance.
+        let statics: &'static FmuStatics = Box::leak(Box::new(statics));
         let inst = Instance::<M>::new(
             statics,
             name_c,
@@ -292,7 +293,11 @@ pub unsafe fn free_instance<M: Model>(c: Fmi2Component) {
         }
         unsafe { (*instance).log_event("fmi2FreeInstance") };
         unsafe { (*instance).magic = 0 };
+        let statics = unsafe { (*instance).statics } as *const FmuStatics as *mut FmuStatics;
         drop(unsafe { Box::from_raw(instance) });
+        // SAFETY: leaked for this instance alone in fmi2Instantiate; the
+        // instance, its only user, is gone.
+        drop(unsafe { Box::from_raw(statics) });
     }));
 }
 

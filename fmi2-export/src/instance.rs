@@ -7,16 +7,32 @@ use crate::values::Values;
 use model_description::{ModelDescription, LOG_CATEGORIES};
 use std::ffi::{CStr, CString};
 
-/// Write-once data of an FMU type: the variable table and what is derived
-/// from it. Built on first use, never changed afterwards.
+/// The variable table and what is derived from it. Each instance builds its
+/// own at fmi2Instantiate and frees it at fmi2FreeInstance, so nothing is
+/// left behind when an importer unloads the library.
 pub struct FmuStatics {
     pub description: ModelDescription,
     pub guid: String,
+    /// Position of each value reference in `description.variables`.
+    pub index_of_vr: Vec<Option<usize>>,
+}
+
+/// The texts the bundler reads through the `mrf_fmu_*` symbols.
+pub struct ExportedTexts {
     pub xml: CString,
     pub html: CString,
     pub model_identifier: CString,
-    /// Position of each value reference in `description.variables`.
-    pub index_of_vr: Vec<Option<usize>>,
+}
+
+impl ExportedTexts {
+    pub fn new<M: Model>() -> Self {
+        let d = FmuStatics::new::<M>().description;
+        Self {
+            xml: c_string(d.to_xml()),
+            html: c_string(d.to_html()),
+            model_identifier: c_string(d.model_identifier.clone()),
+        }
+    }
 }
 
 fn c_string(s: String) -> CString {
@@ -41,9 +57,6 @@ impl FmuStatics {
         }
         Self {
             guid: description.guid(),
-            xml: c_string(description.to_xml()),
-            html: c_string(description.to_html()),
-            model_identifier: c_string(description.model_identifier.clone()),
             index_of_vr,
             description,
         }

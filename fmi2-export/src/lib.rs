@@ -32,7 +32,7 @@ mod instance;
 mod model;
 mod values;
 
-pub use instance::{FmuStatics, State};
+pub use instance::{ExportedTexts, FmuStatics, State};
 pub use model::Model;
 pub use model_description;
 pub use values::Values;
@@ -50,23 +50,24 @@ macro_rules! export_fmu {
             use $crate::api;
             use $crate::ffi::*;
 
-            fn statics() -> &'static $crate::FmuStatics {
-                static STATICS: std::sync::OnceLock<$crate::FmuStatics> =
+            fn texts() -> &'static $crate::ExportedTexts {
+                // Only the bundler asks for these; importers never build them.
+                static TEXTS: std::sync::OnceLock<$crate::ExportedTexts> =
                     std::sync::OnceLock::new();
-                STATICS.get_or_init($crate::FmuStatics::new::<$model>)
+                TEXTS.get_or_init($crate::ExportedTexts::new::<$model>)
             }
 
             #[no_mangle]
             pub extern "C" fn mrf_fmu_model_description_xml() -> *const c_char {
-                api::guarded_ptr(|| statics().xml.as_ptr())
+                api::guarded_ptr(|| texts().xml.as_ptr())
             }
             #[no_mangle]
             pub extern "C" fn mrf_fmu_documentation_html() -> *const c_char {
-                api::guarded_ptr(|| statics().html.as_ptr())
+                api::guarded_ptr(|| texts().html.as_ptr())
             }
             #[no_mangle]
             pub extern "C" fn mrf_fmu_model_identifier() -> *const c_char {
-                api::guarded_ptr(|| statics().model_identifier.as_ptr())
+                api::guarded_ptr(|| texts().model_identifier.as_ptr())
             }
 
             #[no_mangle]
@@ -97,7 +98,7 @@ macro_rules! export_fmu {
                 logging_on: Fmi2Boolean,
             ) -> Fmi2Component {
                 api::instantiate::<$model>(
-                    statics, name, fmu_type, guid, resources, functions, visible, logging_on,
+                    name, fmu_type, guid, resources, functions, visible, logging_on,
                 )
             }
             #[no_mangle]
