@@ -63,7 +63,8 @@ impl Recording {
 /// The variables the master couples.
 struct Wiring {
     plant_input: u32,
-    plant_output: u32,
+    /// Position of rotor_y among `plant_outputs`.
+    plant_output_index: usize,
     setpoint: u32,
     measurement: u32,
     controller_output: u32,
@@ -79,13 +80,24 @@ impl Wiring {
                 .map(|v| v.value_reference)
                 .collect::<Vec<_>>()
         };
+        let plant_outputs = outs(plant);
+        let rotor_y = plant.vr("rotor_y")?;
+        let plant_output_index = plant_outputs
+            .iter()
+            .position(|&vr| vr == rotor_y)
+            .ok_or_else(|| {
+                anyhow::anyhow!(
+                    "rotor_y is not an output of {}",
+                    plant.description.model_identifier
+                )
+            })?;
         Ok(Self {
             plant_input: plant.vr("coil_current")?,
-            plant_output: plant.vr("rotor_y")?,
+            plant_output_index,
             setpoint: controller.vr("setpoint")?,
             measurement: controller.vr("measurement")?,
             controller_output: controller.vr("coil_current")?,
-            plant_outputs: outs(plant),
+            plant_outputs,
             controller_outputs: outs(controller),
         })
     }
@@ -184,26 +196,24 @@ impl<'a> ClosedLoop<'a> {
         let mut controller_out = vec![0.0; w.controller_outputs.len()];
         for k in 0..=n {
             let t = experiment.time_at(k);
-            if self.coupling == Coupling::Jacobi && k > 0 {
+            // The plant's outputs have no direct feedthrough: one read serves
+            // the coupling and the recording.
+            self.plant.get_real(&w.plant_outputs, &mut plant_out)?;
+            let y = plant_out[w.plant_output_index];
+            let controller_inputs = [experiment.setpoint_at(t), y];
+            let u = if self.coupling == Coupling::Jacobi && k > 0 {
                 // Every output read before any input is set: the current
                 // read is the one held over the last step.
-                let y = self.plant.get_real1(w.plant_output)?;
                 let u = self.controller.get_real1(w.controller_output)?;
-                self.controller.set_real(
-                    &[w.setpoint, w.measurement],
-                    &[experiment.setpoint_at(t), y],
-                )?;
-                self.plant.set_real(&[w.plant_input], &[u])?;
+                self.controller
+                    .set_real(&[w.setpoint, w.measurement], &controller_inputs)?;
+                u
             } else {
-                let y = self.plant.get_real1(w.plant_output)?;
-                self.controller.set_real(
-                    &[w.setpoint, w.measurement],
-                    &[experiment.setpoint_at(t), y],
-                )?;
-                let u = self.controller.get_real1(w.controller_output)?;
-                self.plant.set_real(&[w.plant_input], &[u])?;
-            }
-            self.plant.get_real(&w.plant_outputs, &mut plant_out)?;
+                self.controller
+                    .set_real(&[w.setpoint, w.measurement], &controller_inputs)?;
+                self.controller.get_real1(w.controller_output)?
+            };
+            self.plant.set_real(&[w.plant_input], &[u])?;
             self.controller
                 .get_real(&w.controller_outputs, &mut controller_out)?;
             rec.time_s.push(t);
