@@ -8,7 +8,7 @@
 //! there the cross terms change sign.)
 
 use crate::mrf::{yield_stress_pa, ZeroField};
-use crate::reynolds::{solve_state, Film, JournalState, SolverOptions};
+use crate::reynolds::{solve_state_from, Film, JournalState, SolverOptions};
 use std::f64::consts::PI;
 
 /// Geometry and fluid of a plain journal bearing.
@@ -87,15 +87,28 @@ pub fn film_force(
     state: &JournalState,
     options: &SolverOptions,
 ) -> Result<(Film, [f64; 2]), String> {
+    film_force_from(b, op, state, options, None)
+}
+
+/// [`film_force`] with the pressure iteration started from a previous film
+/// on the same grid (see [`solve_state_from`]).
+pub fn film_force_from(
+    b: &Bearing,
+    op: &OperatingPoint,
+    state: &JournalState,
+    options: &SolverOptions,
+    initial_pressure: Option<&[f64]>,
+) -> Result<(Film, [f64; 2]), String> {
     b.validate()?;
     if !(op.speed_rpm > 0.0 && op.speed_rpm.is_finite()) {
         return Err(format!("speed {} rpm must be positive", op.speed_rpm));
     }
-    let film = solve_state(
+    let film = solve_state_from(
         state,
         b.length_m / b.radius_m(),
         options,
         &relative_viscosity(b, op),
+        initial_pressure,
     )?;
     let s = force_scale(b, op);
     let f = [film.force_x * s, film.force_y * s];
@@ -224,11 +237,22 @@ pub fn coefficients(
     eq: &Equilibrium,
     options: &SolverOptions,
 ) -> Result<Coefficients, String> {
+    force_derivatives(b, op, &eq.state, options)
+}
+
+/// -dF/dq and -dF/dq_dot of the film force at any journal state (the
+/// coefficients when the state is an equilibrium).
+pub fn force_derivatives(
+    b: &Bearing,
+    op: &OperatingPoint,
+    state: &JournalState,
+    options: &SolverOptions,
+) -> Result<Coefficients, String> {
     let d = 1e-4;
     let c = b.radial_clearance_m;
     let w = op.omega_rad_s();
     let force = |s: JournalState| film_force(b, op, &s, options).map(|(_, f)| f);
-    let s0 = eq.state;
+    let s0 = *state;
     let mut k = [[0.0; 2]; 2];
     let mut damping = [[0.0; 2]; 2];
     for col in 0..2 {
@@ -256,6 +280,32 @@ pub fn coefficients(
         stiffness: k,
         damping,
     })
+}
+
+/// dF/dB [N/T] of the film force at a fixed journal state: how strongly
+/// the field in the loaded half pushes the journal, by a central difference
+/// of 1 mT (one-sided at B = 0, where the yield stress has a kink).
+pub fn field_sensitivity(
+    b: &Bearing,
+    op: &OperatingPoint,
+    state: &JournalState,
+    options: &SolverOptions,
+) -> Result<[f64; 2], String> {
+    let d = 1e-3;
+    let at = |flux: f64| {
+        let op = OperatingPoint {
+            flux_density_t: flux,
+            ..*op
+        };
+        film_force(b, &op, state, options).map(|(_, f)| f)
+    };
+    let (lo, hi) = if op.flux_density_t >= d {
+        (op.flux_density_t - d, op.flux_density_t + d)
+    } else {
+        (op.flux_density_t, op.flux_density_t + d)
+    };
+    let (f_lo, f_hi) = (at(lo)?, at(hi)?);
+    Ok([0, 1].map(|k| (f_hi[k] - f_lo[k]) / (hi - lo)))
 }
 
 #[cfg(test)]

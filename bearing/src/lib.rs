@@ -11,3 +11,4 @@
 pub mod coefficients;
 pub mod mrf;
 pub mod reynolds;
+pub mod rotor;

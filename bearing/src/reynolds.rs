@@ -137,6 +137,19 @@ pub fn solve_state(
     options: &SolverOptions,
     mu: &dyn Fn(f64, f64, f64) -> f64,
 ) -> Result<Film, String> {
+    solve_state_from(state, length_over_radius, options, mu, None)
+}
+
+/// [`solve_state`] starting the iteration from `initial_pressure` (a
+/// previous film on the same grid, e.g. the last time step's): a journal
+/// that moved a little converges in a fraction of the sweeps.
+pub fn solve_state_from(
+    state: &JournalState,
+    length_over_radius: f64,
+    options: &SolverOptions,
+    mu: &dyn Fn(f64, f64, f64) -> f64,
+    initial_pressure: Option<&[f64]>,
+) -> Result<Film, String> {
     let eps = state.eccentricity();
     if !(0.0..1.0).contains(&eps) {
         return Err(format!("eccentricity ratio {eps} must be in [0, 1)"));
@@ -157,7 +170,29 @@ pub fn solve_state(
     let dz = length_over_radius / (nz - 1) as f64;
     let theta = |i: f64| i * dt;
     let z = |j: usize| -0.5 * length_over_radius + j as f64 * dz;
-    let h = |t: f64| state.film(t);
+    // H depends on theta only: one cos/sin per node column and face column.
+    let h_node: Vec<f64> = (0..nt).map(|i| state.film(theta(i as f64))).collect();
+    let h_face: Vec<f64> = (0..nt).map(|i| state.film(theta(i as f64 + 0.5))).collect();
+    let squeeze: Vec<f64> = (0..nt)
+        .map(|i| {
+            let t = theta(i as f64);
+            -(state.vx * t.cos() + state.vy * t.sin())
+        })
+        .collect();
+    // Flow conductances H^3/mu on the faces, each face evaluated once:
+    // theta faces (i + 1/2, j) and z faces (i, j + 1/2).
+    let mut g_theta = vec![0.0; nt * nz];
+    let mut g_z = vec![0.0; nt * nz];
+    for j in 0..nz {
+        for i in 0..nt {
+            let hf = h_face[i];
+            g_theta[j * nt + i] = hf.powi(3) / mu(theta(i as f64 + 0.5), z(j), hf);
+            if j + 1 < nz {
+                let hn = h_node[i];
+                g_z[j * nt + i] = hn.powi(3) / mu(theta(i as f64), z(j) + 0.5 * dz, hn);
+            }
+        }
+    }
     // Coefficients per node: east, west, north, south, source.
     let mut ae = vec![0.0; nt * nz];
     let mut aw = vec![0.0; nt * nz];
@@ -167,37 +202,47 @@ pub fn solve_state(
     for j in 1..nz - 1 {
         for i in 0..nt {
             let k = j * nt + i;
-            let (t, zj) = (theta(i as f64), z(j));
-            let face = |tf: f64, zf: f64| {
-                let hf = h(tf);
-                hf.powi(3) / mu(tf, zf, hf)
-            };
-            ae[k] = face(t + 0.5 * dt, zj) / (dt * dt);
-            aw[k] = face(t - 0.5 * dt, zj) / (dt * dt);
-            an[k] = face(t, zj + 0.5 * dz) / (dz * dz);
-            asouth[k] = face(t, zj - 0.5 * dz) / (dz * dz);
+            let west_face = j * nt + (i + nt - 1) % nt;
+            ae[k] = g_theta[k] / (dt * dt);
+            aw[k] = g_theta[west_face] / (dt * dt);
+            an[k] = g_z[k] / (dz * dz);
+            asouth[k] = g_z[k - nt] / (dz * dz);
             // Wedge 6 dH/dtheta and squeeze 12 dH/dtau.
-            let squeeze = -(state.vx * t.cos() + state.vy * t.sin());
-            f[k] = 6.0 * (h(t + 0.5 * dt) - h(t - 0.5 * dt)) / dt + 12.0 * squeeze;
+            f[k] = 6.0 * (h_face[i] - h_face[(i + nt - 1) % nt]) / dt + 12.0 * squeeze[i];
         }
     }
-    let mut p = vec![0.0; nt * nz];
+    let mut p = match initial_pressure {
+        Some(p0) if p0.len() == nt * nz && options.cavitation == Cavitation::Reynolds => {
+            p0.to_vec()
+        }
+        _ => vec![0.0; nt * nz],
+    };
     let clamp = options.cavitation == Cavitation::Reynolds;
+    // Scale each row by its diagonal once, so a sweep is multiply-adds only.
+    for k in nt..nt * (nz - 1) {
+        let inv = 1.0 / (ae[k] + aw[k] + an[k] + asouth[k]);
+        ae[k] *= inv;
+        aw[k] *= inv;
+        an[k] *= inv;
+        asouth[k] *= inv;
+        f[k] *= inv;
+    }
+    let omega = options.relaxation;
     let mut sweeps = 0;
     loop {
         sweeps += 1;
         let mut max_change: f64 = 0.0;
         let mut max_p: f64 = 0.0;
         for j in 1..nz - 1 {
+            let row = j * nt;
             for i in 0..nt {
-                let k = j * nt + i;
-                let east = j * nt + (i + 1) % nt;
-                let west = j * nt + (i + nt - 1) % nt;
-                let gs =
-                    (ae[k] * p[east] + aw[k] * p[west] + an[k] * p[k + nt] + asouth[k] * p[k - nt]
-                        - f[k])
-                        / (ae[k] + aw[k] + an[k] + asouth[k]);
-                let mut new = p[k] + options.relaxation * (gs - p[k]);
+                let k = row + i;
+                let east = if i + 1 == nt { row } else { k + 1 };
+                let west = if i == 0 { row + nt - 1 } else { k - 1 };
+                let gs = ae[k] * p[east] + aw[k] * p[west] + an[k] * p[k + nt]
+                    + asouth[k] * p[k - nt]
+                    - f[k];
+                let mut new = p[k] + omega * (gs - p[k]);
                 if clamp {
                     new = new.max(0.0);
                 }
