@@ -44,7 +44,17 @@ pub fn load_curve(
 }
 
 pub fn write_figure9(out_dir: &Path, options: &SolverOptions) -> Result<String> {
-    let curve = load_curve(&FIGURE9_BEARING, 200.0, options)?;
+    write_load_curve(out_dir, &FIGURE9_BEARING, 200.0, options)
+}
+
+/// The load curve of any bearing as figure9.csv and figure9.png; returns the CSV.
+pub fn write_load_curve(
+    out_dir: &Path,
+    bearing: &Bearing,
+    speed_rpm: f64,
+    options: &SolverOptions,
+) -> Result<String> {
+    let curve = load_curve(bearing, speed_rpm, options)?;
     std::fs::create_dir_all(out_dir)?;
     let mut csv = String::from("eccentricity_ratio,load_n,attitude_angle_deg\n");
     for (e, w, a) in &curve {
@@ -55,7 +65,13 @@ pub fn write_figure9(out_dir: &Path, options: &SolverOptions) -> Result<String> 
     line_plot(
         &out_dir.join("figure9.png"),
         &LinePlot {
-            title: "Load capacity, D = L = 50 mm, C = 0.1 mm, 200 rpm, no field (paper Figure 9)",
+            title: &format!(
+                "Load capacity, D = {} mm, L = {} mm, C = {} mm, {speed_rpm} rpm, {} Pa s, no field (paper Figure 9)",
+                bearing.diameter_m * 1e3,
+                bearing.length_m * 1e3,
+                bearing.radial_clearance_m * 1e3,
+                bearing.viscosity_pa_s
+            ),
             x_label: "eccentricity ratio",
             y_label: "load capacity (N)",
             x_range: (0.0, 1.0),

@@ -7,6 +7,7 @@ pub mod bundle;
 pub mod fuzz;
 pub mod importer;
 pub mod master;
+pub mod orbit_study;
 pub mod plot;
 pub mod reproduce;
 pub mod ssp;

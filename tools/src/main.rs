@@ -18,6 +18,64 @@ struct Cli {
     command: Command,
 }
 
+/// Geometry, fluid, speed and solver of one bearing; what is not given
+/// comes from the command's bearing (Table 1, or Figure 9's for load-curve).
+#[derive(Args, Clone)]
+struct BearingArgs {
+    /// Journal diameter [mm] [default: 60, load-curve 50]
+    #[arg(long)]
+    diameter_mm: Option<f64>,
+    /// Bearing length [mm] [default: 60, load-curve 50]
+    #[arg(long)]
+    length_mm: Option<f64>,
+    /// Radial clearance [mm] [default: 0.1]
+    #[arg(long)]
+    clearance_mm: Option<f64>,
+    /// MRF viscosity without field [Pa s] [default: 0.11, load-curve 0.042]
+    #[arg(long)]
+    viscosity: Option<f64>,
+    #[arg(long, default_value_t = 200.0)]
+    speed_rpm: f64,
+    /// reynolds or half-sommerfeld
+    #[arg(long, value_parser = ["reynolds", "half-sommerfeld"], default_value = "reynolds")]
+    cavitation: String,
+    /// Grid nodes around and along the film
+    #[arg(long, default_value_t = 120)]
+    n_theta: usize,
+    #[arg(long, default_value_t = 21)]
+    n_z: usize,
+}
+
+impl BearingArgs {
+    fn bearing(
+        &self,
+        defaults: mrf_bearing::coefficients::Bearing,
+    ) -> mrf_bearing::coefficients::Bearing {
+        mrf_bearing::coefficients::Bearing {
+            diameter_m: self.diameter_mm.map_or(defaults.diameter_m, |v| v * 1e-3),
+            length_m: self.length_mm.map_or(defaults.length_m, |v| v * 1e-3),
+            radial_clearance_m: self
+                .clearance_mm
+                .map_or(defaults.radial_clearance_m, |v| v * 1e-3),
+            viscosity_pa_s: self.viscosity.unwrap_or(defaults.viscosity_pa_s),
+        }
+    }
+
+    fn options(&self) -> mrf_bearing::reynolds::SolverOptions {
+        use mrf_bearing::reynolds::Cavitation;
+        mrf_bearing::reynolds::SolverOptions {
+            n_theta: self.n_theta,
+            n_z: self.n_z,
+            cavitation: if self.cavitation == "reynolds" {
+                Cavitation::Reynolds
+            } else {
+                Cavitation::HalfSommerfeld
+            },
+            ..Default::default()
+        }
+    }
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Build the plant and controller cdylibs (release) and pack them into
@@ -98,34 +156,58 @@ enum Command {
     /// friction_torque_nm, power_loss_w, flux_density_mt, k_n_per_m {xx, xy, yx, yy},
     /// c_n_s_per_m {xx, xy, yx, yy}.
     Bearing {
-        /// Journal diameter [mm]
-        #[arg(long, default_value_t = 60.0)]
-        diameter_mm: f64,
-        /// Bearing length [mm]
-        #[arg(long, default_value_t = 60.0)]
-        length_mm: f64,
-        /// Radial clearance [mm]
-        #[arg(long, default_value_t = 0.1)]
-        clearance_mm: f64,
-        /// MRF viscosity without field [Pa s]
-        #[arg(long, default_value_t = 0.11)]
-        viscosity: f64,
-        #[arg(long, default_value_t = 200.0)]
-        speed_rpm: f64,
+        #[command(flatten)]
+        bearing: BearingArgs,
         /// Static load on the bearing [N], downwards
         #[arg(long, default_value_t = 1000.0)]
         load: f64,
         /// Coil current [A] (25 mT/A in the loaded half)
         #[arg(long, default_value_t = 0.0)]
         current: f64,
-        /// reynolds or half-sommerfeld
-        #[arg(long, value_parser = ["reynolds", "half-sommerfeld"], default_value = "reynolds")]
-        cavitation: String,
+    },
+    /// Load capacity against eccentricity ratio 0.1-0.9 at no field (the
+    /// paper's Figure 9 on its defaults: D = L = 50 mm, C = 0.1 mm, 200 rpm,
+    /// MRF-122-2ED at 0.042 Pa s). Prints CSV (eccentricity_ratio, load_n,
+    /// attitude_angle_deg) and writes <out>/figure9.csv and figure9.png.
+    LoadCurve {
+        #[command(flatten)]
+        bearing: BearingArgs,
+        #[arg(long, default_value = "results")]
+        out: PathBuf,
+    },
+    /// Shaft-centre orbits of the rigid rotor (Table 2) on two Table 1
+    /// bearings from the nonlinear simulation (films re-solved every step),
+    /// for each current (the paper's Figure 10). Writes <out>/<stem>.csv
+    /// (current_a, time_s, x1_um, y1_um) and .png, prints a markdown table.
+    Orbit {
+        /// Coil currents [A]
+        #[arg(long, value_delimiter = ',', default_value = "0,1,2")]
+        currents: Vec<f64>,
+        /// release: journals start at rest at the bearing centres;
+        /// unbalance: start in equilibrium with --unbalance on the disk
+        #[arg(long, value_parser = ["release", "unbalance"], default_value = "release")]
+        excitation: String,
+        /// Disk unbalance [kg m] for --excitation unbalance (default: ISO G2.5 at 200 rpm)
+        #[arg(long, default_value_t = 0.0115)]
+        unbalance: f64,
+        /// External load W on the disk [N]
+        #[arg(long, default_value_t = 1000.0)]
+        load: f64,
+        #[arg(long, default_value_t = 200.0)]
+        speed_rpm: f64,
+        /// Simulated time [s]
+        #[arg(long, default_value_t = 0.6)]
+        duration: f64,
+        /// Integration step [s]
+        #[arg(long, default_value_t = 1e-4)]
+        step: f64,
         /// Grid nodes around and along the film
-        #[arg(long, default_value_t = 120)]
+        #[arg(long, default_value_t = 60)]
         n_theta: usize,
-        #[arg(long, default_value_t = 21)]
+        #[arg(long, default_value_t = 11)]
         n_z: usize,
+        #[arg(long, default_value = "results")]
+        out: PathBuf,
     },
     /// Write an SSP package of the closed loop (SystemStructure.ssd and both
     /// FMUs) for SSP importers such as libcosim.
@@ -583,6 +665,34 @@ fn print_bundle((fmus, kind): (Vec<PathBuf>, bundle::BuildKind)) {
     }
 }
 
+/// Figure 10 on the defaults: the released rotor and the unbalance orbit
+/// for 0, 1 and 2 A (see `mrf_tools::orbit_study`).
+fn figure10(out: &Path) -> Result<()> {
+    use mrf_tools::orbit_study::{orbits_for_currents, write_orbits, Excitation};
+    let system = mrf_bearing::rotor::RotorSystem::paper();
+    let mut md = String::from("# Figure 10: shaft-centre orbits (rigid rotor of Table 2 on two Table 1 bearings, 200 rpm, W = 1000 N)\n\n");
+    for (excitation, stem, duration) in [
+        (Excitation::Release, "figure10", 0.6),
+        (
+            Excitation::Unbalance {
+                unbalance_kg_m: 0.0115,
+            },
+            "figure10_unbalance",
+            1.0,
+        ),
+    ] {
+        let orbits = orbits_for_currents(&system, &[0.0, 1.0, 2.0], excitation, duration, 1e-4)?;
+        md.push_str(&write_orbits(out, stem, &orbits, excitation, duration)?);
+        md.push('\n');
+    }
+    std::fs::write(out.join("figure10.md"), &md)?;
+    println!(
+        "{md}wrote {0}/figure10.csv, figure10.png, figure10_unbalance.csv, figure10_unbalance.png, figure10.md",
+        out.display()
+    );
+    Ok(())
+}
+
 fn main() -> Result<()> {
     match Cli::parse().command {
         Command::Bundle { out, native } => {
@@ -622,6 +732,7 @@ fn main() -> Result<()> {
                 "{table}\nwrote {}/figure9.csv, figure9.png, bearing_vs_current.md",
                 out.display()
             );
+            figure10(&out)?;
             if function_seeds > 0 {
                 functions_study(function_seeds, Budget::BENCHMARK, &out)?;
             }
@@ -643,42 +754,21 @@ fn main() -> Result<()> {
         }
         Command::Tune(args) => tune(args)?,
         Command::Bearing {
-            diameter_mm,
-            length_mm,
-            clearance_mm,
-            viscosity,
-            speed_rpm,
+            bearing: args,
             load,
             current,
-            cavitation,
-            n_theta,
-            n_z,
         } => {
-            use mrf_bearing::coefficients::{coefficients, equilibrium, Bearing, OperatingPoint};
-            use mrf_bearing::reynolds::{Cavitation, SolverOptions};
-            let bearing = Bearing {
-                diameter_m: diameter_mm * 1e-3,
-                length_m: length_mm * 1e-3,
-                radial_clearance_m: clearance_mm * 1e-3,
-                viscosity_pa_s: viscosity,
-            };
+            use mrf_bearing::coefficients::{coefficients, equilibrium, OperatingPoint};
+            let (bearing, options) = (
+                args.bearing(mrf_bearing::coefficients::Bearing::TABLE1),
+                args.options(),
+            );
             let b = mrf_bearing::mrf::CoilField::default().flux_density_t(current);
             let op = OperatingPoint {
-                speed_rpm,
+                speed_rpm: args.speed_rpm,
                 load_n: load,
                 flux_density_t: b,
                 zero_field: Default::default(),
-            };
-            let cav = if cavitation == "reynolds" {
-                Cavitation::Reynolds
-            } else {
-                Cavitation::HalfSommerfeld
-            };
-            let options = SolverOptions {
-                n_theta,
-                n_z,
-                cavitation: cav,
-                ..Default::default()
             };
             let eq = equilibrium(&bearing, &op, &options).map_err(anyhow::Error::msg)?;
             let c = coefficients(&bearing, &op, &eq, &options).map_err(anyhow::Error::msg)?;
@@ -700,6 +790,60 @@ fn main() -> Result<()> {
                 m(c.stiffness),
                 m(c.damping)
             );
+        }
+        Command::LoadCurve { bearing, out } => {
+            let b = bearing.bearing(mrf_tools::bearing_study::FIGURE9_BEARING);
+            let csv = mrf_tools::bearing_study::write_load_curve(
+                &out,
+                &b,
+                bearing.speed_rpm,
+                &bearing.options(),
+            )?;
+            print!("{csv}");
+            eprintln!("wrote {}/figure9.csv and figure9.png", out.display());
+        }
+        Command::Orbit {
+            currents,
+            excitation,
+            unbalance,
+            load,
+            speed_rpm,
+            duration,
+            step,
+            n_theta,
+            n_z,
+            out,
+        } => {
+            use mrf_tools::orbit_study::{orbits_for_currents, write_orbits, Excitation};
+            let mut system = mrf_bearing::rotor::RotorSystem::paper();
+            system.external_load_n = load;
+            system.speed_rpm = speed_rpm;
+            system.options.n_theta = n_theta;
+            system.options.n_z = n_z;
+            let (excitation, stem) = if excitation == "release" {
+                (Excitation::Release, "figure10")
+            } else {
+                (
+                    Excitation::Unbalance {
+                        unbalance_kg_m: unbalance,
+                    },
+                    "figure10_unbalance",
+                )
+            };
+            let orbits = orbits_for_currents(&system, &currents, excitation, duration, step)?;
+            let table = write_orbits(&out, stem, &orbits, excitation, duration)?;
+            println!("{table}");
+            for o in &orbits {
+                println!(
+                    "{} A: {} film solves ({:.1} PSOR sweeps per time-step solve), {:.2} s wall time ({:.2} s per simulated second)",
+                    o.current_a,
+                    o.film_solves,
+                    o.film_sweeps as f64 / (duration / step).round(),
+                    o.wall_time_s,
+                    o.wall_time_s / duration
+                );
+            }
+            println!("wrote {}/{stem}.csv and {stem}.png", out.display());
         }
         Command::Ssp { fmus } => {
             let dir = fmus.dir();
