@@ -239,9 +239,9 @@ pub fn solve_state_from(
                 let k = row + i;
                 let east = if i + 1 == nt { row } else { k + 1 };
                 let west = if i == 0 { row + nt - 1 } else { k - 1 };
-                let gs = ae[k] * p[east] + aw[k] * p[west] + an[k] * p[k + nt]
-                    + asouth[k] * p[k - nt]
-                    - f[k];
+                let gs =
+                    ae[k] * p[east] + aw[k] * p[west] + an[k] * p[k + nt] + asouth[k] * p[k - nt]
+                        - f[k];
                 let mut new = p[k] + omega * (gs - p[k]);
                 if clamp {
                     new = new.max(0.0);

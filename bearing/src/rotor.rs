@@ -306,8 +306,7 @@ impl LinearRotor {
         // Y'' = T M^-1 (-T^T Kb Y - (T^T Cb + omega G T^-1) Y' + ...).
         let tm = t * m_inv;
         let stiffness = -tm * t.transpose() * kb;
-        let damping =
-            -tm * (t.transpose() * cb + r.gyroscopic_matrix(sys.omega_rad_s()) * t_inv);
+        let damping = -tm * (t.transpose() * cb + r.gyroscopic_matrix(sys.omega_rad_s()) * t_inv);
         let mut a = DMatrix::zeros(8, 8);
         for i in 0..4 {
             a[(i, i + 4)] = 1.0;
@@ -513,7 +512,15 @@ impl NonlinearRotor {
         if !(moved || field_moved) {
             return Ok(());
         }
-        let op = self.system.operating_point(self.flux_density_t);
+        self.compute_jacobian(js, self.flux_density_t)
+    }
+
+    fn compute_jacobian(
+        &mut self,
+        js: &[JournalState; 2],
+        flux_density_t: f64,
+    ) -> Result<(), String> {
+        let op = self.system.operating_point(flux_density_t);
         let (b, o) = (&self.system.bearing, &self.system.options);
         // Positions only: the velocity enters the film linearly.
         let at = |j: &JournalState| {
@@ -551,9 +558,74 @@ impl NonlinearRotor {
             damping: m_inv
                 * (t.transpose() * cb * t + r.gyroscopic_matrix(self.system.omega_rad_s())),
             journals: *js,
-            flux_density_t: self.flux_density_t,
+            flux_density_t,
         };
         Ok(())
+    }
+
+    /// Everything the next steps depend on, as numbers: time, q, q', the
+    /// flux density, the last film forces, where the Jacobian was taken and
+    /// both films' pressures (the warm start), so that a restored rotor
+    /// continues bit for bit.
+    pub fn save(&self) -> Vec<f64> {
+        let mut v = vec![self.state.time_s];
+        v.extend(self.state.q);
+        v.extend(self.state.q_dot);
+        v.push(self.flux_density_t);
+        v.extend(self.film_forces_n);
+        for j in &self.jacobian.journals {
+            v.extend([j.x, j.y, j.vx, j.vy]);
+        }
+        v.push(self.jacobian.flux_density_t);
+        for p in &self.pressure {
+            v.push(p.len() as f64);
+            v.extend(p);
+        }
+        v
+    }
+
+    /// Restores what [`Self::save`] wrote (for the same system); returns how
+    /// many numbers it read.
+    pub fn restore(&mut self, saved: &[f64]) -> Result<usize, String> {
+        let mut pos = 0;
+        let mut take = |n: usize| -> Result<&[f64], String> {
+            let s = saved
+                .get(pos..pos + n)
+                .ok_or_else(|| format!("the rotor memory ends at {} numbers", saved.len()))?;
+            pos += n;
+            Ok(s)
+        };
+        let head = take(23)?.to_vec();
+        if head.iter().any(|v| !v.is_finite()) {
+            return Err("the rotor memory holds a number that is not finite".into());
+        }
+        let grid = self.system.options.n_theta * self.system.options.n_z;
+        let mut pressure = [Vec::new(), Vec::new()];
+        for p in &mut pressure {
+            let n = take(1)?[0];
+            if n != 0.0 && n != grid as f64 {
+                return Err(format!(
+                    "the memory holds a film of {n} nodes, the grid has {grid}"
+                ));
+            }
+            *p = take(n as usize)?.to_vec();
+        }
+        self.state = RotorState {
+            time_s: head[0],
+            q: head[1..5].try_into().expect("4"),
+            q_dot: head[5..9].try_into().expect("4"),
+        };
+        self.flux_density_t = head[9];
+        self.film_forces_n = head[10..14].try_into().expect("4");
+        let j = |k: usize| JournalState {
+            x: head[k],
+            y: head[k + 1],
+            vx: head[k + 2],
+            vy: head[k + 3],
+        };
+        self.compute_jacobian(&[j(14), j(18)], head[22])?;
+        self.pressure = pressure;
+        Ok(pos)
     }
 
     /// q'' from the film forces `f` and the loads at the present state.
@@ -572,8 +644,8 @@ impl NonlinearRotor {
         );
         let t = r.journal_transform();
         let q_dot = Vector4::from(self.state.q_dot);
-        let generalized = t.transpose() * Vector4::from(*f) + external
-            - r.gyroscopic_matrix(w) * q_dot;
+        let generalized =
+            t.transpose() * Vector4::from(*f) + external - r.gyroscopic_matrix(w) * q_dot;
         r.mass_matrix().try_inverse().expect("positive masses") * generalized
     }
 
@@ -619,7 +691,10 @@ impl NonlinearRotor {
         let v_new = v + dv;
         let q_new = Vector4::from(self.state.q) + v_new * h;
         if !(q_new.iter().chain(v_new.iter()).all(|x| x.is_finite())) {
-            return Err(format!("the rotor state diverged at t = {} s", self.state.time_s));
+            return Err(format!(
+                "the rotor state diverged at t = {} s",
+                self.state.time_s
+            ));
         }
         self.state.q = q_new.into();
         self.state.q_dot = v_new.into();
@@ -644,13 +719,25 @@ mod tests {
     #[test]
     fn masses_and_inertias_of_table2() {
         let r = Rotor::TABLE2;
-        assert!((r.shaft_mass_kg() - 19.85).abs() < 0.01, "{}", r.shaft_mass_kg());
-        assert!((r.disk_mass_kg() - 76.58).abs() < 0.01, "{}", r.disk_mass_kg());
+        assert!(
+            (r.shaft_mass_kg() - 19.85).abs() < 0.01,
+            "{}",
+            r.shaft_mass_kg()
+        );
+        assert!(
+            (r.disk_mass_kg() - 76.58).abs() < 0.01,
+            "{}",
+            r.disk_mass_kg()
+        );
         assert!((r.polar_inertia_kg_m2() - 2.4021).abs() < 1e-3);
         assert!((r.transverse_inertia_kg_m2() - 2.5568).abs() < 1e-3);
         // Each bearing carries half of the weight and of W = 1000 N.
         let s = RotorSystem::paper();
-        assert!((s.bearing_load_n() - 972.8).abs() < 0.1, "{}", s.bearing_load_n());
+        assert!(
+            (s.bearing_load_n() - 972.8).abs() < 0.1,
+            "{}",
+            s.bearing_load_n()
+        );
         let bad = Rotor {
             bearing_span_m: 1.0,
             ..Rotor::TABLE2

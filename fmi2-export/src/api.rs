@@ -517,8 +517,8 @@ pub unsafe fn get_boolean<M: Model>(
     }
 }
 
-/// Integer and String: these models have none, so every value reference is
-/// refused with the variable's real type.
+/// String: these models have none, so every value reference is refused
+/// with the variable's real type.
 unsafe fn no_variables_of_type<M: Model>(
     c: Fmi2Component,
     function: &str,
@@ -544,7 +544,7 @@ unsafe fn no_variables_of_type<M: Model>(
 }
 
 /// # Safety
-/// FMI 2.0 fmi2GetInteger.
+/// FMI 2.0 fmi2GetInteger (Integer and enumeration variables).
 pub unsafe fn get_integer<M: Model>(
     c: Fmi2Component,
     vr: *const Fmi2ValueReference,
@@ -552,14 +552,14 @@ pub unsafe fn get_integer<M: Model>(
     value: *mut Fmi2Integer,
 ) -> Fmi2Status {
     unsafe {
-        no_variables_of_type::<M>(
+        get_values::<M, Fmi2Integer>(
             c,
             "fmi2GetInteger",
+            ScalarType::Integer,
             vr,
             n,
-            value.is_null(),
-            ScalarType::Integer,
-            &READABLE,
+            value,
+            |v, r| v.integer(r),
         )
     }
 }
@@ -586,7 +586,7 @@ pub unsafe fn get_string<M: Model>(
 }
 
 /// # Safety
-/// FMI 2.0 fmi2SetInteger.
+/// FMI 2.0 fmi2SetInteger (Integer and enumeration variables).
 pub unsafe fn set_integer<M: Model>(
     c: Fmi2Component,
     vr: *const Fmi2ValueReference,
@@ -594,14 +594,15 @@ pub unsafe fn set_integer<M: Model>(
     value: *const Fmi2Integer,
 ) -> Fmi2Status {
     unsafe {
-        no_variables_of_type::<M>(
+        set_values::<M, Fmi2Integer>(
             c,
             "fmi2SetInteger",
+            ScalarType::Integer,
             vr,
             n,
-            value.is_null(),
-            ScalarType::Integer,
-            &WRITABLE,
+            value,
+            |v, x| v.check_integer(x),
+            |values, r, x| values.set_integer(r, x),
         )
     }
 }

@@ -155,8 +155,15 @@ impl<M: Model> Instance<M> {
                 v.causality,
                 model_description::Causality::Parameter | model_description::Causality::Input
             ) {
-                if let model_description::Kind::Real { .. } = v.kind {
-                    v.check_real(snapshot.values.real(v.value_reference))?;
+                match v.kind {
+                    model_description::Kind::Real { .. } => {
+                        v.check_real(snapshot.values.real(v.value_reference))?
+                    }
+                    model_description::Kind::Integer { .. }
+                    | model_description::Kind::Enumeration { .. } => {
+                        v.check_integer(snapshot.values.integer(v.value_reference))?
+                    }
+                    model_description::Kind::Boolean { .. } => {}
                 }
             }
         }

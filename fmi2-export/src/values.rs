@@ -7,6 +7,7 @@ enum Slot {
     Unused,
     Real(f64),
     Boolean(bool),
+    Integer(i32),
 }
 
 /// Values of all variables of one instance: parameters, inputs and outputs.
@@ -29,6 +30,9 @@ impl Values {
             slots[v.value_reference as usize] = match v.kind {
                 Kind::Real { start, .. } => Slot::Real(start.unwrap_or(0.0)),
                 Kind::Boolean { start } => Slot::Boolean(start.unwrap_or(false)),
+                Kind::Integer { start, .. } | Kind::Enumeration { start, .. } => {
+                    Slot::Integer(start.unwrap_or(0))
+                }
             };
         }
         Self { slots }
@@ -47,6 +51,21 @@ impl Values {
         match self.slots.get_mut(vr as usize) {
             Some(Slot::Real(v)) => *v = value,
             other => panic!("model bug: vr {vr} is not a Real ({other:?})"),
+        }
+    }
+
+    /// An Integer or enumeration value.
+    pub fn integer(&self, vr: u32) -> i32 {
+        match self.slots.get(vr as usize) {
+            Some(Slot::Integer(v)) => *v,
+            other => panic!("model bug: vr {vr} is not an Integer ({other:?})"),
+        }
+    }
+
+    pub fn set_integer(&mut self, vr: u32, value: i32) {
+        match self.slots.get_mut(vr as usize) {
+            Some(Slot::Integer(v)) => *v = value,
+            other => panic!("model bug: vr {vr} is not an Integer ({other:?})"),
         }
     }
 
@@ -129,6 +148,10 @@ impl Values {
                     out.push(2);
                     out.push(u8::from(*b));
                 }
+                Slot::Integer(v) => {
+                    out.push(3);
+                    out.extend_from_slice(&v.to_le_bytes());
+                }
             }
         }
     }
@@ -158,6 +181,7 @@ impl Values {
                         ))
                     }
                 },
+                (3, Slot::Integer(_)) => Slot::Integer(reader.u32("an Integer value")? as i32),
                 _ => {
                     return Err(format!(
                         "value reference {vr}: tag {tag} does not match this model's variable"

@@ -24,6 +24,31 @@ pub(crate) fn write(md: &ModelDescription) -> String {
                 min,
                 max,
             } => ("Real", *unit, opt(*start), opt(*min), opt(*max)),
+            Kind::Integer { start, min, max } => (
+                "Integer",
+                "",
+                start.map_or_else(String::new, |v| v.to_string()),
+                min.map_or_else(String::new, |v| v.to_string()),
+                max.map_or_else(String::new, |v| v.to_string()),
+            ),
+            Kind::Enumeration {
+                type_name,
+                items,
+                start,
+            } => (
+                "Enumeration",
+                "",
+                start
+                    .and_then(|s| items.iter().find(|i| i.value == s))
+                    .map_or_else(String::new, |i| format!("{} ({})", i.value, i.name)),
+                String::new(),
+                items
+                    .iter()
+                    .map(|i| format!("{} = {}", i.value, i.name))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+                    + &format!(" ({type_name})"),
+            ),
             Kind::Boolean { start } => (
                 "Boolean",
                 "",

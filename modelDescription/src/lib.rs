@@ -57,6 +57,26 @@ pub enum Kind {
     Boolean {
         start: Option<bool>,
     },
+    Integer {
+        start: Option<i32>,
+        min: Option<i32>,
+        max: Option<i32>,
+    },
+    /// An FMI 2.0 enumeration (read and written with fmi2Get/SetInteger);
+    /// its type is written to TypeDefinitions.
+    Enumeration {
+        type_name: &'static str,
+        items: &'static [EnumItem],
+        start: Option<i32>,
+    },
+}
+
+/// One item of an enumeration type.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct EnumItem {
+    pub name: &'static str,
+    pub value: i32,
+    pub description: &'static str,
 }
 
 /// The FMI 2.0 scalar types, for messages and type checks.
@@ -211,6 +231,59 @@ impl Variable {
         v
     }
 
+    /// An Integer parameter (initial = exact) with inclusive limits.
+    pub fn integer_parameter(
+        vr: u32,
+        name: &str,
+        start: i32,
+        (min, max): (i32, i32),
+        variability: Variability,
+        description: &str,
+    ) -> Self {
+        let kind = Kind::Integer {
+            start: Some(start),
+            min: Some(min),
+            max: Some(max),
+        };
+        let mut v = Self::new(
+            vr,
+            name,
+            description,
+            Causality::Parameter,
+            variability,
+            kind,
+        );
+        v.initial = Some(Initial::Exact);
+        v
+    }
+
+    /// An enumeration parameter (initial = exact).
+    pub fn enumeration_parameter(
+        vr: u32,
+        name: &str,
+        type_name: &'static str,
+        items: &'static [EnumItem],
+        start: i32,
+        variability: Variability,
+        description: &str,
+    ) -> Self {
+        let kind = Kind::Enumeration {
+            type_name,
+            items,
+            start: Some(start),
+        };
+        let mut v = Self::new(
+            vr,
+            name,
+            description,
+            Causality::Parameter,
+            variability,
+            kind,
+        );
+        v.initial = Some(Initial::Exact);
+        v
+    }
+
     /// Sets the physical limits of a Real: values outside are refused.
     pub fn range(mut self, lo: Option<f64>, hi: Option<f64>) -> Self {
         if let Kind::Real { min, max, .. } = &mut self.kind {
@@ -236,20 +309,21 @@ impl Variable {
         match self.kind {
             Kind::Real { .. } => ScalarType::Real,
             Kind::Boolean { .. } => ScalarType::Boolean,
+            Kind::Integer { .. } | Kind::Enumeration { .. } => ScalarType::Integer,
         }
     }
 
     pub fn unit(&self) -> Option<&'static str> {
         match self.kind {
             Kind::Real { unit, .. } => Some(unit),
-            Kind::Boolean { .. } => None,
+            _ => None,
         }
     }
 
     pub fn limits(&self) -> (Option<f64>, Option<f64>) {
         match self.kind {
             Kind::Real { min, max, .. } => (min, max),
-            Kind::Boolean { .. } => (None, None),
+            _ => (None, None),
         }
     }
 
@@ -276,6 +350,55 @@ impl Variable {
             ));
         }
         Ok(())
+    }
+
+    /// Whether `value` is allowed for an Integer (within min/max) or an
+    /// enumeration (one of its items); the error names the variable, the
+    /// value and what is allowed.
+    pub fn check_integer(&self, value: i32) -> Result<(), String> {
+        match &self.kind {
+            Kind::Integer { min, max, .. } => {
+                if min.is_some_and(|lo| value < lo) || max.is_some_and(|hi| value > hi) {
+                    let fmt = |b: Option<i32>| {
+                        b.map_or_else(|| "unbounded".to_owned(), |b| b.to_string())
+                    };
+                    return Err(format!(
+                        "{} = {value} refused: outside its range [{}, {}]",
+                        self.name,
+                        fmt(*min),
+                        fmt(*max)
+                    ));
+                }
+                Ok(())
+            }
+            Kind::Enumeration {
+                items, type_name, ..
+            } => {
+                if items.iter().any(|i| i.value == value) {
+                    return Ok(());
+                }
+                let allowed: Vec<String> = items
+                    .iter()
+                    .map(|i| format!("{} = {}", i.value, i.name))
+                    .collect();
+                Err(format!(
+                    "{} = {value} refused: not an item of {type_name} ({})",
+                    self.name,
+                    allowed.join(", ")
+                ))
+            }
+            _ => Err(format!("{} is not an Integer", self.name)),
+        }
+    }
+
+    /// The name of an enumeration's item `value`.
+    pub fn item_name(&self, value: i32) -> Option<&'static str> {
+        match &self.kind {
+            Kind::Enumeration { items, .. } => {
+                items.iter().find(|i| i.value == value).map(|i| i.name)
+            }
+            _ => None,
+        }
     }
 
     /// The FMI 2.0 rules for when fmi2SetXXX may change this variable.
@@ -451,6 +574,7 @@ impl ModelDescription {
             let has_start = match v.kind {
                 Kind::Real { start, .. } => start.is_some(),
                 Kind::Boolean { start } => start.is_some(),
+                Kind::Integer { start, .. } | Kind::Enumeration { start, .. } => start.is_some(),
             };
             let needs_start = v.causality == Causality::Input || v.initial == Some(Initial::Exact);
             if needs_start != has_start {
@@ -466,6 +590,26 @@ impl ModelDescription {
             }
             if let (Kind::Real { start: Some(s), .. }, true) = (&v.kind, has_start) {
                 v.check_real(*s).map_err(|e| format!("start value: {e}"))?;
+            }
+            if let Kind::Integer { start: Some(s), .. } | Kind::Enumeration { start: Some(s), .. } =
+                &v.kind
+            {
+                v.check_integer(*s)
+                    .map_err(|e| format!("start value: {e}"))?;
+            }
+            if let Kind::Enumeration {
+                type_name, items, ..
+            } = &v.kind
+            {
+                let clash = self.variables.iter().any(|w| {
+                    matches!(&w.kind, Kind::Enumeration { type_name: t, items: i, .. } if t == type_name && i != items)
+                });
+                if clash || items.is_empty() {
+                    return Err(format!(
+                        "enumeration type {type_name} of {} is empty or defined twice differently",
+                        v.name
+                    ));
+                }
             }
             for &d in v.depends_on.iter() {
                 match self.variable(d) {

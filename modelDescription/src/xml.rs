@@ -28,6 +28,8 @@ struct Root<'a> {
     co_simulation: CoSimulation<'a>,
     #[serde(rename = "UnitDefinitions")]
     unit_definitions: UnitDefinitions<'a>,
+    #[serde(rename = "TypeDefinitions", skip_serializing_if = "Option::is_none")]
+    type_definitions: Option<TypeDefinitions<'a>>,
     #[serde(rename = "LogCategories")]
     log_categories: LogCategories<'a>,
     #[serde(rename = "DefaultExperiment")]
@@ -102,6 +104,36 @@ fn is_one(v: &f64) -> bool {
 }
 
 #[derive(Serialize)]
+struct TypeDefinitions<'a> {
+    #[serde(rename = "SimpleType")]
+    types: Vec<SimpleType<'a>>,
+}
+
+#[derive(Serialize)]
+struct SimpleType<'a> {
+    #[serde(rename = "@name")]
+    name: &'a str,
+    #[serde(rename = "Enumeration")]
+    enumeration: EnumerationType<'a>,
+}
+
+#[derive(Serialize)]
+struct EnumerationType<'a> {
+    #[serde(rename = "Item")]
+    items: Vec<Item<'a>>,
+}
+
+#[derive(Serialize)]
+struct Item<'a> {
+    #[serde(rename = "@name")]
+    name: &'a str,
+    #[serde(rename = "@value")]
+    value: i32,
+    #[serde(rename = "@description")]
+    description: &'a str,
+}
+
+#[derive(Serialize)]
 struct LogCategories<'a> {
     #[serde(rename = "Category")]
     categories: Vec<Category<'a>>,
@@ -164,6 +196,20 @@ enum TypeElement<'a> {
     Boolean {
         #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
         start: Option<bool>,
+    },
+    Integer {
+        #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+        start: Option<i32>,
+        #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
+        min: Option<i32>,
+        #[serde(rename = "@max", skip_serializing_if = "Option::is_none")]
+        max: Option<i32>,
+    },
+    Enumeration {
+        #[serde(rename = "@declaredType")]
+        declared_type: &'a str,
+        #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+        start: Option<i32>,
     },
 }
 
@@ -229,6 +275,34 @@ fn indices(md: &ModelDescription, vrs: &[u32]) -> String {
         .join(" ")
 }
 
+/// One SimpleType per enumeration type the variables use, in first-use order.
+fn type_definitions(md: &ModelDescription) -> Option<TypeDefinitions<'_>> {
+    let mut types: Vec<SimpleType<'_>> = Vec::new();
+    for v in &md.variables {
+        if let Kind::Enumeration {
+            type_name, items, ..
+        } = &v.kind
+        {
+            if types.iter().all(|t| t.name != *type_name) {
+                types.push(SimpleType {
+                    name: type_name,
+                    enumeration: EnumerationType {
+                        items: items
+                            .iter()
+                            .map(|i| Item {
+                                name: i.name,
+                                value: i.value,
+                                description: i.description,
+                            })
+                            .collect(),
+                    },
+                });
+            }
+        }
+    }
+    (!types.is_empty()).then_some(TypeDefinitions { types })
+}
+
 pub(crate) fn write(md: &ModelDescription) -> String {
     let variables = md
         .variables
@@ -253,6 +327,13 @@ pub(crate) fn write(md: &ModelDescription) -> String {
                     max,
                 },
                 Kind::Boolean { start } => TypeElement::Boolean { start },
+                Kind::Integer { start, min, max } => TypeElement::Integer { start, min, max },
+                Kind::Enumeration {
+                    type_name, start, ..
+                } => TypeElement::Enumeration {
+                    declared_type: type_name,
+                    start,
+                },
             },
         })
         .collect();
@@ -305,6 +386,7 @@ pub(crate) fn write(md: &ModelDescription) -> String {
                 })
                 .collect(),
         },
+        type_definitions: type_definitions(md),
         log_categories: LogCategories {
             categories: LOG_CATEGORIES
                 .iter()

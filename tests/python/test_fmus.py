@@ -133,3 +133,59 @@ def test_binary_loads_on_glibc_2_17(which, request, tmp_path):
     versions = {tuple(map(int, v)) for v in re.findall(r"GLIBC_(\d+)\.(\d+)", symbols)}
     assert versions, "the library links against glibc"
     assert max(versions) <= (2, 17), f"needs GLIBC_{max(versions)}"
+
+
+def _physics_run(plant_fmu, model):
+    """A 0.04 A (1 mT) current step at 0.05 s, 0.3 s on the default 60 x 11 film grid."""
+    signal = np.array(
+        [(0.0, 0.0), (0.05, 0.0), (0.05, 0.04), (0.3, 0.04)],
+        dtype=[("time", np.float64), ("coil_current", np.float64)],
+    )
+    return simulate_fmu(
+        plant_fmu,
+        start_values={"model": model},
+        input=signal,
+        stop_time=0.3,
+        output_interval=1e-3,
+        output=["rotor_y", "film_force", "x1", "y1", "x2", "y2", "eccentricity_ratio", "min_film_thickness", "flux_density"],
+    )
+
+
+def test_plant_model_enumeration_is_declared(plant_fmu):
+    md = read_model_description(plant_fmu)
+    (model,) = [v for v in md.modelVariables if v.name == "model"]
+    assert model.type == "Enumeration" and model.variability == "fixed" and int(model.start) == 1
+    (plant_model,) = [t for t in md.typeDefinitions if t.name == "PlantModel"]
+    assert [(i.name, int(i.value)) for i in plant_model.items] == [
+        ("transfer_function", 1),
+        ("linearized", 2),
+        ("nonlinear", 3),
+    ]
+    by_name = {v.name: v for v in md.modelVariables}
+    assert by_name["external_load"].causality == "input" and by_name["external_load"].unit == "N"
+    for name in ["x1", "y1", "x2", "y2", "min_film_thickness"]:
+        assert by_name[name].unit == "um"
+    assert by_name["flux_density"].unit == "mT"
+    assert float(by_name["bearing.radial_clearance"].min) > 0
+
+
+def test_physics_models_run_in_fmpy_and_agree_at_a_small_perturbation(plant_fmu):
+    """Issue 4 acceptance: the plant runs in fmpy in each model, and
+    `linearized` agrees with `nonlinear` for a small current step."""
+    lin = _physics_run(plant_fmu, 2)
+    nl = _physics_run(plant_fmu, 3)
+    tf = _physics_run(plant_fmu, 1)
+    for r in (lin, nl, tf):
+        for name in r.dtype.names:
+            assert np.all(np.isfinite(r[name])), name
+    # At rest in the equilibrium until the step: the journal sits low and to the side.
+    assert abs(nl["rotor_y"][10]) < 1e-6 and nl["y1"][0] < -20 and nl["x1"][0] > 20
+    assert 0.3 < nl["eccentricity_ratio"][0] < 0.9
+    np.testing.assert_allclose(nl["min_film_thickness"][0], 100 * (1 - nl["eccentricity_ratio"][0]), rtol=1e-9)
+    assert nl["flux_density"][-1] == pytest.approx(1.0)
+    # The field lifts the rotor; the two physics models agree within 3 %.
+    assert lin["rotor_y"][-1] > 0.05
+    np.testing.assert_allclose(nl["rotor_y"][-1], lin["rotor_y"][-1], rtol=0.03)
+    np.testing.assert_allclose(nl["y1"], lin["y1"], atol=0.03 * lin["rotor_y"][-1])
+    # The identified model has no film: 0 there, one displacement.
+    assert np.all(tf["eccentricity_ratio"] == 0) and np.all(tf["y1"] == tf["rotor_y"])

@@ -37,6 +37,7 @@ struct Target<'a> {
     f: Functions,
     real_vrs: Vec<u32>,
     boolean_vrs: Vec<u32>,
+    integer_vrs: Vec<u32>,
 }
 
 macro_rules! functions {
@@ -103,8 +104,11 @@ impl Target<'_> {
         match rng.random_range(0..8) {
             0 => rng.random(),
             1 => rng.random_range(0..64),
-            2 | 3 if !self.boolean_vrs.is_empty() => {
+            2 if !self.boolean_vrs.is_empty() => {
                 self.boolean_vrs[rng.random_range(0..self.boolean_vrs.len())]
+            }
+            3 if !self.integer_vrs.is_empty() => {
+                self.integer_vrs[rng.random_range(0..self.integer_vrs.len())]
             }
             _ => self.real_vrs[rng.random_range(0..self.real_vrs.len())],
         }
@@ -152,6 +156,7 @@ pub fn run(fmus: &[&Fmu], sequences: usize, seed: u64) -> Result<FuzzReport> {
                 f: Functions::load(fmu)?,
                 real_vrs: pick("Real"),
                 boolean_vrs: pick("Boolean"),
+                integer_vrs: [pick("Integer"), pick("Enumeration")].concat(),
             })
         })
         .collect::<Result<_>>()?;

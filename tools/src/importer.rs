@@ -23,9 +23,11 @@ pub struct ImportedVariable {
     pub value_reference: u32,
     pub causality: String,
     pub variability: String,
-    /// "Real", "Integer", "Boolean" or "String".
+    /// "Real", "Integer", "Boolean", "String" or "Enumeration".
     pub type_name: String,
     pub start: Option<String>,
+    /// For enumerations: the declared type's items (name, value).
+    pub items: Vec<(String, i32)>,
 }
 
 /// What the importer reads from modelDescription.xml.
@@ -55,6 +57,9 @@ impl ImportedDescription {
         let mut reader = quick_xml::Reader::from_str(xml);
         let mut md = ImportedDescription::default();
         let mut current: Option<ImportedVariable> = None;
+        // TypeDefinitions come before ModelVariables (FMI 2.0 schema).
+        let mut types: std::collections::HashMap<String, Vec<(String, i32)>> = Default::default();
+        let mut current_type: Option<String> = None;
         loop {
             let (e, is_empty) = match reader.read_event()? {
                 Event::Start(e) => (e, false),
@@ -82,6 +87,16 @@ impl ImportedDescription {
                     md.default_stop_time = attribute(&e, "stopTime")?.and_then(|s| s.parse().ok());
                     md.default_step_size = attribute(&e, "stepSize")?.and_then(|s| s.parse().ok());
                 }
+                b"SimpleType" => current_type = attribute(&e, "name")?,
+                b"Item" => {
+                    if let (Some(t), Some(name), Some(value)) = (
+                        current_type.clone(),
+                        attribute(&e, "name")?,
+                        attribute(&e, "value")?.and_then(|v| v.parse().ok()),
+                    ) {
+                        types.entry(t).or_default().push((name, value));
+                    }
+                }
                 b"ScalarVariable" => {
                     let v = ImportedVariable {
                         name: attribute(&e, "name")?.context("variable without name")?,
@@ -93,6 +108,7 @@ impl ImportedDescription {
                             .unwrap_or_else(|| "continuous".into()),
                         type_name: String::new(),
                         start: None,
+                        items: Vec::new(),
                     };
                     if is_empty {
                         md.variables.push(v);
@@ -104,6 +120,9 @@ impl ImportedDescription {
                     if let Some(v) = current.as_mut() {
                         v.type_name = String::from_utf8_lossy(name).into_owned();
                         v.start = attribute(&e, "start")?;
+                        if let Some(t) = attribute(&e, "declaredType")? {
+                            v.items = types.get(&t).cloned().unwrap_or_default();
+                        }
                     }
                 }
                 _ => {}
@@ -261,6 +280,7 @@ fmi_functions! {
     reset: b"fmi2Reset" => fn(Component) -> Status;
     get_real: b"fmi2GetReal" => fn(Component, *const ValueRef, usize, *mut f64) -> Status;
     set_real: b"fmi2SetReal" => fn(Component, *const ValueRef, usize, *const f64) -> Status;
+    set_integer: b"fmi2SetInteger" => fn(Component, *const ValueRef, usize, *const c_int) -> Status;
     set_boolean: b"fmi2SetBoolean" => fn(Component, *const ValueRef, usize, *const c_int) -> Status;
     do_step: b"fmi2DoStep" => fn(Component, f64, f64, c_int) -> Status;
     get_fmu_state: b"fmi2GetFMUstate" => fn(Component, *mut *mut c_void) -> Status;
@@ -479,8 +499,22 @@ impl Slave<'_> {
         self.check("fmi2SetBoolean", s)
     }
 
+    pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<()> {
+        assert_eq!(vrs.len(), values.len());
+        let s = unsafe {
+            (self.fmu.functions.set_integer)(
+                self.component,
+                vrs.as_ptr(),
+                vrs.len(),
+                values.as_ptr(),
+            )
+        };
+        self.check("fmi2SetInteger", s)
+    }
+
     /// Sets a parameter by name from text: "true"/"false" for Booleans,
-    /// a number for Reals.
+    /// a number for Reals and Integers, an item name (or its number) for
+    /// enumerations.
     pub fn set_by_name(&mut self, name: &str, value: &str) -> Result<()> {
         let v = self.fmu.description.variable(name)?.clone();
         match v.type_name.as_str() {
@@ -497,6 +531,16 @@ impl Slave<'_> {
                     _ => bail!("{name}: {value:?} is not true or false"),
                 };
                 self.set_boolean(&[v.value_reference], &[b])
+            }
+            "Integer" | "Enumeration" => {
+                let x = match v.items.iter().find(|(item, _)| item == value) {
+                    Some(&(_, x)) => x,
+                    None => value.parse().with_context(|| {
+                        let items: Vec<&str> = v.items.iter().map(|i| i.0.as_str()).collect();
+                        format!("{name}: {value:?} is neither a number nor one of {items:?}")
+                    })?,
+                };
+                self.set_integer(&[v.value_reference], &[x])
             }
             other => bail!("{name}: setting a {other} is not supported by the tools"),
         }
