@@ -28,12 +28,13 @@ fn model_descriptions_parse_with_fmi_schema() {
         0
     );
     assert!(md.model_variable_by_name("G2.den.s4").is_ok());
-    assert_eq!(
-        md.model_structure.outputs.unknowns.len(),
-        2,
-        "rotor_y and film_force"
-    );
-    assert_eq!(md.model_structure.initial_unknowns.unknowns.len(), 2);
+    // rotor_y, film_force, x1, y1, x2, y2, eccentricity_ratio,
+    // min_film_thickness, flux_density (issue 4 interface).
+    assert_eq!(md.model_structure.outputs.unknowns.len(), 9);
+    assert_eq!(md.model_structure.initial_unknowns.unknowns.len(), 9);
+    // The enumeration parameter and its type parse with fmi-schema too.
+    assert!(md.model_variable_by_name("model").is_ok());
+    assert!(md.model_variable_by_name("grid.n_theta").is_ok());
     let controller: Fmi2Import = fmi::import::from_path(controller_fmu()).unwrap();
     assert!(controller
         .model_description()

@@ -112,3 +112,65 @@ pub fn tuning(plant: &Fmu, controller: &Fmu) -> Result<Vec<String>> {
     }
     Ok(lines)
 }
+
+/// Timings of the bearing physics on one film grid.
+#[derive(Debug, Clone)]
+pub struct BearingBench {
+    pub n_theta: usize,
+    pub n_z: usize,
+    /// One cold static Reynolds solve at the paper's equilibrium (eps near 0.6) [ms].
+    pub static_solve_ms: f64,
+    pub static_sweeps: usize,
+    /// Equilibrium plus the 8 coefficients, Table 1 bearing, 200 rpm, 973 N [ms].
+    pub equilibrium_and_coefficients_ms: f64,
+    /// Wall time per simulated second of the nonlinear rotor with unbalance,
+    /// internal step 1e-4 s [s].
+    pub orbit_s_per_simulated_s: f64,
+}
+
+/// Times the bearing solver on each grid (median of `repeats` for the
+/// solves; one 0.1 s orbit per grid).
+pub fn bearing(grids: &[(usize, usize)], repeats: usize) -> Result<Vec<BearingBench>> {
+    use mrf_bearing::coefficients::{equilibrium, film_force, force_derivatives};
+    use mrf_bearing::rotor::{NonlinearRotor, RotorSystem};
+    let err = |e: String| anyhow::anyhow!(e);
+    grids
+        .iter()
+        .map(|&(n_theta, n_z)| {
+            let mut sys = RotorSystem::paper();
+            sys.options.n_theta = n_theta;
+            sys.options.n_z = n_z;
+            sys.options.tolerance = 1e-7;
+            let op = sys.operating_point(0.0);
+            let eq = equilibrium(&sys.bearing, &op, &sys.options).map_err(err)?;
+            let mut solves = Vec::new();
+            let mut sweeps = 0;
+            let mut full = Vec::new();
+            for _ in 0..repeats {
+                let t = Instant::now();
+                let (film, _) =
+                    film_force(&sys.bearing, &op, &eq.state, &sys.options).map_err(err)?;
+                solves.push(t.elapsed());
+                sweeps = film.sweeps;
+                let t = Instant::now();
+                let e = equilibrium(&sys.bearing, &op, &sys.options).map_err(err)?;
+                force_derivatives(&sys.bearing, &op, &e.state, &sys.options).map_err(err)?;
+                full.push(t.elapsed());
+            }
+            sys.unbalance_kg_m = 0.0115;
+            let mut rotor = NonlinearRotor::at_equilibrium(&sys).map_err(err)?;
+            let t = Instant::now();
+            let simulated = 0.1;
+            rotor.advance(simulated, 1e-4).map_err(err)?;
+            let orbit = t.elapsed().as_secs_f64() / simulated;
+            Ok(BearingBench {
+                n_theta,
+                n_z,
+                static_solve_ms: median(solves).as_secs_f64() * 1e3,
+                static_sweeps: sweeps,
+                equilibrium_and_coefficients_ms: median(full).as_secs_f64() * 1e3,
+                orbit_s_per_simulated_s: orbit,
+            })
+        })
+        .collect()
+}

@@ -236,6 +236,10 @@ enum Command {
         /// and through the FMUs, on 1 and 2 threads (a few minutes)
         #[arg(long)]
         tuning: bool,
+        /// Also time the bearing physics per film grid: a static Reynolds
+        /// solve, an equilibrium with its coefficients, a second of nonlinear orbit
+        #[arg(long)]
+        bearing: bool,
     },
 }
 
@@ -926,7 +930,24 @@ fn main() -> Result<()> {
             fmus,
             repeats,
             tuning,
+            bearing,
         } => {
+            if bearing {
+                println!("film grid | static solve (ms, PSOR sweeps) | equilibrium + 8 coefficients (ms) | nonlinear orbit (s per simulated s, step 1e-4 s)");
+                let grids = [(36, 7), (60, 11), (120, 21), (180, 31)];
+                for b in bench::bearing(&grids, repeats.max(1))? {
+                    println!(
+                        "{:>4} x {:<3} | {:10.2} ({:5}) | {:10.1} | {:8.2}",
+                        b.n_theta,
+                        b.n_z,
+                        b.static_solve_ms,
+                        b.static_sweeps,
+                        b.equilibrium_and_coefficients_ms,
+                        b.orbit_s_per_simulated_s
+                    );
+                }
+                return Ok(());
+            }
             let (plant, controller) = fmus.load()?;
             let r = bench::run(&plant, &controller, repeats.max(1))?;
             println!(
