@@ -385,6 +385,42 @@ mod tests {
         assert!((fast.eccentricity_ratio - base.eccentricity_ratio).abs() < 1e-7);
     }
 
+    /// Issue 4 acceptance: at B = 0 the MRF film is exactly the Newtonian
+    /// one (same pressures, bit for bit), whatever the zero-field choice of
+    /// a Newtonian default.
+    #[test]
+    fn newtonian_limit_at_zero_field_is_exact() {
+        let opts = SolverOptions {
+            n_theta: 60,
+            n_z: 11,
+            ..Default::default()
+        };
+        let b = Bearing::TABLE1;
+        let state = JournalState {
+            x: 0.4,
+            y: -0.3,
+            vx: 0.01,
+            vy: -0.02,
+        };
+        let (film, _) = film_force(&b, &newtonian_point(), &state, &opts).unwrap();
+        let plain = solve_state_from(
+            &state,
+            b.length_m / b.radius_m(),
+            &opts,
+            &|_, _, _| 1.0,
+            None,
+        )
+        .unwrap();
+        assert_eq!(film.pressure, plain.pressure);
+        // The literal fit keeps a yield stress at B = 0 and so a stiffer film.
+        let literal = OperatingPoint {
+            zero_field: ZeroField::Literal,
+            ..newtonian_point()
+        };
+        let (lit, _) = film_force(&b, &literal, &state, &opts).unwrap();
+        assert!(lit.load() > 1.01 * film.load());
+    }
+
     #[test]
     fn field_in_the_loaded_half_lifts_the_journal() {
         let opts = SolverOptions {

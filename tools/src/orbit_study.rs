@@ -49,18 +49,20 @@ impl Orbit {
             .fold(0.0, f64::max)
     }
 
-    /// How far the spiral overshoots the equilibrium: the largest distance
-    /// from it after the journal first comes within 20 % of its starting
-    /// distance [um].
+    /// How far the spiral swings out again: the largest distance from the
+    /// equilibrium after the first approach ends (the first time the
+    /// distance stops shrinking) [um].
     pub fn spiral_overshoot_um(&self) -> f64 {
-        let d = |s: &(f64, f64, f64)| self.distance_to_equilibrium(s);
-        let start = self.samples.first().map_or(0.0, d);
-        self.samples
+        let d: Vec<f64> = self
+            .samples
             .iter()
-            .position(|s| d(s) < 0.2 * start)
-            .map_or(start, |k| {
-                self.samples[k..].iter().map(d).fold(0.0, f64::max)
-            })
+            .map(|s| self.distance_to_equilibrium(s))
+            .collect();
+        let first_minimum = d
+            .windows(2)
+            .position(|w| w[1] > w[0])
+            .unwrap_or(d.len() - 1);
+        d[first_minimum..].iter().copied().fold(0.0, f64::max)
     }
 
     /// Peak-to-peak amplitudes (x, y) after `t0` [um].
@@ -200,7 +202,7 @@ pub fn orbit_table(orbits: &[Orbit], excitation: Excitation, duration_s: f64) ->
     match excitation {
         Excitation::Release => {
             s.push_str(
-                "| current (A) | B (mT) | equilibrium x, y (um) | path from the centre: max distance to equilibrium (um) | spiral overshoot (um) | settles within 1 um at (s) |\n|---|---|---|---|---|---|\n",
+                "| current (A) | B (mT) | equilibrium x, y (um) | path from the centre: max distance to equilibrium (um) | spiral swings out again to (um) | settles within 1 um at (s) |\n|---|---|---|---|---|---|\n",
             );
             for o in orbits {
                 let _ = writeln!(
