@@ -161,7 +161,8 @@ fn orbits_csv(orbits: &[Orbit]) -> String {
     csv
 }
 
-fn orbits_png(path: &Path, title: &str, orbits: &[Orbit], t0: f64) -> Result<()> {
+/// Orbits from `t0` on; `relative`: each about its own equilibrium.
+fn orbits_png(path: &Path, title: &str, orbits: &[Orbit], t0: f64, relative: bool) -> Result<()> {
     let series: Vec<Series> = orbits
         .iter()
         .map(|o| Series {
@@ -170,7 +171,13 @@ fn orbits_png(path: &Path, title: &str, orbits: &[Orbit], t0: f64) -> Result<()>
                 .samples
                 .iter()
                 .filter(|s| s.0 >= t0)
-                .map(|s| (s.1, s.2))
+                .map(|s| {
+                    if relative {
+                        (s.1 - o.equilibrium_um.0, s.2 - o.equilibrium_um.1)
+                    } else {
+                        (s.1, s.2)
+                    }
+                })
                 .collect(),
         })
         .collect();
@@ -186,8 +193,16 @@ fn orbits_png(path: &Path, title: &str, orbits: &[Orbit], t0: f64) -> Result<()>
         path,
         &LinePlot {
             title,
-            x_label: "x1 (um, horizontal)",
-            y_label: "y1 (um, up)",
+            x_label: if relative {
+                "x1 - x1 at equilibrium (um, horizontal)"
+            } else {
+                "x1 (um, horizontal)"
+            },
+            y_label: if relative {
+                "y1 - y1 at equilibrium (um, up)"
+            } else {
+                "y1 (um, up)"
+            },
             x_range: (x0 - pad(x0, x1), x1 + pad(x0, x1)),
             y_range: (y0 - pad(y0, y1), y1 + pad(y0, y1)),
             reference: None,
@@ -252,17 +267,25 @@ pub fn write_orbits(
 ) -> Result<String> {
     std::fs::create_dir_all(out_dir)?;
     std::fs::write(out_dir.join(format!("{stem}.csv")), orbits_csv(orbits))?;
-    let (title, t0) = match excitation {
+    let (title, t0, relative) = match excitation {
         Excitation::Release => (
             "Shaft-centre orbit at bearing 1, released at the centre, 200 rpm, W = 1000 N (paper Figure 10)",
             0.0,
+            false,
         ),
         Excitation::Unbalance { .. } => (
-            "Steady unbalance orbit at bearing 1, 200 rpm, W = 1000 N",
+            "Steady unbalance orbit at bearing 1 about each equilibrium, 200 rpm, W = 1000 N",
             0.5 * duration_s,
+            true,
         ),
     };
-    orbits_png(&out_dir.join(format!("{stem}.png")), title, orbits, t0)?;
+    orbits_png(
+        &out_dir.join(format!("{stem}.png")),
+        title,
+        orbits,
+        t0,
+        relative,
+    )?;
     Ok(orbit_table(orbits, excitation, duration_s))
 }
 
