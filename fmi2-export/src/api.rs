@@ -128,14 +128,12 @@ fn variable<M: Model>(
     let v = &inst.description().variables[index];
     let actual = v.scalar_type();
     if actual != expected {
+        let article = |t: ScalarType| if t == ScalarType::Integer { "an" } else { "a" };
         return Err(Refused(format!(
-            "variable {} (value reference {vr}) is a {actual}, not a{} {expected}",
+            "variable {} (value reference {vr}) is {} {actual}, not {} {expected}",
             v.name,
-            if expected == ScalarType::Integer {
-                "n"
-            } else {
-                ""
-            }
+            article(actual),
+            article(expected)
         )));
     }
     Ok(v)
@@ -155,10 +153,9 @@ fn check_settable<M: Model>(inst: &Instance<M>, v: &Variable) -> Result<(), Call
     let why = match (v.causality, inst.state) {
         (Causality::Output, _) => "it is an output, computed by the FMU".to_owned(),
         (Causality::Parameter, State::StepComplete) => format!(
-            "it is a {:?} parameter, which can only be set before fmi2ExitInitializationMode",
-            v.variability
-        )
-        .to_lowercase(),
+            "it is a {} parameter, which can only be set before fmi2ExitInitializationMode",
+            format!("{:?}", v.variability).to_lowercase()
+        ),
         _ => format!("it cannot be set in state {:?}", inst.state),
     };
     Err(Refused(format!(

@@ -40,6 +40,7 @@ pub struct Api {
     pub get_real: unsafe extern "C" fn(Component, *const c_uint, usize, *mut f64) -> Status,
     pub set_real: unsafe extern "C" fn(Component, *const c_uint, usize, *const f64) -> Status,
     pub get_integer: unsafe extern "C" fn(Component, *const c_uint, usize, *mut c_int) -> Status,
+    pub set_integer: unsafe extern "C" fn(Component, *const c_uint, usize, *const c_int) -> Status,
     pub set_boolean: unsafe extern "C" fn(Component, *const c_uint, usize, *const c_int) -> Status,
     pub do_step: unsafe extern "C" fn(Component, f64, f64, c_int) -> Status,
     pub set_debug_logging:
@@ -81,6 +82,7 @@ impl Api {
                 get_real: fmu.raw_symbol("fmi2GetReal").unwrap(),
                 set_real: fmu.raw_symbol("fmi2SetReal").unwrap(),
                 get_integer: fmu.raw_symbol("fmi2GetInteger").unwrap(),
+                set_integer: fmu.raw_symbol("fmi2SetInteger").unwrap(),
                 set_boolean: fmu.raw_symbol("fmi2SetBoolean").unwrap(),
                 do_step: fmu.raw_symbol("fmi2DoStep").unwrap(),
                 set_debug_logging: fmu.raw_symbol("fmi2SetDebugLogging").unwrap(),

@@ -42,6 +42,24 @@ fn main() -> anyhow::Result<()> {
             slave.terminate()?;
         }
     }
+    // The physics models on a coarse grid, a few cycles (each solves an
+    // equilibrium and its film coefficients).
+    for model in ["linearized", "nonlinear"] {
+        for _ in 0..3 {
+            let mut slave = plant.instantiate("physics", false)?;
+            slave.setup_experiment(0.0, None)?;
+            slave.enter_initialization_mode()?;
+            for (name, value) in [("model", model), ("grid.n_theta", "24"), ("grid.n_z", "5")] {
+                slave.set_by_name(name, value)?;
+            }
+            slave.exit_initialization_mode()?;
+            slave.do_step(0.0, 1e-4)?;
+            let bytes = slave.serialize_state()?;
+            slave.restore_serialized_state(&bytes)?;
+            slave.do_step(1e-4, 1e-4)?;
+            slave.terminate()?;
+        }
+    }
     println!("{cycles} cycles, checksum {checksum:e}");
     Ok(())
 }
