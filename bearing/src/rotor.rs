@@ -164,8 +164,8 @@ pub struct RotorSystem {
 
 impl RotorSystem {
     /// Tables 1 and 2 at the paper's Figure 10 operating point: 200 rpm,
-    /// W = 1000 N, no current, no unbalance; a 60 x 11 grid (film forces
-    /// within about 2 % of the 180 x 31 default, see the benchmarks).
+    /// W = 1000 N, no current, no unbalance; a 60 x 11 grid (against 360 x 61
+    /// nodes: eccentricity 0.602 vs 0.599, kyy and cyy within 0.6 %).
     pub fn paper() -> Self {
         Self {
             rotor: Rotor::TABLE2,

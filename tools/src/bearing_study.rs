@@ -137,9 +137,73 @@ pub fn current_table_markdown(rows: &[(f64, Equilibrium, Coefficients)]) -> Stri
     s
 }
 
+/// The linearized rotor (eq. 18) as JSON (see `mrf-tools rotor --help` for the keys).
+pub fn rotor_json(sys: &mrf_bearing::rotor::RotorSystem) -> Result<String> {
+    let lin = sys.linearize().map_err(|e| anyhow!(e))?;
+    let r = &sys.rotor;
+    let pair = |m: [[f64; 2]; 2]| {
+        format!(
+            "{{\"xx\": {:.6e}, \"xy\": {:.6e}, \"yx\": {:.6e}, \"yy\": {:.6e}}}",
+            m[0][0], m[0][1], m[1][0], m[1][1]
+        )
+    };
+    let list = |v: &mut dyn Iterator<Item = f64>| {
+        v.map(|x| format!("{x:.6e}")).collect::<Vec<_>>().join(", ")
+    };
+    let rows: Vec<String> = (0..8)
+        .map(|i| format!("[{}]", list(&mut lin.a.row(i).iter().copied())))
+        .collect();
+    let eig: Vec<String> = lin
+        .eigenvalues()
+        .iter()
+        .map(|e| format!("[{:.6e}, {:.6e}]", e.re, e.im))
+        .collect();
+    let eq = &lin.equilibrium;
+    Ok(format!(
+        "{{\"mass_kg\": {:.4}, \"shaft_mass_kg\": {:.4}, \"disk_mass_kg\": {:.4}, \"transverse_inertia_kg_m2\": {:.5}, \"polar_inertia_kg_m2\": {:.5}, \"bearing_load_n\": {:.3}, \"flux_density_mt\": {:.3}, \"eccentricity_ratio\": {:.6}, \"attitude_angle_deg\": {:.4}, \"min_film_thickness_um\": {:.4}, \"journal_um\": [{:.4}, {:.4}], \"k_n_per_m\": {}, \"c_n_s_per_m\": {}, \"df_db_n_per_t\": [{:.6e}, {:.6e}], \"a_s\": [{}], \"b_flux\": [{}], \"b_load\": [{}], \"eigenvalues\": [{}]}}",
+        r.mass_kg(),
+        r.shaft_mass_kg(),
+        r.disk_mass_kg(),
+        r.transverse_inertia_kg_m2(),
+        r.polar_inertia_kg_m2(),
+        sys.bearing_load_n(),
+        sys.flux_density_t() * 1e3,
+        eq.eccentricity_ratio,
+        eq.attitude_angle_deg,
+        eq.min_film_thickness_m * 1e6,
+        lin.static_journals_m[0] * 1e6,
+        lin.static_journals_m[1] * 1e6,
+        pair(lin.coefficients.stiffness),
+        pair(lin.coefficients.damping),
+        lin.field_sensitivity_n_per_t[0],
+        lin.field_sensitivity_n_per_t[1],
+        rows.join(", "),
+        list(&mut lin.b_flux.iter().copied()),
+        list(&mut lin.b_load.iter().copied()),
+        eig.join(", ")
+    ))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn rotor_json_holds_eq18_and_a_stable_spectrum() {
+        let mut sys = mrf_bearing::rotor::RotorSystem::paper();
+        sys.options.n_theta = 36;
+        sys.options.n_z = 7;
+        let json = rotor_json(&sys).unwrap();
+        let eig = &json[json.find("\"eigenvalues\": [").unwrap()..];
+        assert_eq!(
+            eig.matches("[-").count(),
+            8,
+            "8 eigenvalues, all decaying: {eig}"
+        );
+        let a_s = &json[json.find("\"a_s\": [").unwrap()..json.find("\"b_flux\"").unwrap()];
+        assert_eq!(a_s.matches('[').count(), 9, "8 rows: {a_s}");
+        assert!(json.contains("\"bearing_load_n\": 972.803"), "{json}");
+    }
 
     #[test]
     fn figure9_load_rises_with_eccentricity_and_current_lifts_the_journal() {

@@ -165,6 +165,29 @@ enum Command {
         #[arg(long, default_value_t = 0.0)]
         current: f64,
     },
+    /// The rigid rotor of Table 2 on two Table 1 bearings, linearized about its
+    /// static equilibrium (eq. 18), as JSON: masses and inertias, the load per
+    /// bearing, the equilibrium, one bearing's K [N/m], C [N s/m] and dF/dB
+    /// [N/T], the 8 x 8 matrix A_s (rows) in Z = (x1, y1, x2, y2, and their
+    /// rates) [m, m/s], the inputs b_flux [per T] and b_load [per N, downwards],
+    /// and the eigenvalues [1/s]. Frame as for `bearing`.
+    Rotor {
+        /// External load W on the disk [N]
+        #[arg(long, default_value_t = 1000.0)]
+        load: f64,
+        /// Coil current [A] (25 mT/A in the loaded half)
+        #[arg(long, default_value_t = 0.0)]
+        current: f64,
+        #[arg(long, default_value_t = 200.0)]
+        speed_rpm: f64,
+        /// Distance between the bearing centres [m]
+        #[arg(long, default_value_t = 0.84)]
+        bearing_span: f64,
+        #[arg(long, default_value_t = 60)]
+        n_theta: usize,
+        #[arg(long, default_value_t = 11)]
+        n_z: usize,
+    },
     /// Load capacity against eccentricity ratio 0.1-0.9 at no field (the
     /// paper's Figure 9 on its defaults: D = L = 50 mm, C = 0.1 mm, 200 rpm,
     /// MRF-122-2ED at 0.042 Pa s). Prints CSV (eccentricity_ratio, load_n,
@@ -794,6 +817,23 @@ fn main() -> Result<()> {
                 m(c.stiffness),
                 m(c.damping)
             );
+        }
+        Command::Rotor {
+            load,
+            current,
+            speed_rpm,
+            bearing_span,
+            n_theta,
+            n_z,
+        } => {
+            let mut sys = mrf_bearing::rotor::RotorSystem::paper();
+            sys.external_load_n = load;
+            sys.coil_current_a = current;
+            sys.speed_rpm = speed_rpm;
+            sys.rotor.bearing_span_m = bearing_span;
+            sys.options.n_theta = n_theta;
+            sys.options.n_z = n_z;
+            println!("{}", mrf_tools::bearing_study::rotor_json(&sys)?);
         }
         Command::LoadCurve { bearing, out } => {
             let b = bearing.bearing(mrf_tools::bearing_study::FIGURE9_BEARING);
