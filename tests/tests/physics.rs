@@ -102,3 +102,41 @@ fn nonlinear_state_continues_in_a_fresh_instance() {
     // The current lifted the journal, and the lag let it rise gradually.
     assert!(f64::from_bits(expected[9]) > f64::from_bits(expected[0]));
 }
+
+/// Nonlinear instances on several threads see nothing of each other: each
+/// gives what it gives alone.
+#[test]
+fn nonlinear_instances_on_threads_match_sequential_runs() {
+    let fmu = Fmu::load(&plant_fmu()).unwrap();
+    let run = |current: f64| -> Vec<u64> {
+        let mut s = fmu.instantiate("t", false).unwrap();
+        let params: Vec<(String, String)> = [
+            ("model", "nonlinear"),
+            ("grid.n_theta", "24"),
+            ("grid.n_z", "5"),
+        ]
+        .iter()
+        .map(|(a, b)| (a.to_string(), b.to_string()))
+        .collect();
+        initialize(&mut s, 1.0, &params).unwrap();
+        let (i, y1) = (fmu.vr("coil_current").unwrap(), fmu.vr("y1").unwrap());
+        s.set_real(&[i], &[current]).unwrap();
+        (0..20)
+            .map(|k| {
+                s.do_step(k as f64 * 1e-3, 1e-3).unwrap();
+                s.get_real1(y1).unwrap().to_bits()
+            })
+            .collect()
+    };
+    let currents = [0.0, 0.5, 1.0, 2.0];
+    let sequential: Vec<_> = currents.iter().map(|&c| run(c)).collect();
+    let threaded: Vec<_> = std::thread::scope(|scope| {
+        let handles: Vec<_> = currents
+            .iter()
+            .map(|&c| scope.spawn(move || run(c)))
+            .collect();
+        handles.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    assert_eq!(sequential, threaded);
+    assert_ne!(sequential[0], sequential[3], "the current matters");
+}
