@@ -233,9 +233,14 @@ pub fn solve_state_from(
         sweeps += 1;
         let mut max_change: f64 = 0.0;
         let mut max_p: f64 = 0.0;
-        for j in 1..nz - 1 {
+        // Red-black ordering when the ring has an even node count: the nodes
+        // of one colour do not depend on each other, so a sweep has no long
+        // dependency chain (same convergence rate as the lexicographic order).
+        let (colours, stride) = if nt % 2 == 0 { (2, 2) } else { (1, 1) };
+        for (colour, j) in (0..colours).flat_map(|c| (1..nz - 1).map(move |j| (c, j))) {
             let row = j * nt;
-            for i in 0..nt {
+            let first = if stride == 2 { (colour + j) % 2 } else { 0 };
+            for i in (first..nt).step_by(stride) {
                 let k = row + i;
                 let east = if i + 1 == nt { row } else { k + 1 };
                 let west = if i == 0 { row + nt - 1 } else { k - 1 };
