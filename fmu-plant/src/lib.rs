@@ -202,8 +202,7 @@ y up); <code>rotor_y</code> is the change of the rotor centre's height since ini
 <code>film_force</code> the change of the total vertical film force [N], so that they mean what they mean in
 <code>transfer_function</code>; <code>eccentricity_ratio</code> and <code>min_film_thickness</code> are those of the
 more eccentric journal; <code>flux_density</code> is the field acting in the films [mT].
-Cost: initialization 0.05-0.5 s (equilibrium and coefficients), about 0.1 ms per internal step of the nonlinear model
-on the default 60 x 11 grid.</p>
+Cost on the default 60 x 11 grid: initialization about 10 ms (equilibrium and coefficients), about 0.1 ms per internal step of the nonlinear model.</p>
 <p>None of the outputs has direct feedthrough from the inputs.</p>";
 
 fn build_plant(values: &Values) -> Result<IdentifiedPlant, String> {
