@@ -113,19 +113,27 @@ unsafe fn slice_mut<'a, T>(ptr: *mut T, len: usize, what: &str) -> Result<&'a mu
     Ok(unsafe { std::slice::from_raw_parts_mut(s.as_ptr() as *mut T, s.len()) })
 }
 
-fn variable<M: Model>(
-    inst: &Instance<M>,
+fn variable<'a, M: Model>(
+    inst: &'a Instance<M>,
     vr: Fmi2ValueReference,
     expected: ScalarType,
-) -> Result<&'static Variable, CallError> {
-    let index = inst
-        .statics
+) -> Result<&'a Variable, CallError> {
+    variable_in(&inst.statics, vr, expected)
+}
+
+/// The variable with value reference `vr` in `statics`, if it is of type `expected`.
+fn variable_in(
+    statics: &FmuStatics,
+    vr: Fmi2ValueReference,
+    expected: ScalarType,
+) -> Result<&Variable, CallError> {
+    let index = statics
         .index_of_vr
         .get(vr as usize)
         .copied()
         .flatten()
         .ok_or_else(|| Refused(format!("unknown value reference {vr}")))?;
-    let v = &inst.description().variables[index];
+    let v = &statics.description.variables[index];
     let actual = v.scalar_type();
     if actual != expected {
         let article = |t: ScalarType| if t == ScalarType::Integer { "an" } else { "a" };
@@ -243,7 +251,7 @@ pub unsafe fn instantiate<M: Model>(
         let Some(name_c) = name_c.clone().filter(|n| !n.as_bytes().is_empty()) else {
             return refuse("instanceName must be a non-empty string");
         };
-        let statics = FmuStatics::new::<M>();
+        let statics = FmuStatics::shared::<M>();
         if fmu_type != FMI2_CO_SIMULATION {
             return refuse(&format!(
                 "fmuType {fmu_type} is not supported: this FMU provides Co-Simulation (fmi2CoSimulation = 1) only"
@@ -259,10 +267,8 @@ pub unsafe fn instantiate<M: Model>(
                 statics.guid
             ));
         }
-        // Owned by the instance, freed with it in fmi2FreeInstance.
-        let statics: &'static FmuStatics = Box::leak(Box::new(statics));
         let inst = Instance::<M>::new(
-            statics,
+            statics.clone(),
             name_c,
             callbacks.component_environment,
             callbacks.logger,
@@ -290,11 +296,8 @@ pub unsafe fn free_instance<M: Model>(c: Fmi2Component) {
         }
         unsafe { (*instance).log_event("fmi2FreeInstance") };
         unsafe { (*instance).magic = 0 };
-        let statics = unsafe { (*instance).statics } as *const FmuStatics as *mut FmuStatics;
         drop(unsafe { Box::from_raw(instance) });
-        // SAFETY: leaked for this instance alone in fmi2Instantiate; the
-        // instance, its only user, is gone.
-        drop(unsafe { Box::from_raw(statics) });
+        FmuStatics::release_unused();
     }));
 }
 
@@ -668,9 +671,12 @@ unsafe fn set_values<M: Model, T: Copy + std::fmt::Display>(
             require(inst, &WRITABLE)?;
             let vrs = slice(vr, n, "vr")?;
             let vals = slice(value, n, "value")?;
+            // A handle of our own on the (shared, read-only) table, so that
+            // the variables can be held while the instance changes.
+            let statics = inst.statics.clone();
             let mut vars = Vec::with_capacity(n);
             for (&r, &x) in vrs.iter().zip(vals) {
-                let v = variable(inst, r, expected)?;
+                let v = variable_in(&statics, r, expected)?;
                 check_settable(inst, v)?;
                 check(v, x).map_err(Refused)?;
                 vars.push(v);

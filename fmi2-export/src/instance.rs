@@ -5,11 +5,11 @@ use crate::fmu_state::Snapshot;
 use crate::model::Model;
 use crate::values::Values;
 use model_description::{ModelDescription, LOG_CATEGORIES};
+use std::any::TypeId;
 use std::ffi::{CStr, CString};
+use std::sync::{Arc, Mutex};
 
-/// The variable table and what is derived from it. Each instance builds its
-/// own at fmi2Instantiate and frees it at fmi2FreeInstance, so nothing is
-/// left behind when an importer unloads the library.
+/// The variable table and what is derived from it (see [`FmuStatics::shared`]).
 pub struct FmuStatics {
     pub description: ModelDescription,
     pub guid: String,
@@ -39,12 +39,41 @@ fn c_string(s: String) -> CString {
     CString::new(s.replace('\0', " ")).expect("NULs were replaced")
 }
 
+/// The variable table and what is derived from it, built at the first
+/// fmi2Instantiate and shared, read-only, by the instances alive at the same
+/// time (building it costs about a hundred microseconds). It holds no state
+/// of any instance; the last fmi2FreeInstance releases it, so an unloaded
+/// library leaves nothing allocated behind.
+static SHARED: Mutex<Option<(TypeId, Arc<FmuStatics>)>> = Mutex::new(None);
+
 impl FmuStatics {
+    /// The table of model `M`, shared with the other live instances.
+    pub fn shared<M: Model>() -> Arc<FmuStatics> {
+        let mut cache = SHARED.lock().unwrap_or_else(|e| e.into_inner());
+        match &*cache {
+            Some((id, statics)) if *id == TypeId::of::<M>() => statics.clone(),
+            _ => {
+                let statics = Arc::new(Self::new::<M>());
+                *cache = Some((TypeId::of::<M>(), statics.clone()));
+                statics
+            }
+        }
+    }
+
+    /// Drops the shared table once no instance uses it.
+    pub fn release_unused() {
+        let mut cache = SHARED.lock().unwrap_or_else(|e| e.into_inner());
+        if cache
+            .as_ref()
+            .is_some_and(|(_, statics)| Arc::strong_count(statics) == 1)
+        {
+            *cache = None;
+        }
+    }
+
     pub fn new<M: Model>() -> Self {
         let description = M::description();
-        if let Err(e) = description.validate() {
-            panic!("model bug: invalid variable table: {e}");
-        }
+        let guid = validated_guid::<M>(&description);
         let len = description
             .variables
             .iter()
@@ -56,11 +85,41 @@ impl FmuStatics {
             index_of_vr[v.value_reference as usize] = Some(i);
         }
         Self {
-            guid: description.guid(),
+            guid,
             index_of_vr,
             description,
         }
     }
+}
+
+/// A GUID is "{" + 36 characters + "}".
+const GUID_LEN: usize = 38;
+
+/// GUIDs of the model types met so far, in fixed-size storage (no heap, so
+/// nothing is left allocated when the library is unloaded): the hash of the
+/// interface costs some 90 us, the rest of an instance's table a third of that.
+#[allow(clippy::type_complexity)]
+static GUIDS: Mutex<[Option<(TypeId, [u8; GUID_LEN])>; 4]> = Mutex::new([None; 4]);
+
+/// The table's GUID; the first time per model type the table is also
+/// validated (it is the same table every time).
+fn validated_guid<M: Model>(description: &ModelDescription) -> String {
+    let id = TypeId::of::<M>();
+    let mut known = GUIDS.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some((_, g)) = known.iter().flatten().find(|(t, _)| *t == id) {
+        return String::from_utf8_lossy(g).into_owned();
+    }
+    if let Err(e) = description.validate() {
+        panic!("model bug: invalid variable table: {e}");
+    }
+    let guid = description.guid();
+    if let (Ok(bytes), Some(slot)) = (
+        <[u8; GUID_LEN]>::try_from(guid.as_bytes()),
+        known.iter_mut().find(|s| s.is_none()),
+    ) {
+        *slot = Some((id, bytes));
+    }
+    guid
 }
 
 /// The FMI 2.0 co-simulation states (section 4.2.4).
@@ -88,7 +147,7 @@ pub(crate) const MAGIC: u64 = 0x4d52_465f_464d_5532; // "MRF_FMU2"
 
 pub(crate) struct Instance<M: Model> {
     pub magic: u64,
-    pub statics: &'static FmuStatics,
+    pub statics: Arc<FmuStatics>,
     pub name: CString,
     pub environment: Fmi2ComponentEnvironment,
     pub logger: Option<Fmi2CallbackLogger>,
@@ -107,7 +166,7 @@ pub(crate) struct Instance<M: Model> {
 
 impl<M: Model> Instance<M> {
     pub fn new(
-        statics: &'static FmuStatics,
+        statics: Arc<FmuStatics>,
         name: CString,
         environment: Fmi2ComponentEnvironment,
         logger: Option<Fmi2CallbackLogger>,
@@ -196,7 +255,7 @@ impl<M: Model> Instance<M> {
         self.categories = [self.logging_on; LOG_CATEGORIES.len()];
     }
 
-    pub fn description(&self) -> &'static ModelDescription {
+    pub fn description(&self) -> &ModelDescription {
         &self.statics.description
     }
 

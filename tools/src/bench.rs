@@ -30,6 +30,19 @@ pub fn ns_per_do_step(fmu: &Fmu, steps: usize, repeats: usize) -> Result<f64> {
     Ok(median(times).as_nanos() as f64 / steps as f64)
 }
 
+/// us per fmi2Instantiate + fmi2FreeInstance, median of `repeats` runs of `n`.
+pub fn us_per_instantiate(fmu: &Fmu, n: usize, repeats: usize) -> Result<f64> {
+    let mut times = Vec::with_capacity(repeats);
+    for _ in 0..repeats {
+        let start = Instant::now();
+        for _ in 0..n {
+            drop(fmu.instantiate("bench", false)?);
+        }
+        times.push(start.elapsed());
+    }
+    Ok(median(times).as_secs_f64() * 1e6 / n as f64)
+}
+
 pub struct BenchReport {
     pub plant_ns_per_step: f64,
     pub controller_ns_per_step: f64,

@@ -989,6 +989,13 @@ fn main() -> Result<()> {
                 return Ok(());
             }
             let (plant, controller) = fmus.load()?;
+            for fmu in [&plant, &controller] {
+                println!(
+                    "fmi2Instantiate + fmi2FreeInstance, {}: {:8.1} us",
+                    fmu.description.model_identifier,
+                    bench::us_per_instantiate(fmu, 1000, repeats.max(1))?
+                );
+            }
             let r = bench::run(&plant, &controller, repeats.max(1))?;
             println!(
                 "fmi2DoStep, MrfBearingPlant (h = 1e-4 s):     {:8.1} ns/step",
