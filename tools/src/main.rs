@@ -195,7 +195,7 @@ enum Command {
     LoadCurve {
         #[command(flatten)]
         bearing: BearingArgs,
-        #[arg(long, default_value = "results")]
+        #[arg(long, default_value = "out")]
         out: PathBuf,
     },
     /// Shaft-centre orbits of the rigid rotor (Table 2) on two Table 1
@@ -229,7 +229,7 @@ enum Command {
         n_theta: usize,
         #[arg(long, default_value_t = 11)]
         n_z: usize,
-        #[arg(long, default_value = "results")]
+        #[arg(long, default_value = "out")]
         out: PathBuf,
     },
     /// Write an SSP package of the closed loop (SystemStructure.ssd and both
