@@ -137,16 +137,41 @@ pub fn current_table_markdown(rows: &[(f64, Equilibrium, Coefficients)]) -> Stri
     s
 }
 
+/// {"xx": .., "xy": .., "yx": .., "yy": ..} of a 2 x 2 matrix (row: force, column: motion).
+fn matrix_json(m: [[f64; 2]; 2]) -> String {
+    format!(
+        "{{\"xx\": {:.6e}, \"xy\": {:.6e}, \"yx\": {:.6e}, \"yy\": {:.6e}}}",
+        m[0][0], m[0][1], m[1][0], m[1][1]
+    )
+}
+
+/// The equilibrium and the 8 coefficients of one bearing as JSON (the keys
+/// of `mrf-tools bearing --help`).
+pub fn bearing_json(
+    bearing: &Bearing,
+    op: &OperatingPoint,
+    options: &SolverOptions,
+) -> Result<String> {
+    let eq = equilibrium(bearing, op, options).map_err(|e| anyhow!(e))?;
+    let c = coefficients(bearing, op, &eq, options).map_err(|e| anyhow!(e))?;
+    Ok(format!(
+        "{{\"eccentricity_ratio\": {:.6}, \"attitude_angle_deg\": {:.4}, \"min_film_thickness_um\": {:.4}, \"max_pressure_mpa\": {:.6}, \"friction_torque_nm\": {:.6}, \"power_loss_w\": {:.6}, \"flux_density_mt\": {:.3}, \"k_n_per_m\": {}, \"c_n_s_per_m\": {}}}",
+        eq.eccentricity_ratio,
+        eq.attitude_angle_deg,
+        eq.min_film_thickness_m * 1e6,
+        eq.max_pressure_pa * 1e-6,
+        eq.friction_torque_nm,
+        eq.power_loss_w,
+        op.flux_density_t * 1e3,
+        matrix_json(c.stiffness),
+        matrix_json(c.damping)
+    ))
+}
+
 /// The linearized rotor (eq. 18) as JSON (see `mrf-tools rotor --help` for the keys).
 pub fn rotor_json(sys: &mrf_bearing::rotor::RotorSystem) -> Result<String> {
     let lin = sys.linearize().map_err(|e| anyhow!(e))?;
     let r = &sys.rotor;
-    let pair = |m: [[f64; 2]; 2]| {
-        format!(
-            "{{\"xx\": {:.6e}, \"xy\": {:.6e}, \"yx\": {:.6e}, \"yy\": {:.6e}}}",
-            m[0][0], m[0][1], m[1][0], m[1][1]
-        )
-    };
     let list = |v: &mut dyn Iterator<Item = f64>| {
         v.map(|x| format!("{x:.6e}")).collect::<Vec<_>>().join(", ")
     };
@@ -173,8 +198,8 @@ pub fn rotor_json(sys: &mrf_bearing::rotor::RotorSystem) -> Result<String> {
         eq.min_film_thickness_m * 1e6,
         lin.static_journals_m[0] * 1e6,
         lin.static_journals_m[1] * 1e6,
-        pair(lin.coefficients.stiffness),
-        pair(lin.coefficients.damping),
+        matrix_json(lin.coefficients.stiffness),
+        matrix_json(lin.coefficients.damping),
         lin.field_sensitivity_n_per_t[0],
         lin.field_sensitivity_n_per_t[1],
         rows.join(", "),
@@ -203,6 +228,30 @@ mod tests {
         let a_s = &json[json.find("\"a_s\": [").unwrap()..json.find("\"b_flux\"").unwrap()];
         assert_eq!(a_s.matches('[').count(), 9, "8 rows: {a_s}");
         assert!(json.contains("\"bearing_load_n\": 972.803"), "{json}");
+        // The rotor's bearing is the `bearing` command's at the same load and grid.
+        let op = sys.operating_point(0.0);
+        let one = bearing_json(&sys.bearing, &op, &sys.options).unwrap();
+        let k = |j: &str| {
+            j[j.find("\"k_n_per_m\"").unwrap()..]
+                .split('}')
+                .next()
+                .unwrap()
+                .to_owned()
+        };
+        assert_eq!(k(&one), k(&json));
+        for key in [
+            "eccentricity_ratio",
+            "attitude_angle_deg",
+            "min_film_thickness_um",
+            "max_pressure_mpa",
+            "friction_torque_nm",
+            "power_loss_w",
+            "flux_density_mt",
+            "k_n_per_m",
+            "c_n_s_per_m",
+        ] {
+            assert!(one.contains(&format!("\"{key}\": ")), "{key} in {one}");
+        }
     }
 
     #[test]

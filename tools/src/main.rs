@@ -785,7 +785,7 @@ fn main() -> Result<()> {
             load,
             current,
         } => {
-            use mrf_bearing::coefficients::{coefficients, equilibrium, OperatingPoint};
+            use mrf_bearing::coefficients::OperatingPoint;
             let (bearing, options) = (
                 args.bearing(mrf_bearing::coefficients::Bearing::TABLE1),
                 args.options(),
@@ -797,25 +797,9 @@ fn main() -> Result<()> {
                 flux_density_t: b,
                 zero_field: Default::default(),
             };
-            let eq = equilibrium(&bearing, &op, &options).map_err(anyhow::Error::msg)?;
-            let c = coefficients(&bearing, &op, &eq, &options).map_err(anyhow::Error::msg)?;
-            let m = |a: [[f64; 2]; 2]| {
-                format!(
-                    "{{\"xx\": {:.6e}, \"xy\": {:.6e}, \"yx\": {:.6e}, \"yy\": {:.6e}}}",
-                    a[0][0], a[0][1], a[1][0], a[1][1]
-                )
-            };
             println!(
-                "{{\"eccentricity_ratio\": {:.6}, \"attitude_angle_deg\": {:.4}, \"min_film_thickness_um\": {:.4}, \"max_pressure_mpa\": {:.6}, \"friction_torque_nm\": {:.6}, \"power_loss_w\": {:.6}, \"flux_density_mt\": {:.3}, \"k_n_per_m\": {}, \"c_n_s_per_m\": {}}}",
-                eq.eccentricity_ratio,
-                eq.attitude_angle_deg,
-                eq.min_film_thickness_m * 1e6,
-                eq.max_pressure_pa * 1e-6,
-                eq.friction_torque_nm,
-                eq.power_loss_w,
-                b * 1e3,
-                m(c.stiffness),
-                m(c.damping)
+                "{}",
+                mrf_tools::bearing_study::bearing_json(&bearing, &op, &options)?
             );
         }
         Command::Rotor {
