@@ -232,16 +232,16 @@ impl LoadPath {
         }
     }
 
-    fn step(&mut self, load_n: f64, step_s: f64) -> Result<(), String> {
+    fn step(&mut self, load_n: f64, load_rate: f64, step_s: f64) -> Result<(), String> {
         let dw = load_n - self.load0_n;
-        if dw == 0.0 && self.state.iter().all(|&x| x == 0.0) {
+        if dw == 0.0 && load_rate == 0.0 && self.state.iter().all(|&x| x == 0.0) {
             return Ok(()); // at rest: nothing to integrate
         }
         let d = self
             .cache
             .get(&self.system, step_s)
             .map_err(|e| e.to_string())?;
-        self.state = &d.ad * &self.state - &d.bd * dw;
+        self.state = &d.ad * &self.state - &d.bd * dw - &d.bd_slope * load_rate;
         Ok(())
     }
 
@@ -268,6 +268,8 @@ pub struct PlantFmu {
     operating_point: (f64, f64),
     /// d coil_current / dt [A/s] over the next step (fmi2SetRealInputDerivatives).
     current_rate: f64,
+    /// d external_load / dt [N/s] over the next step.
+    load_rate: f64,
 }
 
 fn build(values: &Values) -> Result<Plant, String> {
@@ -403,6 +405,7 @@ impl Model for PlantFmu {
             plant: None,
             operating_point: (0.0, 0.0),
             current_rate: 0.0,
+            load_rate: 0.0,
         }
     }
 
@@ -416,10 +419,10 @@ impl Model for PlantFmu {
         Ok(())
     }
 
-    /// The current rate, then (once initialized) a tag of the model, the
+    /// The input rates, then (once initialized) a tag of the model, the
     /// operating point and the model's state.
     fn save_state(&self) -> Vec<f64> {
-        let mut v = vec![self.current_rate];
+        let mut v = vec![self.current_rate, self.load_rate];
         let (i0, w0) = self.operating_point;
         match &self.plant {
             None => {}
@@ -441,9 +444,14 @@ impl Model for PlantFmu {
     }
 
     fn restore_state(values: &Values, saved: &[f64]) -> Result<Self, String> {
-        let (&current_rate, rest) = saved.split_first().ok_or("an empty plant memory")?;
-        if !current_rate.is_finite() {
-            return Err(format!("current rate {current_rate} is not finite"));
+        let [current_rate, load_rate, rest @ ..] = saved else {
+            return Err("a truncated plant memory (no input rates)".into());
+        };
+        let (current_rate, load_rate) = (*current_rate, *load_rate);
+        if !(current_rate.is_finite() && load_rate.is_finite()) {
+            return Err(format!(
+                "input rates {current_rate}, {load_rate} are not finite"
+            ));
         }
         let [tag, i0, w0, state @ ..] = rest else {
             return match rest {
@@ -451,6 +459,7 @@ impl Model for PlantFmu {
                     plant: None,
                     operating_point: (0.0, 0.0),
                     current_rate,
+                    load_rate,
                 }),
                 _ => Err("a truncated plant memory".into()),
             };
@@ -496,6 +505,7 @@ impl Model for PlantFmu {
             plant: Some(plant),
             operating_point: (i0, w0),
             current_rate,
+            load_rate,
         })
     }
 
@@ -528,16 +538,19 @@ impl Model for PlantFmu {
         }
     }
 
-    /// The coil current moves linearly over the next step at this rate
-    /// (first-order hold); it applies to one step. The load is held.
+    /// The coil current or the load moves linearly over the next step at
+    /// this rate (first-order hold, integrated exactly by the linear models);
+    /// it applies to one step.
     fn set_input_derivative(&mut self, input: u32, _order: u32, value: f64) -> Result<(), String> {
-        if input != vr::COIL_CURRENT {
-            return Err(format!(
-                "only coil_current (value reference {}) can be interpolated, not value reference {input}",
-                vr::COIL_CURRENT
-            ));
+        match input {
+            vr::COIL_CURRENT => self.current_rate = value,
+            vr::EXTERNAL_LOAD => self.load_rate = value,
+            _ => {
+                return Err(format!(
+                    "value reference {input} is not an input of the plant"
+                ))
+            }
         }
-        self.current_rate = value;
         Ok(())
     }
 
@@ -549,21 +562,22 @@ impl Model for PlantFmu {
     fn do_step(&mut self, values: &mut Values, _time_s: f64, step_s: f64) -> Result<(), String> {
         let current = values.real(vr::COIL_CURRENT);
         let load = values.real(vr::EXTERNAL_LOAD);
-        let rate = self.current_rate;
+        let (rate, load_rate) = (self.current_rate, self.load_rate);
         match self.plant.as_mut().ok_or("the plant was not initialized")? {
             Plant::TransferFunction(plant, load_path) => {
                 plant
                     .try_step_ramp(current, rate, step_s)
                     .map_err(|e| e.to_string())?;
-                load_path.step(load, step_s)?;
+                load_path.step(load, load_rate, step_s)?;
                 if !(plant.rotor_y_um().is_finite() && plant.film_force_n().is_finite()) {
                     return Err("the plant state overflowed (is the closed loop unstable?)".into());
                 }
             }
-            Plant::Linearized(p) => p.step(current, rate, load, step_s)?,
-            Plant::Nonlinear(p) => p.step(current, rate, load, step_s)?,
+            Plant::Linearized(p) => p.step([current, rate], [load, load_rate], step_s)?,
+            Plant::Nonlinear(p) => p.step([current, rate], [load, load_rate], step_s)?,
         }
         self.current_rate = 0.0;
+        self.load_rate = 0.0;
         self.write_outputs(values);
         Ok(())
     }
@@ -652,6 +666,37 @@ mod tests {
         let mut tf = Values::from_description(&md);
         run(&mut tf, 300, 1e-3);
         assert!(tf.real(vr::ROTOR_Y) > 0.0 && tf.real(vr::X1) == 0.0);
+    }
+
+    /// A load ramping over one long step (fmi2SetRealInputDerivatives) gives
+    /// what many short steps at the ramp's midpoint values give, in the
+    /// transfer-function and the linearized model.
+    #[test]
+    fn load_ramp_over_a_step() {
+        for model in [MODEL_TRANSFER_FUNCTION, MODEL_LINEARIZED] {
+            let (mut one, mut many) = (physics_values(model), physics_values(model));
+            let (mut a, mut b) = (PlantFmu::new(&one), PlantFmu::new(&many));
+            a.initialize(&mut one, 0.0).unwrap();
+            b.initialize(&mut many, 0.0).unwrap();
+            let (w0, rate, h) = (1000.0, 2000.0, 0.2);
+            a.set_input_derivative(vr::EXTERNAL_LOAD, 1, rate).unwrap();
+            a.do_step(&mut one, 0.0, h).unwrap();
+            let n = 2000;
+            for k in 0..n {
+                let t_mid = (k as f64 + 0.5) * h / n as f64;
+                many.set_real(vr::EXTERNAL_LOAD, w0 + rate * t_mid);
+                b.do_step(&mut many, k as f64 * h / n as f64, h / n as f64)
+                    .unwrap();
+            }
+            let (ya, yb) = (one.real(vr::ROTOR_Y), many.real(vr::ROTOR_Y));
+            assert!(
+                ya < 0.0,
+                "model {model}: a growing load pushes the rotor down: {ya}"
+            );
+            assert!((ya / yb - 1.0).abs() < 1e-4, "model {model}: {ya} vs {yb}");
+        }
+        let mut m = PlantFmu::new(&physics_values(MODEL_TRANSFER_FUNCTION));
+        assert!(m.set_input_derivative(vr::ROTOR_Y, 1, 1.0).is_err());
     }
 
     /// A restored nonlinear state continues bit for bit.

@@ -239,12 +239,12 @@ impl LinearizedPlant {
         Ok(())
     }
 
-    /// Advances by `step_s` with the current ramping at `current_rate` from `current_a`.
+    /// Advances by `step_s` with the current [A, A/s] and the load [N, N/s]
+    /// ramping from their values at their rates.
     pub fn step(
         &mut self,
-        current_a: f64,
-        current_rate: f64,
-        load_n: f64,
+        [current_a, current_rate]: [f64; 2],
+        [load_n, load_rate]: [f64; 2],
         step_s: f64,
     ) -> Result<(), String> {
         let di = current_a - self.current0_a;
@@ -258,7 +258,7 @@ impl LinearizedPlant {
             .cache_load
             .get(&self.by_load, step_s)
             .map_err(|e| e.to_string())?;
-        next += &dl.bd * dw;
+        next += &dl.bd * dw + &dl.bd_slope * load_rate;
         if next.iter().any(|v| !v.is_finite()) {
             return Err("the linearized rotor state overflowed".into());
         }
@@ -334,11 +334,12 @@ impl NonlinearPlant {
         c.dot(&self.lag_state) + direct * current_a
     }
 
+    /// Advances by `step_s`, the current [A, A/s] and the load [N, N/s]
+    /// ramping over the step (held over each internal step).
     pub fn step(
         &mut self,
-        current_a: f64,
-        current_rate: f64,
-        load_n: f64,
+        [current_a, current_rate]: [f64; 2],
+        [load_n, load_rate]: [f64; 2],
         step_s: f64,
     ) -> Result<(), String> {
         let n = (step_s / self.max_step_s).ceil().max(1.0);
@@ -349,9 +350,10 @@ impl NonlinearPlant {
             ));
         }
         let h = step_s / n;
-        self.rotor.set_external_load_n(load_n);
         for k in 0..n as usize {
             let i_k = current_a + current_rate * h * k as f64;
+            self.rotor
+                .set_external_load_n(load_n + load_rate * h * (k as f64 + 0.5));
             self.rotor.set_flux_density_t(self.flux_t(i_k));
             self.rotor.advance(h, h)?;
             if let Some(sys) = &self.lag_system {
