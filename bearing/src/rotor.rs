@@ -454,6 +454,15 @@ impl NonlinearRotor {
         [y[0], y[1], y[2], y[3]]
     }
 
+    /// Journal velocities (x1', y1', x2', y2') [m/s].
+    pub fn journal_rates_m_per_s(&self) -> [f64; 4] {
+        let v = journals(
+            &self.system.rotor.journal_transform(),
+            &Vector4::from(self.state.q_dot),
+        );
+        [v[0], v[1], v[2], v[3]]
+    }
+
     fn journal_states(&self) -> Result<[JournalState; 2], String> {
         let t = self.system.rotor.journal_transform();
         let y = journals(&t, &Vector4::from(self.state.q));

@@ -284,6 +284,22 @@ fn build(values: &Values) -> Result<Plant, String> {
     })
 }
 
+/// The first derivative of a physics model's output, where it follows from
+/// the state (not for film_force and flux_density).
+fn physics_rate(o: &PhysicsOutputs, values: &Values, output: u32) -> Option<f64> {
+    let clearance_um = values.real(vr::RADIAL_CLEARANCE) * 1e6;
+    Some(match output {
+        vr::ROTOR_Y => o.rotor_y_rate_um_per_s,
+        vr::X1 => o.journals_rate_um_per_s[0],
+        vr::Y1 => o.journals_rate_um_per_s[1],
+        vr::X2 => o.journals_rate_um_per_s[2],
+        vr::Y2 => o.journals_rate_um_per_s[3],
+        vr::ECCENTRICITY_RATIO => o.eccentricity_rate(clearance_um),
+        vr::MIN_FILM_THICKNESS => -clearance_um * o.eccentricity_rate(clearance_um),
+        _ => return None,
+    })
+}
+
 fn write_physics(values: &mut Values, o: &PhysicsOutputs) {
     values.set_real(vr::ROTOR_Y, o.rotor_y_um);
     values.set_real(vr::FILM_FORCE, o.film_force_n);
@@ -532,8 +548,22 @@ impl Model for PlantFmu {
                 Ok(p.rotor_y_rate(u) + load.rotor_y_rate(values.real(vr::EXTERNAL_LOAD)))
             }
             (Some(Plant::TransferFunction(p, _)), vr::FILM_FORCE) => Ok(p.film_force_rate(u)),
-            (Some(Plant::Linearized(p)), vr::ROTOR_Y) => Ok(p.outputs(u).rotor_y_rate_um_per_s),
-            (Some(Plant::Nonlinear(p)), vr::ROTOR_Y) => Ok(p.outputs().rotor_y_rate_um_per_s),
+            (Some(Plant::TransferFunction(..)), vr::Y1 | vr::Y2) => {
+                self.output_derivative(values, vr::ROTOR_Y, 1)
+            }
+            (
+                Some(Plant::TransferFunction(..)),
+                vr::X1 | vr::X2 | vr::ECCENTRICITY_RATIO | vr::MIN_FILM_THICKNESS,
+            ) => Ok(0.0),
+            (Some(Plant::TransferFunction(..)), vr::FLUX_DENSITY) => {
+                Ok(values.real(vr::COIL_FLUX_PER_CURRENT) * self.current_rate * 1e3)
+            }
+            (Some(Plant::Linearized(p)), _) => {
+                physics_rate(&p.outputs(u), values, output).map_or_else(unavailable, Ok)
+            }
+            (Some(Plant::Nonlinear(p)), _) => {
+                physics_rate(&p.outputs(), values, output).map_or_else(unavailable, Ok)
+            }
             _ => unavailable(),
         }
     }
@@ -697,6 +727,42 @@ mod tests {
         }
         let mut m = PlantFmu::new(&physics_values(MODEL_TRANSFER_FUNCTION));
         assert!(m.set_input_derivative(vr::ROTOR_Y, 1, 1.0).is_err());
+    }
+
+    /// fmi2GetRealOutputDerivatives of the physics outputs against a finite
+    /// difference over a short step, 20 ms after a current step.
+    #[test]
+    fn physics_output_derivatives_match_finite_differences() {
+        for model in [MODEL_LINEARIZED, MODEL_NONLINEAR] {
+            let mut values = physics_values(model);
+            let mut m = run(&mut values, 20, 1e-3);
+            let outputs = [
+                vr::ROTOR_Y,
+                vr::X1,
+                vr::Y1,
+                vr::Y2,
+                vr::ECCENTRICITY_RATIO,
+                vr::MIN_FILM_THICKNESS,
+            ];
+            let rates: Vec<f64> = outputs
+                .iter()
+                .map(|&o| m.output_derivative(&values, o, 1).unwrap())
+                .collect();
+            let before: Vec<f64> = outputs.iter().map(|&o| values.real(o)).collect();
+            let h = 1e-5;
+            m.do_step(&mut values, 0.02, h).unwrap();
+            for (k, &o) in outputs.iter().enumerate() {
+                let fd = (values.real(o) - before[k]) / h;
+                assert!(
+                    (fd - rates[k]).abs() <= 0.02 * rates[k].abs() + 1e-9,
+                    "model {model}, vr {o}: derivative {} vs finite difference {fd}",
+                    rates[k]
+                );
+            }
+            assert!(rates[2] > 0.0, "the journal is rising");
+            let err = m.output_derivative(&values, vr::FILM_FORCE, 1).unwrap_err();
+            assert!(err.contains("no derivative of order 1"), "{err}");
+        }
     }
 
     /// A restored nonlinear state continues bit for bit.

@@ -144,6 +144,25 @@ pub struct PhysicsOutputs {
     pub flux_density_mt: f64,
     /// d rotor_y / dt [um/s].
     pub rotor_y_rate_um_per_s: f64,
+    /// d(x1, y1, x2, y2)/dt [um/s].
+    pub journals_rate_um_per_s: [f64; 4],
+}
+
+impl PhysicsOutputs {
+    /// d eccentricity_ratio / dt [1/s] of the more eccentric journal.
+    pub fn eccentricity_rate(&self, clearance_um: f64) -> f64 {
+        let (p, v) = (self.journals_um, self.journals_rate_um_per_s);
+        let i = if p[0].hypot(p[1]) >= p[2].hypot(p[3]) {
+            0
+        } else {
+            2
+        };
+        let r = p[i].hypot(p[i + 1]);
+        if r == 0.0 {
+            return 0.0;
+        }
+        (p[i] * v[i] + p[i + 1] * v[i + 1]) / (r * clearance_um)
+    }
 }
 
 fn bearing_outputs(clearance_m: f64, journals_m: [f64; 4]) -> (f64, f64) {
@@ -286,6 +305,7 @@ impl LinearizedPlant {
             min_film_thickness_um: h_min,
             flux_density_mt: (self.flux0_t + d_flux) * 1e3,
             rotor_y_rate_um_per_s: 0.5 * (z[5] + z[7]) * 1e6,
+            journals_rate_um_per_s: [z[4], z[5], z[6], z[7]].map(|v| v * 1e6),
         }
     }
 }
@@ -379,6 +399,7 @@ impl NonlinearPlant {
             min_film_thickness_um: h_min,
             flux_density_mt: self.rotor.flux_density_t() * 1e3,
             rotor_y_rate_um_per_s: self.rotor.state.q_dot[1] * 1e6,
+            journals_rate_um_per_s: self.rotor.journal_rates_m_per_s().map(|v| v * 1e6),
         }
     }
 
