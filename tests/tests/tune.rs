@@ -127,3 +127,61 @@ fn tuning_is_reproducible_across_thread_counts() {
     };
     assert_eq!(run(1), run(2));
 }
+
+/// The tuner co-simulates the physics plant through the FMU (issue 4): with
+/// `model = linearized` the objective is that plant's, and the optimizer
+/// improves on its starting gains.
+#[test]
+fn tuning_the_linearized_physics_plant_through_the_fmus() {
+    let (plant, controller) = fmus();
+    let scenario = Scenario {
+        experiment: StepExperiment {
+            stop_time_s: 0.5,
+            step_s: 1e-3,
+            setpoint_um: 2.0,
+            ..Default::default()
+        },
+        current_limit_a: Some(2.0),
+        plant_parameters: vec![
+            ("model".into(), "linearized".into()),
+            ("grid.n_theta".into(), "36".into()),
+            ("grid.n_z".into(), "7".into()),
+        ],
+        ..Default::default()
+    };
+    let bounds = GainBounds {
+        kp: (0.001, 10.0),
+        ki: (0.001, 10.0),
+        kd: (0.001, 1.0),
+    };
+    let physics = ItaeObjective::new(scenario.clone(), Backend::fmu(&plant, &controller), bounds);
+    let identified = ItaeObjective::new(
+        Scenario {
+            plant_parameters: Vec::new(),
+            ..scenario
+        },
+        Backend::fmu(&plant, &controller),
+        bounds,
+    );
+    let x = [1.0, 1.0, 0.01];
+    let (f_physics, f_identified) = (physics.evaluate(&x), identified.evaluate(&x));
+    assert!(f_physics.is_finite() && f_physics < DIVERGED_ITAE);
+    assert!(
+        (f_physics / f_identified - 1.0).abs() > 0.1,
+        "{f_physics} vs {f_identified}"
+    );
+    let rec = physics.nominal_response(&x).unwrap();
+    assert!(
+        rec.column("eccentricity_ratio").unwrap()[0] > 0.3,
+        "the physics plant ran"
+    );
+    let r = Igwo::default().minimize(
+        &physics,
+        Budget {
+            population: 6,
+            iterations: 5,
+        },
+        3,
+    );
+    assert!(r.best_f < f_physics, "{} vs {f_physics}", r.best_f);
+}

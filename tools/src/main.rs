@@ -298,6 +298,10 @@ struct ObjectiveArgs {
     /// Setpoint step height [um]
     #[arg(long, default_value_t = 10.0)]
     setpoint: f64,
+    /// A plant parameter, NAME=VALUE (repeatable; needs --backend fmu),
+    /// e.g. model=linearized
+    #[arg(long = "plant-param", value_parser = parse_assignment)]
+    plant_params: Vec<(String, String)>,
 }
 
 impl ObjectiveArgs {
@@ -323,7 +327,11 @@ impl ObjectiveArgs {
                 self.setpoint
             );
         }
+        if !self.plant_params.is_empty() && self.backend != "fmu" {
+            bail!("--plant-param needs --backend fmu: the in-process plant is the identified transfer-function model");
+        }
         Ok(Scenario {
+            plant_parameters: self.plant_params.clone(),
             experiment: StepExperiment {
                 stop_time_s: self.stop_time,
                 step_s: self.step,
@@ -458,26 +466,10 @@ fn tune(args: TuneArgs) -> Result<()> {
     }
     std::fs::write(args.out.join("convergence.csv"), csv)?;
     let exp = objective.scenario.experiment;
-    let traj = mrf_models::closed_loop::simulate(
-        &mut PlantVariant::NOMINAL.plant(),
-        &objective.scenario.pid_config(x),
-        &exp,
-    );
-    let rec = master::Recording {
-        names: vec!["rotor_y".into(), "film_force".into(), "coil_current".into()],
-        time_s: traj.time_s.clone(),
-        columns: vec![
-            traj.rotor_y_um.clone(),
-            traj.film_force_n.clone(),
-            traj.coil_current_a.clone(),
-        ],
-    };
+    let rec = objective.nominal_response(x)?;
+    let rotor_y = rec.column("rotor_y").unwrap_or(&[]).to_vec();
     rec.write_csv(&args.out.join("step_response.csv"))?;
-    let peak = traj
-        .rotor_y_um
-        .iter()
-        .copied()
-        .fold(exp.setpoint_um, f64::max);
+    let peak = rotor_y.iter().copied().fold(exp.setpoint_um, f64::max);
     mrf_tools::plot::line_plot(
         &args.out.join("step_response.png"),
         &mrf_tools::plot::LinePlot {
@@ -486,14 +478,14 @@ fn tune(args: TuneArgs) -> Result<()> {
             y_label: "rotor_y (um)",
             x_range: (0.0, exp.stop_time_s),
             y_range: (
-                0.0_f64.min(traj.rotor_y_um.iter().copied().fold(0.0, f64::min)),
+                0.0_f64.min(rotor_y.iter().copied().fold(0.0, f64::min)),
                 peak * 1.1,
             ),
             reference: Some((exp.setpoint_um, "setpoint")),
         },
         &[mrf_tools::plot::Series {
             label: optimizer.name(),
-            points: mrf_tools::plot::decimate(&traj.time_s, &traj.rotor_y_um, 2500),
+            points: mrf_tools::plot::decimate(&rec.time_s, &rotor_y, 2500),
         }],
     )?;
     println!(
@@ -775,6 +767,7 @@ fn main() -> Result<()> {
                     stop_time: 5.0,
                     step: 1e-4,
                     setpoint: 10.0,
+                    plant_params: Vec::new(),
                 };
                 tune_study(&args, tuning_seeds, Budget::PID, &out, "table4_tuned")?;
             }

@@ -2,9 +2,8 @@
 //! Table 4 by tuning (every optimizer, several seeds, rank-sum tests).
 
 use crate::plot::{line_plot, LinePlot, Series};
-use crate::tune::{ItaeObjective, PlantVariant};
+use crate::tune::ItaeObjective;
 use anyhow::{bail, Result};
-use mrf_models::closed_loop::simulate;
 use mrf_models::paper::TABLE4;
 use mrf_models::StepMetrics;
 use mrf_optim::functions::{Benchmark, Function};
@@ -231,19 +230,17 @@ pub struct TuningResult {
 }
 
 /// Step metrics of gains on the nominal plant of the objective's scenario.
+/// Step metrics of gains `x` on the objective's nominal plant (NaN
+/// metrics if the loop cannot be run).
 pub fn step_metrics(objective: &ItaeObjective<'_>, x: &[f64]) -> StepMetrics {
     let exp = &objective.scenario.experiment;
-    let traj = simulate(
-        &mut PlantVariant::NOMINAL.plant(),
-        &objective.scenario.pid_config(x),
-        exp,
-    );
-    StepMetrics::from_response(
-        &traj.time_s,
-        &traj.rotor_y_um,
-        exp.setpoint_um,
-        exp.step_time_s,
-    )
+    let rec = objective.nominal_response(x).ok();
+    let y = rec
+        .as_ref()
+        .and_then(|r| r.column("rotor_y"))
+        .unwrap_or(&[]);
+    let t = rec.as_ref().map_or(&[][..], |r| r.time_s.as_slice());
+    StepMetrics::from_response(t, y, exp.setpoint_um, exp.step_time_s)
 }
 
 pub fn tuning_study(

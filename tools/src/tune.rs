@@ -2,7 +2,7 @@
 //! either through the two FMUs' C API or in-process with the same model code.
 
 use crate::importer::Fmu;
-use crate::master::{gains, ClosedLoop, ParameterList};
+use crate::master::{gains, ClosedLoop, ParameterList, Recording};
 use mrf_models::closed_loop::{simulate, StepExperiment};
 use mrf_models::paper;
 use mrf_models::{IdentifiedPlant, PidConfig, StepMetrics};
@@ -96,6 +96,9 @@ pub struct Scenario {
     /// Current limited to +/- this many A (with anti-windup), or unlimited.
     pub current_limit_a: Option<f64>,
     pub variants: Vec<PlantVariant>,
+    /// More plant FMU parameters (NAME, VALUE), e.g. ("model", "linearized"):
+    /// the FMU backend only, since the in-process plant is the identified one.
+    pub plant_parameters: ParameterList,
 }
 
 impl Default for Scenario {
@@ -104,6 +107,7 @@ impl Default for Scenario {
             experiment: StepExperiment::default(),
             current_limit_a: None,
             variants: vec![PlantVariant::NOMINAL],
+            plant_parameters: Vec::new(),
         }
     }
 }
@@ -195,6 +199,39 @@ impl<'a> ItaeObjective<'a> {
         self.evaluations.load(Ordering::Relaxed)
     }
 
+    /// The closed loop with gains `x` on the nominal plant, as the objective
+    /// runs it (in-process, or through the FMUs with the scenario's plant
+    /// parameters): time, rotor_y, film_force, ..., coil_current.
+    pub fn nominal_response(&self, x: &[f64]) -> anyhow::Result<Recording> {
+        let exp = &self.scenario.experiment;
+        match &self.backend {
+            Backend::InProcess => {
+                let traj = simulate(
+                    &mut PlantVariant::NOMINAL.plant(),
+                    &self.scenario.pid_config(x),
+                    exp,
+                );
+                Ok(Recording {
+                    names: vec!["rotor_y".into(), "film_force".into(), "coil_current".into()],
+                    time_s: traj.time_s,
+                    columns: vec![traj.rotor_y_um, traj.film_force_n, traj.coil_current_a],
+                })
+            }
+            Backend::Fmu {
+                plant, controller, ..
+            } => {
+                let mut closed_loop = ClosedLoop::new(plant, controller, false)?;
+                let mut plant_parameters = PlantVariant::NOMINAL.fmu_parameters();
+                plant_parameters.extend(self.scenario.plant_parameters.iter().cloned());
+                closed_loop.run(
+                    exp,
+                    &plant_parameters,
+                    &self.scenario.controller_parameters(x),
+                )
+            }
+        }
+    }
+
     /// ITAE of one plant variant.
     pub fn itae(&self, x: &[f64], variant: &PlantVariant) -> f64 {
         let exp = &self.scenario.experiment;
@@ -216,9 +253,11 @@ impl<'a> ItaeObjective<'a> {
                         Err(_) => return DIVERGED_ITAE,
                     },
                 };
+                let mut plant_parameters = variant.fmu_parameters();
+                plant_parameters.extend(self.scenario.plant_parameters.iter().cloned());
                 let result = closed_loop.run(
                     exp,
-                    &variant.fmu_parameters(),
+                    &plant_parameters,
                     &self.scenario.controller_parameters(x),
                 );
                 pool.lock().expect("pool lock").push(closed_loop);
