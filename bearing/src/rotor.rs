@@ -479,7 +479,7 @@ impl NonlinearRotor {
         });
         for (i, j) in js.iter().enumerate() {
             let eps = j.eccentricity();
-            if !(eps < 0.995) {
+            if eps.is_nan() || eps >= 0.995 {
                 return Err(format!(
                     "journal {} touches the bearing: eccentricity ratio {eps:.4} at t = {} s",
                     i + 1,
@@ -517,7 +517,9 @@ impl NonlinearRotor {
             .iter()
             .zip(&self.jacobian.journals)
             .any(|(a, b)| (a.x - b.x).hypot(a.y - b.y) > 0.05);
-        let field_moved = !((self.flux_density_t - self.jacobian.flux_density_t).abs() <= 1e-3);
+        // NaN before the first Jacobian: always "moved".
+        let field_moved = self.jacobian.flux_density_t.is_nan()
+            || (self.flux_density_t - self.jacobian.flux_density_t).abs() > 1e-3;
         if !(moved || field_moved) {
             return Ok(());
         }

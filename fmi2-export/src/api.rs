@@ -113,11 +113,11 @@ unsafe fn slice_mut<'a, T>(ptr: *mut T, len: usize, what: &str) -> Result<&'a mu
     Ok(unsafe { std::slice::from_raw_parts_mut(s.as_ptr() as *mut T, s.len()) })
 }
 
-fn variable<'a, M: Model>(
-    inst: &'a Instance<M>,
+fn variable<M: Model>(
+    inst: &Instance<M>,
     vr: Fmi2ValueReference,
     expected: ScalarType,
-) -> Result<&'a Variable, CallError> {
+) -> Result<&Variable, CallError> {
     variable_in(&inst.statics, vr, expected)
 }
 

@@ -255,6 +255,9 @@ impl LoadPath {
     }
 }
 
+// The transfer-function plant stays inline: it is the one stepped millions
+// of times by the tuner, and a box would add an indirection to every step.
+#[allow(clippy::large_enum_variant)]
 enum Plant {
     TransferFunction(IdentifiedPlant, LoadPath),
     Linearized(Box<LinearizedPlant>),
