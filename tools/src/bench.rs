@@ -15,12 +15,22 @@ fn median(mut v: Vec<Duration>) -> Duration {
 
 /// ns per fmi2DoStep of one FMU, over `steps` steps of 1e-4 s, median of `repeats`.
 pub fn ns_per_do_step(fmu: &Fmu, steps: usize, repeats: usize) -> Result<f64> {
+    ns_per_do_step_with(fmu, &[], steps, repeats)
+}
+
+/// [`ns_per_do_step`] with parameters set at initialization.
+pub fn ns_per_do_step_with(
+    fmu: &Fmu,
+    parameters: &[(String, String)],
+    steps: usize,
+    repeats: usize,
+) -> Result<f64> {
     let mut slave = fmu.instantiate("bench", false)?;
     let h = 1e-4;
     let mut times = Vec::with_capacity(repeats);
     for _ in 0..repeats {
         slave.reset()?;
-        initialize(&mut slave, steps as f64 * h * 2.0, &[])?;
+        initialize(&mut slave, steps as f64 * h * 2.0, parameters)?;
         let start = Instant::now();
         for k in 0..steps {
             slave.do_step(k as f64 * h, h)?;

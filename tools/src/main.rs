@@ -950,8 +950,17 @@ fn main() -> Result<()> {
             bearing,
         } => {
             if bearing {
-                println!("film grid | static solve (ms, PSOR sweeps) | equilibrium + 8 coefficients (ms) | nonlinear orbit (s per simulated s, step 1e-4 s)");
                 let grids = [(36, 7), (60, 11), (120, 21), (180, 31)];
+                let (plant, _) = fmus.load()?;
+                for model in ["transfer_function", "linearized", "nonlinear"] {
+                    let p = [("model".to_string(), model.to_string())];
+                    let steps = if model == "nonlinear" { 2000 } else { 20000 };
+                    println!(
+                        "fmi2DoStep of the plant FMU, model = {model} (h = 1e-4 s, default grid): {:10.1} ns/step",
+                        bench::ns_per_do_step_with(&plant, &p, steps, repeats.max(1))?
+                    );
+                }
+                println!("film grid | static solve (ms, PSOR sweeps) | equilibrium + 8 coefficients (ms) | nonlinear orbit (s per simulated s, step 1e-4 s)");
                 for b in bench::bearing(&grids, repeats.max(1))? {
                     println!(
                         "{:>4} x {:<3} | {:10.2} ({:5}) | {:10.1} | {:8.2}",
