@@ -191,7 +191,9 @@ keeps eq. 10 as printed).</p>
 solved (Newton on the finite-length Reynolds film), and the stiffness and damping coefficients K = -dF/dq,
 C = -dF/dq_dot and the field sensitivity dF/dB are taken there by central differences; the linear system
 (eq. 18 plus the lags) is integrated exactly over each step for a held (or, with fmi2SetRealInputDerivatives, ramping)
-current and load.</p>
+current and load. The yield stress depends on |B|, so at 0 A the field sensitivity is the one-sided one of a
+positive current: the linear model then pushes the rotor down for a negative current, which the film cannot do
+(the nonlinear model lifts it for either sign). Linearize about a bias current to control both ways.</p>
 <p><code>nonlinear</code>: the rotor starts at rest in the same equilibrium; within each communication step the films are
 re-solved at every internal step of at most <code>nonlinear.max_internal_step</code> (linearly implicit Euler with the
 film-force derivatives as Jacobian, refreshed as the journals move; PSOR warm-started from the last film). A disk
