@@ -318,7 +318,9 @@ pub struct NonlinearPlant {
     lag_system: Option<StateSpace>,
     lag_cache: DiscretizationCache,
     lag_state: DVector<f64>,
-    lag: FieldLag,
+    /// Flux density [T] = flux_c . lag_state + flux_direct * current.
+    flux_c: DVector<f64>,
+    flux_direct: f64,
     max_step_s: f64,
     yc0_m: f64,
     film_force0_n: f64,
@@ -329,7 +331,7 @@ impl NonlinearPlant {
         let sys = rotor_system(values)?;
         let rotor = NonlinearRotor::at_equilibrium(&sys)?;
         let lag = FieldLag::from_values(values);
-        let (a, b, _, _) = lag.matrices();
+        let (a, b, flux_c, flux_direct) = lag.matrices();
         let lag_system = (lag.states() > 0).then(|| StateSpace {
             c: DMatrix::identity(a.nrows(), a.nrows()),
             a,
@@ -341,7 +343,8 @@ impl NonlinearPlant {
             lag_state: lag.rest(sys.coil_current_a),
             lag_system,
             lag_cache: DiscretizationCache::default(),
-            lag,
+            flux_c,
+            flux_direct,
             max_step_s: values.real(vr::NONLINEAR_MAX_STEP),
             yc0_m: yc0,
             film_force0_n: f[1] + f[3],
@@ -350,8 +353,7 @@ impl NonlinearPlant {
     }
 
     fn flux_t(&self, current_a: f64) -> f64 {
-        let (_, _, c, direct) = self.lag.matrices();
-        c.dot(&self.lag_state) + direct * current_a
+        self.flux_c.dot(&self.lag_state) + self.flux_direct * current_a
     }
 
     /// Advances by `step_s`, the current [A, A/s] and the load [N, N/s]
