@@ -353,9 +353,9 @@ pub struct RotorState {
     pub q_dot: [f64; 4],
 }
 
-/// The nonlinear rotor: both films re-solved at every internal step from the
-/// journals' positions and velocities (warm-started from the last step's
-/// pressures), integrated by the linearly implicit Euler method (the film's
+/// The nonlinear rotor: both films re-solved twice per internal step from
+/// the journals' positions and velocities (warm-started from the last
+/// solve's pressures), integrated by the Rosenbrock method ROS2 (the film's
 /// squeeze damping makes the system stiff: c / m near 5e4 1/s at the
 /// paper's point). Its Jacobian comes from the film-force derivatives,
 /// refreshed when a journal has moved more than 5 % of the clearance or the
@@ -464,9 +464,13 @@ impl NonlinearRotor {
     }
 
     fn journal_states(&self) -> Result<[JournalState; 2], String> {
+        self.journal_states_of(&self.state)
+    }
+
+    fn journal_states_of(&self, state: &RotorState) -> Result<[JournalState; 2], String> {
         let t = self.system.rotor.journal_transform();
-        let y = journals(&t, &Vector4::from(self.state.q));
-        let v = journals(&t, &Vector4::from(self.state.q_dot));
+        let y = journals(&t, &Vector4::from(state.q));
+        let v = journals(&t, &Vector4::from(state.q_dot));
         let (c, w) = (
             self.system.bearing.radial_clearance_m,
             self.system.omega_rad_s(),
@@ -639,13 +643,13 @@ impl NonlinearRotor {
         Ok(pos)
     }
 
-    /// q'' from the film forces `f` and the loads at the present state.
-    fn acceleration(&self, f: &[f64; 4]) -> Vector4<f64> {
+    /// q'' from the film forces `f` and the loads at `state`.
+    fn acceleration(&self, f: &[f64; 4], state: &RotorState) -> Vector4<f64> {
         let s = &self.system;
         let r = &s.rotor;
         let w = s.omega_rad_s();
         let m = r.mass_kg();
-        let phase = w * self.state.time_s;
+        let phase = w * state.time_s;
         let unbalance = s.unbalance_kg_m * w * w;
         let external = Vector4::new(
             unbalance * phase.cos(),
@@ -654,7 +658,7 @@ impl NonlinearRotor {
             0.0,
         );
         let t = r.journal_transform();
-        let q_dot = Vector4::from(self.state.q_dot);
+        let q_dot = Vector4::from(state.q_dot);
         let generalized =
             t.transpose() * Vector4::from(*f) + external - r.gyroscopic_matrix(w) * q_dot;
         r.mass_matrix().try_inverse().expect("positive masses") * generalized
@@ -684,23 +688,55 @@ impl NonlinearRotor {
         Ok(())
     }
 
-    /// One linearly implicit Euler step:
-    /// (I + h Cq + h^2 Kq) dv = h (a_n - h Kq v_n), q += h (v_n + dv).
+    /// Solves (I - gamma h J) k = r for the state derivative's Jacobian
+    /// J = [[0, I], [-Kq, -Cq]], through the 4 x 4 velocity block:
+    /// (I + g Cq + g^2 Kq) k_v = r_v - g Kq r_q, k_q = r_q + g k_v, g = gamma h.
+    fn solve_stage(
+        &self,
+        g: f64,
+        r_q: &Vector4<f64>,
+        r_v: &Vector4<f64>,
+    ) -> Result<(Vector4<f64>, Vector4<f64>), String> {
+        let (kq, cq) = (&self.jacobian.stiffness, &self.jacobian.damping);
+        let lhs = Matrix4::identity() + cq * g + kq * (g * g);
+        let k_v = lhs
+            .lu()
+            .solve(&(r_v - kq * r_q * g))
+            .ok_or("singular implicit step matrix")?;
+        Ok((r_q + k_v * g, k_v))
+    }
+
+    /// One step of the two-stage Rosenbrock method ROS2 (Verwer et al.,
+    /// SIAM J. Sci. Comput. 20, 1999), second order for any Jacobian and
+    /// L-stable: the stiff squeeze modes are damped, the whirl is not (a
+    /// first-order implicit Euler step damps an oscillation at a rate near
+    /// omega^2 h / 2, which hides oil whirl at high speed).
+    /// (I - gamma h J) k1 = F(y_n), (I - gamma h J) k2 = F(y_n + h k1) - 2 k1,
+    /// y_n+1 = y_n + h (3 k1 + k2) / 2, gamma = 1 + 1/sqrt(2).
     fn internal_step(&mut self, h: f64) -> Result<(), String> {
+        const GAMMA: f64 = 1.0 + std::f64::consts::FRAC_1_SQRT_2;
+        let g = GAMMA * h;
         let js = self.journal_states()?;
         self.refresh_jacobian(&js)?;
-        let f = self.forces(&js)?;
-        let a = self.acceleration(&f);
-        let v = Vector4::from(self.state.q_dot);
-        let (kq, cq) = (&self.jacobian.stiffness, &self.jacobian.damping);
-        let lhs = Matrix4::identity() + cq * h + kq * (h * h);
-        let rhs = (a - kq * v * h) * h;
-        let dv = lhs
-            .lu()
-            .solve(&rhs)
-            .ok_or("singular implicit step matrix")?;
-        let v_new = v + dv;
-        let q_new = Vector4::from(self.state.q) + v_new * h;
+        let f1 = self.forces(&js)?;
+        let (q, v) = (Vector4::from(self.state.q), Vector4::from(self.state.q_dot));
+        let a1 = self.acceleration(&f1, &self.state);
+        let (k1q, k1v) = self.solve_stage(g, &v, &a1)?;
+        let stage = RotorState {
+            time_s: self.state.time_s + h,
+            q: (q + k1q * h).into(),
+            q_dot: (v + k1v * h).into(),
+        };
+        let js2 = self.journal_states_of(&stage)?;
+        let f2 = self.forces(&js2)?;
+        let a2 = self.acceleration(&f2, &stage);
+        let (k2q, k2v) = self.solve_stage(
+            g,
+            &(Vector4::from(stage.q_dot) - k1q * 2.0),
+            &(a2 - k1v * 2.0),
+        )?;
+        let q_new = q + (k1q * 3.0 + k2q) * (0.5 * h);
+        let v_new = v + (k1v * 3.0 + k2v) * (0.5 * h);
         if !(q_new.iter().chain(v_new.iter()).all(|x| x.is_finite())) {
             return Err(format!(
                 "the rotor state diverged at t = {} s",
@@ -710,7 +746,8 @@ impl NonlinearRotor {
         self.state.q = q_new.into();
         self.state.q_dot = v_new.into();
         self.state.time_s += h;
-        self.film_forces_n = f;
+        // The film at the stage point, y_n + h k1: a first-order estimate of the end's.
+        self.film_forces_n = f2;
         Ok(())
     }
 
@@ -754,6 +791,62 @@ mod tests {
             ..Rotor::TABLE2
         };
         assert!(bad.validate().unwrap_err().contains("span"));
+    }
+
+    /// The classic oil whirl of a rigid rotor on plain journal bearings (e.g.
+    /// Childs, Turbomachinery Rotordynamics, 1993, ch. 3): the slow mode
+    /// whirls forward at half the running speed, and at light load (high
+    /// speed, low eccentricity) it loses its damping. For the Table 2 rotor
+    /// the threshold lies between 10000 and 12000 rpm; at the paper's
+    /// 200 rpm the rotor is far from it. The nonlinear rotor agrees: a small
+    /// kick decays below the threshold and grows above it.
+    #[test]
+    fn half_frequency_whirl_and_its_threshold() {
+        let at = |rpm: f64| {
+            let mut sys = RotorSystem::paper();
+            sys.speed_rpm = rpm;
+            sys.options.n_theta = 36;
+            sys.options.n_z = 7;
+            sys
+        };
+        let slowest = |rpm: f64| {
+            let lin = at(rpm).linearize().unwrap();
+            lin.eigenvalues()
+                .into_iter()
+                .filter(|e| e.im > 0.0 && e.re.abs() < 1e3)
+                .max_by(|a, b| a.re.total_cmp(&b.re))
+                .unwrap()
+        };
+        for rpm in [200.0, 1000.0, 10000.0, 14000.0] {
+            let e = slowest(rpm);
+            let omega = rpm * PI / 30.0;
+            assert!(
+                (e.im / omega - 0.5).abs() < 0.04,
+                "{rpm} rpm: whirl ratio {}",
+                e.im / omega
+            );
+            assert_eq!(e.re < 0.0, rpm <= 10000.0, "{rpm} rpm: {e}");
+        }
+        // Nonlinear: a 1 mm/s kick of the journals from equilibrium, 0.25 s.
+        let growth = |rpm: f64| {
+            let sys = at(rpm);
+            let eq = NonlinearRotor::at_equilibrium(&sys).unwrap();
+            let q0 = eq.state.q;
+            let mut r = NonlinearRotor::new(&sys, q0, [1e-3, 0.0, 0.0, 0.0]).unwrap();
+            let dist = |r: &NonlinearRotor| (r.state.q[0] - q0[0]).hypot(r.state.q[1] - q0[1]);
+            // Largest excursion over the first and the last 50 ms of 0.25 s.
+            let d: Vec<f64> = (0..100)
+                .map(|_| {
+                    r.advance(0.0025, 1e-4).unwrap();
+                    dist(&r)
+                })
+                .collect();
+            let peak = |w: &[f64]| w.iter().copied().fold(0.0, f64::max);
+            peak(&d[80..]) / peak(&d[..20])
+        };
+        let (below, above) = (growth(8000.0), growth(14000.0));
+        assert!(below < 0.5, "8000 rpm: the kick decays ({below})");
+        assert!(above > 3.0, "14000 rpm: the whirl grows ({above})");
     }
 
     /// At rest in its equilibrium the nonlinear rotor stays there, and a

@@ -195,8 +195,8 @@ current and load. The yield stress depends on |B|, so at 0 A the field sensitivi
 positive current: the linear model then pushes the rotor down for a negative current, which the film cannot do
 (the nonlinear model lifts it for either sign). Linearize about a bias current to control both ways.</p>
 <p><code>nonlinear</code>: the rotor starts at rest in the same equilibrium; within each communication step the films are
-re-solved at every internal step of at most <code>nonlinear.max_internal_step</code> (linearly implicit Euler with the
-film-force derivatives as Jacobian, refreshed as the journals move; PSOR warm-started from the last film). A disk
+re-solved at every internal step of at most <code>nonlinear.max_internal_step</code> (the two-stage Rosenbrock method ROS2,
+second order and L-stable, with the film-force derivatives as Jacobian, refreshed as the journals move; PSOR warm-started from the last film). A disk
 unbalance (<code>rotor.unbalance</code>, rotating with the shaft from phase 0 at t = 0) excites a 1x orbit.
 A journal reaching eccentricity ratio 0.995 is an error: the rotor touches the bearing.</p>
 <p>Outputs of the physics models: <code>x1 y1 x2 y2</code> are the journal centres in their bearings [um] (absolute,

@@ -856,7 +856,7 @@ fn main() -> Result<()> {
             println!("{table}");
             for o in &orbits {
                 println!(
-                    "{} A: {} film solves ({:.1} PSOR sweeps per time-step solve), {:.2} s wall time ({:.2} s per simulated second)",
+                    "{} A: {} film solves ({:.1} PSOR sweeps per internal step, two film solves), {:.2} s wall time ({:.2} s per simulated second)",
                     o.current_a,
                     o.film_solves,
                     o.film_sweeps as f64 / (duration / step).round(),
