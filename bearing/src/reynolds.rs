@@ -259,6 +259,11 @@ pub fn solve_state_from(
         if max_change <= options.tolerance * max_p.max(1e-300) {
             break;
         }
+        if !max_change.is_finite() {
+            return Err(format!(
+                "the film pressure is not finite after {sweeps} sweeps (state {state:?})"
+            ));
+        }
         if sweeps >= options.max_sweeps {
             return Err(format!(
                 "no convergence in {sweeps} sweeps (last change {max_change:e} of {max_p:e})"
