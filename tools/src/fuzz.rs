@@ -38,6 +38,7 @@ struct Target<'a> {
     real_vrs: Vec<u32>,
     boolean_vrs: Vec<u32>,
     integer_vrs: Vec<u32>,
+    presets: Vec<Preset>,
 }
 
 macro_rules! functions {
@@ -139,6 +140,47 @@ fn mut_or_null<T>(v: &mut [T], rng: &mut Rng) -> *mut T {
 
 /// Runs `sequences` random call sequences against both FMUs.
 pub fn run(fmus: &[&Fmu], sequences: usize, seed: u64) -> Result<FuzzReport> {
+    run_with(fmus, sequences, seed, &[])
+}
+
+/// A parameter set on every fresh (or reset) instance of the FMU that has it.
+#[derive(Debug, Clone, Copy)]
+enum Preset {
+    Real(u32, f64),
+    Integer(u32, i32),
+}
+
+fn presets_for(fmu: &Fmu, presets: &[(String, String)]) -> Result<Vec<Preset>> {
+    presets
+        .iter()
+        .filter_map(|(name, value)| {
+            let v = fmu.description.variable(name).ok()?;
+            Some(match v.type_name.as_str() {
+                "Real" => value
+                    .parse()
+                    .map(|x| Preset::Real(v.value_reference, x))
+                    .map_err(|_| anyhow::anyhow!("{name}: {value:?} is not a number")),
+                _ => v
+                    .items
+                    .iter()
+                    .find(|(item, _)| item == value)
+                    .map(|&(_, x)| x)
+                    .or_else(|| value.parse().ok())
+                    .map(|x| Preset::Integer(v.value_reference, x))
+                    .ok_or_else(|| anyhow::anyhow!("{name}: {value:?} is not an item or a number")),
+            })
+        })
+        .collect()
+}
+
+/// [`run`] with `presets` (NAME, VALUE) applied to each new or reset
+/// instance of the FMUs that have them, e.g. the plant's model = nonlinear.
+pub fn run_with(
+    fmus: &[&Fmu],
+    sequences: usize,
+    seed: u64,
+    presets: &[(String, String)],
+) -> Result<FuzzReport> {
     let mut rng = Rng::seed_from_u64(seed);
     let targets: Vec<Target<'_>> = fmus
         .iter()
@@ -153,6 +195,7 @@ pub fn run(fmus: &[&Fmu], sequences: usize, seed: u64) -> Result<FuzzReport> {
             };
             Ok(Target {
                 fmu,
+                presets: presets_for(fmu, presets)?,
                 f: Functions::load(fmu)?,
                 real_vrs: pick("Real"),
                 boolean_vrs: pick("Boolean"),
@@ -214,6 +257,18 @@ pub fn run(fmus: &[&Fmu], sequences: usize, seed: u64) -> Result<FuzzReport> {
         if c.is_null() {
             continue;
         }
+        let apply_presets = || {
+            for p in &t.presets {
+                let status = unsafe {
+                    match *p {
+                        Preset::Real(vr, x) => (f.set_real)(c, &vr, 1, &x),
+                        Preset::Integer(vr, x) => (f.set_integer)(c, &vr, 1, &x),
+                    }
+                };
+                assert_eq!(status, 0, "preset {p:?} refused: {:?}", sink.take());
+            }
+        };
+        apply_presets();
         let mut states: Vec<*mut c_void> = Vec::new();
         let mut time = 0.0;
         for _ in 0..rng.random_range(1..40) {
@@ -238,7 +293,11 @@ pub fn run(fmus: &[&Fmu], sequences: usize, seed: u64) -> Result<FuzzReport> {
                     5 => (f.terminate)(c),
                     6 => {
                         time = 0.0;
-                        (f.reset)(c)
+                        let s = (f.reset)(c);
+                        if s == 0 {
+                            apply_presets();
+                        }
+                        s
                     }
                     7 => {
                         let mut out = vec![0.0; n];

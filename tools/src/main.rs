@@ -247,6 +247,10 @@ enum Command {
         sequences: usize,
         #[arg(long, default_value_t = 1)]
         seed: u64,
+        /// A parameter set on every new or reset instance that has it,
+        /// NAME=VALUE (repeatable), e.g. model=nonlinear
+        #[arg(long = "preset", value_parser = parse_assignment)]
+        presets: Vec<(String, String)>,
     },
     /// Time fmi2DoStep of each FMU and the 5 s closed loop through the C API.
     Bench {
@@ -875,10 +879,11 @@ fn main() -> Result<()> {
             fmus,
             sequences,
             seed,
+            presets,
         } => {
             let (plant, controller) = fmus.load()?;
             let start = std::time::Instant::now();
-            let r = mrf_tools::fuzz::run(&[&plant, &controller], sequences, seed)?;
+            let r = mrf_tools::fuzz::run_with(&[&plant, &controller], sequences, seed, &presets)?;
             println!(
                 "{} sequences, {} calls, {} refused, {} refusals without a message, {} panics caught, 0 crashes ({:.1} s)",
                 r.sequences,
