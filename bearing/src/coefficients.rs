@@ -35,17 +35,24 @@ impl Bearing {
     }
 
     pub fn validate(&self) -> Result<(), String> {
-        for (name, v) in [
-            ("diameter", self.diameter_m),
-            ("length", self.length_m),
-            ("radial clearance", self.radial_clearance_m),
-            ("viscosity", self.viscosity_pa_s),
-        ] {
-            if !(v > 0.0 && v.is_finite()) {
-                return Err(format!("{name} = {v} must be a positive number"));
-            }
-        }
-        Ok(())
+        require_positive(
+            "",
+            &[
+                ("diameter", self.diameter_m),
+                ("length", self.length_m),
+                ("radial clearance", self.radial_clearance_m),
+                ("viscosity", self.viscosity_pa_s),
+            ],
+        )
+    }
+}
+
+/// Err naming the first (name, value) that is not a finite positive number;
+/// `prefix` (e.g. "rotor ") goes before the name.
+pub(crate) fn require_positive(prefix: &str, values: &[(&str, f64)]) -> Result<(), String> {
+    match values.iter().find(|(_, v)| !(*v > 0.0 && v.is_finite())) {
+        Some((name, v)) => Err(format!("{prefix}{name} = {v} must be a positive number")),
+        None => Ok(()),
     }
 }
 

@@ -23,8 +23,8 @@
 //! for both.
 
 use crate::coefficients::{
-    equilibrium, field_sensitivity, film_force_from, force_derivatives, Bearing, Coefficients,
-    Equilibrium, OperatingPoint,
+    equilibrium, field_sensitivity, film_force_from, force_derivatives, require_positive, Bearing,
+    Coefficients, Equilibrium, OperatingPoint,
 };
 use crate::mrf::{CoilField, ZeroField};
 use crate::reynolds::{JournalState, SolverOptions};
@@ -98,18 +98,17 @@ impl Rotor {
     }
 
     pub fn validate(&self) -> Result<(), String> {
-        for (name, v) in [
-            ("shaft length", self.shaft_length_m),
-            ("shaft diameter", self.shaft_diameter_m),
-            ("disk diameter", self.disk_diameter_m),
-            ("disk thickness", self.disk_thickness_m),
-            ("density", self.density_kg_per_m3),
-            ("bearing span", self.bearing_span_m),
-        ] {
-            if !(v > 0.0 && v.is_finite()) {
-                return Err(format!("rotor {name} = {v} must be a positive number"));
-            }
-        }
+        require_positive(
+            "rotor ",
+            &[
+                ("shaft length", self.shaft_length_m),
+                ("shaft diameter", self.shaft_diameter_m),
+                ("disk diameter", self.disk_diameter_m),
+                ("disk thickness", self.disk_thickness_m),
+                ("density", self.density_kg_per_m3),
+                ("bearing span", self.bearing_span_m),
+            ],
+        )?;
         if self.bearing_span_m > self.shaft_length_m {
             return Err(format!(
                 "bearing span {} m is longer than the shaft ({} m)",
@@ -133,6 +132,10 @@ impl Rotor {
     fn mass_matrix(&self) -> Matrix4<f64> {
         let (m, jt) = (self.mass_kg(), self.transverse_inertia_kg_m2());
         Matrix4::from_diagonal(&Vector4::new(m, m, jt, jt))
+    }
+
+    fn mass_inverse(&self) -> Matrix4<f64> {
+        self.mass_matrix().try_inverse().expect("positive masses")
     }
 
     /// omega G: the gyroscopic coupling of the tilts.
@@ -212,19 +215,13 @@ impl RotorSystem {
     pub fn validate(&self) -> Result<(), String> {
         self.rotor.validate()?;
         self.bearing.validate()?;
-        for (name, v) in [
-            ("speed", self.speed_rpm),
-            ("gravity", self.gravity_m_per_s2 + 1.0),
-        ] {
-            if !(v > 0.0 && v.is_finite()) {
-                return Err(format!("{name} {v} must be positive"));
-            }
-        }
+        require_positive("", &[("speed", self.speed_rpm)])?;
         if !(self.external_load_n.is_finite()
             && self.unbalance_kg_m.is_finite()
-            && self.coil_current_a.is_finite())
+            && self.coil_current_a.is_finite()
+            && self.gravity_m_per_s2.is_finite())
         {
-            return Err("load, unbalance and current must be finite".into());
+            return Err("load, unbalance, current and gravity must be finite".into());
         }
         if self.bearing_load_n() <= 0.0 {
             return Err(format!(
@@ -253,6 +250,18 @@ impl RotorSystem {
         let field = field_sensitivity(&self.bearing, &op, &eq.state, &self.options)?;
         Ok(LinearRotor::new(self, eq, coefficients, field))
     }
+}
+
+/// diag(m1, m2): one bearing's 2 x 2 coefficients per journal, in (x1, y1, x2, y2).
+fn block_diagonal(m1: [[f64; 2]; 2], m2: [[f64; 2]; 2]) -> Matrix4<f64> {
+    let mut b = Matrix4::zeros();
+    for i in 0..2 {
+        for j in 0..2 {
+            b[(i, j)] = m1[i][j];
+            b[(i + 2, j + 2)] = m2[i][j];
+        }
+    }
+    b
 }
 
 /// Journal states in metres, both bearings, from rotor coordinates.
@@ -291,18 +300,9 @@ impl LinearRotor {
         let r = &sys.rotor;
         let t = r.journal_transform();
         let t_inv = t.try_inverse().expect("a positive span makes T invertible");
-        let m_inv = r.mass_matrix().try_inverse().expect("positive masses");
-        let block = |m: [[f64; 2]; 2]| {
-            let mut b = Matrix4::zeros();
-            for i in 0..2 {
-                for j in 0..2 {
-                    b[(i, j)] = m[i][j];
-                    b[(i + 2, j + 2)] = m[i][j];
-                }
-            }
-            b
-        };
-        let (kb, cb) = (block(coefficients.stiffness), block(coefficients.damping));
+        let m_inv = r.mass_inverse();
+        let (k, c) = (coefficients.stiffness, coefficients.damping);
+        let (kb, cb) = (block_diagonal(k, k), block_diagonal(c, c));
         // Y'' = T M^-1 (-T^T Kb Y - (T^T Cb + omega G T^-1) Y' + ...).
         let tm = t * m_inv;
         let stiffness = -tm * t.transpose() * kb;
@@ -368,6 +368,8 @@ pub struct NonlinearRotor {
     flux_density_t: f64,
     pressure: [Vec<f64>; 2],
     jacobian: Jacobian,
+    /// M^-1, used twice per internal step.
+    mass_inverse: Matrix4<f64>,
     /// The last film forces on the journals [N]: (Fx1, Fy1, Fx2, Fy2).
     pub film_forces_n: [f64; 4],
     pub film_solves: u64,
@@ -411,6 +413,7 @@ impl NonlinearRotor {
             },
             flux_density_t: flux,
             pressure: [Vec::new(), Vec::new()],
+            mass_inverse: system.rotor.mass_inverse(),
             jacobian: Jacobian {
                 stiffness: Matrix4::zeros(),
                 damping: Matrix4::zeros(),
@@ -553,21 +556,11 @@ impl NonlinearRotor {
         let d1 = at(&js[0])?;
         let d2 = if js[1] == js[0] { d1 } else { at(&js[1])? };
         self.film_solves += 16;
-        let block = |m1: [[f64; 2]; 2], m2: [[f64; 2]; 2]| {
-            let mut b = Matrix4::zeros();
-            for i in 0..2 {
-                for j in 0..2 {
-                    b[(i, j)] = m1[i][j];
-                    b[(i + 2, j + 2)] = m2[i][j];
-                }
-            }
-            b
-        };
         let r = &self.system.rotor;
         let t = r.journal_transform();
-        let m_inv = r.mass_matrix().try_inverse().expect("positive masses");
-        let kb = block(d1.stiffness, d2.stiffness);
-        let cb = block(d1.damping, d2.damping);
+        let m_inv = self.mass_inverse;
+        let kb = block_diagonal(d1.stiffness, d2.stiffness);
+        let cb = block_diagonal(d1.damping, d2.damping);
         self.jacobian = Jacobian {
             stiffness: m_inv * t.transpose() * kb * t,
             damping: m_inv
@@ -661,7 +654,7 @@ impl NonlinearRotor {
         let q_dot = Vector4::from(state.q_dot);
         let generalized =
             t.transpose() * Vector4::from(*f) + external - r.gyroscopic_matrix(w) * q_dot;
-        r.mass_matrix().try_inverse().expect("positive masses") * generalized
+        self.mass_inverse * generalized
     }
 
     /// Advances by `step_s` in internal steps of at most `max_step_s`.
@@ -749,13 +742,6 @@ impl NonlinearRotor {
         // The film at the stage point, y_n + h k1: a first-order estimate of the end's.
         self.film_forces_n = f2;
         Ok(())
-    }
-
-    /// Eccentricity ratios of the two journals.
-    pub fn eccentricity_ratios(&self) -> [f64; 2] {
-        let y = self.journals_m();
-        let c = self.system.bearing.radial_clearance_m;
-        [y[0].hypot(y[1]) / c, y[2].hypot(y[3]) / c]
     }
 }
 

@@ -183,6 +183,26 @@ impl Variable {
         v
     }
 
+    /// A parameter of any kind, set by the importer (initial = exact).
+    fn parameter(
+        vr: u32,
+        name: &str,
+        description: &str,
+        variability: Variability,
+        kind: Kind,
+    ) -> Self {
+        let mut v = Self::new(
+            vr,
+            name,
+            description,
+            Causality::Parameter,
+            variability,
+            kind,
+        );
+        v.initial = Some(Initial::Exact);
+        v
+    }
+
     /// A Real parameter (initial = exact).
     pub fn real_parameter(
         vr: u32,
@@ -198,16 +218,7 @@ impl Variable {
             min: None,
             max: None,
         };
-        let mut v = Self::new(
-            vr,
-            name,
-            description,
-            Causality::Parameter,
-            variability,
-            kind,
-        );
-        v.initial = Some(Initial::Exact);
-        v
+        Self::parameter(vr, name, description, variability, kind)
     }
 
     /// A Boolean parameter (initial = exact).
@@ -219,16 +230,7 @@ impl Variable {
         description: &str,
     ) -> Self {
         let kind = Kind::Boolean { start: Some(start) };
-        let mut v = Self::new(
-            vr,
-            name,
-            description,
-            Causality::Parameter,
-            variability,
-            kind,
-        );
-        v.initial = Some(Initial::Exact);
-        v
+        Self::parameter(vr, name, description, variability, kind)
     }
 
     /// An Integer parameter (initial = exact) with inclusive limits.
@@ -245,16 +247,7 @@ impl Variable {
             min: Some(min),
             max: Some(max),
         };
-        let mut v = Self::new(
-            vr,
-            name,
-            description,
-            Causality::Parameter,
-            variability,
-            kind,
-        );
-        v.initial = Some(Initial::Exact);
-        v
+        Self::parameter(vr, name, description, variability, kind)
     }
 
     /// An enumeration parameter (initial = exact).
@@ -272,16 +265,7 @@ impl Variable {
             items,
             start: Some(start),
         };
-        let mut v = Self::new(
-            vr,
-            name,
-            description,
-            Causality::Parameter,
-            variability,
-            kind,
-        );
-        v.initial = Some(Initial::Exact);
-        v
+        Self::parameter(vr, name, description, variability, kind)
     }
 
     /// Sets the physical limits of a Real: values outside are refused.

@@ -9,7 +9,7 @@
 //! lengths passed with them (or NULL), and freed instances or states are
 //! never used again, since no C function can detect those.
 
-use crate::importer::{CallbackFunctions, Fmu, LogSink};
+use crate::importer::{CallbackFunctions, Fmu, LogSink, TypedValue};
 use anyhow::Result;
 use rand::Rng as _;
 use rand::SeedableRng;
@@ -145,30 +145,20 @@ pub fn run(fmus: &[&Fmu], sequences: usize, seed: u64) -> Result<FuzzReport> {
 
 /// A parameter set on every fresh (or reset) instance of the FMU that has it.
 #[derive(Debug, Clone, Copy)]
-enum Preset {
-    Real(u32, f64),
-    Integer(u32, i32),
+struct Preset {
+    vr: u32,
+    value: TypedValue,
 }
 
 fn presets_for(fmu: &Fmu, presets: &[(String, String)]) -> Result<Vec<Preset>> {
     presets
         .iter()
-        .filter_map(|(name, value)| {
+        .filter_map(|(name, text)| {
             let v = fmu.description.variable(name).ok()?;
-            Some(match v.type_name.as_str() {
-                "Real" => value
-                    .parse()
-                    .map(|x| Preset::Real(v.value_reference, x))
-                    .map_err(|_| anyhow::anyhow!("{name}: {value:?} is not a number")),
-                _ => v
-                    .items
-                    .iter()
-                    .find(|(item, _)| item == value)
-                    .map(|&(_, x)| x)
-                    .or_else(|| value.parse().ok())
-                    .map(|x| Preset::Integer(v.value_reference, x))
-                    .ok_or_else(|| anyhow::anyhow!("{name}: {value:?} is not an item or a number")),
-            })
+            Some(v.parse_value(text).map(|value| Preset {
+                vr: v.value_reference,
+                value,
+            }))
         })
         .collect()
 }
@@ -259,10 +249,12 @@ pub fn run_with(
         }
         let apply_presets = || {
             for p in &t.presets {
+                let vr = &p.vr;
                 let status = unsafe {
-                    match *p {
-                        Preset::Real(vr, x) => (f.set_real)(c, &vr, 1, &x),
-                        Preset::Integer(vr, x) => (f.set_integer)(c, &vr, 1, &x),
+                    match p.value {
+                        TypedValue::Real(x) => (f.set_real)(c, vr, 1, &x),
+                        TypedValue::Integer(x) => (f.set_integer)(c, vr, 1, &x),
+                        TypedValue::Boolean(b) => (f.set_boolean)(c, vr, 1, &c_int::from(b)),
                     }
                 };
                 assert_eq!(status, 0, "preset {p:?} refused: {:?}", sink.take());

@@ -30,6 +30,45 @@ pub struct ImportedVariable {
     pub items: Vec<(String, i32)>,
 }
 
+/// A value for a variable, of the variable's type.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum TypedValue {
+    Real(f64),
+    Boolean(bool),
+    /// Integers and enumerations.
+    Integer(i32),
+}
+
+impl ImportedVariable {
+    /// Reads `text` as a value of this variable: a number for Reals and
+    /// Integers, "true"/"false" (or 1/0) for Booleans, an item name (or its
+    /// number) for enumerations.
+    pub fn parse_value(&self, text: &str) -> Result<TypedValue> {
+        let name = &self.name;
+        Ok(match self.type_name.as_str() {
+            "Real" => TypedValue::Real(
+                text.parse()
+                    .with_context(|| format!("{name}: {text:?} is not a number"))?,
+            ),
+            "Boolean" => TypedValue::Boolean(match text {
+                "true" | "1" => true,
+                "false" | "0" => false,
+                _ => bail!("{name}: {text:?} is not true or false"),
+            }),
+            "Integer" | "Enumeration" => {
+                TypedValue::Integer(match self.items.iter().find(|(item, _)| item == text) {
+                    Some(&(_, x)) => x,
+                    None => text.parse().with_context(|| {
+                        let items: Vec<&str> = self.items.iter().map(|i| i.0.as_str()).collect();
+                        format!("{name}: {text:?} is neither a number nor one of {items:?}")
+                    })?,
+                })
+            }
+            other => bail!("{name}: setting a {other} is not supported by the tools"),
+        })
+    }
+}
+
 /// What the importer reads from modelDescription.xml.
 #[derive(Debug, Clone, Default)]
 pub struct ImportedDescription {
@@ -516,33 +555,12 @@ impl Slave<'_> {
     /// a number for Reals and Integers, an item name (or its number) for
     /// enumerations.
     pub fn set_by_name(&mut self, name: &str, value: &str) -> Result<()> {
-        let v = self.fmu.description.variable(name)?.clone();
-        match v.type_name.as_str() {
-            "Real" => {
-                let x: f64 = value
-                    .parse()
-                    .with_context(|| format!("{name}: {value:?} is not a number"))?;
-                self.set_real(&[v.value_reference], &[x])
-            }
-            "Boolean" => {
-                let b = match value {
-                    "true" | "1" => true,
-                    "false" | "0" => false,
-                    _ => bail!("{name}: {value:?} is not true or false"),
-                };
-                self.set_boolean(&[v.value_reference], &[b])
-            }
-            "Integer" | "Enumeration" => {
-                let x = match v.items.iter().find(|(item, _)| item == value) {
-                    Some(&(_, x)) => x,
-                    None => value.parse().with_context(|| {
-                        let items: Vec<&str> = v.items.iter().map(|i| i.0.as_str()).collect();
-                        format!("{name}: {value:?} is neither a number nor one of {items:?}")
-                    })?,
-                };
-                self.set_integer(&[v.value_reference], &[x])
-            }
-            other => bail!("{name}: setting a {other} is not supported by the tools"),
+        let v = self.fmu.description.variable(name)?;
+        let vr = [v.value_reference];
+        match v.parse_value(value)? {
+            TypedValue::Real(x) => self.set_real(&vr, &[x]),
+            TypedValue::Boolean(b) => self.set_boolean(&vr, &[b]),
+            TypedValue::Integer(x) => self.set_integer(&vr, &[x]),
         }
     }
 

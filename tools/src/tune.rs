@@ -123,6 +123,13 @@ impl Scenario {
         }
     }
 
+    /// The plant FMU's parameters: the variant's, then the scenario's own.
+    pub fn plant_fmu_parameters(&self, variant: &PlantVariant) -> ParameterList {
+        let mut p = variant.fmu_parameters();
+        p.extend(self.plant_parameters.iter().cloned());
+        p
+    }
+
     pub fn controller_parameters(&self, x: &[f64]) -> ParameterList {
         let mut p = gains(x[0], x[1], x[2]);
         if let Some(l) = self.current_limit_a {
@@ -221,11 +228,9 @@ impl<'a> ItaeObjective<'a> {
                 plant, controller, ..
             } => {
                 let mut closed_loop = ClosedLoop::new(plant, controller, false)?;
-                let mut plant_parameters = PlantVariant::NOMINAL.fmu_parameters();
-                plant_parameters.extend(self.scenario.plant_parameters.iter().cloned());
                 closed_loop.run(
                     exp,
-                    &plant_parameters,
+                    &self.scenario.plant_fmu_parameters(&PlantVariant::NOMINAL),
                     &self.scenario.controller_parameters(x),
                 )
             }
@@ -253,11 +258,9 @@ impl<'a> ItaeObjective<'a> {
                         Err(_) => return DIVERGED_ITAE,
                     },
                 };
-                let mut plant_parameters = variant.fmu_parameters();
-                plant_parameters.extend(self.scenario.plant_parameters.iter().cloned());
                 let result = closed_loop.run(
                     exp,
-                    &plant_parameters,
+                    &self.scenario.plant_fmu_parameters(variant),
                     &self.scenario.controller_parameters(x),
                 );
                 pool.lock().expect("pool lock").push(closed_loop);

@@ -7,6 +7,23 @@ use mrf_models::closed_loop::StepExperiment;
 use mrf_tools::importer::Fmu;
 use mrf_tools::master::{gains, ClosedLoop};
 
+/// One instance: initialize with `parameters`, step, serialize and restore
+/// its state, step again, terminate, free (on drop).
+fn life_cycle(fmu: &Fmu, parameters: &[(&str, &str)]) -> anyhow::Result<()> {
+    let mut slave = fmu.instantiate("cycle", false)?;
+    slave.setup_experiment(0.0, None)?;
+    slave.enter_initialization_mode()?;
+    for (name, value) in parameters {
+        slave.set_by_name(name, value)?;
+    }
+    slave.exit_initialization_mode()?;
+    slave.do_step(0.0, 1e-4)?;
+    let bytes = slave.serialize_state()?;
+    slave.restore_serialized_state(&bytes)?;
+    slave.do_step(1e-4, 1e-4)?;
+    slave.terminate()
+}
+
 fn main() -> anyhow::Result<()> {
     let cycles: usize = std::env::args()
         .nth(1)
@@ -31,33 +48,17 @@ fn main() -> anyhow::Result<()> {
             .unwrap_or(0.0);
         drop(closed_loop);
         for fmu in [&plant, &controller] {
-            let mut slave = fmu.instantiate("cycle", false)?;
-            slave.setup_experiment(0.0, None)?;
-            slave.enter_initialization_mode()?;
-            slave.exit_initialization_mode()?;
-            slave.do_step(0.0, 1e-4)?;
-            let bytes = slave.serialize_state()?;
-            slave.restore_serialized_state(&bytes)?;
-            slave.do_step(1e-4, 1e-4)?;
-            slave.terminate()?;
+            life_cycle(fmu, &[])?;
         }
     }
     // The physics models on a coarse grid, a few cycles (each solves an
     // equilibrium and its film coefficients).
     for model in ["linearized", "nonlinear"] {
         for _ in 0..3 {
-            let mut slave = plant.instantiate("physics", false)?;
-            slave.setup_experiment(0.0, None)?;
-            slave.enter_initialization_mode()?;
-            for (name, value) in [("model", model), ("grid.n_theta", "24"), ("grid.n_z", "5")] {
-                slave.set_by_name(name, value)?;
-            }
-            slave.exit_initialization_mode()?;
-            slave.do_step(0.0, 1e-4)?;
-            let bytes = slave.serialize_state()?;
-            slave.restore_serialized_state(&bytes)?;
-            slave.do_step(1e-4, 1e-4)?;
-            slave.terminate()?;
+            life_cycle(
+                &plant,
+                &[("model", model), ("grid.n_theta", "24"), ("grid.n_z", "5")],
+            )?;
         }
     }
     println!("{cycles} cycles, checksum {checksum:e}");
