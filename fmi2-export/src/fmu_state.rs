@@ -54,6 +54,8 @@ fn state_code(s: State) -> u8 {
         State::StepComplete => 2,
         State::Terminated => 3,
         State::Error => 4,
+        State::EventMode => 5,
+        State::ContinuousTimeMode => 6,
     }
 }
 
@@ -63,6 +65,8 @@ fn state_from_code(c: u8) -> Result<State, String> {
         1 => State::InitializationMode,
         2 => State::StepComplete,
         3 => State::Terminated,
+        5 => State::EventMode,
+        6 => State::ContinuousTimeMode,
         other => {
             return Err(format!(
                 "state machine code {other} is not a state an FMU state may hold"

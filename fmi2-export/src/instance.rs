@@ -1,5 +1,6 @@
 //! One FMU instance: its state machine, values, model and logger.
 
+use crate::calls::Interface;
 use crate::ffi::*;
 use crate::fmu_state::Snapshot;
 use crate::model::Model;
@@ -37,6 +38,10 @@ impl VarSlot {
     fn new(index: usize, v: &Variable) -> Self {
         use crate::calls::bit;
         let (lo, hi) = v.limits();
+        // Between steps: an input in every running state; a tunable
+        // parameter in Step Complete or Event Mode (FMI 2.0 3.2.3: not in
+        // Continuous-Time Mode, where the solver is integrating).
+        let input = v.causality == Causality::Input;
         let settable_in = [
             (v.settable_before_initialization(), State::Instantiated),
             (
@@ -44,6 +49,8 @@ impl VarSlot {
                 State::InitializationMode,
             ),
             (v.settable_between_steps(), State::StepComplete),
+            (v.settable_between_steps(), State::EventMode),
+            (input, State::ContinuousTimeMode),
         ]
         .iter()
         .filter(|(ok, _)| *ok)
@@ -170,7 +177,9 @@ fn validated_guid<M: Model>(description: &ModelDescription) -> String {
     guid
 }
 
-/// The FMI 2.0 co-simulation states (section 4.2.4) an instance can be in.
+/// The FMI 2.0 states an instance can be in: those of Co-Simulation
+/// (section 4.2.4) and Model Exchange (3.2.3); Step Complete is the former's
+/// only, Event and Continuous-Time Mode the latter's.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum State {
     Instantiated,
@@ -178,22 +187,38 @@ pub enum State {
     StepComplete,
     Terminated,
     Error,
+    EventMode,
+    ContinuousTimeMode,
 }
 
 impl State {
-    pub const ALL: [State; 5] = [
+    pub const ALL: [State; 7] = [
         State::Instantiated,
         State::InitializationMode,
         State::StepComplete,
         State::Terminated,
         State::Error,
+        State::EventMode,
+        State::ContinuousTimeMode,
     ];
+
+    /// Whether an instance of `interface` can be in this state.
+    pub const fn belongs_to(self, interface: Interface) -> bool {
+        match self {
+            State::StepComplete => matches!(interface, Interface::CoSimulation),
+            State::EventMode | State::ContinuousTimeMode => {
+                matches!(interface, Interface::ModelExchange)
+            }
+            _ => true,
+        }
+    }
 }
 
 /// Log category indices into [`LOG_CATEGORIES`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Category {
     Events = 0,
+    Warning = 1,
     Discard = 2,
     Error = 3,
     All = 6,
@@ -226,6 +251,7 @@ pub(crate) struct Instance<M: Model> {
     pub logging_on_at_instantiation: bool,
     /// Which of [`LOG_CATEGORIES`] go to the logger.
     pub categories: [bool; LOG_CATEGORIES.len()],
+    pub interface: Interface,
     pub state: State,
     pub values: Values,
     pub model: M,
@@ -239,14 +265,17 @@ pub(crate) struct Instance<M: Model> {
 impl<M: Model> Instance<M> {
     pub fn new(
         statics: Arc<FmuStatics>,
+        interface: Interface,
         name: CString,
         environment: Fmi2ComponentEnvironment,
         logger: Option<Fmi2CallbackLogger>,
         logging_on: bool,
     ) -> Self {
         let values = Values::from_description(&statics.description);
-        let model = M::new(&values);
+        let mut model = M::new(&values);
+        model.set_interface(interface);
         Self {
+            interface,
             magic: MAGIC,
             statics,
             name,
@@ -280,6 +309,12 @@ impl<M: Model> Instance<M> {
     /// Checks that `snapshot` can be restored: every parameter and input within
     /// its range, and a model the memory can be rebuilt from.
     pub fn check_snapshot(&self, snapshot: &Snapshot) -> Result<M, String> {
+        if !snapshot.state.belongs_to(self.interface) {
+            return Err(format!(
+                "the state was taken in state {:?}, which an instance of {:?} has not",
+                snapshot.state, self.interface
+            ));
+        }
         for v in &self.description().variables {
             if matches!(
                 v.causality,
@@ -297,7 +332,9 @@ impl<M: Model> Instance<M> {
                 }
             }
         }
-        M::restore_state(&snapshot.values, &snapshot.model)
+        let mut model = M::restore_state(&snapshot.values, &snapshot.model)?;
+        model.set_interface(self.interface);
+        Ok(model)
     }
 
     /// fmi2SetFMUstate: everything as it was when the state was taken.
@@ -317,6 +354,7 @@ impl<M: Model> Instance<M> {
     pub fn reset(&mut self) {
         self.values = Values::from_description(&self.statics.description);
         self.model = M::new(&self.values);
+        self.model.set_interface(self.interface);
         self.state = State::Instantiated;
         self.time = 0.0;
         self.start_time = 0.0;

@@ -1,13 +1,14 @@
-//! FMI 2.0 Co-Simulation export layer, written once and used by every FMU of
-//! the project.
+//! FMI 2.0 export layer (Co-Simulation and Model Exchange), written once and
+//! used by every FMU of the project.
 //!
 //! A model implements [`Model`]; one line, `fmi2_export::export_fmu!(MyModel);`,
-//! stamps out every function of the FMI 2.0 common and co-simulation API (and
-//! the model-exchange ones, which answer fmi2Error) for it. This layer:
+//! stamps out every function of the FMI 2.0 common, co-simulation and
+//! model-exchange API for it (the model-exchange ones refuse every call unless
+//! the description declares Model Exchange). This layer:
 //!
-//! * keeps the instance state machine (instantiated, initialization mode,
-//!   step complete, terminated, error) and refuses calls that are not allowed
-//!   in the current state;
+//! * keeps the instance state machines (instantiated, initialization mode,
+//!   step complete or event and continuous-time mode, terminated, error) and
+//!   refuses calls that are not allowed in the current state;
 //! * checks every argument: NULL pointers, unknown value references, the type
 //!   of each variable, whether it may be set now, NaN and infinities, the
 //!   min/max of the table, step sizes and communication points;
@@ -353,76 +354,76 @@ macro_rules! export_fmu {
                 api::get_string_status::<$model>(c, kind, v)
             }
 
-            // Model Exchange: not provided by these FMUs; exported so that
-            // importers which resolve every symbol still load them.
-            use $crate::calls::Function as F;
+            // Model Exchange: answered if the description declares it;
+            // otherwise every call is refused (the table has no state for
+            // them on a co-simulation instance).
             #[no_mangle]
             pub unsafe extern "C" fn fmi2EnterEventMode(c: Fmi2Component) -> Fmi2Status {
-                api::not_callable::<$model>(c, F::EnterEventMode)
+                api::enter_event_mode::<$model>(c)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2NewDiscreteStates(
                 c: Fmi2Component,
-                _e: *mut Fmi2EventInfo,
+                e: *mut Fmi2EventInfo,
             ) -> Fmi2Status {
-                api::not_callable::<$model>(c, F::NewDiscreteStates)
+                api::new_discrete_states::<$model>(c, e)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: Fmi2Component) -> Fmi2Status {
-                api::not_callable::<$model>(c, F::EnterContinuousTimeMode)
+                api::enter_continuous_time_mode::<$model>(c)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
                 c: Fmi2Component,
-                _no_prior: Fmi2Boolean,
-                _enter_event: *mut Fmi2Boolean,
-                _terminate: *mut Fmi2Boolean,
+                no_prior: Fmi2Boolean,
+                enter_event: *mut Fmi2Boolean,
+                terminate: *mut Fmi2Boolean,
             ) -> Fmi2Status {
-                api::not_callable::<$model>(c, F::CompletedIntegratorStep)
+                api::completed_integrator_step::<$model>(c, no_prior, enter_event, terminate)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetTime(c: Fmi2Component, _t: Fmi2Real) -> Fmi2Status {
-                api::not_callable::<$model>(c, F::SetTime)
+            pub unsafe extern "C" fn fmi2SetTime(c: Fmi2Component, t: Fmi2Real) -> Fmi2Status {
+                api::set_time::<$model>(c, t)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetContinuousStates(
                 c: Fmi2Component,
-                _x: *const Fmi2Real,
-                _n: usize,
+                x: *const Fmi2Real,
+                n: usize,
             ) -> Fmi2Status {
-                api::not_callable::<$model>(c, F::SetContinuousStates)
+                api::set_continuous_states::<$model>(c, x, n)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetDerivatives(
                 c: Fmi2Component,
-                _dx: *mut Fmi2Real,
-                _n: usize,
+                dx: *mut Fmi2Real,
+                n: usize,
             ) -> Fmi2Status {
-                api::not_callable::<$model>(c, F::GetDerivatives)
+                api::get_derivatives::<$model>(c, dx, n)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetEventIndicators(
                 c: Fmi2Component,
-                _z: *mut Fmi2Real,
-                _n: usize,
+                z: *mut Fmi2Real,
+                n: usize,
             ) -> Fmi2Status {
-                api::not_callable::<$model>(c, F::GetEventIndicators)
+                api::get_event_indicators::<$model>(c, z, n)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetContinuousStates(
                 c: Fmi2Component,
-                _x: *mut Fmi2Real,
-                _n: usize,
+                x: *mut Fmi2Real,
+                n: usize,
             ) -> Fmi2Status {
-                api::not_callable::<$model>(c, F::GetContinuousStates)
+                api::get_continuous_states::<$model>(c, x, n)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
                 c: Fmi2Component,
-                _x: *mut Fmi2Real,
-                _n: usize,
+                x: *mut Fmi2Real,
+                n: usize,
             ) -> Fmi2Status {
-                api::not_callable::<$model>(c, F::GetNominalsOfContinuousStates)
+                api::get_nominals_of_continuous_states::<$model>(c, x, n)
             }
         }
     };

@@ -1,11 +1,19 @@
 //! What a model provides to the export layer.
 
+use crate::calls::Interface;
 use crate::values::Values;
 use model_description::ModelDescription;
 
-/// A co-simulation model. The export layer owns the FMI state machine, the
-/// argument and range checks and the values of all variables; the model only
-/// computes.
+/// A model for Co-Simulation and, if its description declares it
+/// (`Capabilities::model_exchange`), Model Exchange. The export layer owns
+/// the FMI state machines, the argument and range checks and the values of
+/// all variables; the model only computes.
+///
+/// Model Exchange: the continuous states are the variables with a derivative
+/// in the description, `n` of them in the order of
+/// `ModelDescription::continuous_states`. Between the calls of the importer's
+/// solver the model holds its state vector; outputs (`update_outputs`) and
+/// derivatives are functions of it, of the time and of the inputs.
 ///
 /// Errors are plain text: the export layer adds the function name, logs the
 /// text and returns fmi2Error.
@@ -57,7 +65,9 @@ pub trait Model: Sized + 'static {
     /// of the initial value (`initializing`, Initialization Mode, the
     /// InitialUnknowns relation) or of the value between steps (the Outputs
     /// relation). It must be zero exactly where the description declares no
-    /// dependency.
+    /// dependency. In Model Exchange `output` may also be a state
+    /// derivative and `input` a continuous state (the Derivatives relation
+    /// and the outputs' dependence on the states).
     fn partial_derivative(
         &self,
         values: &Values,
@@ -86,6 +96,68 @@ pub trait Model: Sized + 'static {
     /// values. An error undoes the change.
     fn parameters_changed(&mut self, values: &Values) -> Result<(), String> {
         let _ = values;
+        Ok(())
+    }
+
+    /// The interface the instance was created for; called after `new` and
+    /// after `restore_state`, before anything else.
+    fn set_interface(&mut self, interface: Interface) {
+        let _ = interface;
+    }
+
+    /// Model Exchange: the continuous states (`x.len()` of them, as the
+    /// description declares). Before initialization: their start values.
+    fn continuous_states(&self, x: &mut [f64]) {
+        x.fill(0.0);
+    }
+
+    /// Model Exchange: the solver's new state vector (finite, checked by
+    /// the layer). An error refuses it and changes nothing.
+    fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), String> {
+        let _ = x;
+        Err("this model has no continuous states".into())
+    }
+
+    /// Model Exchange: the state derivatives at `time_s` for the present
+    /// states and inputs. An error is fmi2Error (the instance enters the
+    /// error state); a value that is not finite is refused by the layer.
+    fn derivatives(&mut self, values: &Values, time_s: f64, dx: &mut [f64]) -> Result<(), String> {
+        let _ = (values, time_s);
+        dx.fill(0.0);
+        Ok(())
+    }
+
+    /// Model Exchange: the nominal magnitudes of the states (the solver's
+    /// error weights).
+    fn nominals(&self, nominal: &mut [f64]) {
+        nominal.fill(1.0);
+    }
+
+    /// Model Exchange: the event indicators (`numberOfEventIndicators` of
+    /// them) at `time_s`; a sign change is a state event.
+    fn event_indicators(
+        &mut self,
+        values: &Values,
+        time_s: f64,
+        z: &mut [f64],
+    ) -> Result<(), String> {
+        let _ = (values, time_s);
+        z.fill(1.0);
+        Ok(())
+    }
+
+    /// Model Exchange, fmi2NewDiscreteStates: handles the event at `time_s`.
+    /// `Some(reason)` ends the simulation (terminateSimulation, with the
+    /// reason logged); `None` continues with the same states.
+    fn event_update(&mut self, values: &mut Values, time_s: f64) -> Option<String> {
+        let _ = (values, time_s);
+        None
+    }
+
+    /// Model Exchange: writes the locals the description declares (the
+    /// states and their derivatives) into `values`, for fmi2GetReal.
+    fn update_locals(&mut self, values: &mut Values, time_s: f64) -> Result<(), String> {
+        let _ = (values, time_s);
         Ok(())
     }
 }

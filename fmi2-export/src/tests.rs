@@ -268,18 +268,20 @@ fn the_table_is_enforced_in_every_state() {
             let got = api::get_real::<Toy>(c, &vr, 0, &mut v);
             assert_eq!(
                 got == FMI2_OK,
-                Function::GetReal.allowed_in(state),
+                Function::GetReal.allowed_in(crate::calls::Interface::CoSimulation, state),
                 "fmi2GetReal in {state:?}"
             );
             let set = api::set_real::<Toy>(c, &vr, 0, &v);
             assert_eq!(
                 set == FMI2_OK,
-                Function::SetReal.allowed_in(state),
+                Function::SetReal.allowed_in(crate::calls::Interface::CoSimulation, state),
                 "fmi2SetReal in {state:?}"
             );
+            let mut dx = [0.0];
             assert_eq!(
-                api::not_callable::<Toy>(c, Function::GetDerivatives),
-                FMI2_ERROR
+                api::get_derivatives::<Toy>(c, dx.as_mut_ptr(), 0),
+                FMI2_ERROR,
+                "a co-simulation instance refuses Model Exchange calls"
             );
             api::free_instance::<Toy>(c);
         }

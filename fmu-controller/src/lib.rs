@@ -1,7 +1,9 @@
-//! The IGWO-PID controller of the paper's Figure 11 as an FMI 2.0
-//! Co-Simulation FMU, sampled at the communication points.
+//! The IGWO-PID controller of the paper's Figure 11 as an FMI 2.0 FMU:
+//! under Co-Simulation sampled at the communication points, under Model
+//! Exchange the continuous PID (`mrf_models::ContinuousPid`) whose states
+//! the importer's solver integrates.
 //!
-//! Output semantics: a digital controller's. At each fmi2DoStep from t_k the
+//! Co-Simulation output semantics: a digital controller's. At each fmi2DoStep from t_k the
 //! controller samples the inputs as they are at t_k and computes u_k, which
 //! is its output from then on, over the next step (one communication step of
 //! computational delay). Between steps no fmi2Set can change the output, so
@@ -14,15 +16,24 @@
 use fmi2_export::model_description::{
     units, Capabilities, DefaultExperiment, ModelDescription, Unit, Variable,
 };
+use fmi2_export::calls::Interface;
 use fmi2_export::{Model, Values};
 use mrf_models::paper;
-use mrf_models::pid::{Pid, PidConfig};
+use mrf_models::pid::{ContinuousPid, Pid, PidConfig, PidInputs};
 
 /// Value references: the contract other tools script against.
 pub mod vr {
     pub const SETPOINT: u32 = 0;
     pub const MEASUREMENT: u32 = 1;
     pub const COIL_CURRENT: u32 = 2;
+    /// d measurement / dt: the derivative term of the continuous PID (Model
+    /// Exchange, derivative_filter_time = 0).
+    pub const MEASUREMENT_RATE: u32 = 3;
+    /// Model Exchange states and their derivatives.
+    pub const INTEGRAL: u32 = 20;
+    pub const DER_INTEGRAL: u32 = 21;
+    pub const FILTER: u32 = 22;
+    pub const DER_FILTER: u32 = 23;
     /// The parameters', declared with them in [`ControllerParameters`](crate::ControllerParameters).
     pub use crate::parameter_vr::*;
 }
@@ -52,6 +63,8 @@ fmi2_export::parameters! {
 const A_PER_UM: Unit = Unit::new("A/um", 0, -1, 0, 1, 1e6);
 const A_PER_UM_S: Unit = Unit::new("A/(um.s)", 0, -1, -1, 1, 1e6);
 const A_S_PER_UM: Unit = Unit::new("A.s/um", 0, -1, 1, 1, 1e6);
+const A_PER_S: Unit = Unit::new("A/s", 0, 0, -1, 1, 1.0);
+const UM_PER_S: Unit = Unit::new("um/s", 0, 1, -1, 0, 1e-6);
 
 const DOCUMENTATION: &str = "\
 <h2>Controller</h2>
@@ -70,6 +83,22 @@ with d = -measurement (<code>derivative_on_measurement</code> = true) or d = err
 <li>u_k = Kp e_k + I_k + D_k, clamped to [<code>current_min</code>, <code>current_max</code>] when <code>limit_current</code>
 is true, with anti-windup by conditional integration (the integral does not grow further into saturation).</li>
 </ul>
+<h2>Model Exchange</h2>
+<p>Instantiated for Model Exchange, the controller is the continuous PID the paper simulates (Simulink):
+u = Kp e + I + D, I' = Ki e (the state <code>pid.integral</code>, already multiplied by Ki); with
+<code>derivative_filter_time</code> = 0 the derivative term is exact, D = -Kd <code>measurement_rate</code>: connect the
+plant's <code>rotor_y_rate</code> (no direct feedthrough) to it, so the loop has no algebraic loop and
+u = (Kp + Ki/s)(r - y) - Kd s y comes out exactly (with the derivative on the error, the setpoint is taken as piecewise
+constant, so D is the same). With a filter time Tf &gt; 0 the derivative is filtered instead,
+D = Kd (d - w) / Tf with the state <code>pid.derivative_filter</code> w, w' = (d - w)/Tf, d = -measurement or the error,
+and <code>measurement_rate</code> is not used. The limit clamps u (a continuous function of the states and inputs) and
+the integral stops while the output is clamped and the error pushes further out (conditional integration): its
+derivative is discontinuous there, which a variable-step solver handles by a smaller step; no event indicator.
+At the start I = 0 and w = d, so D starts at 0 as in the sampled PID; the output follows the inputs at once.
+Under Co-Simulation <code>measurement_rate</code> is not used and the states read their sampled counterparts' values
+only under Model Exchange (0 otherwise); the ModelStructure declares the union of both interfaces'
+dependencies, so under Co-Simulation <code>coil_current</code>'s declared dependencies on the inputs are conservative
+(between steps its partial derivatives are 0).</p>
 <p>The output is a sampled controller's: fmi2DoStep from t_k samples setpoint and measurement as they are at t_k,
 computes u_k and outputs it from then on, held over the step to t_{k+1} (one communication step of computational
 delay). Between steps setting an input does not change <code>coil_current</code> (the ModelStructure declares no
@@ -80,6 +109,9 @@ completed.</p>";
 
 pub struct ControllerFmu {
     pid: Pid,
+    /// Model Exchange: the continuous PID's states.
+    continuous: ContinuousPid,
+    interface: Interface,
     /// The parameters as the PID reads them, read once when they change
     /// (initialization, a tunable change, an FMU state) rather than per step.
     config: PidConfig,
@@ -96,6 +128,14 @@ fn checked_config(values: &Values) -> Result<PidConfig, String> {
         }
     }
     Ok(c)
+}
+
+fn inputs(values: &Values) -> PidInputs {
+    PidInputs {
+        setpoint: values.real(vr::SETPOINT),
+        measurement: values.real(vr::MEASUREMENT),
+        measurement_rate: values.real(vr::MEASUREMENT_RATE),
+    }
 }
 
 fn config(values: &Values) -> PidConfig {
@@ -118,19 +158,37 @@ impl Model for ControllerFmu {
             Variable::real_input(vr::SETPOINT, "setpoint", "um", 0.0, "Desired rotor Y displacement r(t)"),
             Variable::real_input(vr::MEASUREMENT, "measurement", "um", 0.0, "Measured rotor Y displacement y(t)"),
             // Sampled at fmi2DoStep: no dependency on the inputs between steps.
-            Variable::real_output(vr::COIL_CURRENT, "coil_current", "A", "Coil current command u(t), computed at each fmi2DoStep from the inputs at its start and held until the next")
-                .initial_depends_on(&[vr::SETPOINT, vr::MEASUREMENT, vr::KP, vr::LIMIT_CURRENT, vr::CURRENT_MIN, vr::CURRENT_MAX]),
+            // Co-Simulation: sampled at fmi2DoStep, no dependency on the
+            // inputs between steps; Model Exchange: the continuous PID's.
+            Variable::real_output(vr::COIL_CURRENT, "coil_current", "A", "Coil current command u(t): under Co-Simulation computed at each fmi2DoStep from the inputs at its start and held until the next; under Model Exchange the continuous PID's")
+                .depends_on(&[vr::SETPOINT, vr::MEASUREMENT, vr::MEASUREMENT_RATE, vr::INTEGRAL, vr::FILTER])
+                .initial_depends_on(&[vr::SETPOINT, vr::MEASUREMENT, vr::MEASUREMENT_RATE, vr::KP, vr::KD, vr::DERIVATIVE_ON_MEASUREMENT, vr::DERIVATIVE_FILTER_TIME, vr::LIMIT_CURRENT, vr::CURRENT_MIN, vr::CURRENT_MAX]),
+            Variable::real_input(vr::MEASUREMENT_RATE, "measurement_rate", "um/s", 0.0, "Rate of the measurement dy/dt (Model Exchange with derivative_filter_time = 0: the derivative term is -Kd measurement_rate; connect the plant's rotor_y_rate). Not used under Co-Simulation"),
         ];
         variables.extend(ControllerParameters::variables());
+        let every_input_and_state = [vr::SETPOINT, vr::MEASUREMENT, vr::MEASUREMENT_RATE, vr::INTEGRAL, vr::FILTER];
+        let initial = [vr::SETPOINT, vr::MEASUREMENT, vr::MEASUREMENT_RATE, vr::KP, vr::KI, vr::KD, vr::DERIVATIVE_ON_MEASUREMENT, vr::DERIVATIVE_FILTER_TIME, vr::LIMIT_CURRENT, vr::CURRENT_MIN, vr::CURRENT_MAX];
+        variables.extend([
+            Variable::continuous_state(vr::INTEGRAL, "pid.integral", "A", "Model Exchange: the integral term I = integral of Ki e dt"),
+            Variable::state_derivative(vr::DER_INTEGRAL, "der(pid.integral)", "A/s", vr::INTEGRAL, "Ki e, 0 while the output is clamped and the error pushes further out")
+                .depends_on(&every_input_and_state)
+                .initial_depends_on(&initial),
+            Variable::continuous_state(vr::FILTER, "pid.derivative_filter", "um", "Model Exchange: the derivative filter's state w (derivative_filter_time > 0; else constant)")
+                .initial_depends_on(&[vr::SETPOINT, vr::MEASUREMENT, vr::DERIVATIVE_ON_MEASUREMENT]),
+            Variable::state_derivative(vr::DER_FILTER, "der(pid.derivative_filter)", "um/s", vr::FILTER, "(d - w) / derivative_filter_time; 0 without a filter")
+                .depends_on(&[vr::SETPOINT, vr::MEASUREMENT, vr::FILTER])
+                .initial_depends_on(&[]),
+        ]);
         ModelDescription {
             model_name: "IGWO-PID controller of the active MRF bearing".into(),
             model_identifier: "IgwoPidController".into(),
             description: "PID controller sampled at the communication points: setpoint, measurement -> coil current".into(),
             version: env!("CARGO_PKG_VERSION").into(),
-            units: vec![units::AMPERE, units::MICROMETRE, units::SECOND, A_PER_UM, A_PER_UM_S, A_S_PER_UM],
+            units: vec![units::AMPERE, units::MICROMETRE, units::SECOND, A_PER_UM, A_PER_UM_S, A_S_PER_UM, A_PER_S, UM_PER_S],
             variables,
             default_experiment: DefaultExperiment { start_time_s: 0.0, stop_time_s: 5.0, step_size_s: 1e-4 },
             capabilities: Capabilities {
+                model_exchange: true,
                 can_handle_variable_communication_step_size: true,
                 can_get_and_set_fmu_state: true,
                 can_serialize_fmu_state: true,
@@ -144,16 +202,23 @@ impl Model for ControllerFmu {
     fn new(values: &Values) -> Self {
         Self {
             pid: Pid::new(),
+            continuous: ContinuousPid::default(),
+            interface: Interface::CoSimulation,
             config: config(values),
         }
     }
 
     fn initial_outputs(&mut self, values: &mut Values) -> Result<(), String> {
         let c = checked_config(values)?;
-        // The first sample, not committed: the inputs may still change.
-        let u = Pid::new()
-            .sample(&c, values.real(vr::SETPOINT), values.real(vr::MEASUREMENT))
-            .output;
+        let (r, y) = (values.real(vr::SETPOINT), values.real(vr::MEASUREMENT));
+        let u = match self.interface {
+            // The first sample, not committed: the inputs may still change.
+            Interface::CoSimulation => Pid::new().sample(&c, r, y).output,
+            Interface::ModelExchange => {
+                self.continuous = ContinuousPid::at_rest(&c, r, y);
+                self.continuous.output(&c, &inputs(values))
+            }
+        };
         values.set_real(vr::COIL_CURRENT, u);
         Ok(())
     }
@@ -170,17 +235,65 @@ impl Model for ControllerFmu {
         Ok(())
     }
 
+    /// The sampled PID's memory, then the continuous PID's two states.
     fn save_state(&self) -> Vec<f64> {
-        self.pid.to_values().to_vec()
+        let mut v = self.pid.to_values().to_vec();
+        v.extend([self.continuous.integral, self.continuous.filter]);
+        v
     }
 
     fn restore_state(values: &Values, saved: &[f64]) -> Result<Self, String> {
-        Pid::from_values(saved)
+        let refuse = || format!("{saved:?} is not a PID memory");
+        let [sampled @ .., integral, filter] = saved else {
+            return Err(refuse());
+        };
+        if !(integral.is_finite() && filter.is_finite()) {
+            return Err(refuse());
+        }
+        Pid::from_values(sampled)
             .map(|pid| Self {
                 pid,
+                continuous: ContinuousPid {
+                    integral: *integral,
+                    filter: *filter,
+                },
+                interface: Interface::CoSimulation,
                 config: config(values),
             })
-            .ok_or_else(|| format!("{saved:?} is not a PID memory"))
+            .ok_or_else(refuse)
+    }
+
+    fn set_interface(&mut self, interface: Interface) {
+        self.interface = interface;
+    }
+
+    fn continuous_states(&self, x: &mut [f64]) {
+        x.copy_from_slice(&[self.continuous.integral, self.continuous.filter]);
+    }
+
+    fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), String> {
+        self.continuous = ContinuousPid {
+            integral: x[0],
+            filter: x[1],
+        };
+        Ok(())
+    }
+
+    fn derivatives(&mut self, values: &Values, _time_s: f64, dx: &mut [f64]) -> Result<(), String> {
+        dx.copy_from_slice(&self.continuous.derivatives(&self.config, &inputs(values)));
+        Ok(())
+    }
+
+    fn update_locals(&mut self, values: &mut Values, time_s: f64) -> Result<(), String> {
+        let mut dx = [0.0; 2];
+        if self.interface == Interface::ModelExchange {
+            self.derivatives(values, time_s, &mut dx)?;
+        }
+        values.set_real(vr::INTEGRAL, self.continuous.integral);
+        values.set_real(vr::FILTER, self.continuous.filter);
+        values.set_real(vr::DER_INTEGRAL, dx[0]);
+        values.set_real(vr::DER_FILTER, dx[1]);
+        Ok(())
     }
 
     /// A tunable parameter changed: the limits are checked together again,
@@ -190,15 +303,47 @@ impl Model for ControllerFmu {
         Ok(())
     }
 
-    /// In Initialization Mode: d u_init / d setpoint = Kp, d / d measurement
-    /// = -Kp (zero while clamped). Between steps the output is held: zero.
+    /// Co-Simulation: in Initialization Mode d u_init / d setpoint = Kp,
+    /// d / d measurement = -Kp (zero while clamped); between steps the output
+    /// is held: zero. Model Exchange: the continuous PID's partials.
     fn partial_derivative(
         &self,
         values: &Values,
-        _output: u32,
+        output: u32,
         input: u32,
         initializing: bool,
     ) -> f64 {
+        if self.interface == Interface::ModelExchange {
+            let c = config(values);
+            let x = inputs(values);
+            let column = match input {
+                vr::SETPOINT => 0,
+                vr::MEASUREMENT => 1,
+                vr::MEASUREMENT_RATE => 2,
+                vr::INTEGRAL => 3,
+                vr::FILTER => 4,
+                _ => return 0.0,
+            };
+            // In Initialization Mode the states follow the inputs (at rest).
+            let pid = if initializing {
+                ContinuousPid::at_rest(&c, x.setpoint, x.measurement)
+            } else {
+                self.continuous
+            };
+            let rest_filter = initializing && c.derivative_filter_time_s > 0.0;
+            return match output {
+                // w = d at rest, so the filtered derivative term stays 0
+                // while the inputs move: u = Kp e.
+                vr::COIL_CURRENT if rest_filter && column < 2 => {
+                    let kp = if pid.saturated(&c, &x) { 0.0 } else { c.kp };
+                    [kp, -kp][column]
+                }
+                vr::COIL_CURRENT => pid.output_partials(&c, &x)[column],
+                vr::DER_INTEGRAL => pid.derivative_partials(&c, &x)[0][column],
+                vr::DER_FILTER => pid.derivative_partials(&c, &x)[1][column],
+                _ => 0.0,
+            };
+        }
         if !initializing {
             return 0.0;
         }
@@ -214,9 +359,15 @@ impl Model for ControllerFmu {
         }
     }
 
-    /// Between steps the output is the sample of the last fmi2DoStep:
-    /// setting an input changes nothing until the next step samples it.
-    fn update_outputs(&mut self, _values: &mut Values) {}
+    /// Co-Simulation: between steps the output is the sample of the last
+    /// fmi2DoStep: setting an input changes nothing until the next step
+    /// samples it. Model Exchange: the continuous PID's output now.
+    fn update_outputs(&mut self, values: &mut Values) {
+        if self.interface == Interface::ModelExchange {
+            let u = self.continuous.output(&self.config, &inputs(values));
+            values.set_real(vr::COIL_CURRENT, u);
+        }
+    }
 
     fn do_step(&mut self, values: &mut Values, _time_s: f64, step_s: f64) -> Result<(), String> {
         let sample = self.pid.commit(

@@ -17,12 +17,13 @@ mod transfer_function;
 use fmi2_export::model_description::{
     units, Capabilities, DefaultExperiment, EnumItem, ModelDescription, Unit, Variability, Variable,
 };
+use fmi2_export::calls::Interface;
 use fmi2_export::{Model, Values};
 use mrf_bearing::coefficients::Bearing;
 use mrf_bearing::mrf::CoilField;
 use mrf_bearing::rotor::{Rotor, RotorSystem, STANDARD_GRAVITY};
 use mrf_models::paper;
-use plant_model::{PlantMemory, PlantModel, SavedModel};
+use plant_model::{LinearForm, PlantMemory, PlantModel, SavedModel};
 
 /// Value references: the contract other tools script against.
 pub mod vr {
@@ -43,6 +44,13 @@ pub mod vr {
     pub const G2_NUM: u32 = 30;
     pub const G2_DEN: u32 = 40;
     pub const FLUX_DENSITY: u32 = 50;
+    /// d rotor_y / dt [um/s]: the measurement's rate for a continuous PID
+    /// (no direct feedthrough from the coil current).
+    pub const ROTOR_Y_RATE: u32 = 80;
+    /// Model Exchange: continuous state k (0-based) is `STATE + k`, its
+    /// derivative `STATE_DERIVATIVE + k`.
+    pub const STATE: u32 = 100;
+    pub const STATE_DERIVATIVE: u32 = 120;
     /// The parameters', declared with them in [`PlantParameters`](crate::PlantParameters).
     pub use crate::parameter_vr::*;
 }
@@ -149,6 +157,18 @@ const M_PER_S2: Unit = Unit::new("m/s2", 0, 1, -2, 0, 1.0);
 /// Highest power of s a coefficient parameter exists for.
 pub const MAX_DEGREE: usize = 8;
 
+/// The continuous states of Model Exchange: as many as the largest model has
+/// (transfer_function: deg G1 + deg G2 <= 16; linearized: 8 + 2 lags). A
+/// model with fewer leaves the rest at 0 with derivative 0.
+pub const MAX_STATES: usize = 2 * MAX_DEGREE;
+
+/// The event indicator: a journal whose eccentricity ratio reaches this
+/// touches its bearing (the film solver's own limit is 0.995).
+pub const CONTACT_ECCENTRICITY: f64 = 0.99;
+
+const PER_SECOND: Unit = Unit::new("1/s", 0, 0, -1, 0, 1.0);
+const UM_PER_S: Unit = Unit::new("um/s", 0, 1, -1, 0, 1e-6);
+
 struct Polynomial {
     prefix: &'static str,
     base: u32,
@@ -210,6 +230,18 @@ const EQUILIBRIUM_KNOWNS: &[u32] = &[
     vr::DENSITY,
     vr::GRAVITY,
 ];
+
+/// What the state derivatives at initialization depend on: the states start
+/// at 0 (deviations from the operating point the models are built about),
+/// so only transfer_function's derivative B coil_current / scale (its
+/// inputs are deviations) is not 0; the scales come from G1 and G2.
+fn initial_derivative_knowns() -> Vec<u32> {
+    let mut knowns = vec![vr::COIL_CURRENT, vr::MODEL];
+    for p in &POLYNOMIALS {
+        knowns.extend((0..=MAX_DEGREE as u32).map(|k| p.base + k));
+    }
+    knowns
+}
 
 fn coefficients(values: &Values, p: &Polynomial) -> Vec<f64> {
     (0..=MAX_DEGREE)
@@ -290,6 +322,15 @@ pub struct PlantFmu {
     current_rate: f64,
     /// d external_load / dt [N/s] over the next step.
     load_rate: f64,
+    interface: Interface,
+    /// Model Exchange: the built model's equations and state scales.
+    exchange: Option<Exchange>,
+}
+
+/// A model under Model Exchange: state[k] = z_k / scales[k].
+struct Exchange {
+    form: LinearForm,
+    scales: Vec<f64>,
 }
 
 impl PlantFmu {
@@ -297,6 +338,87 @@ impl PlantFmu {
         if let Some(p) = &self.plant {
             p.write_outputs(values, current_a);
         }
+    }
+
+    /// The equations of the model just built, for Model Exchange (where a
+    /// model without them is refused). Co-Simulation builds them only when
+    /// a state is read (a model without them reads 0 there).
+    fn prepare_exchange(&mut self) -> Result<(), String> {
+        self.exchange = None;
+        match self.interface {
+            Interface::ModelExchange => self.build_exchange(),
+            Interface::CoSimulation => Ok(()),
+        }
+    }
+
+    fn build_exchange(&mut self) -> Result<(), String> {
+        let Some(p) = &self.plant else { return Ok(()) };
+        match (p.linear_form(), self.interface) {
+            (Ok(form), _) => {
+                let scales = form.scales();
+                self.exchange = Some(Exchange { form, scales });
+                Ok(())
+            }
+            (Err(e), Interface::ModelExchange) => Err(e),
+            (Err(_), Interface::CoSimulation) => Ok(()),
+        }
+    }
+
+    fn exchange(&self) -> Result<(&dyn PlantModel, &Exchange), String> {
+        match (&self.plant, &self.exchange) {
+            (Some(p), Some(e)) => Ok((p.as_ref(), e)),
+            _ => Err("the plant is not initialized for Model Exchange".into()),
+        }
+    }
+
+    /// d output / d state[state] (the scaled state) by central differences
+    /// of the outputs: exact to rounding where the output is linear in the
+    /// states, as every output but the eccentricity and the film thickness is.
+    fn output_state_partial(&self, values: &Values, output: u32, state: usize) -> f64 {
+        let Ok((p, e)) = self.exchange() else {
+            return 0.0;
+        };
+        let z = p.me_state();
+        if state >= z.len() {
+            return 0.0;
+        }
+        let h = 1e-6 * e.scales[state];
+        let current = values.real(vr::COIL_CURRENT);
+        let at = |dz: f64| {
+            let mut moved = p.boxed_clone();
+            let mut zk = z.clone();
+            zk[state] += dz;
+            let mut out = values.clone();
+            match moved.set_me_state(&zk) {
+                Ok(()) => {
+                    moved.write_outputs(&mut out, current);
+                    out.real(output)
+                }
+                Err(_) => f64::NAN,
+            }
+        };
+        (at(h) - at(-h)) / (2.0 * h) * e.scales[state]
+    }
+
+    /// d der(state[k]) / d known: the linear form, scaled.
+    fn derivative_partial(&self, k: usize, known: u32) -> f64 {
+        let Ok((_, e)) = self.exchange() else {
+            return 0.0;
+        };
+        let n = e.scales.len();
+        if k >= n {
+            return 0.0;
+        }
+        let column = match known {
+            vr::COIL_CURRENT => e.form.b_current[k],
+            vr::EXTERNAL_LOAD => e.form.b_load[k],
+            s if (vr::STATE..vr::STATE + n as u32).contains(&s) => {
+                let j = (s - vr::STATE) as usize;
+                return e.form.a[(k, j)] * e.scales[j] / e.scales[k];
+            }
+            _ => 0.0,
+        };
+        column / e.scales[k]
     }
 }
 
@@ -348,7 +470,39 @@ impl Model for PlantFmu {
                 vr::COIL_FLUX_PER_CURRENT,
             ]),
         );
+        let states: Vec<u32> = (0..MAX_STATES as u32).map(|k| vr::STATE + k).collect();
+        variables.push(
+            Variable::real_output(vr::ROTOR_Y_RATE, "rotor_y_rate", "um/s", "Rotor Y velocity d rotor_y / dt (no direct feedthrough from the coil current): the measurement rate of a continuous PID")
+                .depends_on(&[vr::EXTERNAL_LOAD]),
+        );
         variables.extend(PlantParameters::variables());
+        for k in 0..MAX_STATES as u32 {
+            variables.push(Variable::continuous_state(
+                vr::STATE + k,
+                &format!("state[{}]", k + 1),
+                "1",
+                &format!("Model Exchange state {} of the selected model, divided by its scale (see the documentation)", k + 1),
+            ));
+        }
+        for k in 0..MAX_STATES as u32 {
+            let mut inputs = states.clone();
+            inputs.extend([vr::COIL_CURRENT, vr::EXTERNAL_LOAD]);
+            variables.push(
+                Variable::state_derivative(
+                    vr::STATE_DERIVATIVE + k,
+                    &format!("der(state[{}])", k + 1),
+                    "1/s",
+                    vr::STATE + k,
+                    &format!("Time derivative of state[{}]", k + 1),
+                )
+                .depends_on(&inputs)
+                .initial_depends_on(&initial_derivative_knowns()),
+            );
+        }
+        // Model Exchange: the outputs are functions of the states too.
+        for v in variables.iter_mut().filter(|v| v.causality == fmi2_export::model_description::Causality::Output) {
+            v.depends_on.extend(&states);
+        }
         ModelDescription {
             model_name: "MRF bearing plant (identified model eqs. 19-20, or the rotor on two MRF bearings)".into(),
             model_identifier: "MrfBearingPlant".into(),
@@ -356,11 +510,13 @@ impl Model for PlantFmu {
             version: env!("CARGO_PKG_VERSION").into(),
             units: vec![
                 units::AMPERE, units::NEWTON, units::MICROMETRE, units::SECOND, units::COEFFICIENT, units::ONE,
-                METRE, MILLITESLA, TESLA_PER_AMPERE, PASCAL_SECOND, RPM, KG_PER_M3, KG_M, M_PER_S2,
+                PER_SECOND, UM_PER_S, METRE, MILLITESLA, TESLA_PER_AMPERE, PASCAL_SECOND, RPM, KG_PER_M3, KG_M, M_PER_S2,
             ],
             variables,
             default_experiment: DefaultExperiment { start_time_s: 0.0, stop_time_s: 5.0, step_size_s: 1e-4 },
             capabilities: Capabilities {
+                model_exchange: true,
+                event_indicators: 1,
                 can_handle_variable_communication_step_size: true,
                 can_interpolate_inputs: true,
                 max_output_derivative_order: 1,
@@ -378,6 +534,8 @@ impl Model for PlantFmu {
             operating_point: (0.0, 0.0),
             current_rate: 0.0,
             load_rate: 0.0,
+            interface: Interface::CoSimulation,
+            exchange: None,
         }
     }
 
@@ -387,6 +545,7 @@ impl Model for PlantFmu {
             values.real(vr::COIL_CURRENT),
             values.real(vr::EXTERNAL_LOAD),
         );
+        self.prepare_exchange()?;
         self.write_outputs(values, values.real(vr::COIL_CURRENT));
         Ok(())
     }
@@ -427,7 +586,81 @@ impl Model for PlantFmu {
             operating_point,
             current_rate,
             load_rate,
+            interface: Interface::CoSimulation,
+            exchange: None,
         })
+    }
+
+    fn set_interface(&mut self, interface: Interface) {
+        self.interface = interface;
+        // After restore_state: a state of an initialized plant is only taken
+        // from a model the same interface had built, so this succeeds.
+        let _ = self.prepare_exchange();
+    }
+
+    fn continuous_states(&self, x: &mut [f64]) {
+        x.fill(0.0);
+        if let Ok((p, e)) = self.exchange() {
+            for ((xk, z), s) in x.iter_mut().zip(p.me_state()).zip(&e.scales) {
+                *xk = z / s;
+            }
+        }
+    }
+
+    fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), String> {
+        let scales = &self.exchange()?.1.scales;
+        let z: Vec<f64> = x.iter().zip(scales).map(|(x, s)| x * s).collect();
+        self.plant
+            .as_mut()
+            .ok_or("the plant is not initialized")?
+            .set_me_state(&z)
+    }
+
+    fn derivatives(&mut self, values: &Values, _time_s: f64, dx: &mut [f64]) -> Result<(), String> {
+        let (p, e) = self.exchange()?;
+        let z = p.me_state();
+        let mut dz = vec![0.0; z.len()];
+        let (i, w) = (values.real(vr::COIL_CURRENT), values.real(vr::EXTERNAL_LOAD));
+        e.form.derivatives(&z, i, w, &mut dz);
+        dx.fill(0.0);
+        for ((d, dzk), s) in dx.iter_mut().zip(dz).zip(&e.scales) {
+            *d = dzk / s;
+        }
+        Ok(())
+    }
+
+    /// A journal touching its bearing: CONTACT_ECCENTRICITY minus the
+    /// eccentricity ratio of the more eccentric journal (transfer_function:
+    /// not modelled, never crosses).
+    fn event_indicators(&mut self, values: &Values, _time_s: f64, z: &mut [f64]) -> Result<(), String> {
+        z.fill(CONTACT_ECCENTRICITY - values.real(vr::ECCENTRICITY_RATIO));
+        Ok(())
+    }
+
+    fn event_update(&mut self, values: &mut Values, time_s: f64) -> Option<String> {
+        let eps = values.real(vr::ECCENTRICITY_RATIO);
+        (eps >= CONTACT_ECCENTRICITY).then(|| {
+            format!(
+                "a journal reached eccentricity ratio {eps:.4} at t = {time_s} s (contact at {CONTACT_ECCENTRICITY}): the rotor touches the bearing, and the models do not hold beyond"
+            )
+        })
+    }
+
+    fn update_locals(&mut self, values: &mut Values, time_s: f64) -> Result<(), String> {
+        let mut x = [0.0; MAX_STATES];
+        let mut dx = [0.0; MAX_STATES];
+        if self.exchange.is_none() {
+            self.build_exchange()?;
+        }
+        if self.exchange.is_some() {
+            self.continuous_states(&mut x);
+            self.derivatives(values, time_s, &mut dx)?;
+        }
+        for k in 0..MAX_STATES {
+            values.set_real(vr::STATE + k as u32, x[k]);
+            values.set_real(vr::STATE_DERIVATIVE + k as u32, dx[k]);
+        }
+        Ok(())
     }
 
     /// The partials the description declares: between steps the direct
@@ -440,8 +673,15 @@ impl Model for PlantFmu {
         input: u32,
         initializing: bool,
     ) -> f64 {
+        let state = |r: u32, base: u32| (base..base + MAX_STATES as u32).contains(&r);
         match (&self.plant, initializing) {
             (None, _) => 0.0,
+            (Some(_), false) if state(output, vr::STATE_DERIVATIVE) => {
+                self.derivative_partial((output - vr::STATE_DERIVATIVE) as usize, input)
+            }
+            (Some(_), false) if state(input, vr::STATE) => {
+                self.output_state_partial(values, output, (input - vr::STATE) as usize)
+            }
             (Some(p), false) => p.direct_partial(values, output, input),
             (Some(p), true) => p.initial_partial(values, output, input),
         }

@@ -189,6 +189,8 @@ fn physics_rate(o: &PhysicsOutputs, values: &Values, output: u32) -> Option<f64>
     let clearance_um = values.real(vr::RADIAL_CLEARANCE) * 1e6;
     Some(match output {
         vr::ROTOR_Y => o.rotor_y_rate_um_per_s,
+        // Its own derivative (the rotor's acceleration) is not declared: 0.
+        vr::ROTOR_Y_RATE => return None,
         vr::X1 => o.journals_rate_um_per_s[0],
         vr::Y1 => o.journals_rate_um_per_s[1],
         vr::X2 => o.journals_rate_um_per_s[2],
@@ -201,6 +203,7 @@ fn physics_rate(o: &PhysicsOutputs, values: &Values, output: u32) -> Option<f64>
 
 fn write_physics(values: &mut Values, o: &PhysicsOutputs) {
     values.set_real(vr::ROTOR_Y, o.rotor_y_um);
+    values.set_real(vr::ROTOR_Y_RATE, o.rotor_y_rate_um_per_s);
     values.set_real(vr::FILM_FORCE, o.film_force_n);
     for (k, r) in [vr::X1, vr::Y1, vr::X2, vr::Y2].into_iter().enumerate() {
         values.set_real(r, o.journals_um[k]);

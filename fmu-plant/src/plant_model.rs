@@ -7,6 +7,41 @@ use crate::physics::{LinearizedPlant, NonlinearPlant};
 use crate::transfer_function::TransferFunctionPlant;
 use crate::{vr, MODEL_LINEARIZED, MODEL_NONLINEAR, MODEL_TRANSFER_FUNCTION};
 use fmi2_export::Values;
+use nalgebra::{DMatrix, DVector};
+
+/// A linear model's equations in its own coordinates z (deviations from the
+/// operating point): dz/dt = A z + b_current (i - i0) + b_load (w - w0).
+pub struct LinearForm {
+    pub a: DMatrix<f64>,
+    pub b_current: DVector<f64>,
+    pub b_load: DVector<f64>,
+    /// The inputs the deviations are taken from: coil current [A], load [N].
+    pub inputs0: (f64, f64),
+}
+
+impl LinearForm {
+    pub fn derivatives(&self, z: &[f64], current_a: f64, load_n: f64, dz: &mut [f64]) {
+        let (di, dw) = (current_a - self.inputs0.0, load_n - self.inputs0.1);
+        for (i, d) in dz.iter_mut().enumerate() {
+            let az: f64 = (0..z.len()).map(|j| self.a[(i, j)] * z[j]).sum();
+            *d = az + self.b_current[i] * di + self.b_load[i] * dw;
+        }
+    }
+
+    /// The scale of each state: its peak in the response to a 1 A step of
+    /// the coil current over the default experiment (5 s, sampled every ms).
+    pub fn scales(&self) -> Vec<f64> {
+        let n = self.a.nrows();
+        let system = mrf_models::StateSpace {
+            a: self.a.clone(),
+            b: self.b_current.clone(),
+            c: DMatrix::identity(n, n),
+        };
+        system
+            .step_peaks(5.0, 1e-3)
+            .unwrap_or_else(|_| vec![1.0; n])
+    }
+}
 
 pub trait PlantModel: Send {
     /// The item of the `model` enumeration this model is.
@@ -32,6 +67,21 @@ pub trait PlantModel: Send {
 
     /// The model's own state, for FMU states.
     fn save(&self) -> Vec<f64>;
+
+    /// A copy, for the finite differences of the outputs with respect to the
+    /// states (Model Exchange).
+    fn boxed_clone(&self) -> Box<dyn PlantModel>;
+
+    /// Model Exchange: the equations as a linear form, or why this model
+    /// has none under Model Exchange.
+    fn linear_form(&self) -> Result<LinearForm, String>;
+
+    /// Model Exchange: the state z in the coordinates of `linear_form`.
+    fn me_state(&self) -> Vec<f64>;
+
+    /// Model Exchange: puts the model into state z (as many values as
+    /// `me_state` gives).
+    fn set_me_state(&mut self, z: &[f64]) -> Result<(), String>;
 }
 
 /// The model the parameters select, built about the inputs' present values.

@@ -18,7 +18,13 @@ fn table_is_valid_and_defaults_are_the_paper() {
         }
     );
     let y = md.variable_by_name("rotor_y").unwrap();
-    assert!(y.depends_on.is_empty(), "rotor_y has no direct feedthrough");
+    assert!(
+        y.depends_on.iter().all(|&d| md.is_continuous_state(d)),
+        "rotor_y has no direct feedthrough: it depends on the states only"
+    );
+    let rate = md.variable_by_name("rotor_y_rate").unwrap();
+    assert!(!rate.depends_on.contains(&vr::COIL_CURRENT));
+    assert_eq!(md.continuous_states().len(), MAX_STATES);
 }
 
 fn physics_values(model: i32) -> Values {

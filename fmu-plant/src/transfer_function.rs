@@ -2,7 +2,7 @@
 //! -> G2(s) (eq. 20) -> rotor Y displacement, with the load's change through
 //! G2; integrated exactly over every step.
 
-use crate::plant_model::PlantModel;
+use crate::plant_model::{LinearForm, PlantModel};
 use crate::{coefficients, vr, MODEL_TRANSFER_FUNCTION, POLYNOMIALS};
 use fmi2_export::Values;
 use mrf_models::lti::{self, DiscretizationCache, StateSpace};
@@ -24,6 +24,9 @@ struct LoadPath {
     scratch: Vec<f64>,
     /// The output row of G2's C, contiguous.
     c_row: Vec<f64>,
+    /// The row C A and C B: rotor_y_rate = (C A) x + (C B) (-dW).
+    rate_row: Vec<f64>,
+    rate_feedthrough: f64,
     load0_n: f64,
 }
 
@@ -32,12 +35,16 @@ impl LoadPath {
         let system = plant.g2().to_state_space();
         let n = system.states();
         let c_row = system.c.row(0).iter().copied().collect();
+        let ca = system.c.row(0) * &system.a;
+        let rate_feedthrough = (system.c.row(0) * &system.b)[0];
         Self {
-            system,
             cache: DiscretizationCache::default(),
             state: vec![0.0; n],
             scratch: vec![0.0; n],
             c_row,
+            rate_row: ca.iter().copied().collect(),
+            rate_feedthrough,
+            system,
             load0_n,
         }
     }
@@ -62,22 +69,30 @@ impl LoadPath {
     }
 
     fn rotor_y_rate(&self, load_n: f64) -> f64 {
-        let x_dot = &self.system.a * DVector::from_column_slice(&self.state)
-            - &self.system.b * (load_n - self.load0_n);
-        lti::dot(&self.c_row, x_dot.as_slice())
+        lti::dot(&self.rate_row, &self.state) - self.rate_feedthrough * (load_n - self.load0_n)
     }
 }
 
+#[derive(Clone)]
 pub struct TransferFunctionPlant {
     plant: IdentifiedPlant,
     load: LoadPath,
+    /// rotor_y_rate of the current path: the row C A of its rotor-y output
+    /// (C B is 0: G1 is strictly proper).
+    rate_row: Vec<f64>,
 }
 
 impl TransferFunctionPlant {
     pub fn new(values: &Values) -> Result<Self, String> {
         let plant = build_plant(values)?;
         let load = LoadPath::new(&plant, values.real(vr::EXTERNAL_LOAD));
-        Ok(Self { plant, load })
+        let system = plant.system();
+        let rate_row = (system.c.row(1) * &system.a).iter().copied().collect();
+        Ok(Self {
+            plant,
+            load,
+            rate_row,
+        })
     }
 
     pub fn restore(values: &Values, saved: &[f64]) -> Result<Self, String> {
@@ -96,8 +111,13 @@ impl TransferFunctionPlant {
     }
 
     fn rotor_y_rate(&self, values: &Values) -> f64 {
-        self.plant.rotor_y_rate(values.real(vr::COIL_CURRENT))
+        lti::dot(&self.rate_row, self.plant.state())
             + self.load.rotor_y_rate(values.real(vr::EXTERNAL_LOAD))
+    }
+
+    /// The number of states of G1 (the first ones of the series system).
+    fn g1_states(&self) -> usize {
+        self.plant.state().len() - self.load.state.len()
     }
 }
 
@@ -126,6 +146,7 @@ impl PlantModel for TransferFunctionPlant {
     fn write_outputs(&self, values: &mut Values, current_a: f64) {
         let y = self.plant.rotor_y_um() + self.load.rotor_y_um();
         values.set_real(vr::ROTOR_Y, y);
+        values.set_real(vr::ROTOR_Y_RATE, self.rotor_y_rate(values));
         values.set_real(vr::FILM_FORCE, self.plant.film_force_n());
         values.set_real(vr::Y1, y);
         values.set_real(vr::Y2, y);
@@ -168,5 +189,43 @@ impl PlantModel for TransferFunctionPlant {
         let mut v = self.plant.state().to_vec();
         v.extend(self.load.state.iter());
         v
+    }
+
+    fn boxed_clone(&self) -> Box<dyn PlantModel> {
+        Box::new(self.clone())
+    }
+
+    /// One series system G1 -> G2 with the load's change entering G2's
+    /// input: the current path's G2 states and the load path's add up
+    /// (both are G2 in the same coordinates), so z = (x_G1, x_G2 + x_load).
+    fn linear_form(&self) -> Result<LinearForm, String> {
+        let system = self.plant.system();
+        let n = system.states();
+        let n1 = self.g1_states();
+        let mut b_load = DVector::zeros(n);
+        b_load
+            .rows_mut(n1, n - n1)
+            .copy_from(&(-&self.load.system.b));
+        Ok(LinearForm {
+            a: system.a.clone(),
+            b_current: system.b.clone(),
+            b_load,
+            inputs0: (0.0, self.load.load0_n),
+        })
+    }
+
+    fn me_state(&self) -> Vec<f64> {
+        let n1 = self.g1_states();
+        let mut z = self.plant.state().to_vec();
+        for (zk, xl) in z[n1..].iter_mut().zip(&self.load.state) {
+            *zk += xl;
+        }
+        z
+    }
+
+    fn set_me_state(&mut self, z: &[f64]) -> Result<(), String> {
+        self.plant.set_state(z).map_err(|e| e.to_string())?;
+        self.load.state.fill(0.0);
+        Ok(())
     }
 }

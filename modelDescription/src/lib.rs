@@ -64,9 +64,16 @@ pub struct DefaultExperiment {
     pub step_size_s: f64,
 }
 
-/// The co-simulation capability flags, stated honestly.
+/// The capability flags, stated honestly. The co-simulation ones, and
+/// whether the same binary also provides Model Exchange (with the FMU-state
+/// and directional-derivative flags of both interfaces the same).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Capabilities {
+    /// `<ModelExchange>` is declared too: the continuous states are the
+    /// variables with a derivative among them (`Variable::state_derivative`).
+    pub model_exchange: bool,
+    /// Event indicators of Model Exchange (`numberOfEventIndicators`).
+    pub event_indicators: u32,
     pub can_handle_variable_communication_step_size: bool,
     pub can_interpolate_inputs: bool,
     pub max_output_derivative_order: u32,
@@ -131,6 +138,26 @@ impl ModelDescription {
             .iter()
             .position(|v| v.value_reference == vr)
             .map(|i| i + 1)
+    }
+
+    /// The state derivatives, in the order of the continuous-state vector
+    /// (fmi2GetDerivatives, fmi2GetContinuousStates): the order of
+    /// ModelVariables, as the standard's `<Derivatives>` list gives it.
+    pub fn state_derivatives(&self) -> impl Iterator<Item = &Variable> {
+        self.variables.iter().filter(|v| v.derivative_of.is_some())
+    }
+
+    /// The value references of the continuous states, in the order of the
+    /// state vector.
+    pub fn continuous_states(&self) -> Vec<u32> {
+        self.state_derivatives()
+            .filter_map(|d| d.derivative_of)
+            .collect()
+    }
+
+    /// Whether `vr` is a continuous state.
+    pub fn is_continuous_state(&self, vr: u32) -> bool {
+        self.state_derivatives().any(|d| d.derivative_of == Some(vr))
     }
 
     /// Checks the table for mistakes a generator must not write to XML.
@@ -209,12 +236,33 @@ impl ModelDescription {
                     ));
                 }
             }
+            if let Some(state) = v.derivative_of {
+                match self.variable(state) {
+                    Some(x)
+                        if x.causality == Causality::Local
+                            && x.variability == Variability::Continuous
+                            && x.scalar_type() == ScalarType::Real => {}
+                    _ => {
+                        return Err(format!(
+                            "{} is the derivative of vr {state}, which is not a continuous local Real",
+                            v.name
+                        ))
+                    }
+                }
+                if !self.capabilities.model_exchange {
+                    return Err(format!(
+                        "{} is a state derivative, but the FMU does not declare Model Exchange",
+                        v.name
+                    ));
+                }
+            }
             for &d in v.depends_on.iter() {
                 match self.variable(d) {
                     Some(dep) if dep.causality == Causality::Input => {}
+                    Some(_) if self.is_continuous_state(d) => {}
                     _ => {
                         return Err(format!(
-                            "output {} depends on vr {d}, which is not an input",
+                            "{} depends on vr {d}, which is neither an input nor a continuous state",
                             v.name
                         ))
                     }
@@ -251,7 +299,7 @@ impl ModelDescription {
         for v in &self.variables {
             let _ = writeln!(
                 s,
-                "{}|{}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}",
+                "{}|{}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}",
                 v.name,
                 v.value_reference,
                 v.causality,
@@ -259,7 +307,8 @@ impl ModelDescription {
                 v.initial,
                 v.kind,
                 v.depends_on,
-                v.initial_depends_on
+                v.initial_depends_on,
+                v.derivative_of
             );
         }
         s

@@ -115,6 +115,9 @@ pub struct Variable {
     /// For outputs with initial = calculated: value references of the inputs
     /// and exact parameters the value at initialization depends on.
     pub initial_depends_on: Vec<u32>,
+    /// For a state derivative (Model Exchange): the value reference of the
+    /// continuous state it is the derivative of.
+    pub derivative_of: Option<u32>,
 }
 
 impl Variable {
@@ -136,7 +139,44 @@ impl Variable {
             kind,
             depends_on: Vec::new(),
             initial_depends_on: Vec::new(),
+            derivative_of: None,
         }
+    }
+
+    /// A continuous state of Model Exchange: a local Real the FMU computes
+    /// at initialization (initial = calculated) and the importer's solver
+    /// integrates afterwards.
+    pub fn continuous_state(vr: u32, name: &str, unit: &'static str, description: &str) -> Self {
+        let mut v = Self::new(
+            vr,
+            name,
+            description,
+            Causality::Local,
+            Variability::Continuous,
+            Kind::real(unit, None),
+        );
+        v.initial = Some(Initial::Calculated);
+        v
+    }
+
+    /// The time derivative of the continuous state `state_vr` (a local Real
+    /// with the `derivative` attribute); `depends_on` holds the states and
+    /// inputs it depends on.
+    pub fn state_derivative(
+        vr: u32,
+        name: &str,
+        unit: &'static str,
+        state_vr: u32,
+        description: &str,
+    ) -> Self {
+        let mut v = Self::continuous_state(vr, name, unit, description);
+        v.derivative_of = Some(state_vr);
+        v
+    }
+
+    /// A continuous state (it has a derivative among the variables).
+    pub fn is_state_of(&self, derivative: &Variable) -> bool {
+        derivative.derivative_of == Some(self.value_reference)
     }
 
     /// A continuous Real input.
@@ -262,7 +302,8 @@ impl Variable {
         self
     }
 
-    /// Declares the inputs an output depends on directly.
+    /// Declares the inputs (and, for Model Exchange, the continuous states)
+    /// an output or a state derivative depends on directly.
     pub fn depends_on(mut self, vrs: &[u32]) -> Self {
         self.depends_on = vrs.to_vec();
         self

@@ -24,6 +24,8 @@ struct Root<'a> {
     variable_naming_convention: &'a str,
     #[serde(rename = "@numberOfEventIndicators")]
     number_of_event_indicators: u32,
+    #[serde(rename = "ModelExchange", skip_serializing_if = "Option::is_none")]
+    model_exchange: Option<ModelExchange<'a>>,
     #[serde(rename = "CoSimulation")]
     co_simulation: CoSimulation<'a>,
     #[serde(rename = "UnitDefinitions")]
@@ -55,6 +57,28 @@ struct CoSimulation<'a> {
     // The FMI 2.0 schema spells it this way.
     #[serde(rename = "@canRunAsynchronuously")]
     can_run_asynchronuously: bool,
+    #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
+    can_be_instantiated_only_once_per_process: bool,
+    #[serde(rename = "@canNotUseMemoryManagementFunctions")]
+    can_not_use_memory_management_functions: bool,
+    #[serde(rename = "@canGetAndSetFMUstate")]
+    can_get_and_set_fmu_state: bool,
+    #[serde(rename = "@canSerializeFMUstate")]
+    can_serialize_fmu_state: bool,
+    #[serde(rename = "@providesDirectionalDerivative")]
+    provides_directional_derivative: bool,
+}
+
+#[derive(Serialize)]
+struct ModelExchange<'a> {
+    #[serde(rename = "@modelIdentifier")]
+    model_identifier: &'a str,
+    #[serde(rename = "@needsExecutionTool")]
+    needs_execution_tool: bool,
+    /// fmi2CompletedIntegratorStep does nothing in these FMUs: no step
+    /// event, no state selection.
+    #[serde(rename = "@completedIntegratorStepNotNeeded")]
+    completed_integrator_step_not_needed: bool,
     #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
     can_be_instantiated_only_once_per_process: bool,
     #[serde(rename = "@canNotUseMemoryManagementFunctions")]
@@ -192,6 +216,9 @@ enum TypeElement<'a> {
         min: Option<f64>,
         #[serde(rename = "@max", skip_serializing_if = "Option::is_none")]
         max: Option<f64>,
+        /// 1-based index of the state this variable is the derivative of.
+        #[serde(rename = "@derivative", skip_serializing_if = "Option::is_none")]
+        derivative: Option<usize>,
     },
     Boolean {
         #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
@@ -217,6 +244,8 @@ enum TypeElement<'a> {
 struct ModelStructure {
     #[serde(rename = "Outputs")]
     outputs: Unknowns,
+    #[serde(rename = "Derivatives", skip_serializing_if = "Option::is_none")]
+    derivatives: Option<Unknowns>,
     #[serde(rename = "InitialUnknowns")]
     initial_unknowns: Unknowns,
 }
@@ -325,6 +354,7 @@ pub(crate) fn write(md: &ModelDescription) -> String {
                     start,
                     min,
                     max,
+                    derivative: v.derivative_of.and_then(|x| md.index_of(x)),
                 },
                 Kind::Boolean { start } => TypeElement::Boolean { start },
                 Kind::Integer { start, min, max } => TypeElement::Integer { start, min, max },
@@ -343,6 +373,36 @@ pub(crate) fn write(md: &ModelDescription) -> String {
         .enumerate()
         .filter(|(_, v)| v.causality == Causality::Output)
         .collect();
+    // FMI 2.0 3.2.3: the initial unknowns are the calculated outputs and, for
+    // Model Exchange, the calculated continuous states and every state
+    // derivative, in the order of ModelVariables.
+    let initial_unknowns: Vec<_> = md
+        .variables
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| {
+            let calculated = v.initial == Some(Initial::Calculated);
+            let output = v.causality == Causality::Output;
+            let state_or_derivative =
+                v.derivative_of.is_some() || md.is_continuous_state(v.value_reference);
+            (output || state_or_derivative) && calculated
+        })
+        .map(|(i, v)| Unknown {
+            index: i + 1,
+            dependencies: indices(md, &v.initial_depends_on),
+        })
+        .collect();
+    let derivatives: Vec<_> = md
+        .variables
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.derivative_of.is_some())
+        .map(|(i, v)| Unknown {
+            index: i + 1,
+            dependencies: indices(md, &v.depends_on),
+        })
+        .collect();
+    let capabilities = &md.capabilities;
     let root = Root {
         fmi_version: "2.0",
         model_name: &md.model_name,
@@ -354,7 +414,17 @@ pub(crate) fn write(md: &ModelDescription) -> String {
             env!("CARGO_PKG_VERSION")
         ),
         variable_naming_convention: "structured",
-        number_of_event_indicators: 0,
+        number_of_event_indicators: capabilities.event_indicators,
+        model_exchange: capabilities.model_exchange.then_some(ModelExchange {
+            model_identifier: &md.model_identifier,
+            needs_execution_tool: false,
+            completed_integrator_step_not_needed: true,
+            can_be_instantiated_only_once_per_process: false,
+            can_not_use_memory_management_functions: true,
+            can_get_and_set_fmu_state: capabilities.can_get_and_set_fmu_state,
+            can_serialize_fmu_state: capabilities.can_serialize_fmu_state,
+            provides_directional_derivative: capabilities.provides_directional_derivative,
+        }),
         co_simulation: CoSimulation {
             model_identifier: &md.model_identifier,
             needs_execution_tool: false,
@@ -409,15 +479,11 @@ pub(crate) fn write(md: &ModelDescription) -> String {
                     })
                     .collect(),
             },
+            derivatives: (!derivatives.is_empty()).then_some(Unknowns {
+                unknowns: derivatives,
+            }),
             initial_unknowns: Unknowns {
-                unknowns: outputs
-                    .iter()
-                    .filter(|(_, v)| v.initial == Some(Initial::Calculated))
-                    .map(|(i, v)| Unknown {
-                        index: i + 1,
-                        dependencies: indices(md, &v.initial_depends_on),
-                    })
-                    .collect(),
+                unknowns: initial_unknowns,
             },
         },
     };

@@ -19,5 +19,5 @@ pub mod plant;
 
 pub use lti::{ModelError, StateSpace, TransferFunction};
 pub use metrics::StepMetrics;
-pub use pid::{Pid, PidConfig};
+pub use pid::{ContinuousPid, Pid, PidConfig, PidInputs};
 pub use plant::IdentifiedPlant;

@@ -208,6 +208,31 @@ impl StateSpace {
     }
 }
 
+impl StateSpace {
+    /// The scale of each state for a solver: its largest magnitude in the
+    /// response to a unit step of the input over `horizon_s` (sampled
+    /// exactly every `sample_s`), 1 for a state the input does not reach.
+    /// Dividing the states by these makes every one of order 1 in a typical
+    /// run, whatever the realisation's coordinates (FMI 2.0 3.2.2: nominals).
+    pub fn step_peaks(&self, horizon_s: f64, sample_s: f64) -> Result<Vec<f64>, ModelError> {
+        let n = self.states();
+        let d = self.discretize(sample_s)?;
+        let (mut x, mut next) = (vec![0.0; n], vec![0.0; n]);
+        let mut peak = vec![0.0f64; n];
+        for _ in 0..(horizon_s / sample_s).ceil() as usize {
+            d.advance(&x, &mut next, 1.0, 0.0);
+            std::mem::swap(&mut x, &mut next);
+            for (p, v) in peak.iter_mut().zip(&x) {
+                *p = p.max(v.abs());
+            }
+        }
+        Ok(peak
+            .into_iter()
+            .map(|p| if p.is_finite() && p > 0.0 { p } else { 1.0 })
+            .collect())
+    }
+}
+
 /// The discretised system for one step length.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Discretized {

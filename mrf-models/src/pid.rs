@@ -207,6 +207,147 @@ impl Pid {
     }
 }
 
+/// The same PID in continuous time, for Model Exchange, where the
+/// importer's solver integrates the loop:
+///
+/// * u = Kp e + I + D, clamped to the limits when limiting;
+/// * I' = Ki e, except while the unclamped output is beyond a limit and e
+///   would push it further (conditional integration, as sampled);
+/// * D: with Tf = 0, D = Kd d', where d' = -measurement_rate (derivative on
+///   the measurement) or the error's rate taken as -measurement_rate too
+///   (the setpoint is piecewise constant); with Tf > 0 the filtered
+///   derivative D = Kd (d - w) / Tf with the filter state w' = (d - w) / Tf,
+///   which needs no rate.
+///
+/// With the derivative on the measurement and no limit this is the paper's
+/// loop, u = (Kp + Ki/s)(r - y) - Kd s y.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ContinuousPid {
+    /// The integral term I (already multiplied by Ki) [A].
+    pub integral: f64,
+    /// The derivative filter's state w (the filtered d) [um].
+    pub filter: f64,
+}
+
+/// The inputs of the continuous PID at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PidInputs {
+    pub setpoint: f64,
+    pub measurement: f64,
+    /// d measurement / dt.
+    pub measurement_rate: f64,
+}
+
+impl ContinuousPid {
+    /// At rest at the start: no integral, the filter at the derivative's
+    /// input, so the derivative term starts at 0 as in the sampled PID.
+    pub fn at_rest(config: &PidConfig, setpoint: f64, measurement: f64) -> Self {
+        Self {
+            integral: 0.0,
+            filter: derivative_input(config, setpoint, measurement),
+        }
+    }
+
+    fn derivative_term(&self, config: &PidConfig, x: &PidInputs) -> f64 {
+        let tf = config.derivative_filter_time_s;
+        if tf > 0.0 {
+            config.kd * (derivative_input(config, x.setpoint, x.measurement) - self.filter) / tf
+        } else {
+            -config.kd * x.measurement_rate
+        }
+    }
+
+    /// Kp e + I + D before the limit.
+    pub fn unlimited(&self, config: &PidConfig, x: &PidInputs) -> f64 {
+        config.kp * (x.setpoint - x.measurement) + self.integral + self.derivative_term(config, x)
+    }
+
+    /// The output: `unlimited` clamped when limiting.
+    pub fn output(&self, config: &PidConfig, x: &PidInputs) -> f64 {
+        let u = self.unlimited(config, x);
+        match config.output_limits {
+            Some((lo, hi)) => u.max(lo).min(hi),
+            None => u,
+        }
+    }
+
+    /// Whether the output is clamped now.
+    pub fn saturated(&self, config: &PidConfig, x: &PidInputs) -> bool {
+        self.output(config, x) != self.unlimited(config, x)
+    }
+
+    /// (I', w').
+    pub fn derivatives(&self, config: &PidConfig, x: &PidInputs) -> [f64; 2] {
+        let e = x.setpoint - x.measurement;
+        let u = self.unlimited(config, x);
+        let winding_up = match config.output_limits {
+            Some((lo, hi)) => (u > hi && config.ki * e > 0.0) || (u < lo && config.ki * e < 0.0),
+            None => false,
+        };
+        let integral_rate = if winding_up { 0.0 } else { config.ki * e };
+        let tf = config.derivative_filter_time_s;
+        let filter_rate = if tf > 0.0 {
+            (derivative_input(config, x.setpoint, x.measurement) - self.filter) / tf
+        } else {
+            0.0
+        };
+        [integral_rate, filter_rate]
+    }
+
+    /// d output / d (setpoint, measurement, measurement_rate, integral,
+    /// filter): 0 while clamped.
+    pub fn output_partials(&self, config: &PidConfig, x: &PidInputs) -> [f64; 5] {
+        if self.saturated(config, x) {
+            return [0.0; 5];
+        }
+        let tf = config.derivative_filter_time_s;
+        let (d_by_r, d_by_y) = derivative_input_partials(config);
+        if tf > 0.0 {
+            let g = config.kd / tf;
+            [config.kp + g * d_by_r, -config.kp + g * d_by_y, 0.0, 1.0, -g]
+        } else {
+            [config.kp, -config.kp, -config.kd, 1.0, 0.0]
+        }
+    }
+
+    /// d (I', w') / d (setpoint, measurement, measurement_rate, integral,
+    /// filter). Conditional integration makes I' 0 on a set of states; there
+    /// its partials are 0.
+    pub fn derivative_partials(&self, config: &PidConfig, x: &PidInputs) -> [[f64; 5]; 2] {
+        let integral = if self.derivatives(config, x)[0] == 0.0 && config.ki != 0.0 {
+            [0.0; 5]
+        } else {
+            [config.ki, -config.ki, 0.0, 0.0, 0.0]
+        };
+        let tf = config.derivative_filter_time_s;
+        let filter = if tf > 0.0 {
+            let (d_by_r, d_by_y) = derivative_input_partials(config);
+            [d_by_r / tf, d_by_y / tf, 0.0, 0.0, -1.0 / tf]
+        } else {
+            [0.0; 5]
+        };
+        [integral, filter]
+    }
+}
+
+/// d: what the derivative acts on.
+fn derivative_input(config: &PidConfig, setpoint: f64, measurement: f64) -> f64 {
+    if config.derivative_on_measurement {
+        -measurement
+    } else {
+        setpoint - measurement
+    }
+}
+
+/// (d d / d setpoint, d d / d measurement).
+fn derivative_input_partials(config: &PidConfig) -> (f64, f64) {
+    if config.derivative_on_measurement {
+        (0.0, -1.0)
+    } else {
+        (1.0, -1.0)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -309,5 +450,82 @@ mod tests {
             free.commit(&c, 1.0, 0.0, 0.01);
         }
         assert!((free.integral_term() - 100.0).abs() < 1e-9);
+    }
+
+    /// The continuous PID's partials against central differences, with and
+    /// without the filter, on the error and on the measurement.
+    #[test]
+    fn continuous_partials_match_differences() {
+        for (on_measurement, tf) in [(true, 0.0), (false, 0.0), (true, 0.02), (false, 0.05)] {
+            let mut c = config(3.0, 2.0, 0.5);
+            c.derivative_on_measurement = on_measurement;
+            c.derivative_filter_time_s = tf;
+            let pid = ContinuousPid {
+                integral: 0.3,
+                filter: -0.1,
+            };
+            let point = [1.5, 0.4, -2.0, 0.3, -0.1];
+            let eval = |p: [f64; 5]| {
+                let pid = ContinuousPid {
+                    integral: p[3],
+                    filter: p[4],
+                };
+                let x = PidInputs {
+                    setpoint: p[0],
+                    measurement: p[1],
+                    measurement_rate: p[2],
+                };
+                let d = pid.derivatives(&c, &x);
+                [pid.output(&c, &x), d[0], d[1]]
+            };
+            let x = PidInputs {
+                setpoint: 1.5,
+                measurement: 0.4,
+                measurement_rate: -2.0,
+            };
+            let out = pid.output_partials(&c, &x);
+            let der = pid.derivative_partials(&c, &x);
+            for k in 0..5 {
+                let h = 1e-6;
+                let (mut up, mut down) = (point, point);
+                up[k] += h;
+                down[k] -= h;
+                let (a, b) = (eval(up), eval(down));
+                let fd: Vec<f64> = (0..3).map(|i| (a[i] - b[i]) / (2.0 * h)).collect();
+                assert!((fd[0] - out[k]).abs() < 1e-6, "output by {k}: {} vs {}", fd[0], out[k]);
+                assert!((fd[1] - der[0][k]).abs() < 1e-6, "I' by {k}");
+                assert!((fd[2] - der[1][k]).abs() < 1e-6, "w' by {k}");
+            }
+        }
+    }
+
+    /// At rest the derivative term is 0, as the sampled PID's first sample;
+    /// a clamped output winds no further.
+    #[test]
+    fn continuous_rest_and_anti_windup() {
+        let mut c = config(10.0, 5.0, 1.0);
+        c.derivative_filter_time_s = 0.1;
+        let pid = ContinuousPid::at_rest(&c, 2.0, 0.5);
+        let x = PidInputs {
+            setpoint: 2.0,
+            measurement: 0.5,
+            measurement_rate: 0.0,
+        };
+        assert_eq!(pid.output(&c, &x), Pid::new().sample(&c, 2.0, 0.5).output);
+        c.output_limits = Some((-1.0, 1.0));
+        assert_eq!(pid.output(&c, &x), 1.0);
+        assert_eq!(pid.derivatives(&c, &x)[0], 0.0, "no wind-up into the limit");
+        // Beyond the upper limit by its integral, with a negative error.
+        let wound = ContinuousPid {
+            integral: 20.0,
+            ..pid
+        };
+        let below = PidInputs {
+            setpoint: 0.0,
+            measurement: 0.5,
+            ..x
+        };
+        assert_eq!(wound.output(&c, &below), 1.0);
+        assert_eq!(wound.derivatives(&c, &below)[0], 5.0 * -0.5, "integrates out of it");
     }
 }

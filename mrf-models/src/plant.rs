@@ -101,6 +101,11 @@ impl IdentifiedPlant {
         &self.g2
     }
 
+    /// The series system G1 -> G2 the plant steps (outputs: film force, rotor y).
+    pub fn system(&self) -> &StateSpace {
+        &self.system
+    }
+
     /// Back to rest: every state zero.
     pub fn reset(&mut self) {
         self.state.fill(0.0);

@@ -4,7 +4,9 @@ use super::*;
 
 /// # Safety
 /// FMI 2.0 fmi2GetDirectionalDerivative: dvUnknown = J dvKnown with J the
-/// Jacobian of the unknowns (outputs) with respect to the knowns (inputs).
+/// Jacobian of the unknowns (outputs; in Model Exchange also state
+/// derivatives) with respect to the knowns (inputs; in Model Exchange after
+/// initialization also continuous states).
 pub unsafe fn get_directional_derivative<M: Model>(
     c: Fmi2Component,
     unknown: *const Fmi2ValueReference,
@@ -36,21 +38,29 @@ pub unsafe fn get_directional_derivative<M: Model>(
         // SAFETY: the importer passes arrays as long as the lengths it gives (FMI 2.0);
         // `slice_mut` refuses NULL with a length.
         let out = unsafe { slice_mut(dv_unknown, n_unknown, "dvUnknown") }?;
+        // The states are knowns once the solver owns them: after
+        // initialization (they are calculated, so no known before).
+        let states_known = inst.interface == Interface::ModelExchange
+            && inst.state != State::InitializationMode;
         for &vr in unknowns {
             let v = variable(inst, vr, ScalarType::Real)?;
-            if v.causality != Causality::Output {
+            let derivative = states_known && v.derivative_of.is_some();
+            if v.causality != Causality::Output && !derivative {
                 return Err(Refused(format!(
-                    "unknown {} (value reference {vr}) is not an output",
-                    v.name
+                    "unknown {} (value reference {vr}) is not an output{}",
+                    v.name,
+                    if states_known { " or a state derivative" } else { "" }
                 )));
             }
         }
         for (&vr, &seed) in knowns.iter().zip(seeds) {
             let v = variable(inst, vr, ScalarType::Real)?;
-            if v.causality != Causality::Input {
+            let state = states_known && inst.description().is_continuous_state(vr);
+            if v.causality != Causality::Input && !state {
                 return Err(Refused(format!(
-                    "known {} (value reference {vr}) is not an input",
-                    v.name
+                    "known {} (value reference {vr}) is not an input{}",
+                    v.name,
+                    if states_known { " or a continuous state" } else { "" }
                 )));
             }
             if !seed.is_finite() {

@@ -47,11 +47,21 @@ pub unsafe fn instantiate<M: Model>(
             return refuse("instanceName must be a non-empty string");
         };
         let statics = FmuStatics::shared::<M>();
-        if fmu_type != FMI2_CO_SIMULATION {
-            return refuse(&format!(
-                "fmuType {fmu_type} is not supported: this FMU provides Co-Simulation (fmi2CoSimulation = 1) only"
-            ));
-        }
+        let model_exchange = statics.description.capabilities.model_exchange;
+        let interface = match fmu_type {
+            FMI2_CO_SIMULATION => Interface::CoSimulation,
+            FMI2_MODEL_EXCHANGE if model_exchange => Interface::ModelExchange,
+            _ if model_exchange => {
+                return refuse(&format!(
+                    "fmuType {fmu_type} is not an interface of this FMU: fmi2ModelExchange = 0 or fmi2CoSimulation = 1"
+                ))
+            }
+            _ => {
+                return refuse(&format!(
+                    "fmuType {fmu_type} is not supported: this FMU provides Co-Simulation (fmi2CoSimulation = 1) only"
+                ))
+            }
+        };
         if guid.is_null() {
             return refuse(&format!("fmuGUID is NULL; expected {}", statics.guid));
         }
@@ -65,13 +75,14 @@ pub unsafe fn instantiate<M: Model>(
         }
         let inst = Instance::<M>::new(
             statics.clone(),
+            interface,
             name_c,
             callbacks.component_environment,
             callbacks.logger,
             logging_on != FMI2_FALSE,
         );
         inst.log_event(&format!(
-            "fmi2Instantiate: instance of {} created",
+            "fmi2Instantiate: instance of {} created for {interface:?}",
             statics.description.model_identifier
         ));
         Box::into_raw(Box::new(inst)) as Fmi2Component
@@ -202,7 +213,12 @@ pub unsafe fn exit_initialization_mode<M: Model>(c: Fmi2Component) -> Fmi2Status
                     "parameters refused: {e}; the instance stays in initialization mode"
                 ))
             })?;
-        inst.state = State::StepComplete;
+        // Model Exchange continues in Event Mode (FMI 2.0 3.2.3), where the
+        // importer calls fmi2NewDiscreteStates before integrating.
+        inst.state = match inst.interface {
+            Interface::CoSimulation => State::StepComplete,
+            Interface::ModelExchange => State::EventMode,
+        };
         inst.time = start;
         inst.outputs_stale = false;
         inst.log_event(&format!(
@@ -241,8 +257,8 @@ pub unsafe fn reset<M: Model>(c: Fmi2Component) -> Fmi2Status {
     unsafe { call::<M>(c, Function::Reset, body) }
 }
 
-/// Functions no state of a co-simulation instance allows (fmi2CancelStep,
-/// Model Exchange): the table refuses them with a message.
+/// Functions no state of an instance allows (fmi2CancelStep): the table
+/// refuses them with a message.
 ///
 /// # Safety
 /// `c` is NULL or an instance.

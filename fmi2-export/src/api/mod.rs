@@ -4,7 +4,7 @@
 //! Every function: catches panics, checks the instance pointer, the call
 //! sequence and every argument, and logs why it refused a call.
 
-use crate::calls::Function;
+use crate::calls::{Function, Interface};
 use crate::ffi::*;
 use crate::fmu_state::{Snapshot, StateBox, STATE_BOX_MAGIC};
 use crate::instance::{FmuStatics, Instance, State, VarSlot, MAGIC};
@@ -17,12 +17,14 @@ use CallError::{Failed, Refused};
 
 mod derivatives;
 mod lifecycle;
+mod model_exchange;
 mod state;
 mod step;
 mod values;
 
 pub use derivatives::*;
 pub use lifecycle::*;
+pub use model_exchange::*;
 pub use state::*;
 pub use step::*;
 pub use values::*;
@@ -64,7 +66,7 @@ unsafe fn call<M: Model>(
         // SAFETY: the magic number was checked above; FMI 2.0 forbids concurrent calls on one instance, so this is the only reference.
         let inst = unsafe { &mut *instance };
         // The calling sequence first, from the one table (calls.rs).
-        match function.refusal(inst.state) {
+        match function.refusal(inst.interface, inst.state) {
             Some(why) => Err(Refused(why)),
             None => f(inst),
         }
@@ -236,7 +238,9 @@ fn refresh_outputs<M: Model>(inst: &mut Instance<M>) -> Result<(), CallError> {
                 ))
             })?;
         }
-        State::StepComplete => inst.model.update_outputs(&mut inst.values),
+        State::StepComplete | State::EventMode | State::ContinuousTimeMode => {
+            inst.model.update_outputs(&mut inst.values)
+        }
         _ => return Ok(()),
     }
     inst.outputs_stale = false;

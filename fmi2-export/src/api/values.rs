@@ -20,10 +20,17 @@ unsafe fn get_values<M: Model, T: std::fmt::Display>(
         // SAFETY: the importer passes arrays as long as the lengths it gives (FMI 2.0);
         // `slice_mut` refuses NULL with a length.
         let out = unsafe { slice_mut(value, n, "value") }?;
+        let mut locals = false;
         for &r in vrs {
-            variable_slot(&inst.statics, r, expected)?;
+            locals |= variable_slot(&inst.statics, r, expected)?.causality == Causality::Local;
         }
         refresh_outputs(inst)?;
+        if locals && inst.state != State::Instantiated {
+            let time = inst.time;
+            inst.model
+                .update_locals(&mut inst.values, time)
+                .map_err(|e| Refused(format!("the states' derivatives cannot be computed: {e}")))?;
+        }
         for (o, &r) in out.iter_mut().zip(vrs) {
             *o = read(&inst.values, r);
         }
@@ -214,7 +221,8 @@ fn apply<M: Model>(
     touched: Touched,
     write: impl Fn(&mut crate::Values),
 ) -> CallResult {
-    let parameters_changed = inst.state == State::StepComplete && touched.parameters;
+    let parameters_changed =
+        matches!(inst.state, State::StepComplete | State::EventMode) && touched.parameters;
     let before = parameters_changed.then(|| inst.values.clone());
     write(&mut inst.values);
     if let Some(before) = before {

@@ -1,7 +1,7 @@
 //! The linear rotor of eq. 18 about the equilibrium, with the field lags.
 
 use super::*;
-use crate::plant_model::PlantModel;
+use crate::plant_model::{LinearForm, PlantModel};
 use crate::{vr, MODEL_LINEARIZED};
 use fmi2_export::Values;
 use mrf_bearing::rotor::LinearRotor;
@@ -271,5 +271,28 @@ impl PlantModel for LinearizedPlant {
 
     fn save(&self) -> Vec<f64> {
         self.state().to_vec()
+    }
+
+    fn boxed_clone(&self) -> Box<dyn PlantModel> {
+        Box::new(self.clone())
+    }
+
+    /// Eq. 18 with the lags, as it is stepped: z are the deviations from
+    /// the equilibrium.
+    fn linear_form(&self) -> Result<LinearForm, String> {
+        Ok(LinearForm {
+            a: self.by_current.a.clone(),
+            b_current: self.by_current.b.clone(),
+            b_load: self.by_load.b.clone(),
+            inputs0: (self.current0_a, self.load0_n),
+        })
+    }
+
+    fn me_state(&self) -> Vec<f64> {
+        self.state().to_vec()
+    }
+
+    fn set_me_state(&mut self, z: &[f64]) -> Result<(), String> {
+        self.set_state(z)
     }
 }

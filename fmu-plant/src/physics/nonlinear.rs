@@ -2,7 +2,7 @@
 
 use super::linearized::initial_partial;
 use super::*;
-use crate::plant_model::PlantModel;
+use crate::plant_model::{LinearForm, PlantModel};
 use crate::{vr, MODEL_NONLINEAR};
 use fmi2_export::Values;
 use mrf_bearing::rotor::NonlinearRotor;
@@ -184,5 +184,23 @@ impl PlantModel for NonlinearPlant {
 
     fn save(&self) -> Vec<f64> {
         NonlinearPlant::save(self)
+    }
+
+    fn boxed_clone(&self) -> Box<dyn PlantModel> {
+        Box::new(self.clone())
+    }
+
+    fn linear_form(&self) -> Result<LinearForm, String> {
+        Err("model = nonlinear is not available under Model Exchange in this release \
+             (its films are re-solved inside its own ROS2 steps); use Co-Simulation, or model = linearized"
+            .into())
+    }
+
+    fn me_state(&self) -> Vec<f64> {
+        Vec::new()
+    }
+
+    fn set_me_state(&mut self, _z: &[f64]) -> Result<(), String> {
+        Err("model = nonlinear has no Model Exchange states".into())
     }
 }

@@ -830,7 +830,7 @@ impl Probe<'_> {
                 );
                 // 4.2.3: a status the FMU cannot give is fmi2Discard.
                 let accepted = st <= status::WARNING || (status_query && st == status::DISCARD);
-                let allowed = f.allowed_in(state);
+                let allowed = f.allowed_in(Interface::CoSimulation, state);
                 if allowed && !accepted {
                     findings.push(self.finding(
                         Severity::Violation,
