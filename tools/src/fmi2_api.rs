@@ -27,6 +27,10 @@ pub mod status {
 
 /// fmi2Type: the co-simulation interface.
 pub const CO_SIMULATION: c_int = fmi2_sys::FMI2_CO_SIMULATION;
+/// fmi2Type: the model-exchange interface.
+pub const MODEL_EXCHANGE: c_int = fmi2_sys::FMI2_MODEL_EXCHANGE;
+
+pub use fmi2_sys::Fmi2EventInfo as EventInfo;
 
 /// fmi2StatusKind values (fmi2-sys), by short name.
 pub mod status_kind {
@@ -38,11 +42,11 @@ pub mod status_kind {
 }
 
 macro_rules! api {
-    ($($field:ident : $symbol:literal => fn($($arg:ty),*) $(-> $ret:ty)?;)*) => {
-        /// Every FMI 2.0 common and co-simulation function of one binary.
+    ($(#[$doc:meta])* $api:ident { $($field:ident : $symbol:literal => fn($($arg:ty),*) $(-> $ret:ty)?;)* }) => {
+        $(#[$doc])*
         #[allow(clippy::type_complexity)]
-        pub struct Fmi2Api { $(pub $field: unsafe extern "C" fn($($arg),*) $(-> $ret)?,)* }
-        impl Fmi2Api {
+        pub struct $api { $(pub $field: unsafe extern "C" fn($($arg),*) $(-> $ret)?,)* }
+        impl $api {
             /// # Safety
             /// `lib` must be an FMI 2.0 binary: its symbols have the standard's types.
             pub unsafe fn load(lib: &Library) -> Result<Self> {
@@ -56,6 +60,8 @@ macro_rules! api {
 }
 
 api! {
+    /// Every FMI 2.0 common and co-simulation function of one binary.
+    Fmi2Api {
     get_types_platform: "fmi2GetTypesPlatform" => fn() -> *const c_char;
     get_version: "fmi2GetVersion" => fn() -> *const c_char;
     instantiate: "fmi2Instantiate" => fn(*const c_char, c_int, *const c_char, *const c_char, *const CallbackFunctions, c_int, c_int) -> Component;
@@ -90,4 +96,22 @@ api! {
     get_integer_status: "fmi2GetIntegerStatus" => fn(Component, c_int, *mut c_int) -> Status;
     get_boolean_status: "fmi2GetBooleanStatus" => fn(Component, c_int, *mut c_int) -> Status;
     get_string_status: "fmi2GetStringStatus" => fn(Component, c_int, *mut *const c_char) -> Status;
+}
+}
+
+api! {
+    /// The FMI 2.0 model-exchange functions of a binary that declares
+    /// `<ModelExchange>` (FMI 2.0 3.2: required only then).
+    Fmi2ModelExchangeApi {
+    enter_event_mode: "fmi2EnterEventMode" => fn(Component) -> Status;
+    new_discrete_states: "fmi2NewDiscreteStates" => fn(Component, *mut EventInfo) -> Status;
+    enter_continuous_time_mode: "fmi2EnterContinuousTimeMode" => fn(Component) -> Status;
+    completed_integrator_step: "fmi2CompletedIntegratorStep" => fn(Component, c_int, *mut c_int, *mut c_int) -> Status;
+    set_time: "fmi2SetTime" => fn(Component, f64) -> Status;
+    set_continuous_states: "fmi2SetContinuousStates" => fn(Component, *const f64, usize) -> Status;
+    get_derivatives: "fmi2GetDerivatives" => fn(Component, *mut f64, usize) -> Status;
+    get_event_indicators: "fmi2GetEventIndicators" => fn(Component, *mut f64, usize) -> Status;
+    get_continuous_states: "fmi2GetContinuousStates" => fn(Component, *mut f64, usize) -> Status;
+    get_nominals_of_continuous_states: "fmi2GetNominalsOfContinuousStates" => fn(Component, *mut f64, usize) -> Status;
+    }
 }

@@ -5,6 +5,7 @@ pub mod bearing_study;
 pub mod bench;
 pub mod bundle;
 pub mod check;
+pub mod continuous_master;
 pub mod fmi2_api;
 pub mod fuzz;
 pub mod importer;

@@ -49,6 +49,17 @@ pub enum CouplingChoice {
     GaussSeidel,
 }
 
+/// Which FMI interface a master drives the FMUs through.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum InterfaceChoice {
+    /// Co-Simulation: the sampled loop, each FMU steps itself (the paper's
+    /// Table 4 to the bit)
+    CoSimulation,
+    /// Model Exchange: the continuous loop, both FMUs' states integrated
+    /// together by an adaptive Dormand-Prince solver
+    ModelExchange,
+}
+
 /// What `--log` echoes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum LogChoice {

@@ -33,6 +33,6 @@ mod prelude {
     pub use mrf_tools::tune::{
         exhaustive_minimum, Backend, GainBounds, ItaeObjective, PlantVariant, Scenario,
     };
-    pub use mrf_tools::{bench, bundle, master, reproduce, studies};
+    pub use mrf_tools::{bench, bundle, continuous_master, master, reproduce, studies};
     pub use std::path::{Path, PathBuf};
 }

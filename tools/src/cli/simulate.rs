@@ -43,6 +43,15 @@ pub struct Args {
     /// master gets this loop). gauss-seidel is accepted and means the same.
     #[arg(long, value_enum, default_value_t = CouplingChoice::Jacobi)]
     pub coupling: CouplingChoice,
+    /// co-simulation: the sampled loop (every communication step); model-exchange:
+    /// the paper's continuous loop, the FMUs' states integrated together (the
+    /// plant's rotor_y_rate drives the controller's measurement_rate); --step is then
+    /// the output interval
+    #[arg(long, value_enum, default_value_t = InterfaceChoice::CoSimulation)]
+    pub interface: InterfaceChoice,
+    /// Relative tolerance of the Model Exchange solver
+    #[arg(long, default_value_t = 1e-9, value_parser = positive)]
+    pub tolerance: f64,
 }
 
 pub fn run(args: Args) -> Result<()> {
@@ -85,6 +94,25 @@ pub fn run(args: Args) -> Result<()> {
         Some(LogChoice::All) => LogLevel::All,
         Some(LogChoice::Warnings) => LogLevel::Warnings,
     };
+    if args.interface == InterfaceChoice::ModelExchange {
+        let tolerances = continuous_master::Tolerances {
+            relative: args.tolerance,
+            absolute: args.tolerance * 1e-2,
+        };
+        let (rec, stats) = continuous_master::run(
+            &plant,
+            &controller,
+            &experiment,
+            &args.plant_params,
+            &controller_params,
+            tolerances,
+        )?;
+        println!(
+            "model exchange: {} accepted steps, {} rejected, {} derivative evaluations of both FMUs",
+            stats.accepted_steps, stats.rejected_steps, stats.derivative_evaluations
+        );
+        return report(&rec, &experiment, &args.output);
+    }
     let mut closed_loop = master::ClosedLoop::with_log(&plant, &controller, log)?;
     if args.coupling == CouplingChoice::GaussSeidel {
         eprintln!(
@@ -93,7 +121,12 @@ pub fn run(args: Args) -> Result<()> {
         );
     }
     let rec = closed_loop.run(&experiment, &args.plant_params, &controller_params)?;
-    rec.write_csv(&args.output)?;
+    report(&rec, &experiment, &args.output)
+}
+
+/// Writes the recording and prints the step metrics.
+fn report(rec: &master::Recording, experiment: &StepExperiment, output: &Path) -> Result<()> {
+    rec.write_csv(output)?;
     let y = rec.column("rotor_y").context("no rotor_y")?;
     let m = StepMetrics::from_response(
         &rec.time_s,
@@ -103,7 +136,7 @@ pub fn run(args: Args) -> Result<()> {
     );
     println!(
         "wrote {} ({} samples)",
-        args.output.display(),
+        output.display(),
         rec.time_s.len()
     );
     println!("rise time 10-90 %  tr   = {}", fmt_opt(m.rise_time_s));

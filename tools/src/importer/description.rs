@@ -94,7 +94,12 @@ pub struct ImportedDescription {
     pub default_step_size: Option<f64>,
     /// The attributes of `<CoSimulation>` (capability flags).
     pub co_simulation: std::collections::HashMap<String, String>,
+    /// The attributes of `<ModelExchange>`, if the FMU declares it.
+    pub model_exchange: Option<std::collections::HashMap<String, String>>,
+    pub number_of_event_indicators: usize,
     pub outputs: Vec<ImportedUnknown>,
+    /// `<Derivatives>`: the state derivatives, in the order of the state vector.
+    pub derivatives: Vec<ImportedUnknown>,
     pub initial_unknowns: Vec<ImportedUnknown>,
 }
 
@@ -149,6 +154,21 @@ impl ImportedDescription {
                     md.fmi_version = attribute(&e, "fmiVersion")?.unwrap_or_default();
                     md.guid = attribute(&e, "guid")?.context("no guid")?;
                     md.model_name = attribute(&e, "modelName")?.unwrap_or_default();
+                    md.number_of_event_indicators = attribute(&e, "numberOfEventIndicators")?
+                        .map(|n| n.parse())
+                        .transpose()?
+                        .unwrap_or(0);
+                }
+                b"ModelExchange" => {
+                    let mut attributes = std::collections::HashMap::new();
+                    for a in e.attributes() {
+                        let a = a?;
+                        attributes.insert(
+                            String::from_utf8_lossy(a.key.as_ref()).into_owned(),
+                            a.unescape_value()?.into_owned(),
+                        );
+                    }
+                    md.model_exchange = Some(attributes);
                 }
                 b"CoSimulation" => {
                     md.model_identifier =
@@ -181,6 +201,7 @@ impl ImportedDescription {
                     };
                     match structure_section.as_deref() {
                         Some(b"Outputs") => md.outputs.push(unknown),
+                        Some(b"Derivatives") => md.derivatives.push(unknown),
                         Some(b"InitialUnknowns") => md.initial_unknowns.push(unknown),
                         _ => {}
                     }

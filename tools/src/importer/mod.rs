@@ -3,8 +3,10 @@
 //! binaries and never link the model crates.
 
 mod description;
+mod model_exchange;
 
 pub use description::{ImportedDescription, ImportedUnknown, ImportedVariable, TypedValue};
+pub use model_exchange::DiscreteStates;
 
 use anyhow::{bail, Context, Result};
 use libloading::Library;
@@ -13,7 +15,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
 use crate::fmi2_api::Status;
-pub use crate::fmi2_api::{CallbackFunctions, Component, Fmi2Api};
+pub use crate::fmi2_api::{CallbackFunctions, Component, Fmi2Api, Fmi2ModelExchangeApi};
 
 pub use crate::fmi2_api::status::{OK, WARNING};
 
@@ -152,6 +154,7 @@ pub struct Fmu {
     pub description: ImportedDescription,
     pub path: PathBuf,
     functions: Fmi2Api,
+    model_exchange: Option<Fmi2ModelExchangeApi>,
     _library: Library,
     _dir: tempfile::TempDir,
 }
@@ -176,10 +179,15 @@ impl Fmu {
         let library = unsafe { Library::new(&so) }
             .with_context(|| format!("cannot load {}", so.display()))?;
         let functions = unsafe { Fmi2Api::load(&library)? };
+        let model_exchange = match description.model_exchange {
+            Some(_) => Some(unsafe { Fmi2ModelExchangeApi::load(&library)? }),
+            None => None,
+        };
         Ok(Self {
             description,
             path: path.to_owned(),
             functions,
+            model_exchange,
             _library: library,
             _dir: dir,
         })
@@ -189,6 +197,16 @@ impl Fmu {
     /// directly (the fuzzer, the checker, raw tests).
     pub fn api(&self) -> &Fmi2Api {
         &self.functions
+    }
+
+    /// The model-exchange functions, if the FMU declares `<ModelExchange>`.
+    pub fn model_exchange_api(&self) -> Result<&Fmi2ModelExchangeApi> {
+        self.model_exchange.as_ref().with_context(|| {
+            format!(
+                "{} declares no <ModelExchange>",
+                self.description.model_identifier
+            )
+        })
     }
 
     /// A symbol of the FMU's binary, for tests that call the C API directly.
@@ -215,6 +233,25 @@ impl Fmu {
 
     /// A new co-simulation instance whose messages of `level` echo on stderr.
     pub fn instantiate_logging(&self, instance_name: &str, level: LogLevel) -> Result<Slave<'_>> {
+        self.instantiate_as(instance_name, level, crate::fmi2_api::CO_SIMULATION)
+    }
+
+    /// A new model-exchange instance (its solver calls are on [`Slave`] too).
+    pub fn instantiate_model_exchange(
+        &self,
+        instance_name: &str,
+        level: LogLevel,
+    ) -> Result<Slave<'_>> {
+        self.model_exchange_api()?;
+        self.instantiate_as(instance_name, level, crate::fmi2_api::MODEL_EXCHANGE)
+    }
+
+    fn instantiate_as(
+        &self,
+        instance_name: &str,
+        level: LogLevel,
+        fmu_type: c_int,
+    ) -> Result<Slave<'_>> {
         let sink = LogSink::with_level(level);
         let callbacks = Box::new(callbacks(&sink));
         let name = CString::new(instance_name)?;
@@ -225,7 +262,7 @@ impl Fmu {
         let c = unsafe {
             (self.functions.instantiate)(
                 name.as_ptr(),
-                1,
+                fmu_type,
                 guid.as_ptr(),
                 resources.as_ptr(),
                 &*callbacks,
