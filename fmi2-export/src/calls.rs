@@ -313,8 +313,12 @@ mod tests {
         assert!(!SetContinuousStates.allowed_in(Me, EventMode));
         assert!(SetTime.allowed_in(Me, EventMode) && !SetTime.allowed_in(Me, Instantiated));
         assert!(GetNominalsOfContinuousStates.allowed_in(Me, Instantiated));
-        assert!(GetDerivatives.allowed_in(Me, Error) && !GetDerivatives.allowed_in(Me, Instantiated));
-        assert!(Terminate.allowed_in(Me, EventMode) && Terminate.allowed_in(Me, ContinuousTimeMode));
+        assert!(
+            GetDerivatives.allowed_in(Me, Error) && !GetDerivatives.allowed_in(Me, Instantiated)
+        );
+        assert!(
+            Terminate.allowed_in(Me, EventMode) && Terminate.allowed_in(Me, ContinuousTimeMode)
+        );
         assert!(SetReal.allowed_in(Me, ContinuousTimeMode));
         for s in State::ALL {
             assert!(!DoStep.allowed_in(Me, s) && !GetRealStatus.allowed_in(Me, s));
@@ -330,6 +334,9 @@ mod tests {
         let why = DoStep.refusal(Me, EventMode).unwrap();
         assert!(why.contains("Model Exchange"), "{why}");
         let why = SetContinuousStates.refusal(Me, EventMode).unwrap();
-        assert!(why.contains("3.2.3") && why.contains("ContinuousTimeMode"), "{why}");
+        assert!(
+            why.contains("3.2.3") && why.contains("ContinuousTimeMode"),
+            "{why}"
+        );
     }
 }

@@ -13,10 +13,10 @@
 //! where set and get may interleave, the output follows the inputs at once:
 //! u_init = Kp (setpoint - measurement), clamped when limiting.
 
+use fmi2_export::calls::Interface;
 use fmi2_export::model_description::{
     units, Capabilities, DefaultExperiment, ModelDescription, Unit, Variable,
 };
-use fmi2_export::calls::Interface;
 use fmi2_export::{Model, Values};
 use mrf_models::paper;
 use mrf_models::pid::{ContinuousPid, Pid, PidConfig, PidInputs};
@@ -166,8 +166,26 @@ impl Model for ControllerFmu {
             Variable::real_input(vr::MEASUREMENT_RATE, "measurement_rate", "um/s", 0.0, "Rate of the measurement dy/dt (Model Exchange with derivative_filter_time = 0: the derivative term is -Kd measurement_rate; connect the plant's rotor_y_rate). Not used under Co-Simulation"),
         ];
         variables.extend(ControllerParameters::variables());
-        let every_input_and_state = [vr::SETPOINT, vr::MEASUREMENT, vr::MEASUREMENT_RATE, vr::INTEGRAL, vr::FILTER];
-        let initial = [vr::SETPOINT, vr::MEASUREMENT, vr::MEASUREMENT_RATE, vr::KP, vr::KI, vr::KD, vr::DERIVATIVE_ON_MEASUREMENT, vr::DERIVATIVE_FILTER_TIME, vr::LIMIT_CURRENT, vr::CURRENT_MIN, vr::CURRENT_MAX];
+        let every_input_and_state = [
+            vr::SETPOINT,
+            vr::MEASUREMENT,
+            vr::MEASUREMENT_RATE,
+            vr::INTEGRAL,
+            vr::FILTER,
+        ];
+        let initial = [
+            vr::SETPOINT,
+            vr::MEASUREMENT,
+            vr::MEASUREMENT_RATE,
+            vr::KP,
+            vr::KI,
+            vr::KD,
+            vr::DERIVATIVE_ON_MEASUREMENT,
+            vr::DERIVATIVE_FILTER_TIME,
+            vr::LIMIT_CURRENT,
+            vr::CURRENT_MIN,
+            vr::CURRENT_MAX,
+        ];
         variables.extend([
             Variable::continuous_state(vr::INTEGRAL, "pid.integral", "A", "Model Exchange: the integral term I = integral of Ki e dt"),
             Variable::state_derivative(vr::DER_INTEGRAL, "der(pid.integral)", "A/s", vr::INTEGRAL, "Ki e, 0 while the output is clamped and the error pushes further out")

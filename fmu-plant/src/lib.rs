@@ -14,10 +14,10 @@ mod physics;
 mod plant_model;
 mod transfer_function;
 
+use fmi2_export::calls::Interface;
 use fmi2_export::model_description::{
     units, Capabilities, DefaultExperiment, EnumItem, ModelDescription, Unit, Variability, Variable,
 };
-use fmi2_export::calls::Interface;
 use fmi2_export::{Model, Values};
 use mrf_bearing::coefficients::Bearing;
 use mrf_bearing::mrf::CoilField;
@@ -325,6 +325,9 @@ pub struct PlantFmu {
     interface: Interface,
     /// Model Exchange: the built model's equations and state scales.
     exchange: Option<Exchange>,
+    /// The declared states beyond the selected model's: derivative 0, kept
+    /// as the solver sets them (a solver's Jacobian perturbs them too).
+    unused_states: [f64; MAX_STATES],
 }
 
 /// A model under Model Exchange: state[k] = z_k / scales[k].
@@ -500,7 +503,10 @@ impl Model for PlantFmu {
             );
         }
         // Model Exchange: the outputs are functions of the states too.
-        for v in variables.iter_mut().filter(|v| v.causality == fmi2_export::model_description::Causality::Output) {
+        for v in variables
+            .iter_mut()
+            .filter(|v| v.causality == fmi2_export::model_description::Causality::Output)
+        {
             v.depends_on.extend(&states);
         }
         ModelDescription {
@@ -536,6 +542,7 @@ impl Model for PlantFmu {
             load_rate: 0.0,
             interface: Interface::CoSimulation,
             exchange: None,
+            unused_states: [0.0; MAX_STATES],
         }
     }
 
@@ -588,6 +595,7 @@ impl Model for PlantFmu {
             load_rate,
             interface: Interface::CoSimulation,
             exchange: None,
+            unused_states: [0.0; MAX_STATES],
         })
     }
 
@@ -599,7 +607,7 @@ impl Model for PlantFmu {
     }
 
     fn continuous_states(&self, x: &mut [f64]) {
-        x.fill(0.0);
+        x.copy_from_slice(&self.unused_states[..x.len()]);
         if let Ok((p, e)) = self.exchange() {
             for ((xk, z), s) in x.iter_mut().zip(p.me_state()).zip(&e.scales) {
                 *xk = z / s;
@@ -610,6 +618,8 @@ impl Model for PlantFmu {
     fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), String> {
         let scales = &self.exchange()?.1.scales;
         let z: Vec<f64> = x.iter().zip(scales).map(|(x, s)| x * s).collect();
+        self.unused_states = [0.0; MAX_STATES];
+        self.unused_states[z.len()..x.len()].copy_from_slice(&x[z.len()..]);
         self.plant
             .as_mut()
             .ok_or("the plant is not initialized")?
@@ -620,7 +630,10 @@ impl Model for PlantFmu {
         let (p, e) = self.exchange()?;
         let z = p.me_state();
         let mut dz = vec![0.0; z.len()];
-        let (i, w) = (values.real(vr::COIL_CURRENT), values.real(vr::EXTERNAL_LOAD));
+        let (i, w) = (
+            values.real(vr::COIL_CURRENT),
+            values.real(vr::EXTERNAL_LOAD),
+        );
         e.form.derivatives(&z, i, w, &mut dz);
         dx.fill(0.0);
         for ((d, dzk), s) in dx.iter_mut().zip(dz).zip(&e.scales) {
@@ -632,7 +645,12 @@ impl Model for PlantFmu {
     /// A journal touching its bearing: CONTACT_ECCENTRICITY minus the
     /// eccentricity ratio of the more eccentric journal (transfer_function:
     /// not modelled, never crosses).
-    fn event_indicators(&mut self, values: &Values, _time_s: f64, z: &mut [f64]) -> Result<(), String> {
+    fn event_indicators(
+        &mut self,
+        values: &Values,
+        _time_s: f64,
+        z: &mut [f64],
+    ) -> Result<(), String> {
         z.fill(CONTACT_ECCENTRICITY - values.real(vr::ECCENTRICITY_RATIO));
         Ok(())
     }

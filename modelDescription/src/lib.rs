@@ -157,7 +157,8 @@ impl ModelDescription {
 
     /// Whether `vr` is a continuous state.
     pub fn is_continuous_state(&self, vr: u32) -> bool {
-        self.state_derivatives().any(|d| d.derivative_of == Some(vr))
+        self.state_derivatives()
+            .any(|d| d.derivative_of == Some(vr))
     }
 
     /// Checks the table for mistakes a generator must not write to XML.
@@ -244,9 +245,9 @@ impl ModelDescription {
                             && x.scalar_type() == ScalarType::Real => {}
                     _ => {
                         return Err(format!(
-                            "{} is the derivative of vr {state}, which is not a continuous local Real",
-                            v.name
-                        ))
+                        "{} is the derivative of vr {state}, which is not a continuous local Real",
+                        v.name
+                    ))
                     }
                 }
                 if !self.capabilities.model_exchange {
@@ -262,9 +263,9 @@ impl ModelDescription {
                     Some(_) if self.is_continuous_state(d) => {}
                     _ => {
                         return Err(format!(
-                            "{} depends on vr {d}, which is neither an input nor a continuous state",
-                            v.name
-                        ))
+                        "{} depends on vr {d}, which is neither an input nor a continuous state",
+                        v.name
+                    ))
                     }
                 }
             }

@@ -276,15 +276,25 @@ impl ContinuousPid {
         self.output(config, x) != self.unlimited(config, x)
     }
 
+    /// Whether the output is clamped and the error would push the integral
+    /// further out: then it is held (conditional integration).
+    fn winding_up(&self, config: &PidConfig, x: &PidInputs) -> bool {
+        let push = config.ki * (x.setpoint - x.measurement);
+        let u = self.unlimited(config, x);
+        match config.output_limits {
+            Some((lo, hi)) => (u > hi && push > 0.0) || (u < lo && push < 0.0),
+            None => false,
+        }
+    }
+
     /// (I', w').
     pub fn derivatives(&self, config: &PidConfig, x: &PidInputs) -> [f64; 2] {
         let e = x.setpoint - x.measurement;
-        let u = self.unlimited(config, x);
-        let winding_up = match config.output_limits {
-            Some((lo, hi)) => (u > hi && config.ki * e > 0.0) || (u < lo && config.ki * e < 0.0),
-            None => false,
+        let integral_rate = if self.winding_up(config, x) {
+            0.0
+        } else {
+            config.ki * e
         };
-        let integral_rate = if winding_up { 0.0 } else { config.ki * e };
         let tf = config.derivative_filter_time_s;
         let filter_rate = if tf > 0.0 {
             (derivative_input(config, x.setpoint, x.measurement) - self.filter) / tf
@@ -304,7 +314,13 @@ impl ContinuousPid {
         let (d_by_r, d_by_y) = derivative_input_partials(config);
         if tf > 0.0 {
             let g = config.kd / tf;
-            [config.kp + g * d_by_r, -config.kp + g * d_by_y, 0.0, 1.0, -g]
+            [
+                config.kp + g * d_by_r,
+                -config.kp + g * d_by_y,
+                0.0,
+                1.0,
+                -g,
+            ]
         } else {
             [config.kp, -config.kp, -config.kd, 1.0, 0.0]
         }
@@ -314,7 +330,7 @@ impl ContinuousPid {
     /// filter). Conditional integration makes I' 0 on a set of states; there
     /// its partials are 0.
     pub fn derivative_partials(&self, config: &PidConfig, x: &PidInputs) -> [[f64; 5]; 2] {
-        let integral = if self.derivatives(config, x)[0] == 0.0 && config.ki != 0.0 {
+        let integral = if self.winding_up(config, x) {
             [0.0; 5]
         } else {
             [config.ki, -config.ki, 0.0, 0.0, 0.0]
@@ -492,7 +508,12 @@ mod tests {
                 down[k] -= h;
                 let (a, b) = (eval(up), eval(down));
                 let fd: Vec<f64> = (0..3).map(|i| (a[i] - b[i]) / (2.0 * h)).collect();
-                assert!((fd[0] - out[k]).abs() < 1e-6, "output by {k}: {} vs {}", fd[0], out[k]);
+                assert!(
+                    (fd[0] - out[k]).abs() < 1e-6,
+                    "output by {k}: {} vs {}",
+                    fd[0],
+                    out[k]
+                );
                 assert!((fd[1] - der[0][k]).abs() < 1e-6, "I' by {k}");
                 assert!((fd[2] - der[1][k]).abs() < 1e-6, "w' by {k}");
             }
@@ -526,6 +547,10 @@ mod tests {
             ..x
         };
         assert_eq!(wound.output(&c, &below), 1.0);
-        assert_eq!(wound.derivatives(&c, &below)[0], 5.0 * -0.5, "integrates out of it");
+        assert_eq!(
+            wound.derivatives(&c, &below)[0],
+            5.0 * -0.5,
+            "integrates out of it"
+        );
     }
 }

@@ -19,7 +19,12 @@ fn instantiate_refuses_wrong_guid_null_arguments_and_model_exchange() {
         (c"p".as_ptr(), 1, null(), "fmuGUID is NULL"),
         (null(), 1, guid.as_ptr(), "instanceName"),
         (c"".as_ptr(), 1, guid.as_ptr(), "instanceName"),
-        (c"p".as_ptr(), 2, guid.as_ptr(), "fmuType 2 is not an interface of this FMU"),
+        (
+            c"p".as_ptr(),
+            2,
+            guid.as_ptr(),
+            "fmuType 2 is not an interface of this FMU",
+        ),
     ];
     for (name, fmu_type, guid, needle) in cases {
         let c = unsafe { (api.instantiate)(name, fmu_type, guid, null(), &*api.callbacks, 0, 0) };

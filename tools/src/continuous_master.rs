@@ -89,8 +89,7 @@ impl Pair<'_> {
         self.plant.set_time(t)?;
         self.controller.set_time(t)?;
         self.plant.set_continuous_states(&x[..self.n_plant])?;
-        self.controller
-            .set_continuous_states(&x[self.n_plant..])?;
+        self.controller.set_continuous_states(&x[self.n_plant..])?;
         self.couple()
     }
 
@@ -196,9 +195,9 @@ pub fn run(
     enter_initialization(&mut controller, stop, controller_parameters)?;
     let wiring = Wiring {
         rotor_y: plant_fmu.vr("rotor_y")?,
-        rotor_y_rate: plant_fmu
-            .vr("rotor_y_rate")
-            .context("the plant has no rotor_y_rate: a continuous PID needs the measurement's rate")?,
+        rotor_y_rate: plant_fmu.vr("rotor_y_rate").context(
+            "the plant has no rotor_y_rate: a continuous PID needs the measurement's rate",
+        )?,
         plant_current: plant_fmu.vr("coil_current")?,
         setpoint: controller_fmu.vr("setpoint")?,
         measurement: controller_fmu.vr("measurement")?,
@@ -281,7 +280,11 @@ pub fn run(
         let skip_first = usize::from(segment > 0);
         let dense = solver.y_out();
         for (k, x) in dense.iter().enumerate().take(samples).skip(skip_first) {
-            recording_times.push(if k + 1 == samples { t1 } else { t0 + k as f64 * h });
+            recording_times.push(if k + 1 == samples {
+                t1
+            } else {
+                t0 + k as f64 * h
+            });
             recording_states.push(x.as_slice().to_vec());
         }
         // The FMUs at the segment's end (the solver left them at its last

@@ -40,8 +40,8 @@ pub unsafe fn get_directional_derivative<M: Model>(
         let out = unsafe { slice_mut(dv_unknown, n_unknown, "dvUnknown") }?;
         // The states are knowns once the solver owns them: after
         // initialization (they are calculated, so no known before).
-        let states_known = inst.interface == Interface::ModelExchange
-            && inst.state != State::InitializationMode;
+        let states_known =
+            inst.interface == Interface::ModelExchange && inst.state != State::InitializationMode;
         for &vr in unknowns {
             let v = variable(inst, vr, ScalarType::Real)?;
             let derivative = states_known && v.derivative_of.is_some();
@@ -49,7 +49,11 @@ pub unsafe fn get_directional_derivative<M: Model>(
                 return Err(Refused(format!(
                     "unknown {} (value reference {vr}) is not an output{}",
                     v.name,
-                    if states_known { " or a state derivative" } else { "" }
+                    if states_known {
+                        " or a state derivative"
+                    } else {
+                        ""
+                    }
                 )));
             }
         }
@@ -60,7 +64,11 @@ pub unsafe fn get_directional_derivative<M: Model>(
                 return Err(Refused(format!(
                     "known {} (value reference {vr}) is not an input{}",
                     v.name,
-                    if states_known { " or a continuous state" } else { "" }
+                    if states_known {
+                        " or a continuous state"
+                    } else {
+                        ""
+                    }
                 )));
             }
             if !seed.is_finite() {

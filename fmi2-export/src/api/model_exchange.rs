@@ -57,7 +57,11 @@ pub unsafe fn new_discrete_states<M: Model>(
         inst.outputs_stale = true;
         let info = Fmi2EventInfo {
             new_discrete_states_needed: FMI2_FALSE,
-            terminate_simulation: if stop.is_some() { FMI2_TRUE } else { FMI2_FALSE },
+            terminate_simulation: if stop.is_some() {
+                FMI2_TRUE
+            } else {
+                FMI2_FALSE
+            },
             nominals_of_continuous_states_changed: FMI2_FALSE,
             values_of_continuous_states_changed: FMI2_FALSE,
             next_event_time_defined: FMI2_FALSE,

@@ -134,11 +134,7 @@ fn report(rec: &master::Recording, experiment: &StepExperiment, output: &Path) -
         experiment.setpoint_um,
         experiment.step_time_s,
     );
-    println!(
-        "wrote {} ({} samples)",
-        output.display(),
-        rec.time_s.len()
-    );
+    println!("wrote {} ({} samples)", output.display(), rec.time_s.len());
     println!("rise time 10-90 %  tr   = {}", fmt_opt(m.rise_time_s));
     println!("overshoot          Mp   = {:.2} %", m.overshoot_percent);
     println!("settling time 2 %  ts   = {}", fmt_opt(m.settling_time_s));
