@@ -130,6 +130,59 @@ fn checked_config(values: &Values) -> Result<PidConfig, String> {
     Ok(c)
 }
 
+/// The partials of the initial unknowns in Initialization Mode, with respect
+/// to input `column` (setpoint, measurement, measurement_rate): the states
+/// start at rest (I = 0, w = d), so they and their derivatives follow the
+/// inputs. The output: the sampled PID's first sample Kp e under
+/// Co-Simulation, the continuous PID's at rest under Model Exchange (where
+/// without a filter D = -Kd measurement_rate).
+fn initial_partial(
+    c: &PidConfig,
+    x: &PidInputs,
+    interface: Interface,
+    output: u32,
+    column: usize,
+) -> f64 {
+    // Under Co-Simulation the continuous states are not used (they read 0).
+    if column > 2 || (interface == Interface::CoSimulation && output != vr::COIL_CURRENT) {
+        return 0.0;
+    }
+    let (d_by_r, d_by_y) = if c.derivative_on_measurement {
+        (0.0, -1.0)
+    } else {
+        (1.0, -1.0)
+    };
+    let rest = ContinuousPid::at_rest(c, x.setpoint, x.measurement);
+    match output {
+        vr::COIL_CURRENT => {
+            let clamped = match interface {
+                Interface::CoSimulation => {
+                    let first = Pid::new().sample(c, x.setpoint, x.measurement);
+                    first.output != first.unlimited
+                }
+                Interface::ModelExchange => rest.saturated(c, x),
+            };
+            let kd_rate = match interface {
+                Interface::ModelExchange if c.derivative_filter_time_s == 0.0 => -c.kd,
+                _ => 0.0,
+            };
+            if clamped {
+                0.0
+            } else {
+                [c.kp, -c.kp, kd_rate][column]
+            }
+        }
+        // I' = Ki e while not winding up.
+        vr::DER_INTEGRAL => {
+            let moving = rest.derivative_partials(c, x)[0];
+            [moving[0], moving[1], 0.0][column]
+        }
+        vr::FILTER => [d_by_r, d_by_y, 0.0][column],
+        // w = d at rest: w' = (d - w) / Tf stays 0.
+        _ => 0.0,
+    }
+}
+
 fn inputs(values: &Values) -> PidInputs {
     PidInputs {
         setpoint: values.real(vr::SETPOINT),
@@ -331,50 +384,30 @@ impl Model for ControllerFmu {
         input: u32,
         initializing: bool,
     ) -> f64 {
+        let c = config(values);
+        let x = inputs(values);
+        let column = match input {
+            vr::SETPOINT => 0,
+            vr::MEASUREMENT => 1,
+            vr::MEASUREMENT_RATE => 2,
+            vr::INTEGRAL => 3,
+            vr::FILTER => 4,
+            _ => return 0.0,
+        };
+        if initializing {
+            return initial_partial(&c, &x, self.interface, output, column);
+        }
         if self.interface == Interface::ModelExchange {
-            let c = config(values);
-            let x = inputs(values);
-            let column = match input {
-                vr::SETPOINT => 0,
-                vr::MEASUREMENT => 1,
-                vr::MEASUREMENT_RATE => 2,
-                vr::INTEGRAL => 3,
-                vr::FILTER => 4,
-                _ => return 0.0,
-            };
-            // In Initialization Mode the states follow the inputs (at rest).
-            let pid = if initializing {
-                ContinuousPid::at_rest(&c, x.setpoint, x.measurement)
-            } else {
-                self.continuous
-            };
-            let rest_filter = initializing && c.derivative_filter_time_s > 0.0;
+            let pid = self.continuous;
             return match output {
-                // w = d at rest, so the filtered derivative term stays 0
-                // while the inputs move: u = Kp e.
-                vr::COIL_CURRENT if rest_filter && column < 2 => {
-                    let kp = if pid.saturated(&c, &x) { 0.0 } else { c.kp };
-                    [kp, -kp][column]
-                }
                 vr::COIL_CURRENT => pid.output_partials(&c, &x)[column],
                 vr::DER_INTEGRAL => pid.derivative_partials(&c, &x)[0][column],
                 vr::DER_FILTER => pid.derivative_partials(&c, &x)[1][column],
                 _ => 0.0,
             };
         }
-        if !initializing {
-            return 0.0;
-        }
-        let (d_setpoint, d_measurement) = Pid::new().sensitivity(
-            &config(values),
-            values.real(vr::SETPOINT),
-            values.real(vr::MEASUREMENT),
-        );
-        if input == vr::SETPOINT {
-            d_setpoint
-        } else {
-            d_measurement
-        }
+        // Co-Simulation between steps: the output is held.
+        0.0
     }
 
     /// Co-Simulation: between steps the output is the sample of the last

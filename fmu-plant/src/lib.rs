@@ -231,6 +231,20 @@ const EQUILIBRIUM_KNOWNS: &[u32] = &[
     vr::GRAVITY,
 ];
 
+/// d der(state[k]) / d input at initialization: transfer_function's inputs
+/// are deviations and its states start at 0, so der(z) = b_current i there;
+/// the physics models are built about the inputs as they are, so their
+/// derivatives stay 0 when an input moves.
+fn initial_derivative_partial(p: &dyn PlantModel, k: usize, input: u32) -> f64 {
+    if input != vr::COIL_CURRENT || p.model() != MODEL_TRANSFER_FUNCTION {
+        return 0.0;
+    }
+    match p.linear_form() {
+        Ok(form) if k < form.b_current.len() => form.b_current[k] / form.scales()[k],
+        _ => 0.0,
+    }
+}
+
 /// What the state derivatives at initialization depend on: the states start
 /// at 0 (deviations from the operating point the models are built about),
 /// so only transfer_function's derivative B coil_current / scale (its
@@ -701,6 +715,14 @@ impl Model for PlantFmu {
                 self.output_state_partial(values, output, (input - vr::STATE) as usize)
             }
             (Some(p), false) => p.direct_partial(values, output, input),
+            // At initialization the states are at rest (0) whatever the
+            // knowns; their derivatives move only in transfer_function.
+            (Some(_), true) if state(output, vr::STATE) => 0.0,
+            (Some(p), true) if state(output, vr::STATE_DERIVATIVE) => initial_derivative_partial(
+                p.as_ref(),
+                (output - vr::STATE_DERIVATIVE) as usize,
+                input,
+            ),
             (Some(p), true) => p.initial_partial(values, output, input),
         }
     }

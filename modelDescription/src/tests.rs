@@ -93,7 +93,10 @@ fn validate_catches_table_mistakes() {
     assert!(md.validate().unwrap_err().contains("value reference 0"));
     let mut md = sample();
     md.variables[1].depends_on = vec![2];
-    assert!(md.validate().unwrap_err().contains("not an input"));
+    assert!(md
+        .validate()
+        .unwrap_err()
+        .contains("neither an input nor a continuous state"));
     let mut md = sample();
     md.variables[0] = Variable::real_input(0, "u", "N", 0.0, "input");
     assert!(md.validate().unwrap_err().contains("undeclared unit N"));

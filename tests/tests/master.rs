@@ -107,10 +107,10 @@ fn reset_gives_a_fresh_run_and_csv_has_fmpy_layout() {
     // fmpy's layout: time, the plant's outputs in model-description order, the controller's.
     assert_eq!(
         lines.next().unwrap(),
-        "\"time\",\"rotor_y\",\"film_force\",\"x1\",\"y1\",\"x2\",\"y2\",\"eccentricity_ratio\",\"min_film_thickness\",\"flux_density\",\"coil_current\""
+        "\"time\",\"rotor_y\",\"film_force\",\"x1\",\"y1\",\"x2\",\"y2\",\"eccentricity_ratio\",\"min_film_thickness\",\"flux_density\",\"rotor_y_rate\",\"coil_current\""
     );
     // transfer_function: no film (0), flux density 25 mT/A x 0 A before the first step.
-    assert_eq!(lines.next().unwrap(), "0,0,0,0,0,0,0,0,0,0,8000");
+    assert_eq!(lines.next().unwrap(), "0,0,0,0,0,0,0,0,0,0,0,8000");
     assert_eq!(text.lines().count(), exp.step_count() + 2);
 }
 

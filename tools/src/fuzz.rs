@@ -92,6 +92,57 @@ fn mut_or_null<T>(v: &mut [T], rng: &mut Rng) -> *mut T {
     }
 }
 
+/// One model-exchange call with random arguments: lengths right or wrong,
+/// NULL pointers, NaN and infinite states and times.
+unsafe fn model_exchange_call(
+    me: &crate::fmi2_api::Fmi2ModelExchangeApi,
+    c: crate::fmi2_api::Component,
+    rng: &mut Rng,
+) -> c_int {
+    let n = match rng.random_range(0..4) {
+        0 => rng.random_range(0..40),
+        _ => 16,
+    };
+    let mut values: Vec<f64> = (0..n).map(|_| real(rng) * 1e-3).collect();
+    let mut flags = [0 as c_int; 2];
+    // SAFETY: every buffer is as long as the length passed with it, or NULL
+    // (the callee must refuse a NULL with a length).
+    unsafe {
+        match rng.random_range(0..10) {
+            0 => (me.enter_event_mode)(c),
+            1 => {
+                let mut info = std::mem::zeroed();
+                let info_ptr = if rng.random_bool(0.9) {
+                    &mut info as *mut _
+                } else {
+                    null_mut()
+                };
+                (me.new_discrete_states)(c, info_ptr)
+            }
+            2 => (me.enter_continuous_time_mode)(c),
+            3 => {
+                let (a, b) = flags.split_at_mut(1);
+                let (a, b) = if rng.random_bool(0.9) {
+                    (a.as_mut_ptr(), b.as_mut_ptr())
+                } else {
+                    (null_mut(), b.as_mut_ptr())
+                };
+                (me.completed_integrator_step)(c, 1, a, b)
+            }
+            4 => (me.set_time)(c, real(rng)),
+            5 => (me.set_continuous_states)(c, ptr_or_null(&values, rng), n),
+            6 => (me.get_derivatives)(c, mut_or_null(&mut values, rng), n),
+            7 => {
+                let k = rng.random_range(0..3);
+                let mut z = vec![0.0; k];
+                (me.get_event_indicators)(c, mut_or_null(&mut z, rng), k)
+            }
+            8 => (me.get_continuous_states)(c, mut_or_null(&mut values, rng), n),
+            _ => (me.get_nominals_of_continuous_states)(c, mut_or_null(&mut values, rng), n),
+        }
+    }
+}
+
 /// Runs `sequences` random call sequences against both FMUs.
 pub fn run(fmus: &[&Fmu], sequences: usize, seed: u64) -> Result<FuzzReport> {
     run_with(fmus, sequences, seed, &[])
@@ -185,9 +236,14 @@ pub fn run_with(
                     1,
                     1,
                 ),
+                // Both interfaces where the FMU declares Model Exchange.
                 _ => (f.instantiate)(
                     c"fuzz".as_ptr(),
-                    1,
+                    if t.fmu.model_exchange_api().is_ok() && rng.random_bool(0.4) {
+                        0
+                    } else {
+                        1
+                    },
                     guid.as_ptr(),
                     null(),
                     &callbacks,
@@ -221,7 +277,7 @@ pub fn run_with(
             let vrs = t.vrs(&mut rng);
             let n = vrs.len();
             let status = unsafe {
-                match rng.random_range(0..24) {
+                match rng.random_range(0..27) {
                     0 => (f.setup_experiment)(
                         c,
                         rng.random_range(0..2),
@@ -462,6 +518,10 @@ pub fn run_with(
                             )
                         }
                     }
+                    23..=25 => match t.fmu.model_exchange_api() {
+                        Ok(me) => model_exchange_call(me, c, &mut rng),
+                        Err(_) => (f.enter_initialization_mode)(c),
+                    },
                     _ => {
                         let k = rng.random_range(0..3);
                         let chosen: Vec<*const c_char> = (0..k)

@@ -39,18 +39,27 @@ pub unsafe fn get_directional_derivative<M: Model>(
         // `slice_mut` refuses NULL with a length.
         let out = unsafe { slice_mut(dv_unknown, n_unknown, "dvUnknown") }?;
         // The states are knowns once the solver owns them: after
-        // initialization (they are calculated, so no known before).
-        let states_known =
-            inst.interface == Interface::ModelExchange && inst.state != State::InitializationMode;
+        // initialization (they are calculated, so no known before). In
+        // Initialization Mode the states and derivatives are initial
+        // unknowns (FMI 2.0 3.2.3: ModelStructure/InitialUnknowns), whichever
+        // interface reads them.
+        let initializing = inst.state == State::InitializationMode;
+        let states_known = inst.interface == Interface::ModelExchange && !initializing;
         for &vr in unknowns {
             let v = variable(inst, vr, ScalarType::Real)?;
-            let derivative = states_known && v.derivative_of.is_some();
-            if v.causality != Causality::Output && !derivative {
+            let derivative = v.derivative_of.is_some();
+            let state = inst.description().is_continuous_state(vr);
+            let allowed = v.causality == Causality::Output
+                || (states_known && derivative)
+                || (initializing && (derivative || state));
+            if !allowed {
                 return Err(Refused(format!(
                     "unknown {} (value reference {vr}) is not an output{}",
                     v.name,
                     if states_known {
                         " or a state derivative"
+                    } else if initializing {
+                        ", a continuous state or a state derivative"
                     } else {
                         ""
                     }
@@ -80,7 +89,6 @@ pub unsafe fn get_directional_derivative<M: Model>(
         }
         // The partials at the point the outputs are read at.
         refresh_outputs(inst)?;
-        let initializing = inst.state == State::InitializationMode;
         for (o, &u) in out.iter_mut().zip(unknowns) {
             *o = knowns
                 .iter()
