@@ -342,11 +342,18 @@ pub struct PlantFmu {
     /// The declared states beyond the selected model's: derivative 0, kept
     /// as the solver sets them (a solver's Jacobian perturbs them too).
     unused_states: [f64; MAX_STATES],
+    /// Model Exchange: the time of the last derivative evaluation (the
+    /// nonlinear model's unbalance turns with it).
+    time_s: f64,
+    /// Model Exchange: the model's states as the solver last set them.
+    states_set: Option<Vec<f64>>,
 }
 
 /// A model under Model Exchange: state[k] = z_k / scales[k].
 struct Exchange {
-    form: LinearForm,
+    /// The linear models' equations (exact partials); None: nonlinear
+    /// (derivatives from the model, partials by differences).
+    form: Option<LinearForm>,
     scales: Vec<f64>,
 }
 
@@ -357,28 +364,47 @@ impl PlantFmu {
         }
     }
 
-    /// The equations of the model just built, for Model Exchange (where a
-    /// model without them is refused). Co-Simulation builds them only when
-    /// a state is read (a model without them reads 0 there).
-    fn prepare_exchange(&mut self) -> Result<(), String> {
+    /// The equations of the model just built, for Model Exchange.
+    /// Co-Simulation builds them only when a state is read.
+    fn prepare_exchange(&mut self) {
         self.exchange = None;
-        match self.interface {
-            Interface::ModelExchange => self.build_exchange(),
-            Interface::CoSimulation => Ok(()),
+        if self.interface == Interface::ModelExchange {
+            if let Some(p) = self.plant.as_mut() {
+                p.prepare_for_model_exchange();
+            }
+            self.build_exchange();
         }
     }
 
-    fn build_exchange(&mut self) -> Result<(), String> {
-        let Some(p) = &self.plant else { return Ok(()) };
-        match (p.linear_form(), self.interface) {
-            (Ok(form), _) => {
-                let scales = form.scales();
-                self.exchange = Some(Exchange { form, scales });
-                Ok(())
-            }
-            (Err(e), Interface::ModelExchange) => Err(e),
-            (Err(_), Interface::CoSimulation) => Ok(()),
+    fn build_exchange(&mut self) {
+        if let Some(p) = &self.plant {
+            let form = p.linear_form().ok();
+            let scales = match &form {
+                Some(f) => f.scales(),
+                None => p.me_scales(),
+            };
+            self.exchange = Some(Exchange { form, scales });
         }
+    }
+
+    /// dz/dt of `p` for the inputs in `values`.
+    fn model_derivatives(
+        p: &mut dyn PlantModel,
+        form: Option<&LinearForm>,
+        values: &Values,
+        time_s: f64,
+    ) -> Result<Vec<f64>, String> {
+        let z = p.me_state();
+        let mut dz = vec![0.0; z.len()];
+        let (i, w) = (
+            values.real(vr::COIL_CURRENT),
+            values.real(vr::EXTERNAL_LOAD),
+        );
+        match form {
+            Some(f) => f.derivatives(&z, i, w, &mut dz),
+            None => p.me_derivatives(i, w, time_s, &mut dz)?,
+        }
+        Ok(dz)
     }
 
     fn exchange(&self) -> Result<(&dyn PlantModel, &Exchange), String> {
@@ -406,7 +432,10 @@ impl PlantFmu {
             let mut zk = z.clone();
             zk[state] += dz;
             let mut out = values.clone();
-            match moved.set_me_state(&zk) {
+            match moved
+                .set_me_state(&zk)
+                .and_then(|()| moved.me_refresh(current))
+            {
                 Ok(()) => {
                     moved.write_outputs(&mut out, current);
                     out.real(output)
@@ -417,25 +446,51 @@ impl PlantFmu {
         (at(h) - at(-h)) / (2.0 * h) * e.scales[state]
     }
 
-    /// d der(state[k]) / d known: the linear form, scaled.
-    fn derivative_partial(&self, k: usize, known: u32) -> f64 {
-        let Ok((_, e)) = self.exchange() else {
+    /// d der(state[k]) / d known: the linear form, scaled; for the
+    /// nonlinear model central differences of its derivatives (each a film
+    /// solve) on a copy.
+    fn derivative_partial(&self, values: &Values, k: usize, known: u32) -> f64 {
+        let Ok((p, e)) = self.exchange() else {
             return 0.0;
         };
         let n = e.scales.len();
         if k >= n {
             return 0.0;
         }
-        let column = match known {
-            vr::COIL_CURRENT => e.form.b_current[k],
-            vr::EXTERNAL_LOAD => e.form.b_load[k],
-            s if (vr::STATE..vr::STATE + n as u32).contains(&s) => {
-                let j = (s - vr::STATE) as usize;
-                return e.form.a[(k, j)] * e.scales[j] / e.scales[k];
-            }
-            _ => 0.0,
+        let state = (vr::STATE..vr::STATE + n as u32)
+            .contains(&known)
+            .then(|| (known - vr::STATE) as usize);
+        if let Some(form) = &e.form {
+            let column = match (known, state) {
+                (_, Some(j)) => return form.a[(k, j)] * e.scales[j] / e.scales[k],
+                (vr::COIL_CURRENT, _) => form.b_current[k],
+                (vr::EXTERNAL_LOAD, _) => form.b_load[k],
+                _ => 0.0,
+            };
+            return column / e.scales[k];
+        }
+        // In the scaled state, or in the input's own unit (1 A, 1 N).
+        let (h, input_scale) = match (known, state) {
+            (_, Some(j)) => (1e-6, e.scales[j]),
+            (vr::COIL_CURRENT, _) => (1e-6, 1.0),
+            (vr::EXTERNAL_LOAD, _) => (1e-3, 1.0),
+            _ => return 0.0,
         };
-        column / e.scales[k]
+        let z = p.me_state();
+        let at = |delta: f64| -> f64 {
+            let mut moved = p.boxed_clone();
+            let mut inputs = values.clone();
+            let mut zk = z.clone();
+            match state {
+                Some(j) => zk[j] += delta * input_scale,
+                None => inputs.set_real(known, values.real(known) + delta),
+            }
+            moved
+                .set_me_state(&zk)
+                .and_then(|()| Self::model_derivatives(moved.as_mut(), None, &inputs, self.time_s))
+                .map_or(f64::NAN, |dz| dz[k] / e.scales[k])
+        };
+        (at(h) - at(-h)) / (2.0 * h)
     }
 }
 
@@ -557,16 +612,31 @@ impl Model for PlantFmu {
             interface: Interface::CoSimulation,
             exchange: None,
             unused_states: [0.0; MAX_STATES],
+            time_s: 0.0,
+            states_set: None,
         }
     }
 
     fn initial_outputs(&mut self, values: &mut Values) -> Result<(), String> {
-        self.plant = Some(plant_model::build(values)?);
+        self.plant = Some(match self.interface {
+            // The equilibrium solved as tightly as the films will be.
+            Interface::ModelExchange if values.integer(vr::MODEL) == MODEL_NONLINEAR => {
+                let mut tight = values.clone();
+                let tolerance = values.real(vr::GRID_TOLERANCE);
+                tight.set_real(
+                    vr::GRID_TOLERANCE,
+                    tolerance.min(physics::MODEL_EXCHANGE_FILM_TOLERANCE),
+                );
+                plant_model::build(&tight)?
+            }
+            _ => plant_model::build(values)?,
+        });
         self.operating_point = (
             values.real(vr::COIL_CURRENT),
             values.real(vr::EXTERNAL_LOAD),
         );
-        self.prepare_exchange()?;
+        self.prepare_exchange();
+        self.states_set = None;
         self.write_outputs(values, values.real(vr::COIL_CURRENT));
         Ok(())
     }
@@ -610,14 +680,14 @@ impl Model for PlantFmu {
             interface: Interface::CoSimulation,
             exchange: None,
             unused_states: [0.0; MAX_STATES],
+            time_s: 0.0,
+            states_set: None,
         })
     }
 
     fn set_interface(&mut self, interface: Interface) {
         self.interface = interface;
-        // After restore_state: a state of an initialized plant is only taken
-        // from a model the same interface had built, so this succeeds.
-        let _ = self.prepare_exchange();
+        self.prepare_exchange();
     }
 
     fn continuous_states(&self, x: &mut [f64]) {
@@ -630,25 +700,38 @@ impl Model for PlantFmu {
     }
 
     fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), String> {
-        let scales = &self.exchange()?.1.scales;
-        let z: Vec<f64> = x.iter().zip(scales).map(|(x, s)| x * s).collect();
+        let scales = self.exchange()?.1.scales.clone();
+        let n = scales.len();
         self.unused_states = [0.0; MAX_STATES];
-        self.unused_states[z.len()..x.len()].copy_from_slice(&x[z.len()..]);
+        self.unused_states[n..x.len()].copy_from_slice(&x[n..]);
+        // The model's states as they are (a solver setting every state when
+        // only others moved): nothing to do, so the nonlinear model keeps
+        // its films and its right-hand side stays a function of the state.
+        if self.states_set.as_deref() == Some(&x[..n]) {
+            return Ok(());
+        }
+        self.states_set = Some(x[..n].to_vec());
+        let z: Vec<f64> = x.iter().zip(&scales).map(|(x, s)| x * s).collect();
         self.plant
             .as_mut()
             .ok_or("the plant is not initialized")?
             .set_me_state(&z)
     }
 
-    fn derivatives(&mut self, values: &Values, _time_s: f64, dx: &mut [f64]) -> Result<(), String> {
-        let (p, e) = self.exchange()?;
-        let z = p.me_state();
-        let mut dz = vec![0.0; z.len()];
-        let (i, w) = (
-            values.real(vr::COIL_CURRENT),
-            values.real(vr::EXTERNAL_LOAD),
-        );
-        e.form.derivatives(&z, i, w, &mut dz);
+    fn derivatives(&mut self, values: &Values, time_s: f64, dx: &mut [f64]) -> Result<(), String> {
+        self.time_s = time_s;
+        let (Some(p), Some(e)) = (self.plant.as_mut(), &self.exchange) else {
+            return Err("the plant is not initialized for Model Exchange".into());
+        };
+        // Under Co-Simulation (a state derivative read) the nonlinear model
+        // works on a copy: its own steps must not see the films moved.
+        let dz = match (self.interface, &e.form) {
+            (Interface::CoSimulation, None) => {
+                let mut copy = p.boxed_clone();
+                Self::model_derivatives(copy.as_mut(), None, values, time_s)?
+            }
+            _ => Self::model_derivatives(p.as_mut(), e.form.as_ref(), values, time_s)?,
+        };
         dx.fill(0.0);
         for ((d, dzk), s) in dx.iter_mut().zip(dz).zip(&e.scales) {
             *d = dzk / s;
@@ -682,7 +765,7 @@ impl Model for PlantFmu {
         let mut x = [0.0; MAX_STATES];
         let mut dx = [0.0; MAX_STATES];
         if self.exchange.is_none() {
-            self.build_exchange()?;
+            self.build_exchange();
         }
         if self.exchange.is_some() {
             self.continuous_states(&mut x);
@@ -709,7 +792,7 @@ impl Model for PlantFmu {
         match (&self.plant, initializing) {
             (None, _) => 0.0,
             (Some(_), false) if state(output, vr::STATE_DERIVATIVE) => {
-                self.derivative_partial((output - vr::STATE_DERIVATIVE) as usize, input)
+                self.derivative_partial(values, (output - vr::STATE_DERIVATIVE) as usize, input)
             }
             (Some(_), false) if state(input, vr::STATE) => {
                 self.output_state_partial(values, output, (input - vr::STATE) as usize)
@@ -753,8 +836,14 @@ impl Model for PlantFmu {
     }
 
     fn update_outputs(&mut self, values: &mut Values) {
+        let current = values.real(vr::COIL_CURRENT);
+        if let (Interface::ModelExchange, Some(p)) = (self.interface, self.plant.as_mut()) {
+            // Model Exchange: the films at the solver's state (nonlinear).
+            // A failure (a journal at contact) shows in fmi2GetDerivatives.
+            let _ = p.me_refresh(current);
+        }
         // After a set: the direct feedthrough of the coil current.
-        self.write_outputs(values, values.real(vr::COIL_CURRENT));
+        self.write_outputs(values, current);
     }
 
     fn do_step(&mut self, values: &mut Values, _time_s: f64, step_s: f64) -> Result<(), String> {

@@ -18,7 +18,7 @@ mod linearized;
 mod nonlinear;
 
 pub use linearized::LinearizedPlant;
-pub use nonlinear::NonlinearPlant;
+pub use nonlinear::{NonlinearPlant, MODEL_EXCHANGE_FILM_TOLERANCE};
 
 /// The rotor system the parameters describe, at the inputs' present values.
 pub fn rotor_system(values: &Values) -> Result<RotorSystem, String> {

@@ -82,6 +82,40 @@ pub trait PlantModel: Send {
     /// Model Exchange: puts the model into state z (as many values as
     /// `me_state` gives).
     fn set_me_state(&mut self, z: &[f64]) -> Result<(), String>;
+
+    /// Model Exchange: the model will be integrated by the importer's
+    /// error-controlled solver (the nonlinear model tightens its film solves).
+    fn prepare_for_model_exchange(&mut self) {}
+
+    /// Model Exchange: brings what the outputs need up to date at the
+    /// present state for the coil current `current_a` (the nonlinear model
+    /// solves its films); the linear models need nothing.
+    fn me_refresh(&mut self, current_a: f64) -> Result<(), String> {
+        let _ = current_a;
+        Ok(())
+    }
+
+    /// Model Exchange: dz/dt at `time_s` for these inputs.
+    fn me_derivatives(
+        &mut self,
+        current_a: f64,
+        load_n: f64,
+        time_s: f64,
+        dz: &mut [f64],
+    ) -> Result<(), String> {
+        let _ = time_s;
+        let z = self.me_state();
+        self.linear_form()?.derivatives(&z, current_a, load_n, dz);
+        Ok(())
+    }
+
+    /// Model Exchange: the scale of each state (state[k] = z_k / scale_k).
+    fn me_scales(&self) -> Vec<f64> {
+        match self.linear_form() {
+            Ok(form) => form.scales(),
+            Err(_) => vec![1.0; self.me_state().len()],
+        }
+    }
 }
 
 /// The model the parameters select, built about the inputs' present values.

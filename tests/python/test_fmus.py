@@ -26,24 +26,31 @@ def test_model_descriptions_carry_units_and_structure(plant_fmu, controller_fmu)
     assert by_name["rotor_y"].causality == "output" and by_name["rotor_y"].unit == "um"
     assert by_name["film_force"].unit == "N"
     assert all(v.description for v in plant.modelVariables)
-    # rotor_y has no direct feedthrough from the coil current.
+    # rotor_y has no direct feedthrough from the coil current: it depends on
+    # the (Model Exchange) states only.
     (y_out,) = [u for u in plant.outputs if u.variable.name == "rotor_y"]
-    assert y_out.dependencies == []
+    assert y_out.dependencies and all(d.name.startswith("state[") for d in y_out.dependencies)
     assert plant.defaultExperiment.stopTime == "5" or float(plant.defaultExperiment.stopTime) == 5.0
     assert float(plant.defaultExperiment.stepSize) == 1e-4
 
     controller = read_model_description(controller_fmu)
     by_name = {v.name: v for v in controller.modelVariables}
     assert float(by_name["Kp"].start) == 800 and float(by_name["Ki"].start) == 0.001 and float(by_name["Kd"].start) == 144.66
-    # The controller samples at fmi2DoStep: no feedthrough between steps, but
-    # in Initialization Mode its output follows the inputs and Kp and the limits.
+    # One ModelStructure for both interfaces: the continuous PID's (Model
+    # Exchange) output depends on the inputs and its states; under
+    # Co-Simulation the sampled output's partials are 0 between steps (a
+    # conservative declaration). In Initialization Mode it follows the
+    # inputs, Kp, Kd (through measurement_rate) and the limits.
     (u_out,) = controller.outputs
-    assert u_out.dependencies == []
-    (u_init,) = controller.initialUnknowns
-    assert sorted(d.name for d in u_init.dependencies) == ["Kp", "current_max", "current_min", "limit_current", "measurement", "setpoint"]
+    assert sorted(d.name for d in u_out.dependencies) == [
+        "measurement", "measurement_rate", "pid.derivative_filter", "pid.integral", "setpoint"]
+    (u_init,) = [u for u in controller.initialUnknowns if u.variable.name == "coil_current"]
+    assert sorted(d.name for d in u_init.dependencies) == [
+        "Kd", "Kp", "current_max", "current_min", "derivative_filter_time", "derivative_on_measurement",
+        "limit_current", "measurement", "measurement_rate", "setpoint"]
     # The plant's flux density follows the current at once.
     (flux,) = [u for u in plant.outputs if u.variable.name == "flux_density"]
-    assert [d.name for d in flux.dependencies] == ["coil_current"]
+    assert [d.name for d in flux.dependencies if not d.name.startswith("state[")] == ["coil_current"]
     assert controller.guid != plant.guid
 
 

@@ -6,10 +6,9 @@ two ME FMUs integrated by scipy's stiff solvers."""
 import numpy as np
 import pytest
 from fmpy import read_model_description, simulate_fmu
-from fmpy.fmi1 import FMICallException
 
 from loop import TABLE4, SETPOINT, continuous_oracle, metrics
-from model_exchange import MeInstance, MeLoop
+from model_exchange import MeLoop
 
 PHYSICS_GRID = {"grid.n_theta": 36, "grid.n_z": 7}
 
@@ -68,17 +67,29 @@ def test_cvode_run_agrees_with_cosimulation_for_a_current_step(plant_fmu, model,
         assert error <= 1e-6 * scale, f"{model}: {name} differs by {error:.3e} (response {scale:.3e})"
 
 
-def test_nonlinear_model_is_refused_under_model_exchange(plant_fmu, capsys):
-    """The nonlinear model is Co-Simulation only in this release: Model
-    Exchange refuses it at initialization, with the reason in the log."""
-    m = MeInstance(plant_fmu, "nonlinear")
-    m.fmu.setInteger([m.vr["model"]], [3])
-    m.fmu.enterInitializationMode()
-    with pytest.raises(FMICallException):
-        m.fmu.exitInitializationMode()
-    m.fmu.freeInstance()
-    log = capsys.readouterr().out
-    assert "nonlinear is not available under Model Exchange" in log, log
+def test_nonlinear_model_under_cvode_agrees_with_its_cosimulation(plant_fmu):
+    """The nonlinear model under Model Exchange (both films re-solved in
+    every derivative evaluation) against its own Co-Simulation run with
+    internal steps of 5 us, a 1 A step over 20 ms. Measured agreement (the
+    film solves' convergence, 1e-12 of the pressure, bounds it): the journal
+    positions to about 1e-5 of the step response, velocity and eccentricity
+    to about 5e-4; asserted at 5e-5 and 2e-3."""
+    stop = 0.02
+    inputs = np.array([(0.0, 0.0), (0.002, 0.0), (0.002, 1.0), (stop, 1.0)],
+                      dtype=[("time", float), ("coil_current", float)])
+    start = {"model": 3, **PHYSICS_GRID}
+    outputs = ["rotor_y", "y1", "x1", "rotor_y_rate", "eccentricity_ratio"]
+    common = dict(stop_time=stop, output_interval=stop / 100, input=inputs, output=outputs)
+    me = _without_repeated_times(simulate_fmu(plant_fmu, fmi_type="ModelExchange", relative_tolerance=1e-8,
+                                              start_values=start, **common))
+    cs = simulate_fmu(plant_fmu, fmi_type="CoSimulation",
+                      start_values={**start, "nonlinear.max_internal_step": 5e-6, "grid.tolerance": 1e-12}, **common)
+    assert np.array_equal(me["time"], cs["time"])
+    for name, bound in [("rotor_y", 5e-5), ("y1", 5e-5), ("x1", 5e-5), ("rotor_y_rate", 2e-3),
+                        ("eccentricity_ratio", 2e-3)]:
+        response = np.max(np.abs(cs[name] - cs[name][0]))
+        error = np.max(np.abs(me[name] - cs[name]))
+        assert response > 0 and error <= bound * response, f"{name}: {error:.3e} of {response:.3e}"
 
 
 @pytest.mark.parametrize("row", TABLE4, ids=[r[0] for r in TABLE4])

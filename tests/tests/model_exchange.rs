@@ -123,6 +123,7 @@ fn state_machine_and_refusals() {
 /// fmi2GetDerivatives and fmi2GetReal, at a state off rest.
 fn jacobian_matches_differences(
     fmu: &Fmu,
+    (relative_tolerance, floor): (f64, f64),
     parameters: &[(&str, &str)],
     inputs: &[&str],
     outputs: &[&str],
@@ -204,9 +205,9 @@ fn jacobian_matches_differences(
         let (plus, minus) = (at(h), at(-h));
         for (i, &j) in column.iter().enumerate() {
             let fd = (plus[i] - minus[i]) / (2.0 * h);
-            let scale = fd.abs().max(j.abs()).max(1e-6);
+            let scale = fd.abs().max(j.abs()).max(floor);
             assert!(
-                (fd - j).abs() <= 1e-5 * scale,
+                (fd - j).abs() <= relative_tolerance * scale,
                 "d unknown {} / d known {known}: directional {j}, differences {fd}",
                 unknowns[i]
             );
@@ -220,18 +221,25 @@ fn jacobian_matches_differences(
 fn plant_jacobians_match_differences() {
     let fmu = Fmu::load(&plant_fmu()).unwrap();
     let outputs = ["rotor_y", "rotor_y_rate", "film_force", "flux_density"];
-    jacobian_matches_differences(&fmu, &[], &["coil_current", "external_load"], &outputs);
-    let linearized = [
+    let inputs = ["coil_current", "external_load"];
+    jacobian_matches_differences(&fmu, (1e-5, 1e-6), &[], &inputs, &outputs);
+    let mut physics = vec![
         ("model", "2"),
         ("grid.n_theta", "36"),
         ("grid.n_z", "7"),
         ("coil.time_constant", "0.005"),
     ];
+    jacobian_matches_differences(&fmu, (1e-5, 1e-6), &physics, &inputs, &outputs);
+    // The nonlinear model's partials are differences of film solves
+    // themselves (converged to 1e-12, warm-started): agreement to 1e-3, and
+    // what is below 1e-3 (scaled states per second) is the solves' scatter.
+    physics[0] = ("model", "3");
     jacobian_matches_differences(
         &fmu,
-        &linearized,
-        &["coil_current", "external_load"],
-        &outputs,
+        (1e-3, 1.0),
+        &physics,
+        &inputs,
+        &["rotor_y", "rotor_y_rate"],
     );
 }
 
@@ -239,12 +247,12 @@ fn plant_jacobians_match_differences() {
 fn controller_jacobians_match_differences() {
     let fmu = Fmu::load(&controller_fmu()).unwrap();
     let inputs = ["setpoint", "measurement", "measurement_rate"];
-    jacobian_matches_differences(&fmu, &[], &inputs, &["coil_current"]);
+    jacobian_matches_differences(&fmu, (1e-5, 1e-6), &[], &inputs, &["coil_current"]);
     let filtered = [
         ("derivative_filter_time", "0.01"),
         ("derivative_on_measurement", "false"),
     ];
-    jacobian_matches_differences(&fmu, &filtered, &inputs, &["coil_current"]);
+    jacobian_matches_differences(&fmu, (1e-5, 1e-6), &filtered, &inputs, &["coil_current"]);
 }
 
 /// An FMU state taken in Continuous-Time Mode brings back the states and

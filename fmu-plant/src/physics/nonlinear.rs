@@ -9,6 +9,9 @@ use mrf_bearing::rotor::NonlinearRotor;
 use mrf_models::lti::{DiscretizationCache, StateSpace};
 use nalgebra::{DMatrix, DVector};
 
+/// The film tolerance under Model Exchange (grid.tolerance if smaller).
+pub const MODEL_EXCHANGE_FILM_TOLERANCE: f64 = 1e-12;
+
 /// The nonlinear rotor with the lags; the current's lags advance exactly
 /// over each internal step, the films see the flux density at its start.
 #[derive(Debug, Clone)]
@@ -23,6 +26,13 @@ pub struct NonlinearPlant {
     max_step_s: f64,
     yc0_m: f64,
     film_force0_n: f64,
+    /// Model Exchange coordinates: the equilibrium and the lags at rest
+    /// there; z = (q - q_eq, q', lag - lag_eq).
+    q_eq: [f64; 4],
+    lag_eq: DVector<f64>,
+    /// The films were solved at the present state for this flux density [T]
+    /// (Model Exchange: a new state or field solves them again).
+    films_solved_for: Option<f64>,
     /// For the partial derivatives of the initial outputs: the linear rotor
     /// at the same equilibrium, built when first asked for.
     linearization: std::cell::OnceCell<Result<LinearizedPlant, String>>,
@@ -42,6 +52,9 @@ impl NonlinearPlant {
         let f = rotor.film_forces_n;
         let yc0 = rotor.state.q[1];
         Ok(Self {
+            q_eq: rotor.state.q,
+            lag_eq: lag.rest(sys.coil_current_a),
+            films_solved_for: None,
             lag_state: lag.rest(sys.coil_current_a),
             lag_system,
             lag_cache: DiscretizationCache::default(),
@@ -119,10 +132,15 @@ impl NonlinearPlant {
     }
 
     /// Time, q, q', lag states and the rotor's solver memory.
+    /// Then the equilibrium the Model Exchange coordinates count from and
+    /// the film tolerance (so a restored instance continues in the same
+    /// coordinates, whatever its parameters' tolerance solved).
     pub fn save(&self) -> Vec<f64> {
         let mut v = self.rotor.save();
         v.push(self.lag_state.len() as f64);
         v.extend(self.lag_state.iter());
+        v.extend(self.q_eq);
+        v.push(self.rotor.system().options.tolerance);
         v
     }
 
@@ -130,16 +148,28 @@ impl NonlinearPlant {
         let mut p = Self::new(values)?;
         let used = p.rotor.restore(saved)?;
         let rest = &saved[used..];
-        let (&n, lag) = rest
+        let (&n, rest) = rest
             .split_first()
             .ok_or("no lag states in the plant memory")?;
-        if n as usize != p.lag_state.len() || lag.len() != p.lag_state.len() {
+        let nl = p.lag_state.len();
+        let [q1, q2, q3, q4, tolerance] = rest.get(nl..).unwrap_or(&[]) else {
             return Err(format!(
-                "the memory holds {n} lag states, the parameters define {}",
-                p.lag_state.len()
+                "the memory holds {n} lag states and {} more numbers, the parameters define {nl} lag states and 5",
+                rest.len().saturating_sub(nl)
+            ));
+        };
+        if n as usize != nl {
+            return Err(format!(
+                "the memory holds {n} lag states, the parameters define {nl}"
             ));
         }
-        p.lag_state = DVector::from_column_slice(lag);
+        let q_eq = [*q1, *q2, *q3, *q4];
+        if !(q_eq.iter().all(|q| q.is_finite()) && *tolerance > 0.0 && tolerance.is_finite()) {
+            return Err("the equilibrium or tolerance in the plant memory is not valid".into());
+        }
+        p.lag_state = DVector::from_column_slice(&rest[..nl]);
+        p.q_eq = q_eq;
+        p.rotor.set_film_tolerance(*tolerance);
         Ok(p)
     }
 }
@@ -191,16 +221,113 @@ impl PlantModel for NonlinearPlant {
     }
 
     fn linear_form(&self) -> Result<LinearForm, String> {
-        Err("model = nonlinear is not available under Model Exchange in this release \
-             (its films are re-solved inside its own ROS2 steps); use Co-Simulation, or model = linearized"
-            .into())
+        Err("the nonlinear model has no linear form".into())
+    }
+
+    /// The film forces smooth in the state to 1e-12 of the pressure: with
+    /// the default 1e-8, CVode's error control takes the solves' scatter
+    /// for stiffness and stalls (measured: mxstep at 0.1 ms).
+    fn prepare_for_model_exchange(&mut self) {
+        let tolerance = self
+            .rotor
+            .system()
+            .options
+            .tolerance
+            .min(MODEL_EXCHANGE_FILM_TOLERANCE);
+        self.rotor.set_film_tolerance(tolerance);
+        self.films_solved_for = None;
     }
 
     fn me_state(&self) -> Vec<f64> {
-        Vec::new()
+        let s = &self.rotor.state;
+        let mut z: Vec<f64> = (0..4).map(|i| s.q[i] - self.q_eq[i]).collect();
+        z.extend(s.q_dot);
+        z.extend(
+            self.lag_state
+                .iter()
+                .zip(self.lag_eq.iter())
+                .map(|(l, l0)| l - l0),
+        );
+        z
     }
 
-    fn set_me_state(&mut self, _z: &[f64]) -> Result<(), String> {
-        Err("model = nonlinear has no Model Exchange states".into())
+    fn set_me_state(&mut self, z: &[f64]) -> Result<(), String> {
+        let n = 8 + self.lag_state.len();
+        if z.len() != n {
+            return Err(format!(
+                "the nonlinear plant has {n} states, not {}",
+                z.len()
+            ));
+        }
+        for i in 0..4 {
+            self.rotor.state.q[i] = self.q_eq[i] + z[i];
+            self.rotor.state.q_dot[i] = z[4 + i];
+        }
+        for (k, l) in self.lag_state.iter_mut().enumerate() {
+            *l = self.lag_eq[k] + z[8 + k];
+        }
+        self.films_solved_for = None;
+        Ok(())
+    }
+
+    /// Both films solved at the present state and field (once per state and
+    /// current): what the film force and the accelerations need.
+    fn me_refresh(&mut self, current_a: f64) -> Result<(), String> {
+        let flux_t = self.flux_t(current_a);
+        if self.films_solved_for == Some(flux_t) {
+            return Ok(());
+        }
+        self.rotor.set_flux_density_t(flux_t);
+        self.rotor.set_state_solving(self.rotor.state.clone())?;
+        self.films_solved_for = Some(flux_t);
+        Ok(())
+    }
+
+    /// (q', q'', the lags' rates) with the films solved at the present
+    /// state: each evaluation re-solves them (warm-started).
+    fn me_derivatives(
+        &mut self,
+        current_a: f64,
+        load_n: f64,
+        time_s: f64,
+        dz: &mut [f64],
+    ) -> Result<(), String> {
+        self.rotor.set_external_load_n(load_n);
+        self.rotor.state.time_s = time_s;
+        self.me_refresh(current_a)?;
+        let a = self.rotor.acceleration_now();
+        for i in 0..4 {
+            dz[i] = self.rotor.state.q_dot[i];
+            dz[4 + i] = a[i];
+        }
+        if let Some(sys) = &self.lag_system {
+            let rate = &sys.a * &self.lag_state + &sys.b * current_a;
+            dz[8..8 + rate.len()].copy_from_slice(rate.as_slice());
+        }
+        Ok(())
+    }
+
+    /// Positions by the clearance (angles by the clearance over half the
+    /// span), velocities by those times the shaft speed, the coil current by
+    /// 1 A and the field by its flux per ampere.
+    fn me_scales(&self) -> Vec<f64> {
+        let sys = self.rotor.system();
+        let c = sys.bearing.radial_clearance_m;
+        let angle = c / (0.5 * sys.rotor.bearing_span_m);
+        let w = sys.omega_rad_s();
+        let mut s = vec![c, c, angle, angle, c * w, c * w, angle * w, angle * w];
+        let k = sys.coil.tesla_per_ampere;
+        let lag_scales: Vec<f64> = match self.lag_state.len() {
+            0 => vec![],
+            1 if self.flux_c[0] == 1.0 => vec![k],
+            1 => vec![1.0],
+            _ => vec![1.0, k],
+        };
+        s.extend(
+            lag_scales
+                .into_iter()
+                .map(|v| if v > 0.0 { v } else { 1.0 }),
+        );
+        s
     }
 }

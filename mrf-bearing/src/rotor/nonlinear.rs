@@ -96,6 +96,13 @@ impl NonlinearRotor {
         &self.system
     }
 
+    /// The relative convergence tolerance of the film solves from now on
+    /// (an importer's error-controlled solver needs the film forces smooth
+    /// in the state: tighter than a fixed-step integration does).
+    pub fn set_film_tolerance(&mut self, tolerance: f64) {
+        self.system.options.tolerance = tolerance;
+    }
+
     pub fn flux_density_t(&self) -> f64 {
         self.flux_density_t
     }
@@ -318,6 +325,25 @@ impl NonlinearRotor {
         let generalized =
             t.transpose() * Vector4::from(*f) + external - r.gyroscopic_matrix(w) * q_dot;
         self.mass_inverse * generalized
+    }
+
+    /// For an importer's solver (Model Exchange): puts the rotor at `state`
+    /// and solves both films there, warm-started from the last solve; their
+    /// forces are then `film_forces_n`. A journal at or beyond the contact
+    /// limit is refused and changes nothing.
+    pub fn set_state_solving(&mut self, state: RotorState) -> Result<(), String> {
+        let js = self.journal_states_of(&state)?;
+        let forces = self.forces(&js)?;
+        self.state = state;
+        self.film_forces_n = forces;
+        Ok(())
+    }
+
+    /// q'' at the present state from the film forces of the last solve
+    /// (`set_state_solving`): with q' the state derivative of (q, q').
+    pub fn acceleration_now(&self) -> [f64; 4] {
+        let a = self.acceleration(&self.film_forces_n, &self.state);
+        [a[0], a[1], a[2], a[3]]
     }
 
     /// Advances by `step_s` in internal steps of at most `max_step_s`.
