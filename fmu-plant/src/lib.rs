@@ -247,13 +247,22 @@ fn initial_derivative_partial(p: &dyn PlantModel, k: usize, input: u32) -> f64 {
 
 /// What the state derivatives at initialization depend on: the states start
 /// at 0 (deviations from the operating point the models are built about),
-/// so only transfer_function's derivative B coil_current / scale (its
-/// inputs are deviations) is not 0; the scales come from G1 and G2.
+/// so transfer_function's derivative is B coil_current / scale (its inputs
+/// are deviations; the scales come from G1 and G2), the linearized model's
+/// is 0, and the nonlinear model's is the residual of its equilibrium's
+/// Newton solve (of order 1e-4 of a scaled state per second), which
+/// depends on what the equilibrium does.
 fn initial_derivative_knowns() -> Vec<u32> {
     let mut knowns = vec![vr::COIL_CURRENT, vr::MODEL];
     for p in &POLYNOMIALS {
         knowns.extend((0..=MAX_DEGREE as u32).map(|k| p.base + k));
     }
+    knowns.extend(
+        EQUILIBRIUM_KNOWNS
+            .iter()
+            .filter(|k| !knowns.contains(k))
+            .collect::<Vec<_>>(),
+    );
     knowns
 }
 

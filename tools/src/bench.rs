@@ -41,6 +41,71 @@ pub fn ns_per_do_step_with(
     Ok(best(times).as_nanos() as f64 / steps as f64)
 }
 
+/// us per derivative evaluation under Model Exchange, as a solver makes it:
+/// fmi2SetTime, fmi2SetContinuousStates (a new state each time), then
+/// fmi2GetDerivatives; best of `repeats` runs of `n`.
+pub fn us_per_derivative_evaluation(
+    fmu: &Fmu,
+    parameters: &[(String, String)],
+    n: usize,
+    repeats: usize,
+) -> Result<f64> {
+    let mut s = fmu.instantiate_model_exchange("bench", crate::importer::LogLevel::Off)?;
+    crate::master::enter_initialization(&mut s, 1.0, parameters)?;
+    s.exit_initialization_mode()?;
+    s.settle_events()?;
+    s.enter_continuous_time_mode()?;
+    let nx = s.state_count();
+    let (mut x, mut dx) = (vec![0.0; nx], vec![0.0; nx]);
+    s.get_continuous_states(&mut x)?;
+    let mut times = Vec::with_capacity(repeats);
+    for _ in 0..repeats {
+        let start = Instant::now();
+        for k in 0..n {
+            // A small move of every state, as between a solver's stages.
+            let t = k as f64 * 1e-6;
+            for (i, xi) in x.iter_mut().enumerate() {
+                *xi = 1e-3 * ((k + i) as f64 * 0.1).sin();
+            }
+            s.set_time(t)?;
+            s.set_continuous_states(&x)?;
+            s.get_derivatives(&mut dx)?;
+        }
+        times.push(start.elapsed());
+    }
+    std::hint::black_box(&dx);
+    Ok(best(times).as_secs_f64() * 1e6 / n as f64)
+}
+
+/// The 5 s continuous loop of both ME FMUs (`simulate --interface
+/// model-exchange`, output every 1 ms): seconds, and the solver's work.
+pub fn continuous_loop(
+    plant: &Fmu,
+    controller: &Fmu,
+    repeats: usize,
+) -> Result<(f64, crate::continuous_master::SolverStats)> {
+    let experiment = StepExperiment {
+        step_s: 1e-3,
+        ..StepExperiment::default()
+    };
+    let mut times = Vec::new();
+    let mut stats = Default::default();
+    for _ in 0..repeats {
+        let start = Instant::now();
+        let (_, s) = crate::continuous_master::run(
+            plant,
+            controller,
+            &experiment,
+            &[],
+            &[],
+            crate::continuous_master::Tolerances::default(),
+        )?;
+        times.push(start.elapsed());
+        stats = s;
+    }
+    Ok((best(times).as_secs_f64(), stats))
+}
+
 /// us per fmi2Instantiate + fmi2FreeInstance, best of `repeats` runs of `n`.
 pub fn us_per_instantiate(fmu: &Fmu, n: usize, repeats: usize) -> Result<f64> {
     let mut times = Vec::with_capacity(repeats);

@@ -19,6 +19,10 @@ pub struct Args {
     /// solve, an equilibrium with its coefficients, a second of nonlinear orbit
     #[arg(long)]
     pub bearing: bool,
+    /// Also time Model Exchange: one derivative evaluation of each plant
+    /// model and of the controller, and the 5 s continuous loop
+    #[arg(long)]
+    pub model_exchange: bool,
 }
 
 pub fn run(
@@ -27,8 +31,38 @@ pub fn run(
         repeats,
         tuning,
         bearing,
+        model_exchange,
     }: Args,
 ) -> Result<()> {
+    if model_exchange {
+        let (plant, controller) = fmus.load()?;
+        let grid = [("grid.n_theta", "60"), ("grid.n_z", "11")];
+        for (model, n) in [
+            ("transfer_function", 100_000),
+            ("linearized", 100_000),
+            ("nonlinear", 2_000),
+        ] {
+            let mut p = vec![("model".to_string(), model.to_string())];
+            p.extend(grid.iter().map(|(k, v)| (k.to_string(), v.to_string())));
+            println!(
+                "Model Exchange, plant model = {model} (60 x 11 grid): {:10.3} us per fmi2SetTime + fmi2SetContinuousStates + fmi2GetDerivatives",
+                bench::us_per_derivative_evaluation(&plant, &p, n, repeats.max(1))?
+            );
+        }
+        println!(
+            "Model Exchange, controller: {:10.3} us per fmi2SetTime + fmi2SetContinuousStates + fmi2GetDerivatives",
+            bench::us_per_derivative_evaluation(&controller, &[], 100_000, repeats.max(1))?
+        );
+        let (s, stats) = bench::continuous_loop(&plant, &controller, repeats.max(1))?;
+        println!(
+            "continuous loop 5 s of the two ME FMUs (Dormand-Prince, rtol 1e-9): {:8.2} ms ({} accepted steps, {} rejected, {} evaluations of both FMUs)",
+            s * 1e3,
+            stats.accepted_steps,
+            stats.rejected_steps,
+            stats.derivative_evaluations
+        );
+        return Ok(());
+    }
     if bearing {
         let grids = [(36, 7), (60, 11), (120, 21), (180, 31)];
         let (plant, _) = fmus.load()?;
