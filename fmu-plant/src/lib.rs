@@ -251,7 +251,7 @@ fn initial_derivative_partial(p: &dyn PlantModel, k: usize, input: u32) -> f64 {
 /// are deviations; the scales come from G1 and G2), the linearized model's
 /// is 0, and the nonlinear model's is the residual of its equilibrium's
 /// Newton solve (of order 1e-4 of a scaled state per second), which
-/// depends on what the equilibrium does.
+/// depends on what the equilibrium does, plus the unbalance's force.
 fn initial_derivative_knowns() -> Vec<u32> {
     let mut knowns = vec![vr::COIL_CURRENT, vr::MODEL];
     for p in &POLYNOMIALS {
@@ -263,6 +263,9 @@ fn initial_derivative_knowns() -> Vec<u32> {
             .filter(|k| !knowns.contains(k))
             .collect::<Vec<_>>(),
     );
+    // The disk's unbalance pushes at t = 0 already; the span sets the
+    // angles' inertia the residual moments act on.
+    knowns.extend([vr::UNBALANCE, vr::BEARING_SPAN]);
     knowns
 }
 
