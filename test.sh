@@ -11,6 +11,6 @@ cargo run -q -p mrf-tools -- ssp
 # FMUs broken on purpose, for the tests of `mrf-tools check`.
 cargo run -q -p mrf-tools -- bundle --out target/fmu-broken \
     --package broken-hidden-dependency --package broken-stale-initial-outputs \
-    --package broken-wrong-derivative --package broken-refused-call
+    --package broken-wrong-derivative --package broken-refused-call --package broken-hidden-state-dependency
 cargo test -q --workspace
 .venv/bin/python -m pytest -q tests/python

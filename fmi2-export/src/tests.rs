@@ -137,6 +137,7 @@ fn instance() -> Fmi2Component {
         step_finished: None,
         component_environment: std::ptr::null_mut(),
     };
+    // SAFETY: the toy FMU's own entry points, called as an importer would, with valid pointers.
     let c = unsafe {
         api::instantiate::<Toy>(
             c"toy".as_ptr(),
@@ -154,16 +155,19 @@ fn instance() -> Fmi2Component {
 
 fn get(c: Fmi2Component, vr: u32) -> (Fmi2Status, f64) {
     let mut v = f64::NAN;
+    // SAFETY: the toy FMU's own entry points, called as an importer would, with valid pointers.
     (unsafe { api::get_real::<Toy>(c, &vr, 1, &mut v) }, v)
 }
 
 fn set(c: Fmi2Component, vr: u32, v: f64) -> Fmi2Status {
+    // SAFETY: the toy FMU's own entry points, called as an importer would, with valid pointers.
     unsafe { api::set_real::<Toy>(c, &vr, 1, &v) }
 }
 
 #[test]
 fn life_cycle_through_the_c_entry_points() {
     let c = instance();
+    // SAFETY: the toy FMU's own entry points, called as an importer would, with valid pointers.
     unsafe {
         // Outputs are not readable before Initialization Mode (4.2.4).
         assert_eq!(get(c, Y).0, FMI2_ERROR);
@@ -219,6 +223,7 @@ fn life_cycle_through_the_c_entry_points() {
 #[test]
 fn fmu_states_restore_bit_for_bit() {
     let c = instance();
+    // SAFETY: the toy FMU's own entry points, called as an importer would, with valid pointers.
     unsafe {
         assert_eq!(
             api::setup_experiment::<Toy>(c, 0, 0.0, 0.0, 0, 0.0),
@@ -252,6 +257,7 @@ fn the_table_is_enforced_in_every_state() {
         (State::Terminated, 3),
     ] {
         let c = instance();
+        // SAFETY: the toy FMU's own entry points, called as an importer would, with valid pointers.
         unsafe {
             if enter >= 1 {
                 api::setup_experiment::<Toy>(c, 0, 0.0, 0.0, 0, 0.0);

@@ -89,6 +89,11 @@ fn each_broken_fmu_is_caught_by_the_rule_it_breaks() {
             "BrokenRefusedCall.fmu",
             &["get-in-initialization-mode", "refuses-allowed-call"][..],
         ),
+        // Model Exchange: der(s) = u declared on nothing, its partial hidden.
+        (
+            "BrokenHiddenStateDependency.fmu",
+            &["undeclared-dependency", "directional-derivative-mismatch"][..],
+        ),
     ] {
         let report = run(&fmu("fmu-broken", name), &[], 0);
         for rule in rules {

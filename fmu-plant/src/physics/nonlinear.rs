@@ -296,10 +296,8 @@ impl PlantModel for NonlinearPlant {
         self.rotor.state.time_s = time_s;
         self.me_refresh(current_a)?;
         let a = self.rotor.acceleration_now();
-        for i in 0..4 {
-            dz[i] = self.rotor.state.q_dot[i];
-            dz[4 + i] = a[i];
-        }
+        dz[..4].copy_from_slice(&self.rotor.state.q_dot);
+        dz[4..8].copy_from_slice(&a);
         if let Some(sys) = &self.lag_system {
             let rate = &sys.a * &self.lag_state + &sys.b * current_a;
             dz[8..8 + rate.len()].copy_from_slice(rate.as_slice());

@@ -1,5 +1,5 @@
 //! `mrf-tools check`: a behavioural conformance checker for any FMI 2.0
-//! Co-Simulation FMU. fmuCheck and fmpy validate read the XML; this drives
+//! Co-Simulation FMU (and its Model Exchange interface, if it declares one). fmuCheck and fmpy validate read the XML; this drives
 //! the binary through its C API, as an importer would, and compares what it
 //! does with what its model description promises.
 //!
@@ -60,7 +60,7 @@ pub struct CheckOptions {
 }
 
 /// Every probe, in the order they run.
-pub const PROBES: [&str; 9] = [
+pub const PROBES: [&str; 10] = [
     "initialization",
     "initial-dependencies",
     "output-dependencies",
@@ -69,6 +69,7 @@ pub const PROBES: [&str; 9] = [
     "fmu-state",
     "instances",
     "call-table",
+    "model-exchange",
     "fuzz",
 ];
 
@@ -218,6 +219,7 @@ pub fn run_probe(probe: &str, fmu_path: &Path, options: &CheckOptions) -> Result
         "fmu-state" => probe_context.fmu_state()?,
         "instances" => probe_context.instances()?,
         "call-table" => probe_context.call_table()?,
+        "model-exchange" => probe_context.model_exchange()?,
         "fuzz" => probe_context.fuzz()?,
         other => bail!(
             "unknown probe {other:?}; the probes are {}",

@@ -2,6 +2,8 @@
 
 use super::*;
 
+mod model_exchange;
+
 pub(super) struct Probe<'a> {
     pub(super) fmu: &'a Fmu,
     pub(super) options: &'a CheckOptions,

@@ -1,0 +1,228 @@
+//! The Model Exchange probe: if the description declares `<ModelExchange>`,
+//! the FMU is instantiated for it and driven as a solver would (FMI 2.0
+//! 3.2.3, only allowed sequences), and its promises are compared with what
+//! it does: the `<Derivatives>` dependencies and the outputs' dependencies on
+//! the states against central differences of fmi2GetDerivatives and
+//! fmi2GetReal, fmi2GetDirectionalDerivative against the same differences,
+//! and every model-exchange call of the solver's loop answered.
+
+use super::*;
+
+/// A known of the Jacobian: a continuous state (by position) or a Real input.
+#[derive(Clone, Copy)]
+enum Known {
+    State(usize),
+    Input(u32),
+}
+
+impl Probe<'_> {
+    pub(in crate::check) fn model_exchange(&self) -> Result<Vec<Finding>> {
+        let md = self.description();
+        if md.model_exchange.is_none() {
+            return Ok(Vec::new());
+        }
+        let mut findings = Vec::new();
+        let refused = |what: &str, e: anyhow::Error| {
+            self.finding(
+                Severity::Violation,
+                "refuses-allowed-call",
+                "FMI 2.0 3.2.3: the calling sequence of Model Exchange",
+                format!("{what} was refused: {e:#}"),
+                false,
+            )
+        };
+        trace("fmi2Instantiate (fmi2ModelExchange)");
+        let mut s = self
+            .fmu
+            .instantiate_model_exchange("check", crate::importer::LogLevel::Off)?;
+        s.setup_experiment(0.0, None)?;
+        s.enter_initialization_mode()?;
+        for (n, v) in &self.options.starts {
+            s.set_by_name(n, v)?;
+        }
+        trace("fmi2ExitInitializationMode");
+        s.exit_initialization_mode()?;
+        trace("fmi2NewDiscreteStates");
+        if let Err(e) = s.settle_events() {
+            findings.push(refused("the event iteration after initialization", e));
+            return Ok(findings);
+        }
+        trace("fmi2EnterContinuousTimeMode");
+        if let Err(e) = s.enter_continuous_time_mode() {
+            findings.push(refused("fmi2EnterContinuousTimeMode", e));
+            return Ok(findings);
+        }
+        let n = s.state_count();
+        let (mut x, mut nominal) = (vec![0.0; n], vec![1.0; n]);
+        trace("fmi2GetContinuousStates");
+        s.get_continuous_states(&mut x)?;
+        trace("fmi2GetNominalsOfContinuousStates");
+        if let Err(e) = s.get_nominals(&mut nominal) {
+            findings.push(refused("fmi2GetNominalsOfContinuousStates", e));
+        }
+        // Off rest: a small move of every state, in units of its nominal.
+        for (k, (xi, nom)) in x.iter_mut().zip(&nominal).enumerate() {
+            *xi += 1e-2 * nom.abs().max(1e-12) * ((k + 1) as f64).sin();
+        }
+        let derivative_vars: Vec<&ImportedVariable> = md
+            .derivatives
+            .iter()
+            .map(|d| self.variable(d.variable))
+            .collect();
+        let state_vars: Vec<Option<&ImportedVariable>> = derivative_vars
+            .iter()
+            .map(|d| {
+                // The state a derivative names (FMI 2.0: the `derivative`
+                // attribute; the importer keeps the name der(x) too).
+                let name = d
+                    .name
+                    .strip_prefix("der(")
+                    .and_then(|n| n.strip_suffix(')'))?;
+                md.variables.iter().find(|v| v.name == name)
+            })
+            .collect();
+        let outputs = self.real_outputs();
+        let output_vrs: Vec<u32> = outputs.iter().map(|v| v.value_reference).collect();
+        // (derivatives, outputs) at states `x`, inputs as set.
+        let evaluate = |s: &mut Slave<'_>, x: &[f64]| -> Result<Vec<f64>> {
+            trace("fmi2SetTime");
+            s.set_time(1e-3)?;
+            trace("fmi2SetContinuousStates");
+            s.set_continuous_states(x)?;
+            let mut dx = vec![0.0; n];
+            trace("fmi2GetDerivatives");
+            s.get_derivatives(&mut dx)?;
+            let mut y = vec![0.0; output_vrs.len()];
+            s.get_real(&output_vrs, &mut y)?;
+            Ok(dx.into_iter().chain(y).collect())
+        };
+        let base = match evaluate(&mut s, &x) {
+            Ok(v) => v,
+            Err(e) => {
+                findings.push(refused("the derivatives off rest", e));
+                return Ok(findings);
+            }
+        };
+        let mut z = vec![0.0; md.number_of_event_indicators];
+        trace("fmi2GetEventIndicators");
+        if let Err(e) = s.get_event_indicators(&mut z) {
+            findings.push(refused("fmi2GetEventIndicators", e));
+        }
+        trace("fmi2CompletedIntegratorStep");
+        if let Err(e) = s.completed_integrator_step() {
+            findings.push(refused("fmi2CompletedIntegratorStep", e));
+        }
+        let magnitude = base.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+        let provides = md
+            .model_exchange
+            .as_ref()
+            .and_then(|a| a.get("providesDirectionalDerivative"))
+            .is_some_and(|v| v == "true");
+        let inputs = self.real_inputs();
+        let knowns: Vec<(Known, String)> = (0..n)
+            .map(|j| {
+                let name = state_vars[j].map_or(format!("state {j}"), |v| v.name.clone());
+                (Known::State(j), name)
+            })
+            .chain(
+                inputs
+                    .iter()
+                    .map(|v| (Known::Input(v.value_reference), v.name.clone())),
+            )
+            .collect();
+        for (known, known_name) in knowns {
+            let (h, column) = match known {
+                Known::State(j) => {
+                    let h = 1e-6 * nominal[j].abs().max(x[j].abs()).max(1e-12);
+                    let mut up = x.clone();
+                    up[j] += h;
+                    let mut down = x.clone();
+                    down[j] -= h;
+                    let (a, b) = (evaluate(&mut s, &up)?, evaluate(&mut s, &down)?);
+                    (
+                        h,
+                        a.iter()
+                            .zip(&b)
+                            .map(|(a, b)| (a - b) / (2.0 * h))
+                            .collect::<Vec<_>>(),
+                    )
+                }
+                Known::Input(vr) => {
+                    let u = s.get_real1(vr)?;
+                    let h = 1e-6 * u.abs().max(1.0);
+                    s.set_real(&[vr], &[u + h])?;
+                    let a = evaluate(&mut s, &x)?;
+                    s.set_real(&[vr], &[u - h])?;
+                    let b = evaluate(&mut s, &x)?;
+                    s.set_real(&[vr], &[u])?;
+                    (
+                        h,
+                        a.iter().zip(&b).map(|(a, b)| (a - b) / (2.0 * h)).collect(),
+                    )
+                }
+            };
+            s.set_continuous_states(&x)?;
+            // Differences below this are the rounding of the evaluations.
+            let noise = 1e-9 * magnitude / h;
+            let known_variable = match known {
+                Known::State(j) => state_vars[j],
+                Known::Input(vr) => md.variables.iter().find(|v| v.value_reference == vr),
+            };
+            for (i, &fd) in column.iter().enumerate() {
+                let (unknown, list, what) = if i < n {
+                    (derivative_vars[i], &md.derivatives, "Derivatives")
+                } else {
+                    (outputs[i - n], &md.outputs, "Outputs")
+                };
+                let declared = known_variable.is_none_or(|k| self.declared(list, unknown, k));
+                if fd.abs() > noise && !declared {
+                    findings.push(self.finding(
+                        Severity::Violation,
+                        "undeclared-dependency",
+                        &format!("FMI 2.0 3.2.3: ModelStructure/{what} dependencies"),
+                        format!(
+                            "{} changes with {known_name} (d/d = {fd:e}) but does not declare it",
+                            unknown.name
+                        ),
+                        false,
+                    ));
+                }
+                let Some(kv) = known_variable.filter(|_| provides) else {
+                    continue;
+                };
+                match self.directional(&mut s, unknown.value_reference, kv.value_reference) {
+                    None => findings.push(self.finding(
+                        Severity::Violation,
+                        "directional-derivative-refused",
+                        "FMI 2.0 2.1.9: providesDirectionalDerivative",
+                        format!(
+                            "fmi2GetDirectionalDerivative of {} w.r.t. {known_name} was refused in Continuous-Time Mode",
+                            unknown.name
+                        ),
+                        false,
+                    )),
+                    Some(d) if !close(d, fd, 1e-3, 10.0 * noise) => findings.push(self.finding(
+                        Severity::Violation,
+                        "directional-derivative-mismatch",
+                        "FMI 2.0 2.1.9: fmi2GetDirectionalDerivative",
+                        format!(
+                            "d {}/d {known_name} in Continuous-Time Mode: the FMU says {d}, a central difference {fd}",
+                            unknown.name
+                        ),
+                        false,
+                    )),
+                    Some(_) => {}
+                }
+            }
+        }
+        trace("fmi2EnterEventMode");
+        if let Err(e) = s.enter_event_mode() {
+            findings.push(refused("fmi2EnterEventMode", e));
+        }
+        trace("fmi2Terminate");
+        if let Err(e) = s.terminate() {
+            findings.push(refused("fmi2Terminate in Event Mode", e));
+        }
+        Ok(findings)
+    }
+}
