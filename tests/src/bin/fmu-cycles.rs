@@ -57,6 +57,13 @@ fn model_exchange_cycle(fmu: &Fmu, parameters: &[(&str, &str)]) -> anyhow::Resul
     Ok(dx.iter().sum())
 }
 
+/// The run's last rotor_y (a checksum that keeps the work observable).
+fn last_rotor_y(rec: &mrf_tools::master::Recording) -> f64 {
+    rec.column("rotor_y")
+        .and_then(|c| c.last().copied())
+        .unwrap_or(0.0)
+}
+
 fn main() -> anyhow::Result<()> {
     let cycles: usize = std::env::args()
         .nth(1)
@@ -73,12 +80,7 @@ fn main() -> anyhow::Result<()> {
         // A fresh pair of instances every cycle, freed when the loop drops.
         let mut closed_loop = ClosedLoop::new(&plant, &controller, false)?;
         let rec = closed_loop.run(&exp, &[], &gains(800.0 - k as f64 * 0.1, 0.001, 144.66))?;
-        checksum += rec
-            .column("rotor_y")
-            .unwrap()
-            .last()
-            .copied()
-            .unwrap_or(0.0);
+        checksum += last_rotor_y(&rec);
         drop(closed_loop);
         for fmu in [&plant, &controller] {
             life_cycle(fmu, &[])?;
@@ -94,12 +96,7 @@ fn main() -> anyhow::Result<()> {
                 &gains(800.0, 0.001, 144.66),
                 continuous_master::Tolerances::default(),
             )?;
-            checksum += rec
-                .column("rotor_y")
-                .unwrap()
-                .last()
-                .copied()
-                .unwrap_or(0.0);
+            checksum += last_rotor_y(&rec);
         }
     }
     checksum += model_exchange_cycle(
