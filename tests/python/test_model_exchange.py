@@ -70,23 +70,24 @@ def test_cvode_run_agrees_with_cosimulation_for_a_current_step(plant_fmu, model,
 def test_nonlinear_model_under_cvode_agrees_with_its_cosimulation(plant_fmu):
     """The nonlinear model under Model Exchange (both films re-solved in
     every derivative evaluation) against its own Co-Simulation run with
-    internal steps of 5 us, a 1 A step over 20 ms. Measured agreement (the
-    film solves' convergence, 1e-12 of the pressure, bounds it): the journal
-    positions to about 1e-5 of the step response, velocity and eccentricity
-    to about 5e-4; asserted at 5e-5 and 2e-3."""
+    internal steps of 2 us, a 1 A step over 20 ms, both films converged to
+    1e-14 of the pressure. Measured agreement (of the step response): rotor_y
+    and y1 5e-7, x1 5e-6, the velocity and the eccentricity 7e-5; asserted at
+    2e-6, 1e-5 and 2e-4 (the x motion is the cross-coupling's, a hundredth of
+    the y motion, so its relative error is the larger)."""
     stop = 0.02
     inputs = np.array([(0.0, 0.0), (0.002, 0.0), (0.002, 1.0), (stop, 1.0)],
                       dtype=[("time", float), ("coil_current", float)])
     start = {"model": 3, **PHYSICS_GRID}
     outputs = ["rotor_y", "y1", "x1", "rotor_y_rate", "eccentricity_ratio"]
     common = dict(stop_time=stop, output_interval=stop / 100, input=inputs, output=outputs)
-    me = _without_repeated_times(simulate_fmu(plant_fmu, fmi_type="ModelExchange", relative_tolerance=1e-8,
+    me = _without_repeated_times(simulate_fmu(plant_fmu, fmi_type="ModelExchange", relative_tolerance=1e-10,
                                               start_values=start, **common))
     cs = simulate_fmu(plant_fmu, fmi_type="CoSimulation",
-                      start_values={**start, "nonlinear.max_internal_step": 5e-6, "grid.tolerance": 1e-12}, **common)
+                      start_values={**start, "nonlinear.max_internal_step": 2e-6, "grid.tolerance": 1e-14}, **common)
     assert np.array_equal(me["time"], cs["time"])
-    for name, bound in [("rotor_y", 5e-5), ("y1", 5e-5), ("x1", 5e-5), ("rotor_y_rate", 2e-3),
-                        ("eccentricity_ratio", 2e-3)]:
+    for name, bound in [("rotor_y", 2e-6), ("y1", 2e-6), ("x1", 1e-5), ("rotor_y_rate", 2e-4),
+                        ("eccentricity_ratio", 2e-4)]:
         response = np.max(np.abs(cs[name] - cs[name][0]))
         error = np.max(np.abs(me[name] - cs[name]))
         assert response > 0 and error <= bound * response, f"{name}: {error:.3e} of {response:.3e}"

@@ -231,7 +231,7 @@ fn plant_jacobians_match_differences() {
     ];
     jacobian_matches_differences(&fmu, (1e-5, 1e-6), &physics, &inputs, &outputs);
     // The nonlinear model's partials are differences of film solves
-    // themselves (converged to 1e-12, warm-started): agreement to 1e-3, and
+    // themselves (converged to 1e-14, warm-started): agreement to 1e-3, and
     // what is below 1e-3 (scaled states per second) is the solves' scatter.
     physics[0] = ("model", "3");
     jacobian_matches_differences(

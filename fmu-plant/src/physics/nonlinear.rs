@@ -10,7 +10,7 @@ use mrf_models::lti::{DiscretizationCache, StateSpace};
 use nalgebra::{DMatrix, DVector};
 
 /// The film tolerance under Model Exchange (grid.tolerance if smaller).
-pub const MODEL_EXCHANGE_FILM_TOLERANCE: f64 = 1e-12;
+pub const MODEL_EXCHANGE_FILM_TOLERANCE: f64 = 1e-14;
 
 /// The nonlinear rotor with the lags; the current's lags advance exactly
 /// over each internal step, the films see the flux density at its start.
@@ -224,9 +224,11 @@ impl PlantModel for NonlinearPlant {
         Err("the nonlinear model has no linear form".into())
     }
 
-    /// The film forces smooth in the state to 1e-12 of the pressure: with
-    /// the default 1e-8, CVode's error control takes the solves' scatter
-    /// for stiffness and stalls (measured: mxstep at 0.1 ms).
+    /// The film forces smooth in the state to 1e-14 of the pressure (the
+    /// lower limit of grid.tolerance): with the default, CVode's error
+    /// control takes the solves' scatter for stiffness and stalls (measured:
+    /// mxstep at 0.1 ms); at 1e-12 the run agrees with the Co-Simulation
+    /// run to 1e-5 of the step, at 1e-14 to 5e-7.
     fn prepare_for_model_exchange(&mut self) {
         let tolerance = self
             .rotor
