@@ -16,6 +16,8 @@ pub struct FmuStatics {
     pub guid: String,
     /// Each value reference's slot: what the get and set calls check, in one load.
     pub slots: Vec<Option<VarSlot>>,
+    /// The number of continuous states (Model Exchange; 0 without).
+    pub state_count: usize,
 }
 
 /// What fmi2Get* and fmi2Set* check of a variable, derived from its row of
@@ -32,10 +34,13 @@ pub struct VarSlot {
     /// a look at the variable's row.
     pub min: f64,
     pub max: f64,
+    /// A continuous state, or a state derivative (Model Exchange).
+    pub continuous_state: bool,
+    pub state_derivative: bool,
 }
 
 impl VarSlot {
-    fn new(index: usize, v: &Variable) -> Self {
+    fn new(index: usize, v: &Variable, continuous_state: bool) -> Self {
         use crate::calls::bit;
         let (lo, hi) = v.limits();
         // Between steps: an input in every running state; a tunable
@@ -62,6 +67,8 @@ impl VarSlot {
             settable_in,
             min: lo.unwrap_or(f64::NEG_INFINITY),
             max: hi.unwrap_or(f64::INFINITY),
+            continuous_state,
+            state_derivative: v.derivative_of.is_some(),
         }
     }
 
@@ -135,13 +142,16 @@ impl FmuStatics {
             .map(|v| v.value_reference as usize + 1)
             .max()
             .unwrap_or(0);
+        let states = description.continuous_states();
         let mut slots = vec![None; len];
         for (i, v) in description.variables.iter().enumerate() {
-            slots[v.value_reference as usize] = Some(VarSlot::new(i, v));
+            let state = states.contains(&v.value_reference);
+            slots[v.value_reference as usize] = Some(VarSlot::new(i, v, state));
         }
         Self {
             guid,
             slots,
+            state_count: states.len(),
             description,
         }
     }

@@ -390,12 +390,10 @@ impl PlantFmu {
 
     fn build_exchange(&mut self) {
         if let Some(p) = &self.plant {
-            let form = p.linear_form().ok();
-            let scales = match &form {
-                Some(f) => f.scales(),
-                None => p.me_scales(),
-            };
-            self.exchange = Some(Exchange { form, scales });
+            self.exchange = Some(Exchange {
+                form: p.linear_form().ok(),
+                scales: p.me_scales(),
+            });
         }
     }
 

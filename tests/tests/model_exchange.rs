@@ -135,14 +135,9 @@ fn jacobian_matches_differences(
         .derivatives
         .iter()
         .map(|d| {
-            let derivative = &md.variables[d.variable];
-            // The state is the variable the derivative names (by name here:
-            // der(name)).
-            let name = derivative
-                .name
-                .trim_start_matches("der(")
-                .trim_end_matches(')');
-            fmu.vr(name).unwrap()
+            // The state the derivative names (its `derivative` attribute).
+            let state = md.variables[d.variable].derivative.expect("a derivative");
+            md.variables[state].value_reference
         })
         .collect();
     let derivative_vr: Vec<u32> = md

@@ -117,10 +117,14 @@ impl Pair<'_> {
         }
         self.setpoint_um = setpoint_um;
         self.couple()?;
+        self.settle_and_continue()
+    }
+
+    /// The event iteration of both (after initialization, as after any
+    /// event), then Continuous-Time Mode.
+    fn settle_and_continue(&mut self) -> Result<()> {
         for s in [&mut self.plant, &mut self.controller] {
             s.settle_events()?;
-        }
-        for s in [&mut self.plant, &mut self.controller] {
             s.enter_continuous_time_mode()?;
         }
         Ok(())
@@ -230,11 +234,7 @@ pub fn run(
         p.couple()?;
         p.plant.exit_initialization_mode()?;
         p.controller.exit_initialization_mode()?;
-        // The event iteration after initialization, as after any event.
-        for s in [&mut p.plant, &mut p.controller] {
-            s.settle_events()?;
-            s.enter_continuous_time_mode()?;
-        }
+        p.settle_and_continue()?;
         let mut z = vec![0.0; p.indicators.len()];
         p.plant.get_event_indicators(&mut z)?;
         p.indicators = z;

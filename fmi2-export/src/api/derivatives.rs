@@ -46,9 +46,9 @@ pub unsafe fn get_directional_derivative<M: Model>(
         let initializing = inst.state == State::InitializationMode;
         let states_known = inst.interface == Interface::ModelExchange && !initializing;
         for &vr in unknowns {
-            let v = variable(inst, vr, ScalarType::Real)?;
-            let derivative = v.derivative_of.is_some();
-            let state = inst.description().is_continuous_state(vr);
+            let slot = *variable_slot(&inst.statics, vr, ScalarType::Real)?;
+            let v = &inst.description().variables[slot.index];
+            let (derivative, state) = (slot.state_derivative, slot.continuous_state);
             let allowed = v.causality == Causality::Output
                 || (states_known && derivative)
                 || (initializing && (derivative || state));
@@ -67,8 +67,9 @@ pub unsafe fn get_directional_derivative<M: Model>(
             }
         }
         for (&vr, &seed) in knowns.iter().zip(seeds) {
-            let v = variable(inst, vr, ScalarType::Real)?;
-            let state = states_known && inst.description().is_continuous_state(vr);
+            let slot = *variable_slot(&inst.statics, vr, ScalarType::Real)?;
+            let v = &inst.description().variables[slot.index];
+            let state = states_known && slot.continuous_state;
             if v.causality != Causality::Input && !state {
                 return Err(Refused(format!(
                     "known {} (value reference {vr}) is not an input{}",

@@ -4,11 +4,6 @@
 
 use super::*;
 
-/// The number of continuous states the description declares.
-fn state_count<M: Model>(inst: &Instance<M>) -> usize {
-    inst.description().state_derivatives().count()
-}
-
 /// Refuses an array length other than the one the description declares.
 fn check_length(what: &str, given: usize, declared: usize) -> Result<(), CallError> {
     if given == declared {
@@ -160,7 +155,7 @@ pub unsafe fn set_continuous_states<M: Model>(
     nx: usize,
 ) -> Fmi2Status {
     let body = |inst: &mut Instance<M>| -> CallResult {
-        check_length("nx", nx, state_count(inst))?;
+        check_length("nx", nx, inst.statics.state_count)?;
         // SAFETY: the importer passes arrays as long as the lengths it gives (FMI 2.0);
         // `slice` refuses NULL with a length.
         let x = unsafe { slice(x, nx, "x") }?;
@@ -187,7 +182,7 @@ pub unsafe fn get_derivatives<M: Model>(
     nx: usize,
 ) -> Fmi2Status {
     let body = |inst: &mut Instance<M>| -> CallResult {
-        check_length("nx", nx, state_count(inst))?;
+        check_length("nx", nx, inst.statics.state_count)?;
         // SAFETY: the importer passes arrays as long as the lengths it gives (FMI 2.0);
         // `slice_mut` refuses NULL with a length.
         let dx = unsafe { slice_mut(dx, nx, "derivatives") }?;
@@ -243,7 +238,7 @@ pub unsafe fn get_continuous_states<M: Model>(
     nx: usize,
 ) -> Fmi2Status {
     let body = |inst: &mut Instance<M>| -> CallResult {
-        check_length("nx", nx, state_count(inst))?;
+        check_length("nx", nx, inst.statics.state_count)?;
         // SAFETY: the importer passes arrays as long as the lengths it gives (FMI 2.0);
         // `slice_mut` refuses NULL with a length.
         let x = unsafe { slice_mut(x, nx, "x") }?;
@@ -265,7 +260,7 @@ pub unsafe fn get_nominals_of_continuous_states<M: Model>(
     nx: usize,
 ) -> Fmi2Status {
     let body = |inst: &mut Instance<M>| -> CallResult {
-        check_length("nx", nx, state_count(inst))?;
+        check_length("nx", nx, inst.statics.state_count)?;
         // SAFETY: the importer passes arrays as long as the lengths it gives (FMI 2.0);
         // `slice_mut` refuses NULL with a length.
         let nominal = unsafe { slice_mut(x_nominal, nx, "x_nominal") }?;

@@ -260,6 +260,7 @@ mod tests {
             min: Some("0".into()),
             max: Some("1".into()),
             initial: None,
+            derivative: None,
         };
         assert_eq!(
             perturbed(&v, TypedValue::Real(1.0)),

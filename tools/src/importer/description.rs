@@ -22,6 +22,9 @@ pub struct ImportedVariable {
     pub max: Option<String>,
     /// The `initial` attribute, if written.
     pub initial: Option<String>,
+    /// A Real's `derivative` attribute: the position (0-based) in
+    /// ModelVariables of the state it is the derivative of.
+    pub derivative: Option<usize>,
 }
 
 impl ImportedVariable {
@@ -237,6 +240,7 @@ impl ImportedDescription {
                         min: None,
                         max: None,
                         initial: attribute(&e, "initial")?,
+                        derivative: None,
                     };
                     if is_empty {
                         md.variables.push(v);
@@ -251,6 +255,9 @@ impl ImportedDescription {
                         v.unit = attribute(&e, "unit")?;
                         v.min = attribute(&e, "min")?;
                         v.max = attribute(&e, "max")?;
+                        v.derivative = attribute(&e, "derivative")?
+                            .map(|d| d.parse::<usize>().map(|i| i.saturating_sub(1)))
+                            .transpose()?;
                         if let Some(t) = attribute(&e, "declaredType")? {
                             v.items = types.get(&t).cloned().unwrap_or_default();
                         }

@@ -69,17 +69,10 @@ impl Probe<'_> {
             .iter()
             .map(|d| self.variable(d.variable))
             .collect();
+        // The state each derivative names (its `derivative` attribute).
         let state_vars: Vec<Option<&ImportedVariable>> = derivative_vars
             .iter()
-            .map(|d| {
-                // The state a derivative names (FMI 2.0: the `derivative`
-                // attribute; the importer keeps the name der(x) too).
-                let name = d
-                    .name
-                    .strip_prefix("der(")
-                    .and_then(|n| n.strip_suffix(')'))?;
-                md.variables.iter().find(|v| v.name == name)
-            })
+            .map(|d| d.derivative.map(|i| self.variable(i)))
             .collect();
         let outputs = self.real_outputs();
         let output_vrs: Vec<u32> = outputs.iter().map(|v| v.value_reference).collect();
