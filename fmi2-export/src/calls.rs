@@ -57,10 +57,14 @@ const READABLE: u8 = INITIALIZATION_MODE | RUNNING | TERMINATED | ERROR;
 /// Where inputs and parameters can be written.
 const WRITABLE: u8 = INSTANTIATED | INITIALIZATION_MODE | RUNNING;
 
-/// Declares the functions once: the enum, the list of all, the C names.
+/// Declares the functions once: the enum, the list of all, the C names of
+/// FMI 2.0 and FMI 3.0 ("" where a standard has no such function).
 macro_rules! functions {
-    ($($variant:ident => $name:literal,)*) => {
-        /// Every FMI 2.0 function that takes an instance.
+    ($($variant:ident => $fmi2:literal, $fmi3:literal,)*) => {
+        /// Every FMI 2.0 and FMI 3.0 function that takes an instance. Where
+        /// the two standards have the same function under two names
+        /// (fmi2GetReal, fmi3GetFloat64) it is one variant: one row of the
+        /// table, one implementation.
         #[derive(Debug, Clone, Copy, PartialEq, Eq)]
         pub enum Function {
             $($variant,)*
@@ -70,57 +74,82 @@ macro_rules! functions {
             /// Every function of the table, for tests and for the checker.
             pub const ALL: &'static [Function] = &[$(Function::$variant,)*];
 
-            /// The C name.
-            pub const fn name(self) -> &'static str {
-                match self {
-                    $(Function::$variant => $name,)*
+            /// The C name in `standard`, "" if that standard has none.
+            pub const fn name_in(self, standard: Standard) -> &'static str {
+                match (self, standard) {
+                    $((Function::$variant, Standard::Fmi2) => $fmi2,
+                      (Function::$variant, Standard::Fmi3) => $fmi3,)*
                 }
             }
         }
     };
 }
 
+/// The standard whose C API an instance was created through.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Standard {
+    Fmi2,
+    Fmi3,
+}
+
 functions! {
-    SetDebugLogging => "fmi2SetDebugLogging",
-    SetupExperiment => "fmi2SetupExperiment",
-    EnterInitializationMode => "fmi2EnterInitializationMode",
-    ExitInitializationMode => "fmi2ExitInitializationMode",
-    Terminate => "fmi2Terminate",
-    Reset => "fmi2Reset",
-    GetReal => "fmi2GetReal",
-    GetInteger => "fmi2GetInteger",
-    GetBoolean => "fmi2GetBoolean",
-    GetString => "fmi2GetString",
-    SetReal => "fmi2SetReal",
-    SetInteger => "fmi2SetInteger",
-    SetBoolean => "fmi2SetBoolean",
-    SetString => "fmi2SetString",
-    GetFmuState => "fmi2GetFMUstate",
-    SetFmuState => "fmi2SetFMUstate",
-    FreeFmuState => "fmi2FreeFMUstate",
-    SerializedFmuStateSize => "fmi2SerializedFMUstateSize",
-    SerializeFmuState => "fmi2SerializeFMUstate",
-    DeSerializeFmuState => "fmi2DeSerializeFMUstate",
-    GetDirectionalDerivative => "fmi2GetDirectionalDerivative",
-    SetRealInputDerivatives => "fmi2SetRealInputDerivatives",
-    GetRealOutputDerivatives => "fmi2GetRealOutputDerivatives",
-    DoStep => "fmi2DoStep",
-    CancelStep => "fmi2CancelStep",
-    GetStatus => "fmi2GetStatus",
-    GetRealStatus => "fmi2GetRealStatus",
-    GetIntegerStatus => "fmi2GetIntegerStatus",
-    GetBooleanStatus => "fmi2GetBooleanStatus",
-    GetStringStatus => "fmi2GetStringStatus",
-    EnterEventMode => "fmi2EnterEventMode",
-    NewDiscreteStates => "fmi2NewDiscreteStates",
-    EnterContinuousTimeMode => "fmi2EnterContinuousTimeMode",
-    CompletedIntegratorStep => "fmi2CompletedIntegratorStep",
-    SetTime => "fmi2SetTime",
-    SetContinuousStates => "fmi2SetContinuousStates",
-    GetDerivatives => "fmi2GetDerivatives",
-    GetEventIndicators => "fmi2GetEventIndicators",
-    GetContinuousStates => "fmi2GetContinuousStates",
-    GetNominalsOfContinuousStates => "fmi2GetNominalsOfContinuousStates",
+    SetDebugLogging => "fmi2SetDebugLogging", "fmi3SetDebugLogging",
+    // FMI 3.0 passes the experiment to fmi3EnterInitializationMode.
+    SetupExperiment => "fmi2SetupExperiment", "fmi3EnterInitializationMode",
+    EnterInitializationMode => "fmi2EnterInitializationMode", "fmi3EnterInitializationMode",
+    ExitInitializationMode => "fmi2ExitInitializationMode", "fmi3ExitInitializationMode",
+    Terminate => "fmi2Terminate", "fmi3Terminate",
+    Reset => "fmi2Reset", "fmi3Reset",
+    GetReal => "fmi2GetReal", "fmi3GetFloat64",
+    GetInteger => "fmi2GetInteger", "fmi3GetInt32",
+    GetBoolean => "fmi2GetBoolean", "fmi3GetBoolean",
+    GetString => "fmi2GetString", "fmi3GetString",
+    SetReal => "fmi2SetReal", "fmi3SetFloat64",
+    SetInteger => "fmi2SetInteger", "fmi3SetInt32",
+    SetBoolean => "fmi2SetBoolean", "fmi3SetBoolean",
+    SetString => "fmi2SetString", "fmi3SetString",
+    GetFmuState => "fmi2GetFMUstate", "fmi3GetFMUState",
+    SetFmuState => "fmi2SetFMUstate", "fmi3SetFMUState",
+    FreeFmuState => "fmi2FreeFMUstate", "fmi3FreeFMUState",
+    SerializedFmuStateSize => "fmi2SerializedFMUstateSize", "fmi3SerializedFMUStateSize",
+    SerializeFmuState => "fmi2SerializeFMUstate", "fmi3SerializeFMUState",
+    DeSerializeFmuState => "fmi2DeSerializeFMUstate", "fmi3DeserializeFMUState",
+    GetDirectionalDerivative => "fmi2GetDirectionalDerivative", "fmi3GetDirectionalDerivative",
+    SetRealInputDerivatives => "fmi2SetRealInputDerivatives", "",
+    GetRealOutputDerivatives => "fmi2GetRealOutputDerivatives", "fmi3GetOutputDerivatives",
+    DoStep => "fmi2DoStep", "fmi3DoStep",
+    CancelStep => "fmi2CancelStep", "",
+    GetStatus => "fmi2GetStatus", "",
+    GetRealStatus => "fmi2GetRealStatus", "",
+    GetIntegerStatus => "fmi2GetIntegerStatus", "",
+    GetBooleanStatus => "fmi2GetBooleanStatus", "",
+    GetStringStatus => "fmi2GetStringStatus", "",
+    EnterEventMode => "fmi2EnterEventMode", "fmi3EnterEventMode",
+    NewDiscreteStates => "fmi2NewDiscreteStates", "fmi3UpdateDiscreteStates",
+    EnterContinuousTimeMode => "fmi2EnterContinuousTimeMode", "fmi3EnterContinuousTimeMode",
+    CompletedIntegratorStep => "fmi2CompletedIntegratorStep", "fmi3CompletedIntegratorStep",
+    SetTime => "fmi2SetTime", "fmi3SetTime",
+    SetContinuousStates => "fmi2SetContinuousStates", "fmi3SetContinuousStates",
+    GetDerivatives => "fmi2GetDerivatives", "fmi3GetContinuousStateDerivatives",
+    GetEventIndicators => "fmi2GetEventIndicators", "fmi3GetEventIndicators",
+    GetContinuousStates => "fmi2GetContinuousStates", "fmi3GetContinuousStates",
+    GetNominalsOfContinuousStates => "fmi2GetNominalsOfContinuousStates", "fmi3GetNominalsOfContinuousStates",
+    // FMI 3.0 only.
+    GetInt64 => "", "fmi3GetInt64",
+    SetInt64 => "", "fmi3SetInt64",
+    GetOtherType => "", "fmi3Get{Float32,Int8,UInt8,Int16,UInt16,UInt32,UInt64,Binary,Clock}",
+    SetOtherType => "", "fmi3Set{Float32,Int8,UInt8,Int16,UInt16,UInt32,UInt64,Binary,Clock}",
+    GetNumberOfVariableDependencies => "", "fmi3GetNumberOfVariableDependencies",
+    GetVariableDependencies => "", "fmi3GetVariableDependencies",
+    GetAdjointDerivative => "", "fmi3GetAdjointDerivative",
+    EnterConfigurationMode => "", "fmi3EnterConfigurationMode",
+    ExitConfigurationMode => "", "fmi3ExitConfigurationMode",
+    ClockTiming => "", "fmi3{Get,Set}{Interval,Shift}{Decimal,Fraction}",
+    EvaluateDiscreteStates => "", "fmi3EvaluateDiscreteStates",
+    EnterStepMode => "", "fmi3EnterStepMode",
+    GetNumberOfEventIndicators => "", "fmi3GetNumberOfEventIndicators",
+    GetNumberOfContinuousStates => "", "fmi3GetNumberOfContinuousStates",
+    ActivateModelPartition => "", "fmi3ActivateModelPartition",
 }
 
 use Function::*;
@@ -134,6 +163,15 @@ impl Function {
         let me = matches!(interface, Interface::ModelExchange);
         match self {
             SetDebugLogging | Reset => ANY,
+            GetNumberOfVariableDependencies | GetVariableDependencies => ANY,
+            GetInt64 | GetOtherType => READABLE,
+            SetInt64 | SetOtherType => WRITABLE,
+            GetAdjointDerivative => READABLE,
+            // No structural parameters, no clocks, no event mode in
+            // Co-Simulation, no Scheduled Execution: never callable (each
+            // refusal says why, `never_callable`).
+            EnterConfigurationMode | ExitConfigurationMode | ClockTiming => 0,
+            EvaluateDiscreteStates | EnterStepMode | ActivateModelPartition => 0,
             GetFmuState | SetFmuState | FreeFmuState => ANY,
             SerializedFmuStateSize | SerializeFmuState | DeSerializeFmuState => ANY,
             SetupExperiment | EnterInitializationMode => INSTANTIATED,
@@ -175,7 +213,9 @@ impl Function {
             GetDerivatives | GetEventIndicators | GetContinuousStates => {
                 INITIALIZATION_MODE | EVENT_MODE | CONTINUOUS_TIME_MODE | TERMINATED | ERROR
             }
-            GetNominalsOfContinuousStates => {
+            GetNominalsOfContinuousStates
+            | GetNumberOfEventIndicators
+            | GetNumberOfContinuousStates => {
                 INSTANTIATED
                     | INITIALIZATION_MODE
                     | EVENT_MODE
@@ -199,6 +239,7 @@ impl Function {
             SetRealInputDerivatives
                 | GetRealOutputDerivatives
                 | DoStep
+                | EnterStepMode
                 | CancelStep
                 | GetStatus
                 | GetRealStatus
@@ -236,7 +277,9 @@ impl Function {
         let allowed = self.allowed_states(interface);
         if allowed.is_empty() {
             match (self, interface) {
-                (CancelStep, Interface::CoSimulation) => "not allowed: fmi2CancelStep is for a step that returned fmi2Pending, and this FMU never returns it".to_owned(),
+                (f, _) if f.never_callable().is_some() => {
+                    format!("not allowed: {}", f.never_callable().unwrap_or_default())
+                }
                 (_, Interface::CoSimulation) => "not allowed: this instance was created for Co-Simulation (fmuType fmi2CoSimulation), and this is a Model Exchange function".to_owned(),
                 (_, Interface::ModelExchange) => "not allowed: this instance was created for Model Exchange (fmuType fmi2ModelExchange), and this is a Co-Simulation function".to_owned(),
             }
@@ -256,10 +299,82 @@ impl Function {
         }
     }
 
-    /// The function by C name.
+    /// The function by C name, of either standard.
     pub fn by_name(name: &str) -> Option<Function> {
-        Self::ALL.iter().copied().find(|f| f.name() == name)
+        Self::ALL
+            .iter()
+            .copied()
+            .find(|f| f.name_in(Standard::Fmi2) == name || f.name_in(Standard::Fmi3) == name)
     }
+
+    /// The C name: FMI 2.0's, or FMI 3.0's for a function only FMI 3.0 has.
+    /// Messages to an FMI 3.0 instance's logger say FMI 3.0's names
+    /// (`fmi3_wording`).
+    pub const fn name(self) -> &'static str {
+        let name = self.name_in(Standard::Fmi2);
+        if name.is_empty() {
+            self.name_in(Standard::Fmi3)
+        } else {
+            name
+        }
+    }
+
+    /// Whether `standard` has this function.
+    pub const fn in_standard(self, standard: Standard) -> bool {
+        !self.name_in(standard).is_empty()
+    }
+
+    /// Why a function that no state allows is never callable here.
+    const fn never_callable(self) -> Option<&'static str> {
+        Some(match self {
+            EnterConfigurationMode | ExitConfigurationMode => {
+                "this FMU has no structural parameters, hence no Configuration Mode"
+            }
+            ClockTiming => "this FMU has no clocks",
+            EvaluateDiscreteStates => "the FMU declares providesEvaluateDiscreteStates = false",
+            EnterStepMode => "the FMU declares hasEventMode = false: a Co-Simulation instance goes from Initialization Mode straight to Step Mode",
+            ActivateModelPartition => "this FMU does not provide Scheduled Execution",
+            CancelStep => "fmi2CancelStep is for a step that returned fmi2Pending, and this FMU never returns it",
+            _ => return None,
+        })
+    }
+}
+
+/// A message of the layer, written with FMI 2.0's names, in FMI 3.0's
+/// words: the function and status names, the sections of the state
+/// machines, Step Mode for Step Complete. Messages are the cold path (a
+/// refusal, or logging switched on).
+pub fn fmi3_wording(message: &str, interface: Interface) -> String {
+    let mut names: Vec<(&str, &str)> = Function::ALL
+        .iter()
+        .map(|f| (f.name_in(Standard::Fmi2), f.name_in(Standard::Fmi3)))
+        .filter(|(two, three)| !two.is_empty() && !three.is_empty())
+        .collect();
+    let instantiate = match interface {
+        Interface::CoSimulation => "fmi3InstantiateCoSimulation",
+        Interface::ModelExchange => "fmi3InstantiateModelExchange",
+    };
+    names.extend([
+        ("fmi2Instantiate", instantiate),
+        ("fmi2FreeInstance", "fmi3FreeInstance"),
+        ("fmi2OK", "fmi3OK"),
+        ("fmi2Warning", "fmi3Warning"),
+        ("fmi2Discard", "fmi3Discard"),
+        ("fmi2Error", "fmi3Error"),
+        ("fmi2Fatal", "fmi3Fatal"),
+        ("FMI 2.0 section 3.2.3", "FMI 3.0 section 3.2 (Model Exchange)"),
+        ("FMI 2.0 section 4.2.4", "FMI 3.0 section 4.2 (Co-Simulation)"),
+        ("StepComplete", "StepMode"),
+    ]);
+    // Longest first: fmi2GetRealOutputDerivatives before fmi2GetReal.
+    names.sort_by_key(|(two, _)| std::cmp::Reverse(two.len()));
+    let mut text = message.to_owned();
+    for (two, three) in names {
+        if text.contains(two) {
+            text = text.replace(two, three);
+        }
+    }
+    text
 }
 
 #[cfg(test)]
@@ -294,6 +409,34 @@ mod tests {
             "{why}"
         );
         assert_eq!(Function::by_name("fmi2GetFMUstate"), Some(GetFmuState));
+        assert_eq!(Function::by_name("fmi3GetFMUState"), Some(GetFmuState));
+        assert_eq!(Function::by_name("fmi3GetFloat64"), Some(GetReal));
+    }
+
+    /// FMI 3.0 names in messages to an FMI 3.0 instance; functions only one
+    /// standard has are named in it.
+    #[test]
+    fn fmi3_messages_use_fmi3_names() {
+        let why = DoStep.refusal(Interface::CoSimulation, State::Terminated).unwrap();
+        let three = fmi3_wording(&format!("fmi2DoStep: {why}"), Interface::CoSimulation);
+        assert!(three.starts_with("fmi3DoStep: "), "{three}");
+        assert!(three.contains("FMI 3.0 section 4.2") && three.contains("StepMode"), "{three}");
+        assert_eq!(
+            fmi3_wording("fmi2GetRealOutputDerivatives, fmi2GetReal", Interface::CoSimulation),
+            "fmi3GetOutputDerivatives, fmi3GetFloat64"
+        );
+        assert!(!SetRealInputDerivatives.in_standard(Standard::Fmi3));
+        assert!(!GetInt64.in_standard(Standard::Fmi2) && GetInt64.in_standard(Standard::Fmi3));
+        let why = EnterStepMode
+            .refusal(Interface::CoSimulation, State::StepComplete)
+            .unwrap();
+        assert!(why.contains("hasEventMode"), "{why}");
+        let why = EnterConfigurationMode
+            .refusal(Interface::CoSimulation, State::Instantiated)
+            .unwrap();
+        assert!(why.contains("structural parameters"), "{why}");
+        assert!(GetNumberOfContinuousStates.allowed_in(Interface::ModelExchange, State::Instantiated));
+        assert!(!GetNumberOfContinuousStates.allowed_in(Interface::CoSimulation, State::StepComplete));
     }
 
     /// Cells of the Model Exchange table of FMI 2.0 section 3.2.3.

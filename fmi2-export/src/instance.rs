@@ -1,6 +1,7 @@
 //! One FMU instance: its state machine, values, model and logger.
 
-use crate::calls::Interface;
+use crate::calls::{fmi3_wording, Interface};
+use crate::ffi::fmi3::Fmi3LogMessageCallback;
 use crate::ffi::*;
 use crate::fmu_state::Snapshot;
 use crate::model::Model;
@@ -18,6 +19,8 @@ pub struct FmuStatics {
     pub slots: Vec<Option<VarSlot>>,
     /// The number of continuous states (Model Exchange; 0 without).
     pub state_count: usize,
+    /// The number of event indicators (Model Exchange).
+    pub event_indicator_count: usize,
 }
 
 /// What fmi2Get* and fmi2Set* check of a variable, derived from its row of
@@ -37,6 +40,10 @@ pub struct VarSlot {
     /// A continuous state, or a state derivative (Model Exchange).
     pub continuous_state: bool,
     pub state_derivative: bool,
+    /// An enumeration (an Integer in FMI 2.0, an Int64 in FMI 3.0).
+    pub enumeration: bool,
+    /// The independent variable: reading it returns the instance's time.
+    pub independent: bool,
 }
 
 impl VarSlot {
@@ -69,6 +76,8 @@ impl VarSlot {
             max: hi.unwrap_or(f64::INFINITY),
             continuous_state,
             state_derivative: v.derivative_of.is_some(),
+            enumeration: matches!(v.kind, model_description::Kind::Enumeration { .. }),
+            independent: v.causality == Causality::Independent,
         }
     }
 
@@ -82,6 +91,9 @@ impl VarSlot {
 /// The texts the bundler reads through the `mrf_fmu_*` symbols.
 pub struct ExportedTexts {
     pub xml: CString,
+    /// The FMI 3.0 description; empty if the table cannot be one (it has no
+    /// independent variable).
+    pub xml3: CString,
     pub html: CString,
     pub model_identifier: CString,
 }
@@ -91,6 +103,7 @@ impl ExportedTexts {
         let d = FmuStatics::new::<M>().description;
         Self {
             xml: c_string(d.to_xml()),
+            xml3: c_string(d.to_xml_fmi3().unwrap_or_default()),
             html: c_string(d.to_html()),
             model_identifier: c_string(d.model_identifier.clone()),
         }
@@ -152,6 +165,7 @@ impl FmuStatics {
             guid,
             slots,
             state_count: states.len(),
+            event_indicator_count: description.number_of_event_indicators(),
             description,
         }
     }
@@ -252,12 +266,21 @@ fn categories_at_instantiation(logging_on: bool) -> [bool; LOG_CATEGORIES.len()]
 /// freed, as far as that can be detected).
 pub(crate) const MAGIC: u64 = 0x4d52_465f_464d_5532; // "MRF_FMU2"
 
+/// The importer's logging callback, of the standard it instantiated through.
+#[derive(Clone, Copy)]
+pub(crate) enum Logger {
+    Fmi2(Fmi2CallbackLogger),
+    Fmi3(Fmi3LogMessageCallback),
+}
+
 pub(crate) struct Instance<M: Model> {
     pub magic: u64,
     pub statics: Arc<FmuStatics>,
     pub name: CString,
     pub environment: Fmi2ComponentEnvironment,
-    pub logger: Option<Fmi2CallbackLogger>,
+    /// The importer's callback; its standard is the one the instance was
+    /// created through, and messages use that standard's names.
+    pub logger: Option<Logger>,
     pub logging_on_at_instantiation: bool,
     /// Which of [`LOG_CATEGORIES`] go to the logger.
     pub categories: [bool; LOG_CATEGORIES.len()],
@@ -278,7 +301,7 @@ impl<M: Model> Instance<M> {
         interface: Interface,
         name: CString,
         environment: Fmi2ComponentEnvironment,
-        logger: Option<Fmi2CallbackLogger>,
+        logger: Option<Logger>,
         logging_on: bool,
     ) -> Self {
         let values = Values::from_description(&statics.description);
@@ -390,21 +413,43 @@ impl<M: Model> Instance<M> {
         }
         let category_name = LOG_CATEGORIES[category as usize].0;
         let category_c = c_string(category_name.to_owned());
-        let message_c = c_string(message.to_owned());
-        // The text goes in as the argument of "%s", never as the format: a
-        // '%' in a message must not be read by printf.
-        // SAFETY: the importer's logger (FMI 2.0), with C strings that live
-        // until it returns.
-        unsafe {
-            logger(
-                self.environment,
-                self.name.as_ptr(),
-                status,
-                category_c.as_ptr(),
-                c"%s".as_ptr(),
-                message_c.as_ptr(),
-            )
-        };
+        match logger {
+            Logger::Fmi2(logger) => {
+                let message_c = c_string(message.to_owned());
+                // The text goes in as the argument of "%s", never as the format: a
+                // '%' in a message must not be read by printf.
+                // SAFETY: the importer's logger (FMI 2.0), with C strings that live
+                // until it returns.
+                unsafe {
+                    logger(
+                        self.environment,
+                        self.name.as_ptr(),
+                        status,
+                        category_c.as_ptr(),
+                        c"%s".as_ptr(),
+                        message_c.as_ptr(),
+                    )
+                };
+            }
+            Logger::Fmi3(log_message) => {
+                // FMI 3.0 passes no instance name: it leads the message.
+                let message_c = c_string(format!(
+                    "{}: {}",
+                    self.name.to_string_lossy(),
+                    fmi3_wording(message, self.interface)
+                ));
+                // SAFETY: the importer's fmi3LogMessageCallback (FMI 3.0), with C
+                // strings that live until it returns; the status codes are the same.
+                unsafe {
+                    log_message(
+                        self.environment,
+                        status,
+                        category_c.as_ptr(),
+                        message_c.as_ptr(),
+                    )
+                };
+            }
+        }
     }
 
     pub fn log_error(&self, message: &str) {

@@ -86,3 +86,71 @@ pub struct Fmi2EventInfo {
     pub next_event_time_defined: Fmi2Boolean,
     pub next_event_time: Fmi2Real,
 }
+
+/// The C types and constants of FMI 3.0 (`fmi3PlatformTypes.h`,
+/// `fmi3FunctionTypes.h`) that the project's FMUs use: the same C ABI
+/// conventions as above (enum-like arguments as plain integers). The status
+/// codes are those of FMI 2.0 (fmi3OK = 0 ... fmi3Fatal = 4), which is what
+/// lets one export layer answer both standards.
+pub mod fmi3 {
+    use std::ffi::{c_char, c_void};
+
+    pub type Fmi3Instance = *mut c_void;
+    pub type Fmi3InstanceEnvironment = *mut c_void;
+    pub type Fmi3FmuState = *mut c_void;
+    pub type Fmi3ValueReference = u32;
+    pub type Fmi3Float32 = f32;
+    pub type Fmi3Float64 = f64;
+    pub type Fmi3Int8 = i8;
+    pub type Fmi3UInt8 = u8;
+    pub type Fmi3Int16 = i16;
+    pub type Fmi3UInt16 = u16;
+    pub type Fmi3Int32 = i32;
+    pub type Fmi3UInt32 = u32;
+    pub type Fmi3Int64 = i64;
+    pub type Fmi3UInt64 = u64;
+    /// C99 `bool`, one byte.
+    pub type Fmi3Boolean = bool;
+    pub type Fmi3String = *const c_char;
+    pub type Fmi3Byte = u8;
+    pub type Fmi3Binary = *const Fmi3Byte;
+    pub type Fmi3Clock = bool;
+    pub type Fmi3Status = i32;
+    pub type Fmi3DependencyKind = i32;
+    pub type Fmi3IntervalQualifier = i32;
+
+    pub const FMI3_OK: Fmi3Status = 0;
+    pub const FMI3_WARNING: Fmi3Status = 1;
+    pub const FMI3_DISCARD: Fmi3Status = 2;
+    pub const FMI3_ERROR: Fmi3Status = 3;
+    pub const FMI3_FATAL: Fmi3Status = 4;
+
+    /// `fmi3DependencyKind` (FMI 3.0 section 2.2.10.1).
+    pub const FMI3_INDEPENDENT: Fmi3DependencyKind = 0;
+    pub const FMI3_CONSTANT: Fmi3DependencyKind = 1;
+    pub const FMI3_FIXED: Fmi3DependencyKind = 2;
+    pub const FMI3_TUNABLE: Fmi3DependencyKind = 3;
+    pub const FMI3_DISCRETE: Fmi3DependencyKind = 4;
+    pub const FMI3_DEPENDENT: Fmi3DependencyKind = 5;
+
+    /// `fmi3LogMessageCallback`: not variadic, the message is the text.
+    pub type Fmi3LogMessageCallback =
+        unsafe extern "C" fn(Fmi3InstanceEnvironment, Fmi3Status, Fmi3String, Fmi3String);
+    /// `fmi3IntermediateUpdateCallback` (these FMUs never call it).
+    pub type Fmi3IntermediateUpdateCallback = unsafe extern "C" fn(
+        Fmi3InstanceEnvironment,
+        Fmi3Float64,
+        Fmi3Boolean,
+        Fmi3Boolean,
+        Fmi3Boolean,
+        Fmi3Boolean,
+        *mut Fmi3Boolean,
+        *mut Fmi3Float64,
+    );
+    /// `fmi3ClockUpdateCallback` (Scheduled Execution, not provided).
+    pub type Fmi3ClockUpdateCallback = unsafe extern "C" fn(Fmi3InstanceEnvironment);
+    /// `fmi3LockPreemptionCallback` / `fmi3UnlockPreemptionCallback`.
+    pub type Fmi3PreemptionCallback = unsafe extern "C" fn();
+    /// Placeholder for pointers the FMUs never dereference.
+    pub type Fmi3Opaque = *mut c_void;
+}

@@ -34,6 +34,8 @@ pub mod vr {
     pub const DER_INTEGRAL: u32 = 21;
     pub const FILTER: u32 = 22;
     pub const DER_FILTER: u32 = 23;
+    /// The independent variable (FMI 3.0 requires it).
+    pub const TIME: u32 = 99;
     /// The parameters', declared with them in [`ControllerParameters`](crate::ControllerParameters).
     pub use crate::parameter_vr::*;
 }
@@ -249,6 +251,7 @@ impl Model for ControllerFmu {
             Variable::state_derivative(vr::DER_FILTER, "der(pid.derivative_filter)", "um/s", vr::FILTER, "(d - w) / derivative_filter_time; 0 without a filter")
                 .depends_on(&[vr::SETPOINT, vr::MEASUREMENT, vr::FILTER])
                 .initial_depends_on(&[]),
+            Variable::independent_time(vr::TIME),
         ]);
         ModelDescription {
             model_name: "IGWO-PID controller of the active MRF bearing".into(),

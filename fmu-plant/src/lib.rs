@@ -16,7 +16,7 @@ mod transfer_function;
 
 use fmi2_export::calls::Interface;
 use fmi2_export::model_description::{
-    units, Capabilities, DefaultExperiment, EnumItem, ModelDescription, Unit, Variability, Variable,
+    units, Capabilities, DefaultExperiment, DisplayUnit, EnumItem, ModelDescription, Unit, Variability, Variable,
 };
 use fmi2_export::{Model, Values};
 use mrf_bearing::coefficients::Bearing;
@@ -47,6 +47,10 @@ pub mod vr {
     /// d rotor_y / dt [um/s]: the measurement's rate for a continuous PID
     /// (no direct feedthrough from the coil current).
     pub const ROTOR_Y_RATE: u32 = 80;
+    /// The event indicator (Model Exchange): CONTACT_ECCENTRICITY - eccentricity_ratio.
+    pub const CONTACT_MARGIN: u32 = 81;
+    /// The independent variable (FMI 3.0 requires it).
+    pub const TIME: u32 = 99;
     /// Model Exchange: continuous state k (0-based) is `STATE + k`, its
     /// derivative `STATE_DERIVATIVE + k`.
     pub const STATE: u32 = 100;
@@ -145,8 +149,14 @@ static CAVITATION_ITEMS: [EnumItem; 2] = [
     },
 ];
 
-const METRE: Unit = Unit::new("m", 0, 1, 0, 0, 1.0);
-const MILLITESLA: Unit = Unit::new("mT", 1, 0, -2, -1, 1e-3);
+const METRE: Unit = Unit::new("m", 0, 1, 0, 0, 1.0).displayed_as(&[DisplayUnit {
+    name: "mm",
+    factor: 1e3,
+}]);
+const MILLITESLA: Unit = Unit::new("mT", 1, 0, -2, -1, 1e-3).displayed_as(&[DisplayUnit {
+    name: "T",
+    factor: 1e-3,
+}]);
 const TESLA_PER_AMPERE: Unit = Unit::new("T/A", 1, 0, -2, -2, 1.0);
 const PASCAL_SECOND: Unit = Unit::new("Pa.s", 1, -1, -1, 0, 1.0);
 const RPM: Unit = Unit::new("rpm", 0, 0, -1, 0, std::f64::consts::PI / 30.0);
@@ -504,6 +514,11 @@ impl PlantFmu {
     }
 }
 
+/// The event indicator: how far the more eccentric journal is from contact.
+fn contact_margin(values: &Values) -> f64 {
+    CONTACT_ECCENTRICITY - values.real(vr::ECCENTRICITY_RATIO)
+}
+
 impl Model for PlantFmu {
     fn description() -> ModelDescription {
         let mut variables = vec![
@@ -557,6 +572,10 @@ impl Model for PlantFmu {
             Variable::real_output(vr::ROTOR_Y_RATE, "rotor_y_rate", "um/s", "Rotor Y velocity d rotor_y / dt (no direct feedthrough from the coil current): the measurement rate of a continuous PID")
                 .depends_on(&[vr::EXTERNAL_LOAD]),
         );
+        variables.push(
+            Variable::event_indicator(vr::CONTACT_MARGIN, "contact_margin", "1", "Event indicator of Model Exchange: 0.99 minus eccentricity_ratio; it crosses zero when a journal reaches the bearing wall, where the models end")
+                .depends_on(&states),
+        );
         variables.extend(PlantParameters::variables());
         for k in 0..MAX_STATES as u32 {
             variables.push(Variable::continuous_state(
@@ -581,6 +600,7 @@ impl Model for PlantFmu {
                 .initial_depends_on(&initial_derivative_knowns()),
             );
         }
+        variables.push(Variable::independent_time(vr::TIME));
         // Model Exchange: the outputs are functions of the states too.
         for v in variables
             .iter_mut()
@@ -601,7 +621,6 @@ impl Model for PlantFmu {
             default_experiment: DefaultExperiment { start_time_s: 0.0, stop_time_s: 5.0, step_size_s: 1e-4 },
             capabilities: Capabilities {
                 model_exchange: true,
-                event_indicators: 1,
                 can_handle_variable_communication_step_size: true,
                 can_interpolate_inputs: true,
                 max_output_derivative_order: 1,
@@ -758,7 +777,7 @@ impl Model for PlantFmu {
         _time_s: f64,
         z: &mut [f64],
     ) -> Result<(), String> {
-        z.fill(CONTACT_ECCENTRICITY - values.real(vr::ECCENTRICITY_RATIO));
+        z.fill(contact_margin(values));
         Ok(())
     }
 
@@ -785,6 +804,7 @@ impl Model for PlantFmu {
             values.set_real(vr::STATE + k as u32, x[k]);
             values.set_real(vr::STATE_DERIVATIVE + k as u32, dx[k]);
         }
+        values.set_real(vr::CONTACT_MARGIN, contact_margin(values));
         Ok(())
     }
 

@@ -9,6 +9,7 @@
 
 mod html;
 mod xml;
+mod xml3;
 
 use std::collections::HashMap;
 use std::fmt::Write as _;
@@ -27,6 +28,15 @@ pub struct Unit {
     pub s: i32,
     pub a: i32,
     pub factor: f64,
+    /// Units an importer may show values in (`<DisplayUnit>`).
+    pub display_units: &'static [DisplayUnit],
+}
+
+/// `<DisplayUnit>`: value_display = factor * value (FMI 2.0 2.2.2, FMI 3.0 2.4.3).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DisplayUnit {
+    pub name: &'static str,
+    pub factor: f64,
 }
 
 impl Unit {
@@ -38,16 +48,26 @@ impl Unit {
             s,
             a,
             factor,
+            display_units: &[],
         }
+    }
+
+    /// The same unit, with display units (the paper mixes mm, um and mT).
+    pub const fn displayed_as(mut self, display_units: &'static [DisplayUnit]) -> Self {
+        self.display_units = display_units;
+        self
     }
 }
 
 /// The units the models of this project use.
 pub mod units {
-    use super::Unit;
+    use super::{DisplayUnit, Unit};
     pub const AMPERE: Unit = Unit::new("A", 0, 0, 0, 1, 1.0);
     pub const NEWTON: Unit = Unit::new("N", 1, 1, -2, 0, 1.0);
-    pub const MICROMETRE: Unit = Unit::new("um", 0, 1, 0, 0, 1e-6);
+    pub const MICROMETRE: Unit = Unit::new("um", 0, 1, 0, 0, 1e-6).displayed_as(&[DisplayUnit {
+        name: "mm",
+        factor: 1e-3,
+    }]);
     pub const SECOND: Unit = Unit::new("s", 0, 0, 1, 0, 1.0);
     /// Dimensionless; Real variables without a physical unit carry it.
     pub const ONE: Unit = Unit::new("1", 0, 0, 0, 0, 1.0);
@@ -72,8 +92,6 @@ pub struct Capabilities {
     /// `<ModelExchange>` is declared too: the continuous states are the
     /// variables with a derivative among them (`Variable::state_derivative`).
     pub model_exchange: bool,
-    /// Event indicators of Model Exchange (`numberOfEventIndicators`).
-    pub event_indicators: u32,
     pub can_handle_variable_communication_step_size: bool,
     pub can_interpolate_inputs: bool,
     pub max_output_derivative_order: u32,
@@ -155,6 +173,63 @@ impl ModelDescription {
             .collect()
     }
 
+    /// The event indicators, in the order of fmi2GetEventIndicators.
+    pub fn event_indicators(&self) -> impl Iterator<Item = &Variable> {
+        self.variables.iter().filter(|v| v.event_indicator)
+    }
+
+    /// `numberOfEventIndicators` of FMI 2.0 (FMI 3.0 counts the
+    /// `<EventIndicator>` elements).
+    pub fn number_of_event_indicators(&self) -> usize {
+        self.event_indicators().count()
+    }
+
+    /// The outputs, in the order of ModelVariables (ModelStructure's Outputs).
+    pub fn outputs(&self) -> impl Iterator<Item = &Variable> {
+        self.variables
+            .iter()
+            .filter(|v| v.causality == Causality::Output)
+    }
+
+    /// The initial unknowns (FMI 2.0 3.2.3, FMI 3.0 2.4.8): the calculated
+    /// outputs and, for Model Exchange, the calculated continuous states and
+    /// every state derivative, in the order of ModelVariables. Their
+    /// dependencies are `initial_depends_on`.
+    pub fn initial_unknowns(&self) -> impl Iterator<Item = &Variable> {
+        self.variables.iter().filter(|v| {
+            let calculated = v.initial == Some(Initial::Calculated);
+            let output = v.causality == Causality::Output;
+            let state_or_derivative =
+                v.derivative_of.is_some() || self.is_continuous_state(v.value_reference);
+            (output || state_or_derivative) && calculated
+        })
+    }
+
+    /// What unknown `vr` depends on as the standards' ModelStructure says it
+    /// (and fmi3GetVariableDependencies answers): in Initialization Mode its
+    /// InitialUnknown entry, afterwards its Output, ContinuousStateDerivative
+    /// or EventIndicator entry. None: `vr` is no unknown there.
+    pub fn dependencies(&self, vr: u32, initialization: bool) -> Option<&[u32]> {
+        let v = self.variable(vr)?;
+        if initialization {
+            self.initial_unknowns()
+                .any(|u| u.value_reference == vr)
+                .then_some(v.initial_depends_on.as_slice())
+        } else {
+            let unknown = v.causality == Causality::Output
+                || v.derivative_of.is_some()
+                || v.event_indicator;
+            unknown.then_some(v.depends_on.as_slice())
+        }
+    }
+
+    /// The independent variable (time), if the table declares one.
+    pub fn independent(&self) -> Option<&Variable> {
+        self.variables
+            .iter()
+            .find(|v| v.causality == Causality::Independent)
+    }
+
     /// Whether `vr` is a continuous state.
     pub fn is_continuous_state(&self, vr: u32) -> bool {
         self.state_derivatives()
@@ -202,6 +277,26 @@ impl ModelDescription {
                 Kind::Boolean { start } => start.is_some(),
                 Kind::Integer { start, .. } | Kind::Enumeration { start, .. } => start.is_some(),
             };
+            if v.causality == Causality::Independent
+                && (v.scalar_type() != ScalarType::Real
+                    || v.variability != Variability::Continuous
+                    || v.initial.is_some())
+            {
+                return Err(format!(
+                    "the independent variable {} must be a continuous Real without initial",
+                    v.name
+                ));
+            }
+            if v.event_indicator
+                && (v.scalar_type() != ScalarType::Real
+                    || v.variability != Variability::Continuous
+                    || !matches!(v.causality, Causality::Local | Causality::Output))
+            {
+                return Err(format!(
+                    "the event indicator {} must be a continuous Real local or output",
+                    v.name
+                ));
+            }
             let needs_start = v.causality == Causality::Input || v.initial == Some(Initial::Exact);
             if needs_start != has_start {
                 return Err(format!(
@@ -281,6 +376,16 @@ impl ModelDescription {
                 }
             }
         }
+        if self.independent().is_some()
+            && self
+                .variables
+                .iter()
+                .filter(|v| v.causality == Causality::Independent)
+                .count()
+                > 1
+        {
+            return Err("more than one independent variable".into());
+        }
         Ok(())
     }
 
@@ -300,7 +405,7 @@ impl ModelDescription {
         for v in &self.variables {
             let _ = writeln!(
                 s,
-                "{}|{}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}",
+                "{}|{}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{}",
                 v.name,
                 v.value_reference,
                 v.causality,
@@ -309,7 +414,8 @@ impl ModelDescription {
                 v.kind,
                 v.depends_on,
                 v.initial_depends_on,
-                v.derivative_of
+                v.derivative_of,
+                v.event_indicator
             );
         }
         s
@@ -328,6 +434,18 @@ impl ModelDescription {
     /// The FMI 2.0 `modelDescription.xml`.
     pub fn to_xml(&self) -> String {
         xml::write(self)
+    }
+
+    /// The FMI 3.0 `modelDescription.xml` of the same table: its
+    /// instantiationToken is the GUID.
+    pub fn to_xml_fmi3(&self) -> Result<String, String> {
+        if self.independent().is_none() {
+            return Err(format!(
+                "{}: FMI 3.0 needs the independent variable (Variable::independent_time)",
+                self.model_identifier
+            ));
+        }
+        Ok(xml3::write(self))
     }
 
     /// `documentation/index.html`.

@@ -130,3 +130,34 @@ fn html_lists_every_variable() {
     }
     assert!(html.contains("<p>doc</p>"));
 }
+
+/// The FMI 3.0 file of the same table (FMI 3.0 2.4: typed variables,
+/// instantiationToken, ModelStructure by value reference).
+#[test]
+fn xml_has_the_fmi3_structure() {
+    let mut md = sample();
+    assert!(md.to_xml_fmi3().unwrap_err().contains("independent"));
+    md.variables.push(Variable::independent_time(9));
+    md.units.push(units::SECOND);
+    md.validate().unwrap();
+    let xml = md.to_xml_fmi3().unwrap();
+    println!("{xml}");
+    assert!(xml.contains("<fmiModelDescription fmiVersion=\"3.0\""));
+    assert!(xml.contains(&format!("instantiationToken=\"{}\"", md.guid())));
+    assert!(xml.contains("<CoSimulation modelIdentifier=\"sample\""), "{xml}");
+    assert!(xml.contains("providesDirectionalDerivatives=\"false\""), "{xml}");
+    assert!(
+        xml.contains("<Float64 name=\"u\" valueReference=\"0\" description=\"input\" causality=\"input\" variability=\"continuous\" unit=\"A\" start=\"0\"/>"),
+        "{xml}"
+    );
+    assert!(xml.contains("<Boolean name=\"flag\" valueReference=\"3\""), "{xml}");
+    assert!(xml.contains("causality=\"independent\""), "{xml}");
+    // By value reference: y (vr 1) depends on u (vr 0); initially on u and k (vr 2).
+    assert!(xml.contains("<Output valueReference=\"1\" dependencies=\"0\"/>"), "{xml}");
+    assert!(
+        xml.contains("<InitialUnknown valueReference=\"1\" dependencies=\"0 2\"/>"),
+        "{xml}"
+    );
+    assert!(xml.contains("<DisplayUnit name=\"mm\" factor=\"0.001\"/>"), "{xml}");
+    assert!(!xml.contains("canInterpolateInputs"));
+}

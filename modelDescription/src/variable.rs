@@ -118,6 +118,9 @@ pub struct Variable {
     /// For a state derivative (Model Exchange): the value reference of the
     /// continuous state it is the derivative of.
     pub derivative_of: Option<u32>,
+    /// An event indicator of Model Exchange: the FMU's fmi2GetEventIndicators
+    /// (fmi3GetEventIndicators) returns its value, in the order of the table.
+    pub event_indicator: bool,
 }
 
 impl Variable {
@@ -140,7 +143,37 @@ impl Variable {
             depends_on: Vec::new(),
             initial_depends_on: Vec::new(),
             derivative_of: None,
+            event_indicator: false,
         }
+    }
+
+    /// The independent variable, time in seconds (FMI 3.0 requires exactly
+    /// one; FMI 2.0 allows it). Reading it returns the instance's time.
+    pub fn independent_time(vr: u32) -> Self {
+        Self::new(
+            vr,
+            "time",
+            "Simulation time",
+            Causality::Independent,
+            Variability::Continuous,
+            Kind::real("s", None),
+        )
+    }
+
+    /// An event indicator of Model Exchange (a local Real the FMU computes:
+    /// an event when it crosses zero); `depends_on` holds what it depends on.
+    pub fn event_indicator(vr: u32, name: &str, unit: &'static str, description: &str) -> Self {
+        let mut v = Self::new(
+            vr,
+            name,
+            description,
+            Causality::Local,
+            Variability::Continuous,
+            Kind::real(unit, None),
+        );
+        v.initial = Some(Initial::Calculated);
+        v.event_indicator = true;
+        v
     }
 
     /// A continuous state of Model Exchange: a local Real the FMU computes

@@ -23,7 +23,7 @@ struct Root<'a> {
     #[serde(rename = "@variableNamingConvention")]
     variable_naming_convention: &'a str,
     #[serde(rename = "@numberOfEventIndicators")]
-    number_of_event_indicators: u32,
+    number_of_event_indicators: usize,
     #[serde(rename = "ModelExchange", skip_serializing_if = "Option::is_none")]
     model_exchange: Option<ModelExchange<'a>>,
     #[serde(rename = "CoSimulation")]
@@ -92,21 +92,31 @@ struct ModelExchange<'a> {
 }
 
 #[derive(Serialize)]
-struct UnitDefinitions<'a> {
+pub(crate) struct UnitDefinitions<'a> {
     #[serde(rename = "Unit")]
     units: Vec<Unit<'a>>,
 }
 
 #[derive(Serialize)]
-struct Unit<'a> {
+pub(crate) struct Unit<'a> {
     #[serde(rename = "@name")]
     name: &'a str,
     #[serde(rename = "BaseUnit")]
     base_unit: BaseUnit,
+    #[serde(rename = "DisplayUnit")]
+    display_units: Vec<DisplayUnit<'a>>,
 }
 
 #[derive(Serialize)]
-struct BaseUnit {
+pub(crate) struct DisplayUnit<'a> {
+    #[serde(rename = "@name")]
+    name: &'a str,
+    #[serde(rename = "@factor")]
+    factor: f64,
+}
+
+#[derive(Serialize)]
+pub(crate) struct BaseUnit {
     #[serde(rename = "@kg", skip_serializing_if = "is_zero")]
     kg: i32,
     #[serde(rename = "@m", skip_serializing_if = "is_zero")]
@@ -158,13 +168,13 @@ struct Item<'a> {
 }
 
 #[derive(Serialize)]
-struct LogCategories<'a> {
+pub(crate) struct LogCategories<'a> {
     #[serde(rename = "Category")]
     categories: Vec<Category<'a>>,
 }
 
 #[derive(Serialize)]
-struct Category<'a> {
+pub(crate) struct Category<'a> {
     #[serde(rename = "@name")]
     name: &'a str,
     #[serde(rename = "@description")]
@@ -172,7 +182,7 @@ struct Category<'a> {
 }
 
 #[derive(Serialize)]
-struct DefaultExperiment {
+pub(crate) struct DefaultExperiment {
     #[serde(rename = "@startTime")]
     start_time: f64,
     #[serde(rename = "@stopTime")]
@@ -266,7 +276,7 @@ struct Unknown {
     dependencies: String,
 }
 
-fn causality(c: Causality) -> &'static str {
+pub(crate) fn causality(c: Causality) -> &'static str {
     match c {
         Causality::Parameter => "parameter",
         Causality::CalculatedParameter => "calculatedParameter",
@@ -277,7 +287,7 @@ fn causality(c: Causality) -> &'static str {
     }
 }
 
-fn variability(v: Variability) -> &'static str {
+pub(crate) fn variability(v: Variability) -> &'static str {
     match v {
         Variability::Constant => "constant",
         Variability::Fixed => "fixed",
@@ -287,7 +297,7 @@ fn variability(v: Variability) -> &'static str {
     }
 }
 
-fn initial(i: Initial) -> &'static str {
+pub(crate) fn initial(i: Initial) -> &'static str {
     match i {
         Initial::Exact => "exact",
         Initial::Approx => "approx",
@@ -302,6 +312,71 @@ fn indices(md: &ModelDescription, vrs: &[u32]) -> String {
         .map(|i| i.to_string())
         .collect::<Vec<_>>()
         .join(" ")
+}
+
+/// `<UnitDefinitions>`, the same element in FMI 2.0 and 3.0.
+pub(crate) fn unit_definitions(md: &ModelDescription) -> UnitDefinitions<'_> {
+    UnitDefinitions {
+        units: md
+            .units
+            .iter()
+            .map(|u| Unit {
+                name: u.name,
+                base_unit: BaseUnit {
+                    kg: u.kg,
+                    m: u.m,
+                    s: u.s,
+                    a: u.a,
+                    factor: u.factor,
+                },
+                display_units: u
+                    .display_units
+                    .iter()
+                    .map(|d| DisplayUnit {
+                        name: d.name,
+                        factor: d.factor,
+                    })
+                    .collect(),
+            })
+            .collect(),
+    }
+}
+
+/// `<LogCategories>`, the same in FMI 2.0 and 3.0.
+pub(crate) fn log_categories() -> LogCategories<'static> {
+    LogCategories {
+        categories: LOG_CATEGORIES
+            .iter()
+            .map(|&(name, description)| Category { name, description })
+            .collect(),
+    }
+}
+
+/// `<DefaultExperiment>`, the same in FMI 2.0 and 3.0.
+pub(crate) fn default_experiment(md: &ModelDescription) -> DefaultExperiment {
+    DefaultExperiment {
+        start_time: md.default_experiment.start_time_s,
+        stop_time: md.default_experiment.stop_time_s,
+        step_size: md.default_experiment.step_size_s,
+    }
+}
+
+/// The document: the XML declaration and `root` indented by two.
+pub(crate) fn document(root: impl Serialize) -> String {
+    let mut body = String::new();
+    let mut ser = quick_xml::se::Serializer::new(&mut body);
+    ser.indent(' ', 2);
+    root.serialize(ser)
+        .expect("the model description serialises");
+    format!("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n{body}\n")
+}
+
+/// The generationTool attribute.
+pub(crate) fn generation_tool() -> String {
+    format!(
+        "mrf-bearing-igwo-pid model-description {}",
+        env!("CARGO_PKG_VERSION")
+    )
 }
 
 /// One SimpleType per enumeration type the variables use, in first-use order.
@@ -367,40 +442,17 @@ pub(crate) fn write(md: &ModelDescription) -> String {
             },
         })
         .collect();
-    let outputs: Vec<_> = md
-        .variables
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| v.causality == Causality::Output)
-        .collect();
-    // FMI 2.0 3.2.3: the initial unknowns are the calculated outputs and, for
-    // Model Exchange, the calculated continuous states and every state
-    // derivative, in the order of ModelVariables.
+    let unknown = |v: &crate::Variable, dependencies: &[u32]| Unknown {
+        index: md.index_of(v.value_reference).expect("a variable of the table"),
+        dependencies: indices(md, dependencies),
+    };
     let initial_unknowns: Vec<_> = md
-        .variables
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| {
-            let calculated = v.initial == Some(Initial::Calculated);
-            let output = v.causality == Causality::Output;
-            let state_or_derivative =
-                v.derivative_of.is_some() || md.is_continuous_state(v.value_reference);
-            (output || state_or_derivative) && calculated
-        })
-        .map(|(i, v)| Unknown {
-            index: i + 1,
-            dependencies: indices(md, &v.initial_depends_on),
-        })
+        .initial_unknowns()
+        .map(|v| unknown(v, &v.initial_depends_on))
         .collect();
     let derivatives: Vec<_> = md
-        .variables
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| v.derivative_of.is_some())
-        .map(|(i, v)| Unknown {
-            index: i + 1,
-            dependencies: indices(md, &v.depends_on),
-        })
+        .state_derivatives()
+        .map(|v| unknown(v, &v.depends_on))
         .collect();
     let capabilities = &md.capabilities;
     let root = Root {
@@ -409,12 +461,9 @@ pub(crate) fn write(md: &ModelDescription) -> String {
         guid: md.guid(),
         description: &md.description,
         version: &md.version,
-        generation_tool: format!(
-            "mrf-bearing-igwo-pid model-description {}",
-            env!("CARGO_PKG_VERSION")
-        ),
+        generation_tool: generation_tool(),
         variable_naming_convention: "structured",
-        number_of_event_indicators: capabilities.event_indicators,
+        number_of_event_indicators: md.number_of_event_indicators(),
         model_exchange: capabilities.model_exchange.then_some(ModelExchange {
             model_identifier: &md.model_identifier,
             needs_execution_tool: false,
@@ -440,44 +489,14 @@ pub(crate) fn write(md: &ModelDescription) -> String {
             can_serialize_fmu_state: md.capabilities.can_serialize_fmu_state,
             provides_directional_derivative: md.capabilities.provides_directional_derivative,
         },
-        unit_definitions: UnitDefinitions {
-            units: md
-                .units
-                .iter()
-                .map(|u| Unit {
-                    name: u.name,
-                    base_unit: BaseUnit {
-                        kg: u.kg,
-                        m: u.m,
-                        s: u.s,
-                        a: u.a,
-                        factor: u.factor,
-                    },
-                })
-                .collect(),
-        },
+        unit_definitions: unit_definitions(md),
         type_definitions: type_definitions(md),
-        log_categories: LogCategories {
-            categories: LOG_CATEGORIES
-                .iter()
-                .map(|&(name, description)| Category { name, description })
-                .collect(),
-        },
-        default_experiment: DefaultExperiment {
-            start_time: md.default_experiment.start_time_s,
-            stop_time: md.default_experiment.stop_time_s,
-            step_size: md.default_experiment.step_size_s,
-        },
+        log_categories: log_categories(),
+        default_experiment: default_experiment(md),
         model_variables: ModelVariables { variables },
         model_structure: ModelStructure {
             outputs: Unknowns {
-                unknowns: outputs
-                    .iter()
-                    .map(|(i, v)| Unknown {
-                        index: i + 1,
-                        dependencies: indices(md, &v.depends_on),
-                    })
-                    .collect(),
+                unknowns: md.outputs().map(|v| unknown(v, &v.depends_on)).collect(),
             },
             derivatives: (!derivatives.is_empty()).then_some(Unknowns {
                 unknowns: derivatives,
@@ -487,10 +506,5 @@ pub(crate) fn write(md: &ModelDescription) -> String {
             },
         },
     };
-    let mut body = String::new();
-    let mut ser = quick_xml::se::Serializer::new(&mut body);
-    ser.indent(' ', 2);
-    root.serialize(ser)
-        .expect("the model description serialises");
-    format!("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n{body}\n")
+    document(root)
 }

@@ -1,6 +1,8 @@
 //! Builds the FMU cdylibs and packs each into `<modelIdentifier>.fmu`:
-//! `modelDescription.xml`, `binaries/linux64/<modelIdentifier>.so`,
-//! `documentation/index.html`.
+//! `modelDescription.xml`, `binaries/linux64/<modelIdentifier>.so` (FMI 2.0)
+//! or `binaries/x86_64-linux/<modelIdentifier>.so` (FMI 3.0),
+//! `documentation/index.html`. One binary serves both standards; only the
+//! description and the folder differ.
 //!
 //! The XML and the HTML come out of the very binary being packed (the
 //! `mrf_fmu_*` symbols of the export layer), so the description, the
@@ -35,6 +37,36 @@ pub fn target_dir(workspace: &Path) -> PathBuf {
 /// Default folder of the bundled FMUs: `target/fmu`.
 pub fn default_fmu_dir() -> PathBuf {
     target_dir(&workspace_root()).join("fmu")
+}
+
+/// Default folder of the FMI 3.0 FMUs: `target/fmu3`.
+pub fn default_fmu3_dir() -> PathBuf {
+    target_dir(&workspace_root()).join("fmu3")
+}
+
+/// The FMI version of a bundled FMU.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FmiVersion {
+    Two,
+    Three,
+}
+
+impl FmiVersion {
+    /// The symbol of the export layer that returns this version's description.
+    fn description_symbol(self) -> &'static [u8] {
+        match self {
+            FmiVersion::Two => b"mrf_fmu_model_description_xml",
+            FmiVersion::Three => b"mrf_fmu_model_description_xml3",
+        }
+    }
+
+    /// The binaries folder of the platform (FMI 2.0 3.x "linux64", FMI 3.0 2.5.1 "x86_64-linux").
+    pub fn platform_folder(self) -> &'static str {
+        match self {
+            FmiVersion::Two => "linux64",
+            FmiVersion::Three => "x86_64-linux",
+        }
+    }
 }
 
 /// The target that links against glibc 2.17, so the FMUs load on Linux
@@ -84,7 +116,10 @@ pub fn build_and_bundle_packages(packages: &[String], out_dir: &Path) -> Result<
     let dir = target_dir(&workspace).join("release");
     packages
         .iter()
-        .map(|p| bundle_library(&dir.join(format!("lib{}.so", p.replace('-', "_"))), out_dir))
+        .map(|p| {
+            let library = dir.join(format!("lib{}.so", p.replace('-', "_")));
+            bundle_library(&library, out_dir, FmiVersion::Two)
+        })
         .collect()
 }
 
@@ -163,17 +198,22 @@ unsafe fn read_text(lib: &libloading::Library, symbol: &[u8]) -> Result<String> 
     Ok(unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned())
 }
 
-/// Packs one built library into `<out_dir>/<modelIdentifier>.fmu`.
-pub fn bundle_library(library: &Path, out_dir: &Path) -> Result<PathBuf> {
+/// Packs one built library into `<out_dir>/<modelIdentifier>.fmu` of FMI `version`.
+pub fn bundle_library(library: &Path, out_dir: &Path, version: FmiVersion) -> Result<PathBuf> {
     let lib = unsafe { libloading::Library::new(library) }
         .with_context(|| format!("cannot load {}", library.display()))?;
     let (xml, html, id) = unsafe {
         (
-            read_text(&lib, b"mrf_fmu_model_description_xml")?,
+            read_text(&lib, version.description_symbol())?,
             read_text(&lib, b"mrf_fmu_documentation_html")?,
             read_text(&lib, b"mrf_fmu_model_identifier")?,
         )
     };
+    if xml.is_empty() {
+        bail!(
+            "{id} has no FMI 3.0 description: its variable table declares no independent variable"
+        );
+    }
     std::fs::create_dir_all(out_dir)?;
     let path = out_dir.join(format!("{id}.fmu"));
     let file =
@@ -184,7 +224,7 @@ pub fn bundle_library(library: &Path, out_dir: &Path) -> Result<PathBuf> {
     zip.start_file("modelDescription.xml", options)?;
     zip.write_all(xml.as_bytes())?;
     zip.start_file(
-        format!("binaries/linux64/{id}.so"),
+        format!("binaries/{}/{id}.so", version.platform_folder()),
         options.unix_permissions(0o755),
     )?;
     zip.write_all(&std::fs::read(library)?)?;
@@ -195,13 +235,27 @@ pub fn bundle_library(library: &Path, out_dir: &Path) -> Result<PathBuf> {
 }
 
 /// Builds both FMU crates in release (portable unless `native`) and bundles
-/// them into `out_dir`.
+/// them into `out_dir` as FMI 2.0 FMUs.
 pub fn build_and_bundle(out_dir: &Path, native: bool) -> Result<(Vec<PathBuf>, BuildKind)> {
+    build_and_bundle_versions(&[(FmiVersion::Two, out_dir)], native)
+}
+
+/// Builds both FMU crates once and bundles each as every (version, folder) of `targets`.
+pub fn build_and_bundle_versions(
+    targets: &[(FmiVersion, &Path)],
+    native: bool,
+) -> Result<(Vec<PathBuf>, BuildKind)> {
     let (dir, kind) = build_release(&workspace_root(), !native)?;
-    let fmus = FMU_CRATES
-        .iter()
-        .map(|(_, lib)| bundle_library(&dir.join(format!("lib{lib}.so")), out_dir))
-        .collect::<Result<Vec<_>>>()?;
+    let mut fmus = Vec::new();
+    for &(version, out_dir) in targets {
+        for (_, lib) in FMU_CRATES {
+            fmus.push(bundle_library(
+                &dir.join(format!("lib{lib}.so")),
+                out_dir,
+                version,
+            )?);
+        }
+    }
     Ok((fmus, kind))
 }
 

@@ -17,101 +17,141 @@ pub unsafe fn get_directional_derivative<M: Model>(
     dv_unknown: *mut Fmi2Real,
 ) -> Fmi2Status {
     let body = |inst: &mut Instance<M>| -> CallResult {
-        if !inst
-            .description()
-            .capabilities
-            .provides_directional_derivative
-        {
-            return Err(Refused(
-                "not supported by this FMU: providesDirectionalDerivative is false".into(),
-            ));
-        }
         // SAFETY: the importer passes arrays as long as the lengths it gives (FMI 2.0);
         // `slice` refuses NULL with a length.
         let unknowns = unsafe { slice(unknown, n_unknown, "vUnknown_ref") }?;
-        // SAFETY: the importer passes arrays as long as the lengths it gives (FMI 2.0);
-        // `slice` refuses NULL with a length.
+        // SAFETY: as above.
         let knowns = unsafe { slice(known, n_known, "vKnown_ref") }?;
-        // SAFETY: the importer passes arrays as long as the lengths it gives (FMI 2.0);
-        // `slice` refuses NULL with a length.
+        // SAFETY: as above.
         let seeds = unsafe { slice(dv_known, n_known, "dvKnown") }?;
         // SAFETY: the importer passes arrays as long as the lengths it gives (FMI 2.0);
         // `slice_mut` refuses NULL with a length.
         let out = unsafe { slice_mut(dv_unknown, n_unknown, "dvUnknown") }?;
-        // The states are knowns once the solver owns them: after
-        // initialization (they are calculated, so no known before). In
-        // Initialization Mode the states and derivatives are initial
-        // unknowns (FMI 2.0 3.2.3: ModelStructure/InitialUnknowns), whichever
-        // interface reads them.
-        let initializing = inst.state == State::InitializationMode;
-        let states_known = inst.interface == Interface::ModelExchange && !initializing;
-        for &vr in unknowns {
-            let slot = *variable_slot(&inst.statics, vr, ScalarType::Real)?;
-            let v = &inst.description().variables[slot.index];
-            let (derivative, state) = (slot.state_derivative, slot.continuous_state);
-            let allowed = v.causality == Causality::Output
-                || (states_known && derivative)
-                || (initializing && (derivative || state));
-            if !allowed {
-                return Err(Refused(format!(
-                    "unknown {} (value reference {vr}) is not an output{}",
-                    v.name,
-                    if states_known {
-                        " or a state derivative"
-                    } else if initializing {
-                        ", a continuous state or a state derivative"
-                    } else {
-                        ""
-                    }
-                )));
-            }
-        }
-        for (&vr, &seed) in knowns.iter().zip(seeds) {
-            let slot = *variable_slot(&inst.statics, vr, ScalarType::Real)?;
-            let v = &inst.description().variables[slot.index];
-            let state = states_known && slot.continuous_state;
-            if v.causality != Causality::Input && !state {
-                return Err(Refused(format!(
-                    "known {} (value reference {vr}) is not an input{}",
-                    v.name,
-                    if states_known {
-                        " or a continuous state"
-                    } else {
-                        ""
-                    }
-                )));
-            }
-            if !seed.is_finite() {
-                return Err(Refused(format!(
-                    "dvKnown for {} is {seed}, not a finite number",
-                    v.name
-                )));
-            }
-        }
-        // The partials at the point the outputs are read at.
-        refresh_outputs(inst)?;
-        for (o, &u) in out.iter_mut().zip(unknowns) {
-            *o = knowns
-                .iter()
-                .zip(seeds)
-                .map(|(&k, &s)| {
-                    inst.model
-                        .partial_derivative(&inst.values, u, k, initializing)
-                        * s
-                })
-                .sum();
-        }
-        inst.log_call(|| {
-            format!(
-                "fmi2GetDirectionalDerivative(d[{}] = {out:?})",
-                named_values(inst, knowns, seeds)
-            )
-        });
-        Ok(FMI2_OK)
+        jacobian_product(inst, unknowns, knowns, seeds, out, Product::Forward)
     };
     // SAFETY: `c` is what fmi2Instantiate returned (the importer guarantees it, FMI 2.0);
     // `call` checks it for NULL and for our magic number before it touches it.
     unsafe { call::<M>(c, Function::GetDirectionalDerivative, body) }
+}
+
+/// Which product of the Jacobian J (unknowns by knowns) with a seed.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Product {
+    /// J seed (seed per known): fmi2GetDirectionalDerivative, fmi3GetDirectionalDerivative.
+    Forward,
+    /// J^T seed (seed per unknown): fmi3GetAdjointDerivative.
+    Adjoint,
+}
+
+/// `out` = J `seed` or J^T `seed` for the unknowns (outputs; in Model
+/// Exchange also state derivatives) and knowns (inputs; in Model Exchange
+/// after initialization also continuous states), after every argument is checked.
+pub(crate) fn jacobian_product<M: Model>(
+    inst: &mut Instance<M>,
+    unknowns: &[Fmi2ValueReference],
+    knowns: &[Fmi2ValueReference],
+    seeds: &[f64],
+    out: &mut [f64],
+    product: Product,
+) -> CallResult {
+    if !inst
+        .description()
+        .capabilities
+        .provides_directional_derivative
+    {
+        return Err(Refused(
+            "not supported by this FMU: providesDirectionalDerivative is false".into(),
+        ));
+    }
+    // The states are knowns once the solver owns them: after
+    // initialization (they are calculated, so no known before). In
+    // Initialization Mode the states and derivatives are initial
+    // unknowns (FMI 2.0 3.2.3: ModelStructure/InitialUnknowns), whichever
+    // interface reads them.
+    let initializing = inst.state == State::InitializationMode;
+    let states_known = inst.interface == Interface::ModelExchange && !initializing;
+    for &vr in unknowns {
+        let slot = *variable_slot(&inst.statics, vr, ScalarType::Real)?;
+        let v = &inst.description().variables[slot.index];
+        let (derivative, state) = (slot.state_derivative, slot.continuous_state);
+        let allowed = v.causality == Causality::Output
+            || (states_known && derivative)
+            || (initializing && (derivative || state));
+        if !allowed {
+            return Err(Refused(format!(
+                "unknown {} (value reference {vr}) is not an output{}",
+                v.name,
+                if states_known {
+                    " or a state derivative"
+                } else if initializing {
+                    ", a continuous state or a state derivative"
+                } else {
+                    ""
+                }
+            )));
+        }
+    }
+    for &vr in knowns {
+        let slot = *variable_slot(&inst.statics, vr, ScalarType::Real)?;
+        let v = &inst.description().variables[slot.index];
+        let state = states_known && slot.continuous_state;
+        if v.causality != Causality::Input && !state {
+            return Err(Refused(format!(
+                "known {} (value reference {vr}) is not an input{}",
+                v.name,
+                if states_known {
+                    " or a continuous state"
+                } else {
+                    ""
+                }
+            )));
+        }
+    }
+    let seeded = match product {
+        Product::Forward => knowns,
+        Product::Adjoint => unknowns,
+    };
+    for (&vr, &seed) in seeded.iter().zip(seeds) {
+        if !seed.is_finite() {
+            let name = &variable(inst, vr, ScalarType::Real)?.name;
+            return Err(Refused(format!(
+                "the seed for {name} is {seed}, not a finite number"
+            )));
+        }
+    }
+    // The partials at the point the outputs are read at.
+    refresh_outputs(inst)?;
+    let partial = |inst: &Instance<M>, u: Fmi2ValueReference, k: Fmi2ValueReference| {
+        inst.model
+            .partial_derivative(&inst.values, u, k, initializing)
+    };
+    match product {
+        Product::Forward => {
+            for (o, &u) in out.iter_mut().zip(unknowns) {
+                *o = knowns
+                    .iter()
+                    .zip(seeds)
+                    .map(|(&k, &s)| partial(inst, u, k) * s)
+                    .sum();
+            }
+        }
+        Product::Adjoint => {
+            for (o, &k) in out.iter_mut().zip(knowns) {
+                *o = unknowns
+                    .iter()
+                    .zip(seeds)
+                    .map(|(&u, &s)| partial(inst, u, k) * s)
+                    .sum();
+            }
+        }
+    }
+    inst.log_call(|| {
+        format!(
+            "fmi2GetDirectionalDerivative(seed [{}] -> {out:?})",
+            named_values(inst, seeded, seeds)
+        )
+    });
+    Ok(FMI2_OK)
 }
 
 /// # Safety

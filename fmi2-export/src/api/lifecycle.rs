@@ -14,62 +14,119 @@ pub unsafe fn instantiate<M: Model>(
     _visible: Fmi2Boolean,
     logging_on: Fmi2Boolean,
 ) -> Fmi2Component {
-    let build = || -> Fmi2Component {
-        if functions.is_null() {
-            return std::ptr::null_mut();
+    if functions.is_null() {
+        return std::ptr::null_mut();
+    }
+    // Copied: the importer may free its struct after this call.
+    // SAFETY: `functions` is non-NULL (checked above) and points to the importer's callbacks (FMI 2.0).
+    let callbacks = unsafe { *functions };
+    let interface = |statics: &FmuStatics| {
+        let model_exchange = statics.description.capabilities.model_exchange;
+        match fmu_type {
+            FMI2_CO_SIMULATION => Ok(Interface::CoSimulation),
+            FMI2_MODEL_EXCHANGE if model_exchange => Ok(Interface::ModelExchange),
+            _ if model_exchange => Err(format!(
+                "fmuType {fmu_type} is not an interface of this FMU: fmi2ModelExchange = 0 or fmi2CoSimulation = 1"
+            )),
+            _ => Err(format!(
+                "fmuType {fmu_type} is not supported: this FMU provides Co-Simulation (fmi2CoSimulation = 1) only"
+            )),
         }
-        // Copied: the importer may free its struct after this call.
-        // SAFETY: `functions` is non-NULL (checked above) and points to the importer's callbacks (FMI 2.0).
-        let callbacks = unsafe { *functions };
+    };
+    // SAFETY: the importer's arguments (FMI 2.0), checked by `create`.
+    unsafe {
+        create::<M>(
+            Request {
+                function: "fmi2Instantiate",
+                name,
+                token: guid,
+                token_name: "fmuGUID",
+                environment: callbacks.component_environment,
+                logger: callbacks.logger.map(Logger::Fmi2),
+                logging_on: logging_on != FMI2_FALSE,
+            },
+            interface,
+        )
+    }
+}
+
+/// What an importer asks of fmi2Instantiate or fmi3Instantiate*.
+pub(crate) struct Request {
+    pub function: &'static str,
+    pub name: Fmi2String,
+    /// The GUID (FMI 2.0) or instantiation token (FMI 3.0): the same text.
+    pub token: Fmi2String,
+    pub token_name: &'static str,
+    pub environment: *mut std::ffi::c_void,
+    pub logger: Option<Logger>,
+    pub logging_on: bool,
+}
+
+/// Sends an error to the importer's logger before there is an instance.
+fn log_refusal(request: &Request, instance_name: &CStr, message: &str) {
+    let text = CString::new(format!("{}: {message}", request.function).replace('\0', " "))
+        .expect("no NUL");
+    match request.logger {
+        // SAFETY: the importer's logger, called as fmi2CallbackLogger with a "%s" format and one C string.
+        Some(Logger::Fmi2(logger)) => unsafe {
+            logger(
+                request.environment,
+                instance_name.as_ptr(),
+                FMI2_ERROR,
+                c"logStatusError".as_ptr(),
+                c"%s".as_ptr(),
+                text.as_ptr(),
+            )
+        },
+        // SAFETY: the importer's fmi3LogMessageCallback with C strings alive until it returns.
+        Some(Logger::Fmi3(log_message)) => unsafe {
+            log_message(
+                request.environment,
+                FMI2_ERROR,
+                c"logStatusError".as_ptr(),
+                text.as_ptr(),
+            )
+        },
+        None => {}
+    }
+}
+
+/// An instance for `request` (both standards): the name and token checked,
+/// the interface chosen by `interface` from the FMU's table; NULL, with a
+/// message, if any of them is refused.
+///
+/// # Safety
+/// `request.name` and `request.token` are NULL or C strings.
+pub(crate) unsafe fn create<M: Model>(
+    request: Request,
+    interface: impl FnOnce(&FmuStatics) -> Result<Interface, String>,
+) -> Fmi2Component {
+    let build = || -> Fmi2Component {
         let name_c: Option<CString> =
-            // SAFETY: a non-NULL instanceName is a C string (FMI 2.0).
-            (!name.is_null()).then(|| unsafe { CStr::from_ptr(name) }.to_owned());
+            // SAFETY: a non-NULL instanceName is a C string (FMI 2.0, FMI 3.0).
+            (!request.name.is_null()).then(|| unsafe { CStr::from_ptr(request.name) }.to_owned());
         let refuse = |msg: &str| -> Fmi2Component {
-            if let Some(logger) = callbacks.logger {
-                let instance_name = name_c.clone().unwrap_or_else(|| c"?".to_owned());
-                let text = CString::new(format!("fmi2Instantiate: {msg}").replace('\0', " "))
-                    .expect("no NUL");
-                // SAFETY: the importer's logger, called as fmi2CallbackLogger with a "%s" format and one C string.
-                unsafe {
-                    logger(
-                        callbacks.component_environment,
-                        instance_name.as_ptr(),
-                        FMI2_ERROR,
-                        c"logStatusError".as_ptr(),
-                        c"%s".as_ptr(),
-                        text.as_ptr(),
-                    )
-                };
-            }
+            let instance_name = name_c.clone().unwrap_or_else(|| c"?".to_owned());
+            log_refusal(&request, &instance_name, msg);
             std::ptr::null_mut()
         };
         let Some(name_c) = name_c.clone().filter(|n| !n.as_bytes().is_empty()) else {
             return refuse("instanceName must be a non-empty string");
         };
         let statics = FmuStatics::shared::<M>();
-        let model_exchange = statics.description.capabilities.model_exchange;
-        let interface = match fmu_type {
-            FMI2_CO_SIMULATION => Interface::CoSimulation,
-            FMI2_MODEL_EXCHANGE if model_exchange => Interface::ModelExchange,
-            _ if model_exchange => {
-                return refuse(&format!(
-                    "fmuType {fmu_type} is not an interface of this FMU: fmi2ModelExchange = 0 or fmi2CoSimulation = 1"
-                ))
-            }
-            _ => {
-                return refuse(&format!(
-                    "fmuType {fmu_type} is not supported: this FMU provides Co-Simulation (fmi2CoSimulation = 1) only"
-                ))
-            }
+        let interface = match interface(&statics) {
+            Ok(interface) => interface,
+            Err(why) => return refuse(&why),
         };
-        if guid.is_null() {
-            return refuse(&format!("fmuGUID is NULL; expected {}", statics.guid));
+        let token_name = request.token_name;
+        if request.token.is_null() {
+            return refuse(&format!("{token_name} is NULL; expected {}", statics.guid));
         }
-        // SAFETY: a non-NULL fmuGUID is a C string (FMI 2.0).
-        let given = unsafe { CStr::from_ptr(guid) }.to_string_lossy();
+        // SAFETY: a non-NULL token is a C string (FMI 2.0, FMI 3.0).
+        let given = unsafe { CStr::from_ptr(request.token) }.to_string_lossy();
         if given != statics.guid {
             return refuse(&format!(
-                "fmuGUID {given} does not match this binary's {}: the modelDescription.xml belongs to another build of the FMU",
+                "{token_name} {given} does not match this binary's {}: the modelDescription.xml belongs to another build of the FMU",
                 statics.guid
             ));
         }
@@ -77,9 +134,9 @@ pub unsafe fn instantiate<M: Model>(
             statics.clone(),
             interface,
             name_c,
-            callbacks.component_environment,
-            callbacks.logger,
-            logging_on != FMI2_FALSE,
+            request.environment,
+            request.logger,
+            request.logging_on,
         );
         inst.log_event(&format!(
             "fmi2Instantiate: instance of {} created for {interface:?}",
@@ -147,6 +204,44 @@ pub unsafe fn set_debug_logging<M: Model>(
     unsafe { call::<M>(c, Function::SetDebugLogging, body) }
 }
 
+/// The experiment of fmi2SetupExperiment (fmi3EnterInitializationMode's
+/// arguments): the start time and, if defined, the stop time.
+pub(crate) fn setup<M: Model>(
+    inst: &mut Instance<M>,
+    tolerance: f64,
+    start: f64,
+    stop: Option<f64>,
+) -> CallResult {
+    if !start.is_finite() {
+        return Err(Refused(format!(
+            "startTime = {start} is not a finite number"
+        )));
+    }
+    if let Some(stop) = stop {
+        if !stop.is_finite() || stop < start {
+            return Err(Refused(format!(
+                "stopTime = {stop} must be a finite number not below startTime = {start}"
+            )));
+        }
+    }
+    inst.log_call(|| {
+        format!("fmi2SetupExperiment(tolerance = {tolerance}, start = {start}, stop = {stop:?})")
+    });
+    inst.start_time = start;
+    inst.time = start;
+    inst.stop_time = stop;
+    Ok(FMI2_OK)
+}
+
+/// Into Initialization Mode (fmi2EnterInitializationMode, and the second
+/// half of fmi3EnterInitializationMode).
+pub(crate) fn enter_initialization<M: Model>(inst: &mut Instance<M>) -> CallResult {
+    inst.state = State::InitializationMode;
+    inst.outputs_stale = true;
+    inst.log_event("fmi2EnterInitializationMode");
+    Ok(FMI2_OK)
+}
+
 /// # Safety
 /// FMI 2.0 fmi2SetupExperiment.
 pub unsafe fn setup_experiment<M: Model>(
@@ -158,26 +253,7 @@ pub unsafe fn setup_experiment<M: Model>(
     stop: Fmi2Real,
 ) -> Fmi2Status {
     let body = |inst: &mut Instance<M>| -> CallResult {
-        if !start.is_finite() {
-            return Err(Refused(format!(
-                "startTime = {start} is not a finite number"
-            )));
-        }
-        let stop_time = if stop_defined != FMI2_FALSE {
-            if !stop.is_finite() || stop < start {
-                return Err(Refused(format!(
-                    "stopTime = {stop} must be a finite number not below startTime = {start}"
-                )));
-            }
-            Some(stop)
-        } else {
-            None
-        };
-        inst.log_call(|| format!("fmi2SetupExperiment(tolerance = {tolerance}, start = {start}, stop = {stop_time:?})"));
-        inst.start_time = start;
-        inst.time = start;
-        inst.stop_time = stop_time;
-        Ok(FMI2_OK)
+        setup(inst, tolerance, start, (stop_defined != FMI2_FALSE).then_some(stop))
     };
     // SAFETY: `c` is what fmi2Instantiate returned (the importer guarantees it, FMI 2.0);
     // `call` checks it for NULL and for our magic number before it touches it.
@@ -187,12 +263,7 @@ pub unsafe fn setup_experiment<M: Model>(
 /// # Safety
 /// FMI 2.0 fmi2EnterInitializationMode.
 pub unsafe fn enter_initialization_mode<M: Model>(c: Fmi2Component) -> Fmi2Status {
-    let body = |inst: &mut Instance<M>| -> CallResult {
-        inst.state = State::InitializationMode;
-        inst.outputs_stale = true;
-        inst.log_event("fmi2EnterInitializationMode");
-        Ok(FMI2_OK)
-    };
+    let body = |inst: &mut Instance<M>| -> CallResult { enter_initialization(inst) };
     // SAFETY: `c` is what fmi2Instantiate returned (the importer guarantees it, FMI 2.0);
     // `call` checks it for NULL and for our magic number before it touches it.
     unsafe { call::<M>(c, Function::EnterInitializationMode, body) }

@@ -7,7 +7,7 @@
 use crate::calls::{Function, Interface};
 use crate::ffi::*;
 use crate::fmu_state::{Snapshot, StateBox, STATE_BOX_MAGIC};
-use crate::instance::{FmuStatics, Instance, State, VarSlot, MAGIC};
+use crate::instance::{FmuStatics, Instance, Logger, State, VarSlot, MAGIC};
 use crate::model::Model;
 use model_description::{Causality, ScalarType, Variable};
 use std::ffi::{c_char, CStr, CString};
@@ -16,6 +16,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use CallError::{Failed, Refused};
 
 mod derivatives;
+mod fmi3;
 mod lifecycle;
 mod model_exchange;
 mod state;
@@ -23,20 +24,21 @@ mod step;
 mod values;
 
 pub use derivatives::*;
+pub use fmi3::*;
 pub use lifecycle::*;
 pub use model_exchange::*;
 pub use state::*;
 pub use step::*;
 pub use values::*;
 
-enum CallError {
+pub(crate) enum CallError {
     /// The call was refused: fmi2Error, nothing changed.
     Refused(String),
     /// The model failed: fmi2Error and the instance enters the error state.
     Failed(String),
 }
 
-type CallResult = Result<Fmi2Status, CallError>;
+pub(crate) type CallResult = Result<Fmi2Status, CallError>;
 
 fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
     p.downcast_ref::<&str>()
@@ -131,10 +133,80 @@ unsafe fn slice_mut<'a, T>(ptr: *mut T, len: usize, what: &str) -> Result<&'a mu
     Ok(unsafe { std::slice::from_raw_parts_mut(s.as_ptr() as *mut T, s.len()) })
 }
 
+/// The FMI 3.0 variable types (FMI 3.0 2.4.7).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Fmi3Type {
+    Float32,
+    Float64,
+    Int8,
+    UInt8,
+    Int16,
+    UInt16,
+    Int32,
+    UInt32,
+    Int64,
+    UInt64,
+    Boolean,
+    String,
+    Binary,
+    Clock,
+}
+
+/// The type a get or set function transfers, in its standard's terms.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Expected {
+    Fmi2(ScalarType),
+    Fmi3(Fmi3Type),
+}
+
+impl From<ScalarType> for Expected {
+    fn from(t: ScalarType) -> Self {
+        Expected::Fmi2(t)
+    }
+}
+
+impl Expected {
+    /// Whether the variable of `slot` is transferred by this type. FMI 2.0
+    /// reads an enumeration as an Integer, FMI 3.0 as an Int64.
+    #[inline]
+    fn accepts(self, slot: &VarSlot) -> bool {
+        match self {
+            Expected::Fmi2(t) => slot.scalar_type == t,
+            Expected::Fmi3(t) => match slot.scalar_type {
+                ScalarType::Real => t == Fmi3Type::Float64,
+                ScalarType::Integer if slot.enumeration => t == Fmi3Type::Int64,
+                ScalarType::Integer => t == Fmi3Type::Int32,
+                ScalarType::Boolean => t == Fmi3Type::Boolean,
+                ScalarType::String => t == Fmi3Type::String,
+            },
+        }
+    }
+
+    /// The type of the variable of `slot` in the same standard, for messages.
+    fn type_of(self, slot: &VarSlot) -> String {
+        match self {
+            Expected::Fmi2(_) => slot.scalar_type.to_string(),
+            Expected::Fmi3(_) => match slot.scalar_type {
+                ScalarType::Real => "Float64".into(),
+                ScalarType::Integer if slot.enumeration => "Int64 (an enumeration)".into(),
+                ScalarType::Integer => "Int32".into(),
+                other => other.to_string(),
+            },
+        }
+    }
+
+    fn name(self) -> String {
+        match self {
+            Expected::Fmi2(t) => t.to_string(),
+            Expected::Fmi3(t) => format!("{t:?}"),
+        }
+    }
+}
+
 fn variable<M: Model>(
     inst: &Instance<M>,
     vr: Fmi2ValueReference,
-    expected: ScalarType,
+    expected: impl Into<Expected>,
 ) -> Result<&Variable, CallError> {
     let slot = variable_slot(&inst.statics, vr, expected)?;
     Ok(&inst.description().variables[slot.index])
@@ -145,10 +217,11 @@ fn variable<M: Model>(
 fn variable_slot(
     statics: &FmuStatics,
     vr: Fmi2ValueReference,
-    expected: ScalarType,
+    expected: impl Into<Expected>,
 ) -> Result<&VarSlot, CallError> {
+    let expected = expected.into();
     match statics.slots.get(vr as usize) {
-        Some(Some(slot)) if slot.scalar_type == expected => Ok(slot),
+        Some(Some(slot)) if expected.accepts(slot) => Ok(slot),
         _ => Err(not_a_variable_of_type(statics, vr, expected)),
     }
 }
@@ -158,19 +231,26 @@ fn variable_slot(
 fn not_a_variable_of_type(
     statics: &FmuStatics,
     vr: Fmi2ValueReference,
-    expected: ScalarType,
+    expected: Expected,
 ) -> CallError {
     let Some(Some(slot)) = statics.slots.get(vr as usize) else {
         return Refused(format!("unknown value reference {vr}"));
     };
     let v = &statics.description.variables[slot.index];
-    let actual = slot.scalar_type;
-    let article = |t: ScalarType| if t == ScalarType::Integer { "an" } else { "a" };
+    let actual = expected.type_of(slot);
+    let expected = expected.name();
+    let article = |t: &str| {
+        if t.starts_with(['I', 'U']) {
+            "an"
+        } else {
+            "a"
+        }
+    };
     Refused(format!(
         "variable {} (value reference {vr}) is {} {actual}, not {} {expected}",
         v.name,
-        article(actual),
-        article(expected)
+        article(&actual),
+        article(&expected)
     ))
 }
 

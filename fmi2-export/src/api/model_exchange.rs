@@ -212,7 +212,7 @@ pub unsafe fn get_event_indicators<M: Model>(
     ni: usize,
 ) -> Fmi2Status {
     let body = |inst: &mut Instance<M>| -> CallResult {
-        let declared = inst.description().capabilities.event_indicators as usize;
+        let declared = inst.statics.event_indicator_count;
         check_length("ni", ni, declared)?;
         // SAFETY: the importer passes arrays as long as the lengths it gives (FMI 2.0);
         // `slice_mut` refuses NULL with a length.

@@ -10,7 +10,15 @@ pub unsafe fn do_step<M: Model>(
     h: Fmi2Real,
     _no_set_fmu_state_prior: Fmi2Boolean,
 ) -> Fmi2Status {
-    let body = |inst: &mut Instance<M>| -> CallResult {
+    let body = |inst: &mut Instance<M>| -> CallResult { step(inst, t, h) };
+    // SAFETY: `c` is what fmi2Instantiate returned (the importer guarantees it, FMI 2.0);
+    // `call` checks it for NULL and for our magic number before it touches it.
+    unsafe { call::<M>(c, Function::DoStep, body) }
+}
+
+/// One communication step from `t` by `h` (fmi2DoStep, fmi3DoStep).
+pub(crate) fn step<M: Model>(inst: &mut Instance<M>, t: f64, h: f64) -> CallResult {
+    {
         if !(h.is_finite() && h > 0.0) {
             return Err(Refused(format!(
                 "communicationStepSize = {h} s refused: it must be a positive finite number"
@@ -39,10 +47,7 @@ pub unsafe fn do_step<M: Model>(
         inst.time = t + h;
         inst.outputs_stale = false;
         Ok(FMI2_OK)
-    };
-    // SAFETY: `c` is what fmi2Instantiate returned (the importer guarantees it, FMI 2.0);
-    // `call` checks it for NULL and for our magic number before it touches it.
-    unsafe { call::<M>(c, Function::DoStep, body) }
+    }
 }
 
 fn status_kind_name(kind: Fmi2StatusKind) -> String {

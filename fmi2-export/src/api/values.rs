@@ -4,10 +4,10 @@ use super::*;
 
 /// fmi2GetReal and fmi2GetBoolean: check every value reference first, then
 /// bring the outputs up to date and copy the values out.
-unsafe fn get_values<M: Model, T: std::fmt::Display>(
+pub(crate) unsafe fn get_values<M: Model, T: std::fmt::Display>(
     c: Fmi2Component,
     function: Function,
-    expected: ScalarType,
+    expected: Expected,
     vr: *const Fmi2ValueReference,
     n: usize,
     value: *mut T,
@@ -20,11 +20,19 @@ unsafe fn get_values<M: Model, T: std::fmt::Display>(
         // SAFETY: the importer passes arrays as long as the lengths it gives (FMI 2.0);
         // `slice_mut` refuses NULL with a length.
         let out = unsafe { slice_mut(value, n, "value") }?;
-        let mut locals = false;
+        let (mut locals, mut independent) = (false, false);
         for &r in vrs {
-            locals |= variable_slot(&inst.statics, r, expected)?.causality == Causality::Local;
+            let slot = variable_slot(&inst.statics, r, expected)?;
+            locals |= slot.causality == Causality::Local;
+            independent |= slot.independent;
         }
         refresh_outputs(inst)?;
+        if independent {
+            let time_vr = inst.description().independent().map(|v| v.value_reference);
+            if let Some(vr) = time_vr {
+                inst.values.set_real(vr, inst.time);
+            }
+        }
         if locals && inst.state != State::Instantiated {
             let time = inst.time;
             inst.model
@@ -50,18 +58,20 @@ pub unsafe fn get_real<M: Model>(
     n: usize,
     value: *mut Fmi2Real,
 ) -> Fmi2Status {
+    // SAFETY: the importer's pointers go on unchanged; get_reals checks them.
+    unsafe { get_reals::<M>(c, ScalarType::Real.into(), vr, n, value) }
+}
+
+/// fmi2GetReal and fmi3GetFloat64.
+pub(crate) unsafe fn get_reals<M: Model>(
+    c: Fmi2Component,
+    expected: Expected,
+    vr: *const Fmi2ValueReference,
+    n: usize,
+    value: *mut f64,
+) -> Fmi2Status {
     // SAFETY: the importer's pointers go on unchanged; get_values checks them.
-    unsafe {
-        get_values::<M, Fmi2Real>(
-            c,
-            Function::GetReal,
-            ScalarType::Real,
-            vr,
-            n,
-            value,
-            |v, r| v.real(r),
-        )
-    }
+    unsafe { get_values::<M, f64>(c, Function::GetReal, expected, vr, n, value, |v, r| v.real(r)) }
 }
 
 /// # Safety
@@ -77,7 +87,7 @@ pub unsafe fn get_boolean<M: Model>(
         get_values::<M, Fmi2Boolean>(
             c,
             Function::GetBoolean,
-            ScalarType::Boolean,
+            ScalarType::Boolean.into(),
             vr,
             n,
             value,
@@ -94,13 +104,13 @@ pub unsafe fn get_boolean<M: Model>(
 
 /// String: these models have none, so every value reference is refused
 /// with the variable's real type.
-unsafe fn no_variables_of_type<M: Model>(
+pub(crate) unsafe fn no_variables_of_type<M: Model>(
     c: Fmi2Component,
     function: Function,
     vr: *const Fmi2ValueReference,
     n: usize,
     value_is_null: bool,
-    expected: ScalarType,
+    expected: Expected,
 ) -> Fmi2Status {
     let body = |inst: &mut Instance<M>| -> CallResult {
         // SAFETY: the importer passes arrays as long as the lengths it gives (FMI 2.0);
@@ -129,10 +139,10 @@ pub unsafe fn get_integer<M: Model>(
 ) -> Fmi2Status {
     // SAFETY: the importer's pointers go on unchanged; get_values checks them.
     unsafe {
-        get_values::<M, Fmi2Integer>(
+        get_values::<M, i32>(
             c,
             Function::GetInteger,
-            ScalarType::Integer,
+            ScalarType::Integer.into(),
             vr,
             n,
             value,
@@ -157,7 +167,7 @@ pub unsafe fn get_string<M: Model>(
             vr,
             n,
             value.is_null(),
-            ScalarType::String,
+            ScalarType::String.into(),
         )
     }
 }
@@ -170,12 +180,25 @@ pub unsafe fn set_integer<M: Model>(
     n: usize,
     value: *const Fmi2Integer,
 ) -> Fmi2Status {
+    // SAFETY: the importer's pointers go on unchanged; set_integers checks them.
+    unsafe { set_integers::<M>(c, Function::SetInteger, ScalarType::Integer.into(), vr, n, value) }
+}
+
+/// fmi2SetInteger and fmi3SetInt32.
+pub(crate) unsafe fn set_integers<M: Model>(
+    c: Fmi2Component,
+    function: Function,
+    expected: Expected,
+    vr: *const Fmi2ValueReference,
+    n: usize,
+    value: *const i32,
+) -> Fmi2Status {
     // SAFETY: the importer's pointers go on unchanged; set_values checks them.
     unsafe {
-        set_values::<M, Fmi2Integer>(
+        set_values::<M, i32>(
             c,
-            Function::SetInteger,
-            ScalarType::Integer,
+            function,
+            expected,
             vr,
             n,
             value,
@@ -202,7 +225,7 @@ pub unsafe fn set_string<M: Model>(
             vr,
             n,
             value.is_null(),
-            ScalarType::String,
+            ScalarType::String.into(),
         )
     }
 }
@@ -241,10 +264,10 @@ fn apply<M: Model>(
 /// may be set now, `check`) before any is applied, so a refused call changes
 /// nothing. A value that `accepts` passes needs no `check`.
 #[allow(clippy::too_many_arguments)]
-unsafe fn set_values<M: Model, T: Copy + std::fmt::Display>(
+pub(crate) unsafe fn set_values<M: Model, T: Copy + std::fmt::Display>(
     c: Fmi2Component,
     function: Function,
-    expected: ScalarType,
+    expected: Expected,
     vr: *const Fmi2ValueReference,
     n: usize,
     value: *const T,
@@ -289,12 +312,24 @@ pub unsafe fn set_real<M: Model>(
     n: usize,
     value: *const Fmi2Real,
 ) -> Fmi2Status {
+    // SAFETY: the importer's pointers go on unchanged; set_reals checks them.
+    unsafe { set_reals::<M>(c, ScalarType::Real.into(), vr, n, value) }
+}
+
+/// fmi2SetReal and fmi3SetFloat64.
+pub(crate) unsafe fn set_reals<M: Model>(
+    c: Fmi2Component,
+    expected: Expected,
+    vr: *const Fmi2ValueReference,
+    n: usize,
+    value: *const f64,
+) -> Fmi2Status {
     // SAFETY: the importer's pointers go on unchanged; set_values checks them.
     unsafe {
-        set_values::<M, Fmi2Real>(
+        set_values::<M, f64>(
             c,
             Function::SetReal,
-            ScalarType::Real,
+            expected,
             vr,
             n,
             value,
@@ -318,7 +353,7 @@ pub unsafe fn set_boolean<M: Model>(
         set_values::<M, Fmi2Boolean>(
             c,
             Function::SetBoolean,
-            ScalarType::Boolean,
+            ScalarType::Boolean.into(),
             vr,
             n,
             value,

@@ -3,12 +3,19 @@
 use super::prelude::*;
 
 /// Build the plant and controller cdylibs (release) and pack them into
-/// <modelIdentifier>.fmu files.
+/// <modelIdentifier>.fmu files: FMI 2.0 into target/fmu, FMI 3.0 into
+/// target/fmu3 (one binary serves both).
 #[derive(Args)]
 pub struct Args {
-    /// Output folder [default: target/fmu]
+    /// Output folder of the FMI 2.0 FMUs [default: target/fmu]
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Output folder of the FMI 3.0 FMUs [default: target/fmu3]
+    #[arg(long)]
+    pub out3: Option<PathBuf>,
+    /// Which FMI versions to bundle: 2, 3 or both
+    #[arg(long, default_value = "both", value_parser = ["2", "3", "both"])]
+    pub fmi_version: String,
     /// Build for this machine's glibc instead of glibc 2.17 (cargo-zigbuild)
     #[arg(long)]
     pub native: bool,
@@ -21,13 +28,23 @@ pub struct Args {
 pub fn run(
     Args {
         out,
+        out3,
+        fmi_version,
         native,
         packages,
     }: Args,
 ) -> Result<()> {
     let out = out.unwrap_or_else(bundle::default_fmu_dir);
+    let out3 = out3.unwrap_or_else(bundle::default_fmu3_dir);
     if packages.is_empty() {
-        print_bundle(bundle::build_and_bundle(&out, native)?);
+        let two = (bundle::FmiVersion::Two, out.as_path());
+        let three = (bundle::FmiVersion::Three, out3.as_path());
+        let targets = match fmi_version.as_str() {
+            "2" => vec![two],
+            "3" => vec![three],
+            _ => vec![two, three],
+        };
+        print_bundle(bundle::build_and_bundle_versions(&targets, native)?);
     } else {
         print_bundle((
             bundle::build_and_bundle_packages(&packages, &out)?,

@@ -1,0 +1,734 @@
+//! The FMI 3.0 functions whose arguments differ from FMI 2.0's. Each checks
+//! what FMI 3.0 adds (array lengths, the flags of instantiation, the output
+//! arguments of fmi3DoStep and fmi3UpdateDiscreteStates) and goes on to the
+//! one implementation both standards share: the same `call` (panic guard,
+//! instance check, call table), the same value checks, the same model calls.
+//! The FMI 3.0 functions with FMI 2.0's arguments (fmi3Terminate,
+//! fmi3GetFMUState, fmi3SetTime, ...) are stamped by `export_fmu!` straight
+//! onto the shared functions.
+
+use super::*;
+use crate::ffi::fmi3::*;
+use lifecycle::{create, enter_initialization, setup, Request};
+
+pub fn version3() -> *const c_char {
+    c"3.0".as_ptr()
+}
+
+/// Refuses the call on `c` with `why` (after the call table's own check).
+unsafe fn refuse<M: Model>(c: Fmi3Instance, function: Function, why: String) -> Fmi3Status {
+    // SAFETY: `c` is what fmi3Instantiate* returned; `call` checks it.
+    unsafe { call::<M>(c, function, |_| Err(Refused(why))) }
+}
+
+/// FMI 3.0 passes the length of the value array beside that of the value
+/// references: they differ only for arrays, and these FMUs have none.
+fn values_per_reference(n_values: usize, n_value_references: usize) -> Option<String> {
+    (n_values != n_value_references).then(|| {
+        format!(
+            "nValues = {n_values} but nValueReferences = {n_value_references}: this FMU has no array variables, so one value per value reference"
+        )
+    })
+}
+
+macro_rules! check_lengths {
+    ($m:ty, $c:expr, $function:expr, $n_values:expr, $nvr:expr) => {
+        if let Some(why) = values_per_reference($n_values, $nvr) {
+            // SAFETY: the importer's instance, checked by `call`.
+            return unsafe { refuse::<$m>($c, $function, why) };
+        }
+    };
+}
+
+/// # Safety
+/// FMI 3.0 fmi3InstantiateCoSimulation.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn instantiate_co_simulation<M: Model>(
+    name: Fmi3String,
+    token: Fmi3String,
+    _resource_path: Fmi3String,
+    _visible: Fmi3Boolean,
+    logging_on: Fmi3Boolean,
+    event_mode_used: Fmi3Boolean,
+    _early_return_allowed: Fmi3Boolean,
+    _required_intermediate_variables: *const Fmi3ValueReference,
+    n_required_intermediate_variables: usize,
+    environment: Fmi3InstanceEnvironment,
+    log_message: Option<Fmi3LogMessageCallback>,
+    _intermediate_update: Option<Fmi3IntermediateUpdateCallback>,
+) -> Fmi3Instance {
+    let interface = |_: &FmuStatics| {
+        if event_mode_used {
+            return Err("eventModeUsed = true, but this FMU declares hasEventMode = false: a Co-Simulation instance has no Event Mode".to_owned());
+        }
+        if n_required_intermediate_variables > 0 {
+            return Err(format!(
+                "{n_required_intermediate_variables} requiredIntermediateVariables given, but this FMU declares providesIntermediateUpdate = false"
+            ));
+        }
+        // earlyReturnAllowed: fmi3DoStep never returns early, either way.
+        Ok(Interface::CoSimulation)
+    };
+    // SAFETY: the importer's arguments (FMI 3.0), checked by `create`.
+    unsafe {
+        create::<M>(
+            request3(
+                "fmi3InstantiateCoSimulation",
+                name,
+                token,
+                environment,
+                log_message,
+                logging_on,
+            ),
+            interface,
+        )
+    }
+}
+
+fn request3(
+    function: &'static str,
+    name: Fmi3String,
+    token: Fmi3String,
+    environment: Fmi3InstanceEnvironment,
+    log_message: Option<Fmi3LogMessageCallback>,
+    logging_on: bool,
+) -> Request {
+    Request {
+        function,
+        name,
+        token,
+        token_name: "instantiationToken",
+        environment,
+        logger: log_message.map(Logger::Fmi3),
+        logging_on,
+    }
+}
+
+/// # Safety
+/// FMI 3.0 fmi3InstantiateModelExchange.
+pub unsafe fn instantiate_model_exchange<M: Model>(
+    name: Fmi3String,
+    token: Fmi3String,
+    _resource_path: Fmi3String,
+    _visible: Fmi3Boolean,
+    logging_on: Fmi3Boolean,
+    environment: Fmi3InstanceEnvironment,
+    log_message: Option<Fmi3LogMessageCallback>,
+) -> Fmi3Instance {
+    let interface = |statics: &FmuStatics| {
+        if statics.description.capabilities.model_exchange {
+            Ok(Interface::ModelExchange)
+        } else {
+            Err("this FMU provides Co-Simulation only (no <ModelExchange> in its description)".to_owned())
+        }
+    };
+    // SAFETY: the importer's arguments (FMI 3.0), checked by `create`.
+    unsafe {
+        create::<M>(
+            request3(
+                "fmi3InstantiateModelExchange",
+                name,
+                token,
+                environment,
+                log_message,
+                logging_on,
+            ),
+            interface,
+        )
+    }
+}
+
+/// # Safety
+/// FMI 3.0 fmi3InstantiateScheduledExecution: refused with a message.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn instantiate_scheduled_execution<M: Model>(
+    name: Fmi3String,
+    token: Fmi3String,
+    _resource_path: Fmi3String,
+    _visible: Fmi3Boolean,
+    logging_on: Fmi3Boolean,
+    environment: Fmi3InstanceEnvironment,
+    log_message: Option<Fmi3LogMessageCallback>,
+    _clock_update: Option<Fmi3ClockUpdateCallback>,
+    _lock_preemption: Option<Fmi3PreemptionCallback>,
+    _unlock_preemption: Option<Fmi3PreemptionCallback>,
+) -> Fmi3Instance {
+    let interface = |_: &FmuStatics| {
+        Err("this FMU does not provide Scheduled Execution (no <ScheduledExecution> in its description)".to_owned())
+    };
+    // SAFETY: the importer's arguments (FMI 3.0), checked by `create`.
+    unsafe {
+        create::<M>(
+            request3(
+                "fmi3InstantiateScheduledExecution",
+                name,
+                token,
+                environment,
+                log_message,
+                logging_on,
+            ),
+            interface,
+        )
+    }
+}
+
+/// # Safety
+/// FMI 3.0 fmi3SetDebugLogging.
+pub unsafe fn set_debug_logging3<M: Model>(
+    c: Fmi3Instance,
+    on: Fmi3Boolean,
+    n: usize,
+    categories: *const Fmi3String,
+) -> Fmi3Status {
+    let on = if on { FMI2_TRUE } else { FMI2_FALSE };
+    // SAFETY: the importer's pointers go on unchanged.
+    unsafe { set_debug_logging::<M>(c, on, n, categories) }
+}
+
+/// # Safety
+/// FMI 3.0 fmi3EnterInitializationMode: FMI 2.0's fmi2SetupExperiment and
+/// fmi2EnterInitializationMode in one call.
+pub unsafe fn enter_initialization_mode3<M: Model>(
+    c: Fmi3Instance,
+    _tolerance_defined: Fmi3Boolean,
+    tolerance: Fmi3Float64,
+    start: Fmi3Float64,
+    stop_defined: Fmi3Boolean,
+    stop: Fmi3Float64,
+) -> Fmi3Status {
+    let body = |inst: &mut Instance<M>| -> CallResult {
+        setup(inst, tolerance, start, stop_defined.then_some(stop))?;
+        enter_initialization(inst)
+    };
+    // SAFETY: `c` is what fmi3Instantiate* returned; `call` checks it.
+    unsafe { call::<M>(c, Function::EnterInitializationMode, body) }
+}
+
+/// # Safety
+/// FMI 3.0 fmi3GetFloat64.
+pub unsafe fn get_float64<M: Model>(
+    c: Fmi3Instance,
+    vr: *const Fmi3ValueReference,
+    nvr: usize,
+    value: *mut Fmi3Float64,
+    n_values: usize,
+) -> Fmi3Status {
+    check_lengths!(M, c, Function::GetReal, n_values, nvr);
+    // SAFETY: the importer's pointers go on unchanged; get_reals checks them.
+    unsafe { get_reals::<M>(c, Expected::Fmi3(Fmi3Type::Float64), vr, nvr, value) }
+}
+
+/// # Safety
+/// FMI 3.0 fmi3SetFloat64.
+pub unsafe fn set_float64<M: Model>(
+    c: Fmi3Instance,
+    vr: *const Fmi3ValueReference,
+    nvr: usize,
+    value: *const Fmi3Float64,
+    n_values: usize,
+) -> Fmi3Status {
+    check_lengths!(M, c, Function::SetReal, n_values, nvr);
+    // SAFETY: the importer's pointers go on unchanged; set_reals checks them.
+    unsafe { set_reals::<M>(c, Expected::Fmi3(Fmi3Type::Float64), vr, nvr, value) }
+}
+
+/// # Safety
+/// FMI 3.0 fmi3GetInt32 (the Integer variables; enumerations are Int64).
+pub unsafe fn get_int32<M: Model>(
+    c: Fmi3Instance,
+    vr: *const Fmi3ValueReference,
+    nvr: usize,
+    value: *mut Fmi3Int32,
+    n_values: usize,
+) -> Fmi3Status {
+    check_lengths!(M, c, Function::GetInteger, n_values, nvr);
+    let expected = Expected::Fmi3(Fmi3Type::Int32);
+    // SAFETY: the importer's pointers go on unchanged; get_values checks them.
+    unsafe {
+        get_values::<M, i32>(c, Function::GetInteger, expected, vr, nvr, value, |v, r| {
+            v.integer(r)
+        })
+    }
+}
+
+/// # Safety
+/// FMI 3.0 fmi3SetInt32.
+pub unsafe fn set_int32<M: Model>(
+    c: Fmi3Instance,
+    vr: *const Fmi3ValueReference,
+    nvr: usize,
+    value: *const Fmi3Int32,
+    n_values: usize,
+) -> Fmi3Status {
+    check_lengths!(M, c, Function::SetInteger, n_values, nvr);
+    let expected = Expected::Fmi3(Fmi3Type::Int32);
+    // SAFETY: the importer's pointers go on unchanged; set_integers checks them.
+    unsafe { set_integers::<M>(c, Function::SetInteger, expected, vr, nvr, value) }
+}
+
+/// # Safety
+/// FMI 3.0 fmi3GetInt64: the enumerations (FMI 3.0 2.4.7.6).
+pub unsafe fn get_int64<M: Model>(
+    c: Fmi3Instance,
+    vr: *const Fmi3ValueReference,
+    nvr: usize,
+    value: *mut Fmi3Int64,
+    n_values: usize,
+) -> Fmi3Status {
+    check_lengths!(M, c, Function::GetInt64, n_values, nvr);
+    let expected = Expected::Fmi3(Fmi3Type::Int64);
+    // SAFETY: the importer's pointers go on unchanged; get_values checks them.
+    unsafe {
+        get_values::<M, i64>(c, Function::GetInt64, expected, vr, nvr, value, |v, r| {
+            i64::from(v.integer(r))
+        })
+    }
+}
+
+/// # Safety
+/// FMI 3.0 fmi3SetInt64: the enumerations, each value one of its items.
+pub unsafe fn set_int64<M: Model>(
+    c: Fmi3Instance,
+    vr: *const Fmi3ValueReference,
+    nvr: usize,
+    value: *const Fmi3Int64,
+    n_values: usize,
+) -> Fmi3Status {
+    check_lengths!(M, c, Function::SetInt64, n_values, nvr);
+    let expected = Expected::Fmi3(Fmi3Type::Int64);
+    let check = |v: &Variable, x: i64| {
+        let item = i32::try_from(x)
+            .map_err(|_| format!("{} = {x} refused: no item of its enumeration", v.name))?;
+        v.check_integer(item)
+    };
+    // SAFETY: the importer's pointers go on unchanged; set_values checks them.
+    unsafe {
+        set_values::<M, i64>(
+            c,
+            Function::SetInt64,
+            expected,
+            vr,
+            nvr,
+            value,
+            |_, _| false,
+            check,
+            // `check` passed: an item's value, which is an i32.
+            |values, r, x| values.set_integer(r, x as i32),
+        )
+    }
+}
+
+/// # Safety
+/// FMI 3.0 fmi3GetBoolean (C99 bool).
+pub unsafe fn get_boolean3<M: Model>(
+    c: Fmi3Instance,
+    vr: *const Fmi3ValueReference,
+    nvr: usize,
+    value: *mut Fmi3Boolean,
+    n_values: usize,
+) -> Fmi3Status {
+    check_lengths!(M, c, Function::GetBoolean, n_values, nvr);
+    let expected = Expected::Fmi3(Fmi3Type::Boolean);
+    // SAFETY: the importer's pointers go on unchanged; get_values checks them.
+    unsafe {
+        get_values::<M, bool>(c, Function::GetBoolean, expected, vr, nvr, value, |v, r| {
+            v.boolean(r)
+        })
+    }
+}
+
+/// # Safety
+/// FMI 3.0 fmi3SetBoolean.
+pub unsafe fn set_boolean3<M: Model>(
+    c: Fmi3Instance,
+    vr: *const Fmi3ValueReference,
+    nvr: usize,
+    value: *const Fmi3Boolean,
+    n_values: usize,
+) -> Fmi3Status {
+    check_lengths!(M, c, Function::SetBoolean, n_values, nvr);
+    let expected = Expected::Fmi3(Fmi3Type::Boolean);
+    // A C bool's byte is 0 or 1; it is read as a byte so that any other
+    // value an importer writes is true, as in C, not undefined behaviour.
+    let value = value as *const u8;
+    // SAFETY: the importer's pointers go on unchanged; set_values checks them.
+    unsafe {
+        set_values::<M, u8>(
+            c,
+            Function::SetBoolean,
+            expected,
+            vr,
+            nvr,
+            value,
+            |_, _| true,
+            |_, _| Ok(()),
+            |values, r, x| values.set_boolean(r, x != 0),
+        )
+    }
+}
+
+/// # Safety
+/// FMI 3.0 fmi3Get{Float32, Int8, UInt8, Int16, UInt16, UInt32, UInt64,
+/// String, Clock}: these FMUs have no variables of those types, so each
+/// value reference is refused with the variable's type (none is fine).
+pub unsafe fn get_other<M: Model>(
+    c: Fmi3Instance,
+    of_type: Fmi3Type,
+    vr: *const Fmi3ValueReference,
+    nvr: usize,
+    value_is_null: bool,
+    n_values: usize,
+) -> Fmi3Status {
+    let function = match of_type {
+        Fmi3Type::String => Function::GetString,
+        _ => Function::GetOtherType,
+    };
+    check_lengths!(M, c, function, n_values, nvr);
+    let expected = Expected::Fmi3(of_type);
+    // SAFETY: the importer's pointers go on unchanged; no_variables_of_type checks them.
+    unsafe { no_variables_of_type::<M>(c, function, vr, nvr, value_is_null, expected) }
+}
+
+/// # Safety
+/// FMI 3.0 fmi3Set{Float32, ..., String, Binary, Clock}: as `get_other`.
+pub unsafe fn set_other<M: Model>(
+    c: Fmi3Instance,
+    of_type: Fmi3Type,
+    vr: *const Fmi3ValueReference,
+    nvr: usize,
+    value_is_null: bool,
+    n_values: usize,
+) -> Fmi3Status {
+    let function = match of_type {
+        Fmi3Type::String => Function::SetString,
+        _ => Function::SetOtherType,
+    };
+    check_lengths!(M, c, function, n_values, nvr);
+    let expected = Expected::Fmi3(of_type);
+    // SAFETY: the importer's pointers go on unchanged; no_variables_of_type checks them.
+    unsafe { no_variables_of_type::<M>(c, function, vr, nvr, value_is_null, expected) }
+}
+
+/// What `vr` depends on now: ModelStructure's entry (FMI 3.0 2.2.10).
+fn dependencies_of<M: Model>(inst: &Instance<M>, vr: Fmi3ValueReference) -> Result<&[u32], CallError> {
+    let initializing = matches!(inst.state, State::Instantiated | State::InitializationMode);
+    inst.description()
+        .dependencies(vr, initializing)
+        .ok_or_else(|| {
+            let name = inst
+                .description()
+                .variable(vr)
+                .map_or_else(|| format!("value reference {vr}"), |v| v.name.clone());
+            Refused(format!(
+                "{name} is no unknown of ModelStructure {}",
+                if initializing {
+                    "in Initialization Mode (InitialUnknown)"
+                } else {
+                    "(Output, ContinuousStateDerivative or EventIndicator)"
+                }
+            ))
+        })
+}
+
+/// # Safety
+/// FMI 3.0 fmi3GetNumberOfVariableDependencies.
+pub unsafe fn get_number_of_variable_dependencies<M: Model>(
+    c: Fmi3Instance,
+    vr: Fmi3ValueReference,
+    n: *mut usize,
+) -> Fmi3Status {
+    let body = |inst: &mut Instance<M>| -> CallResult {
+        if n.is_null() {
+            return Err(Refused("nDependencies is NULL".into()));
+        }
+        let count = dependencies_of(inst, vr)?.len();
+        // SAFETY: the importer's non-NULL variable (checked above).
+        unsafe { *n = count };
+        Ok(FMI2_OK)
+    };
+    // SAFETY: `c` is what fmi3Instantiate* returned; `call` checks it.
+    unsafe { call::<M>(c, Function::GetNumberOfVariableDependencies, body) }
+}
+
+/// # Safety
+/// FMI 3.0 fmi3GetVariableDependencies: the dependencies of ModelStructure,
+/// every one of kind fmi3Dependent, all scalars (element index 0).
+pub unsafe fn get_variable_dependencies<M: Model>(
+    c: Fmi3Instance,
+    dependent: Fmi3ValueReference,
+    element_indices_of_dependent: *mut usize,
+    independents: *mut Fmi3ValueReference,
+    element_indices_of_independents: *mut usize,
+    dependency_kinds: *mut Fmi3DependencyKind,
+    n_dependencies: usize,
+) -> Fmi3Status {
+    let body = |inst: &mut Instance<M>| -> CallResult {
+        let deps = dependencies_of(inst, dependent)?;
+        if deps.len() != n_dependencies {
+            return Err(Refused(format!(
+                "nDependencies = {n_dependencies}, but the variable has {} (fmi3GetNumberOfVariableDependencies)",
+                deps.len()
+            )));
+        }
+        let n = n_dependencies;
+        // SAFETY: the importer passes arrays of nDependencies elements (FMI 3.0); `slice_mut` refuses NULL.
+        let (dependent_elements, independent_vrs, independent_elements, kinds) = unsafe {
+            (
+                slice_mut(element_indices_of_dependent, n, "elementIndicesOfDependent")?,
+                slice_mut(independents, n, "independents")?,
+                slice_mut(element_indices_of_independents, n, "elementIndicesOfIndependents")?,
+                slice_mut(dependency_kinds, n, "dependencyKinds")?,
+            )
+        };
+        for (i, &d) in deps.iter().enumerate() {
+            dependent_elements[i] = 0;
+            independent_vrs[i] = d;
+            independent_elements[i] = 0;
+            kinds[i] = FMI3_DEPENDENT;
+        }
+        Ok(FMI2_OK)
+    };
+    // SAFETY: `c` is what fmi3Instantiate* returned; `call` checks it.
+    unsafe { call::<M>(c, Function::GetVariableDependencies, body) }
+}
+
+/// # Safety
+/// FMI 3.0 fmi3GetDirectionalDerivative.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn get_directional_derivative3<M: Model>(
+    c: Fmi3Instance,
+    unknowns: *const Fmi3ValueReference,
+    n_unknowns: usize,
+    knowns: *const Fmi3ValueReference,
+    n_knowns: usize,
+    seed: *const Fmi3Float64,
+    n_seed: usize,
+    sensitivity: *mut Fmi3Float64,
+    n_sensitivity: usize,
+) -> Fmi3Status {
+    let function = Function::GetDirectionalDerivative;
+    if n_seed != n_knowns || n_sensitivity != n_unknowns {
+        let why = format!("nSeed = {n_seed} must be nKnowns = {n_knowns} and nSensitivity = {n_sensitivity} nUnknowns = {n_unknowns} (no arrays)");
+        // SAFETY: the importer's instance, checked by `call`.
+        return unsafe { refuse::<M>(c, function, why) };
+    }
+    // SAFETY: the importer's pointers go on unchanged; the FMI 2.0 function checks them.
+    unsafe {
+        get_directional_derivative::<M>(c, unknowns, n_unknowns, knowns, n_knowns, seed, sensitivity)
+    }
+}
+
+/// # Safety
+/// FMI 3.0 fmi3GetAdjointDerivative: sensitivity = J^T seed, from the same
+/// partial derivatives as the directional derivative.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn get_adjoint_derivative<M: Model>(
+    c: Fmi3Instance,
+    unknowns: *const Fmi3ValueReference,
+    n_unknowns: usize,
+    knowns: *const Fmi3ValueReference,
+    n_knowns: usize,
+    seed: *const Fmi3Float64,
+    n_seed: usize,
+    sensitivity: *mut Fmi3Float64,
+    n_sensitivity: usize,
+) -> Fmi3Status {
+    let body = |inst: &mut Instance<M>| -> CallResult {
+        if n_seed != n_unknowns || n_sensitivity != n_knowns {
+            return Err(Refused(format!("nSeed = {n_seed} must be nUnknowns = {n_unknowns} and nSensitivity = {n_sensitivity} nKnowns = {n_knowns} (no arrays)")));
+        }
+        // SAFETY: the importer passes arrays as long as the lengths it gives (FMI 3.0);
+        // `slice` refuses NULL with a length.
+        let (unknowns, knowns, seeds, out) = unsafe {
+            (
+                slice(unknowns, n_unknowns, "unknowns")?,
+                slice(knowns, n_knowns, "knowns")?,
+                slice(seed, n_seed, "seed")?,
+                slice_mut(sensitivity, n_sensitivity, "sensitivity")?,
+            )
+        };
+        jacobian_product(inst, unknowns, knowns, seeds, out, Product::Adjoint)
+    };
+    // SAFETY: `c` is what fmi3Instantiate* returned; `call` checks it.
+    unsafe { call::<M>(c, Function::GetAdjointDerivative, body) }
+}
+
+/// # Safety
+/// FMI 3.0 fmi3GetOutputDerivatives.
+pub unsafe fn get_output_derivatives<M: Model>(
+    c: Fmi3Instance,
+    vr: *const Fmi3ValueReference,
+    nvr: usize,
+    order: *const Fmi3Int32,
+    value: *mut Fmi3Float64,
+    n_values: usize,
+) -> Fmi3Status {
+    check_lengths!(M, c, Function::GetRealOutputDerivatives, n_values, nvr);
+    // SAFETY: the importer's pointers go on unchanged; the FMI 2.0 function checks them.
+    unsafe { get_real_output_derivatives::<M>(c, vr, nvr, order, value) }
+}
+
+/// # Safety
+/// FMI 3.0 fmi3DoStep: the step of FMI 2.0; no event, no early return.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn do_step3<M: Model>(
+    c: Fmi3Instance,
+    t: Fmi3Float64,
+    h: Fmi3Float64,
+    _no_set_fmu_state_prior: Fmi3Boolean,
+    event_handling_needed: *mut Fmi3Boolean,
+    terminate_simulation: *mut Fmi3Boolean,
+    early_return: *mut Fmi3Boolean,
+    last_successful_time: *mut Fmi3Float64,
+) -> Fmi3Status {
+    let body = |inst: &mut Instance<M>| -> CallResult {
+        let outputs = [
+            (event_handling_needed.is_null(), "eventHandlingNeeded"),
+            (terminate_simulation.is_null(), "terminateSimulation"),
+            (early_return.is_null(), "earlyReturn"),
+            (last_successful_time.is_null(), "lastSuccessfulTime"),
+        ];
+        if let Some((_, name)) = outputs.iter().find(|(null, _)| *null) {
+            return Err(Refused(format!("{name} is NULL")));
+        }
+        let status = step(inst, t, h)?;
+        // SAFETY: the importer's non-NULL variables (checked above).
+        unsafe {
+            *event_handling_needed = false;
+            *terminate_simulation = false;
+            *early_return = false;
+            *last_successful_time = inst.time;
+        }
+        Ok(status)
+    };
+    // SAFETY: `c` is what fmi3Instantiate* returned; `call` checks it.
+    unsafe { call::<M>(c, Function::DoStep, body) }
+}
+
+/// Refuses NULL among the output arguments of `function`.
+unsafe fn outputs_given<M: Model>(
+    c: Fmi3Instance,
+    function: Function,
+    outputs: &[(bool, &str)],
+) -> Option<Fmi3Status> {
+    let (_, name) = outputs.iter().find(|(null, _)| *null)?;
+    // SAFETY: the importer's instance, checked by `call`.
+    Some(unsafe { refuse::<M>(c, function, format!("{name} is NULL")) })
+}
+
+/// # Safety
+/// FMI 3.0 fmi3UpdateDiscreteStates: fmi2NewDiscreteStates's event info
+/// as six output arguments.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn update_discrete_states<M: Model>(
+    c: Fmi3Instance,
+    discrete_states_need_update: *mut Fmi3Boolean,
+    terminate_simulation: *mut Fmi3Boolean,
+    nominals_changed: *mut Fmi3Boolean,
+    values_changed: *mut Fmi3Boolean,
+    next_event_time_defined: *mut Fmi3Boolean,
+    next_event_time: *mut Fmi3Float64,
+) -> Fmi3Status {
+    let outputs = [
+        (discrete_states_need_update.is_null(), "discreteStatesNeedUpdate"),
+        (terminate_simulation.is_null(), "terminateSimulation"),
+        (nominals_changed.is_null(), "nominalsOfContinuousStatesChanged"),
+        (values_changed.is_null(), "valuesOfContinuousStatesChanged"),
+        (next_event_time_defined.is_null(), "nextEventTimeDefined"),
+        (next_event_time.is_null(), "nextEventTime"),
+    ];
+    // SAFETY: the importer's instance.
+    if let Some(status) = unsafe { outputs_given::<M>(c, Function::NewDiscreteStates, &outputs) } {
+        return status;
+    }
+    let mut info = Fmi2EventInfo {
+        new_discrete_states_needed: FMI2_FALSE,
+        terminate_simulation: FMI2_FALSE,
+        nominals_of_continuous_states_changed: FMI2_FALSE,
+        values_of_continuous_states_changed: FMI2_FALSE,
+        next_event_time_defined: FMI2_FALSE,
+        next_event_time: 0.0,
+    };
+    // SAFETY: the importer's instance; `info` is ours.
+    let status = unsafe { new_discrete_states::<M>(c, &mut info) };
+    if status <= FMI3_WARNING {
+        // SAFETY: the importer's non-NULL variables (checked above).
+        unsafe {
+            *discrete_states_need_update = info.new_discrete_states_needed != FMI2_FALSE;
+            *terminate_simulation = info.terminate_simulation != FMI2_FALSE;
+            *nominals_changed = info.nominals_of_continuous_states_changed != FMI2_FALSE;
+            *values_changed = info.values_of_continuous_states_changed != FMI2_FALSE;
+            *next_event_time_defined = info.next_event_time_defined != FMI2_FALSE;
+            *next_event_time = info.next_event_time;
+        }
+    }
+    status
+}
+
+/// # Safety
+/// FMI 3.0 fmi3CompletedIntegratorStep.
+pub unsafe fn completed_integrator_step3<M: Model>(
+    c: Fmi3Instance,
+    no_set_fmu_state_prior: Fmi3Boolean,
+    enter_event_mode: *mut Fmi3Boolean,
+    terminate_simulation: *mut Fmi3Boolean,
+) -> Fmi3Status {
+    let outputs = [
+        (enter_event_mode.is_null(), "enterEventMode"),
+        (terminate_simulation.is_null(), "terminateSimulation"),
+    ];
+    let function = Function::CompletedIntegratorStep;
+    // SAFETY: the importer's instance.
+    if let Some(status) = unsafe { outputs_given::<M>(c, function, &outputs) } {
+        return status;
+    }
+    let (mut enter, mut terminate) = (FMI2_FALSE, FMI2_FALSE);
+    let no_prior = if no_set_fmu_state_prior { FMI2_TRUE } else { FMI2_FALSE };
+    // SAFETY: the importer's instance; the flags are ours.
+    let status = unsafe { completed_integrator_step::<M>(c, no_prior, &mut enter, &mut terminate) };
+    if status <= FMI3_WARNING {
+        // SAFETY: the importer's non-NULL variables (checked above).
+        unsafe {
+            *enter_event_mode = enter != FMI2_FALSE;
+            *terminate_simulation = terminate != FMI2_FALSE;
+        }
+    }
+    status
+}
+
+/// fmi3GetNumberOfContinuousStates and fmi3GetNumberOfEventIndicators.
+unsafe fn get_count<M: Model>(
+    c: Fmi3Instance,
+    function: Function,
+    n: *mut usize,
+    count: impl FnOnce(&FmuStatics) -> usize,
+) -> Fmi3Status {
+    let body = |inst: &mut Instance<M>| -> CallResult {
+        if n.is_null() {
+            return Err(Refused("the count's pointer is NULL".into()));
+        }
+        // SAFETY: the importer's non-NULL variable (checked above).
+        unsafe { *n = count(&inst.statics) };
+        Ok(FMI2_OK)
+    };
+    // SAFETY: `c` is what fmi3Instantiate* returned; `call` checks it.
+    unsafe { call::<M>(c, function, body) }
+}
+
+/// # Safety
+/// FMI 3.0 fmi3GetNumberOfContinuousStates.
+pub unsafe fn get_number_of_continuous_states<M: Model>(c: Fmi3Instance, n: *mut usize) -> Fmi3Status {
+    // SAFETY: the importer's pointers go on unchanged.
+    unsafe { get_count::<M>(c, Function::GetNumberOfContinuousStates, n, |s| s.state_count) }
+}
+
+/// # Safety
+/// FMI 3.0 fmi3GetNumberOfEventIndicators.
+pub unsafe fn get_number_of_event_indicators<M: Model>(c: Fmi3Instance, n: *mut usize) -> Fmi3Status {
+    // SAFETY: the importer's pointers go on unchanged.
+    unsafe {
+        get_count::<M>(c, Function::GetNumberOfEventIndicators, n, |s| {
+            s.event_indicator_count
+        })
+    }
+}
