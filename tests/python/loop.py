@@ -7,6 +7,7 @@ import numpy as np
 import scipy.signal as sig
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
+from fmpy.fmi3 import FMU3Slave
 
 # Eqs. 19 and 20 of the paper, descending powers of s.
 G1_NUM, G1_DEN = [1265.0, 43.54], [1.0, 1.615, 0.05389]
@@ -53,12 +54,62 @@ def time_grid():
     return np.arange(n + 1) * STEP
 
 
+class Fmi3CoSimulation:
+    """An fmpy FMU3Slave under the FMI 2.0 names the loops use: the same
+    calling sequence, through the FMI 3.0 C API (fmi3GetFloat64,
+    fmi3SetFloat64, fmi3DoStep, fmi3EnterInitializationMode with the
+    experiment)."""
+
+    def __init__(self, slave):
+        self.slave = slave
+
+    def __getattr__(self, name):
+        return getattr(self.slave, name)
+
+    def setupExperiment(self, startTime, stopTime):
+        self.experiment = (startTime, stopTime)
+
+    def enterInitializationMode(self):
+        start, stop = self.experiment
+        self.slave.enterInitializationMode(startTime=start, stopTime=stop)
+
+    def getReal(self, vrs):
+        return self.slave.getFloat64(vrs)
+
+    def setReal(self, vrs, values):
+        self.slave.setFloat64(vrs, values)
+
+    def doStep(self, t, h):
+        event, terminate, early, last = self.slave.doStep(t, h)
+        assert not (event or terminate or early) and last == t + h
+
+    def getFMUstate(self):
+        return self.slave.getFMUState()
+
+    def setFMUstate(self, state):
+        self.slave.setFMUState(state)
+
+    def freeFMUstate(self, state):
+        self.slave.freeFMUState(state)
+
+    def serializeFMUstate(self, state):
+        return self.slave.serializeFMUState(state)
+
+    def deSerializeFMUstate(self, data):
+        return self.slave.deserializeFMUState(data)
+
+
 def open_pair(plant_path, controller_path, stop=None):
-    """Both FMUs instantiated and in Initialization Mode, with their value references."""
+    """Both FMUs instantiated and in Initialization Mode, with their value
+    references; FMI 2.0 or FMI 3.0 FMUs, as the files are."""
     slaves, vrs = [], []
     for path, name in [(plant_path, "plant"), (controller_path, "controller")]:
         md = read_model_description(path)
-        slave = FMU2Slave(guid=md.guid, unzipDirectory=extract(path), modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
+        common = dict(guid=md.guid, unzipDirectory=extract(path), modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
+        if md.fmiVersion == "3.0":
+            slave = Fmi3CoSimulation(FMU3Slave(**common))
+        else:
+            slave = FMU2Slave(**common)
         slave.instantiate()
         slave.setupExperiment(startTime=0.0, stopTime=stop)
         slave.enterInitializationMode()
