@@ -23,6 +23,20 @@ fn existing(name: &str) -> PathBuf {
     p
 }
 
+/// The FMI 3.0 FMUs of the same binaries (`bundle` writes them to target/fmu3).
+pub fn fmu3_dir() -> PathBuf {
+    std::env::var_os("MRF_FMU3_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(mrf_tools::bundle::default_fmu3_dir)
+}
+
+/// `<fmu3_dir>/<name>`, which must exist.
+pub fn fmu3(name: &str) -> PathBuf {
+    let p = fmu3_dir().join(name);
+    assert!(p.exists(), "{} is missing: run `cargo run -p mrf-tools -- bundle` first (./test.sh does)", p.display());
+    p
+}
+
 pub fn plant_fmu() -> PathBuf {
     existing("MrfBearingPlant.fmu")
 }

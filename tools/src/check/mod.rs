@@ -16,7 +16,7 @@ mod probes;
 use crate::fmi2_api::{status, status_kind, Component, FmuState};
 use crate::importer::{Fmu, ImportedVariable, Slave, TypedValue};
 use anyhow::{bail, Context, Result};
-use fmi2_export::calls::{Function, Interface};
+use fmi2_export::calls::{Function, Interface, Standard};
 use fmi2_export::State;
 #[cfg(test)]
 use probes::perturbed;

@@ -686,7 +686,8 @@ impl Probe<'_> {
             Function::GetRealOutputDerivatives => md.max_output_derivative_order() > 0,
             // Only in stepInProgress, which the probes cannot reach.
             Function::CancelStep => false,
-            other => !other.is_model_exchange(),
+            // The FMI 2.0 co-simulation functions (this probe drives the FMI 2.0 API).
+            other => !other.is_model_exchange() && other.in_standard(Standard::Fmi2),
         }
     }
 
