@@ -357,6 +357,8 @@ pub fn fmi3_wording(message: &str, interface: Interface) -> String {
     names.extend([
         ("fmi2Instantiate", instantiate),
         ("fmi2FreeInstance", "fmi3FreeInstance"),
+        ("fmuType fmi2CoSimulation", "fmi3InstantiateCoSimulation"),
+        ("fmuType fmi2ModelExchange", "fmi3InstantiateModelExchange"),
         ("fmi2OK", "fmi3OK"),
         ("fmi2Warning", "fmi3Warning"),
         ("fmi2Discard", "fmi3Discard"),
