@@ -8,6 +8,7 @@ scripts/install-test-deps.sh
 # bundle finds cargo-zigbuild and zig in .venv/bin: the FMUs are built for glibc 2.17.
 cargo run -q -p mrf-tools -- bundle
 cargo run -q -p mrf-tools -- ssp
+cargo run -q -p mrf-tools -- ssp --fmu-dir target/fmu3
 # FMUs broken on purpose, for the tests of `mrf-tools check`.
 cargo run -q -p mrf-tools -- bundle --out target/fmu-broken \
     --package broken-hidden-dependency --package broken-stale-initial-outputs \

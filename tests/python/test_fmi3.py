@@ -131,3 +131,28 @@ def test_fmi3_enumeration_is_an_int64(plant_fmu3):
     assert slave.getFloat64([by_name["time"].valueReference]) == [1e-3]
     slave.terminate()
     slave.freeInstance()
+
+
+def test_ssp_of_the_fmi3_loop_connects_declared_variables(plant_fmu3):
+    """`mrf-tools ssp --fmu-dir target/fmu3`: the SSP of the FMI 3.0 loop
+    carries both FMI 3.0 FMUs, and every connector is a variable of its
+    component with the connector's causality (SSP 1.0 5.3.3)."""
+    import io
+    import pathlib
+    import xml.etree.ElementTree as ET
+    import zipfile
+
+    ssp = pathlib.Path(plant_fmu3).parent / "closed_loop.ssp"
+    assert ssp.exists(), f"{ssp} is missing: ./test.sh writes it"
+    ns = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription"}
+    with zipfile.ZipFile(ssp) as archive:
+        root = ET.fromstring(archive.read("SystemStructure.ssd"))
+        components = root.findall(".//ssd:Component", ns)
+        assert len(components) == 2
+        for component in components:
+            fmu = io.BytesIO(archive.read(component.get("source")))
+            md = read_model_description(fmu)
+            assert md.fmiVersion == "3.0"
+            causality = {v.name: v.causality for v in md.modelVariables}
+            for connector in component.findall(".//ssd:Connector", ns):
+                assert causality[connector.get("name")] == connector.get("kind"), connector.get("name")
