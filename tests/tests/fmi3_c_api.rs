@@ -308,90 +308,18 @@ fn model_exchange_counts_and_flags() {
     unsafe { free(c) };
 }
 
-/// A random campaign over the FMI 3.0 entry points (random order, NULL or
-/// valid pointers, lengths 0..3, unknown value references, NaN): every call
-/// returns a status (no crash, no abort) and every fmi3Error says why.
+/// A seeded campaign of the FMI 3.0 fuzzer (`mrf-tools fuzz --fmi-version
+/// 3`) over both FMUs: random order, NULL or valid pointers, wrong nValues,
+/// unknown value references, NaN, corrupt FMU states. Nothing crashes, no
+/// panic is caught, every refusal is explained.
 #[test]
-fn random_fmi3_calls_never_crash_and_every_error_is_explained() {
-    let fmu = Fmu3::load("MrfBearingPlant.fmu");
-    let mut seed = 0x2545_f491_4f6c_dd1du64;
-    let mut next = move |n: u64| {
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
-        seed % n
-    };
-    let get_f64: unsafe extern "C" fn(Instance, *const u32, usize, *mut f64, usize) -> i32 = fmu.f("fmi3GetFloat64");
-    let set_f64: unsafe extern "C" fn(Instance, *const u32, usize, *const f64, usize) -> i32 = fmu.f("fmi3SetFloat64");
-    let set_i64: unsafe extern "C" fn(Instance, *const u32, usize, *const i64, usize) -> i32 = fmu.f("fmi3SetInt64");
-    let do_step: unsafe extern "C" fn(Instance, f64, f64, bool, *mut bool, *mut bool, *mut bool, *mut f64) -> i32 = fmu.f("fmi3DoStep");
-    let derivatives: unsafe extern "C" fn(Instance, *mut f64, usize) -> i32 = fmu.f("fmi3GetContinuousStateDerivatives");
-    let set_states: unsafe extern "C" fn(Instance, *const f64, usize) -> i32 = fmu.f("fmi3SetContinuousStates");
-    let get_state: unsafe extern "C" fn(Instance, *mut *mut c_void) -> i32 = fmu.f("fmi3GetFMUState");
-    let set_state: unsafe extern "C" fn(Instance, *mut c_void) -> i32 = fmu.f("fmi3SetFMUState");
-    let free_state: unsafe extern "C" fn(Instance, *mut *mut c_void) -> i32 = fmu.f("fmi3FreeFMUState");
-    let enter_init: unsafe extern "C" fn(Instance, bool, f64, f64, bool, f64) -> i32 = fmu.f("fmi3EnterInitializationMode");
-    let dd: unsafe extern "C" fn(Instance, *const u32, usize, *const u32, usize, *const f64, usize, *mut f64, usize) -> i32 = fmu.f("fmi3GetDirectionalDerivative");
-    let free: unsafe extern "C" fn(Instance) = fmu.f("fmi3FreeInstance");
-    let simple = ["fmi3ExitInitializationMode", "fmi3EnterEventMode", "fmi3EnterContinuousTimeMode", "fmi3Terminate", "fmi3Reset", "fmi3EnterStepMode", "fmi3EnterConfigurationMode"];
-    let vrs = [0u32, 1, 3, 99, 100, 120, 12345];
-    let values = [0.0, 1.0, -1e9, f64::NAN, f64::INFINITY, 1e-4];
-    let mut instances: Vec<Instance> = Vec::new();
-    let mut calls = 0;
-    for _ in 0..4000 {
-        if instances.is_empty() || next(50) == 0 {
-            let c = if next(2) == 0 { fmu.co_simulation(fmu.token.as_ptr(), false, &[]) } else { fmu.model_exchange() };
-            assert!(!c.is_null(), "{}", fmu.take_log());
-            instances.push(c);
-        }
-        let c = instances[next(instances.len() as u64) as usize];
-        let n = next(3) as usize;
-        let vr: Vec<u32> = (0..n).map(|_| vrs[next(vrs.len() as u64) as usize]).collect();
-        let v: Vec<f64> = (0..n.max(16)).map(|_| values[next(values.len() as u64) as usize]).collect();
-        let mut out = vec![0.0; 16];
-        let vr_ptr = if next(8) == 0 { null() } else { vr.as_ptr() };
-        let (choice, extra, second) = (next(12), next(2) as usize, next(2) == 0);
-        let pick = next(simple.len() as u64) as usize;
-        let status = unsafe {
-            match choice {
-                0 => get_f64(c, vr_ptr, n, out.as_mut_ptr(), n + extra),
-                1 => set_f64(c, vr_ptr, n, v.as_ptr(), n),
-                2 => set_i64(c, vr.as_ptr(), n, [1i64, 7, -3][..n.min(3)].as_ptr(), n),
-                3 => {
-                    let mut flags = [false; 3];
-                    let mut last = 0.0;
-                    let [a, b, d] = &mut flags;
-                    do_step(c, v[0].abs().min(1.0), v[1], false, a, b, d, &mut last)
-                }
-                4 => derivatives(c, out.as_mut_ptr(), [16, 0, 3][n]),
-                5 => set_states(c, v.as_ptr(), [16, 16, 2][n]),
-                6 => {
-                    let mut s = null_mut();
-                    let st = get_state(c, &mut s);
-                    if st == OK {
-                        let _ = set_state(c, s);
-                        let _ = free_state(c, &mut s);
-                    }
-                    st
-                }
-                7 => enter_init(c, false, 0.0, v[0], second, v[1]),
-                8 => dd(c, vr.as_ptr(), n, vr.as_ptr(), n, v.as_ptr(), n, out.as_mut_ptr(), n),
-                _ => fmu.simple(simple[pick], c),
-            }
-        };
-        calls += 1;
-        assert!((0..=3).contains(&status), "status {status}");
-        let log = fmu.take_log();
-        if status == ERROR {
-            assert!(log.contains("logStatusError"), "an fmi3Error without a message");
-        }
-        if next(200) == 0 {
-            let k = next(instances.len() as u64) as usize;
-            unsafe { free(instances.swap_remove(k)) };
-        }
-    }
-    for c in instances {
-        unsafe { free(c) };
-    }
-    assert_eq!(calls, 4000);
+fn seeded_fmi3_fuzz_campaign_finds_nothing() {
+    use mrf_tools::importer3::Fmu3 as Imported;
+    let plant = Imported::load(&fmu3("MrfBearingPlant.fmu")).unwrap();
+    let controller = Imported::load(&fmu3("IgwoPidController.fmu")).unwrap();
+    let report = mrf_tools::fuzz3::run(&[&plant, &controller], 3000, 20261216).unwrap();
+    assert_eq!(report.first_problem, None);
+    assert_eq!((report.panics_caught, report.unexplained_refusals), (0, 0));
+    // The campaign reached the FMUs: many calls, many of them refused.
+    assert!(report.calls > 30_000 && report.refused > 10_000, "{report:?}");
 }

@@ -39,9 +39,9 @@ struct Target<'a> {
     presets: Vec<Preset>,
 }
 
-type Rng = rand_chacha::ChaCha8Rng;
+pub(crate) type Rng = rand_chacha::ChaCha8Rng;
 
-fn real(rng: &mut Rng) -> f64 {
+pub(crate) fn real(rng: &mut Rng) -> f64 {
     match rng.random_range(0..10) {
         0 => f64::NAN,
         1 => f64::INFINITY,
@@ -76,7 +76,7 @@ impl Target<'_> {
 }
 
 /// A pointer to `v`'s data, or NULL (then the callee must refuse a non-zero length).
-fn ptr_or_null<T>(v: &[T], rng: &mut Rng) -> *const T {
+pub(crate) fn ptr_or_null<T>(v: &[T], rng: &mut Rng) -> *const T {
     if !v.is_empty() && rng.random_range(0..10) == 0 {
         null()
     } else {
@@ -84,7 +84,7 @@ fn ptr_or_null<T>(v: &[T], rng: &mut Rng) -> *const T {
     }
 }
 
-fn mut_or_null<T>(v: &mut [T], rng: &mut Rng) -> *mut T {
+pub(crate) fn mut_or_null<T>(v: &mut [T], rng: &mut Rng) -> *mut T {
     if !v.is_empty() && rng.random_range(0..10) == 0 {
         null_mut()
     } else {

@@ -6,9 +6,13 @@ pub mod bench;
 pub mod bundle;
 pub mod check;
 pub mod continuous_master;
+#[macro_use]
 pub mod fmi2_api;
+pub mod fmi3_api;
 pub mod fuzz;
+pub mod fuzz3;
 pub mod importer;
+pub mod importer3;
 pub mod master;
 pub mod orbit_study;
 pub mod plot;

@@ -1,6 +1,7 @@
 //! `mrf-tools fuzz`.
 
 use super::prelude::*;
+use mrf_tools::importer3::Fmu3;
 
 /// Fuzz the C API of both FMUs with random call sequences; exits non-zero
 /// on any caught panic or refusal without a log message (a crash ends the process).
@@ -16,6 +17,10 @@ pub struct Args {
     /// NAME=VALUE (repeatable), e.g. model=nonlinear
     #[arg(long = "preset", value_parser = parse_assignment)]
     pub presets: Vec<(String, String)>,
+    /// The C API to fuzz: 2 (the FMUs of --fmu-dir, default target/fmu) or 3
+    /// (the FMI 3.0 FMUs of --fmu-dir, default target/fmu3; no presets)
+    #[arg(long, default_value = "2", value_parser = ["2", "3"])]
+    pub fmi_version: String,
 }
 
 pub fn run(
@@ -24,11 +29,22 @@ pub fn run(
         sequences,
         seed,
         presets,
+        fmi_version,
     }: Args,
 ) -> Result<()> {
-    let (plant, controller) = fmus.load()?;
     let start = std::time::Instant::now();
-    let r = mrf_tools::fuzz::run_with(&[&plant, &controller], sequences, seed, &presets)?;
+    let r = if fmi_version == "3" {
+        if !presets.is_empty() {
+            bail!("--preset is for the FMI 2.0 fuzzer");
+        }
+        let dir = fmus.fmu_dir.clone().unwrap_or_else(bundle::default_fmu3_dir);
+        let (p, c) = bundle::fmu_paths(&dir);
+        let (plant, controller) = (Fmu3::load(&p)?, Fmu3::load(&c)?);
+        mrf_tools::fuzz3::run(&[&plant, &controller], sequences, seed)?
+    } else {
+        let (plant, controller) = fmus.load()?;
+        mrf_tools::fuzz::run_with(&[&plant, &controller], sequences, seed, &presets)?
+    };
     println!(
         "{} sequences, {} calls, {} refused, {} refusals without a message, {} panics caught, 0 crashes ({:.1} s)",
         r.sequences,

@@ -138,15 +138,21 @@ extern "C" fn mrf_tools_log_sink(
         };
         let (instance, category, message) = (text(instance), text(category), text(message));
         // SAFETY: env is the LogSink this importer handed to fmi2Instantiate.
-        let sink = unsafe { &*(env as *const LogSink) };
-        if sink.echo && status >= sink.echo_min_status {
+        unsafe { &*(env as *const LogSink) }.record(&instance, status, &category, &message);
+    });
+}
+
+impl LogSink {
+    /// Keeps (and echoes, if asked) one message of an FMU.
+    pub fn record(&self, instance: &str, status: c_int, category: &str, message: &str) {
+        if self.echo && status >= self.echo_min_status {
             eprintln!("[{instance}] {category}: {message}");
         }
         let line = format!("[{instance}] {category} status {status}: {message}");
-        if let Ok(mut m) = sink.messages.lock() {
+        if let Ok(mut m) = self.messages.lock() {
             m.push(line);
         }
-    });
+    }
 }
 
 /// An FMU unpacked and its binary loaded.
