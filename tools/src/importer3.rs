@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 use std::ptr::null;
 
 /// One variable of an FMI 3.0 description.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Variable3 {
     pub name: String,
     pub value_reference: u32,
@@ -24,6 +24,10 @@ pub struct Variable3 {
     pub causality: String,
     pub variability: String,
     pub start: Option<String>,
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+    /// An Enumeration's type (its items are in `Description3::enumerations`).
+    pub declared_type: Option<String>,
 }
 
 /// What the importer reads from an FMI 3.0 modelDescription.xml.
@@ -40,6 +44,8 @@ pub struct Description3 {
     /// InitialUnknown, EventIndicator): (value reference, dependencies;
     /// None: the attribute is missing).
     pub structure: Vec<(String, u32, Option<Vec<u32>>)>,
+    /// The items (name, value) of each EnumerationType.
+    pub enumerations: HashMap<String, Vec<(String, i64)>>,
 }
 
 impl Description3 {
@@ -47,6 +53,7 @@ impl Description3 {
         let mut reader = quick_xml::Reader::from_str(xml);
         let mut d = Description3::default();
         let mut in_structure = false;
+        let mut enumeration: Option<String> = None;
         loop {
             let event = reader.read_event().context("modelDescription.xml")?;
             let (e, _empty) = match &event {
@@ -80,6 +87,16 @@ impl Description3 {
                     d.co_simulation = attributes.clone();
                 }
                 "ModelStructure" => in_structure = true,
+                "EnumerationType" => {
+                    let name = get("name").unwrap_or_default();
+                    d.enumerations.insert(name.clone(), Vec::new());
+                    enumeration = Some(name);
+                }
+                "Item" => {
+                    if let Some(items) = enumeration.as_ref().and_then(|t| d.enumerations.get_mut(t)) {
+                        items.push((get("name").unwrap_or_default(), get("value").unwrap_or_default().parse()?));
+                    }
+                }
                 _ if in_structure => {
                     let vr = get("valueReference").context("an unknown without valueReference")?;
                     let dependencies = get("dependencies").map(|s| {
@@ -98,6 +115,9 @@ impl Description3 {
                         causality: get("causality").unwrap_or_else(|| "local".into()),
                         variability: get("variability").unwrap_or_else(|| "continuous".into()),
                         start: get("start"),
+                        min: get("min").and_then(|x| x.parse().ok()),
+                        max: get("max").and_then(|x| x.parse().ok()),
+                        declared_type: get("declaredType"),
                     });
                 }
                 _ => {}

@@ -11,7 +11,10 @@
 //! way to observe feedthrough there, so such a result is evidence, reported
 //! as such, and only where the FMU answers the sequence.
 
+mod fmi3;
 mod probes;
+
+pub use fmi3::{is_fmi3, PROBES3};
 
 use crate::fmi2_api::{status, status_kind, Component, FmuState};
 use crate::importer::{Fmu, ImportedVariable, Slave, TypedValue};
@@ -79,6 +82,9 @@ pub struct Report {
     pub fmu: String,
     pub starts: Vec<(String, String)>,
     pub findings: Vec<Finding>,
+    /// How many probes ran (FMI 2.0 and FMI 3.0 FMUs have different sets).
+    #[serde(default)]
+    pub probes: usize,
 }
 
 impl Report {
@@ -126,7 +132,7 @@ impl Report {
             self.fmu,
             self.violations(),
             self.warnings(),
-            PROBES.len()
+            self.probes
         );
         s
     }
@@ -136,10 +142,18 @@ impl Report {
 /// program), and collects the findings.
 pub fn check(exe: &Path, fmu_path: &Path, options: &CheckOptions) -> Result<Report> {
     // Fail early, in this process, on what is not an FMU at all.
-    Fmu::load(fmu_path).with_context(|| format!("{} cannot be loaded", fmu_path.display()))?;
+    let fmi3 = is_fmi3(fmu_path).with_context(|| format!("{} is not an FMU", fmu_path.display()))?;
+    let probes: &[&str] = if fmi3 {
+        crate::importer3::Fmu3::load(fmu_path)
+            .with_context(|| format!("{} cannot be loaded", fmu_path.display()))?;
+        &PROBES3
+    } else {
+        Fmu::load(fmu_path).with_context(|| format!("{} cannot be loaded", fmu_path.display()))?;
+        &PROBES
+    };
     let mut findings = Vec::new();
-    for probe in PROBES {
-        if probe == "fuzz" && options.fuzz_sequences == 0 {
+    for &probe in probes {
+        if probe.ends_with("fuzz") && options.fuzz_sequences == 0 {
             continue;
         }
         let out = Command::new(exe)
@@ -170,7 +184,7 @@ pub fn check(exe: &Path, fmu_path: &Path, options: &CheckOptions) -> Result<Repo
             let crashed = out.status.code().is_none();
             findings.push(Finding {
                 // The fuzz probe breaks the calling rules on purpose.
-                severity: if probe == "fuzz" {
+                severity: if probe.ends_with("fuzz") {
                     Severity::Warning
                 } else {
                     Severity::Violation
@@ -197,6 +211,7 @@ pub fn check(exe: &Path, fmu_path: &Path, options: &CheckOptions) -> Result<Repo
         fmu: fmu_path.display().to_string(),
         starts: options.starts.clone(),
         findings,
+        probes: probes.len(),
     })
 }
 
@@ -204,6 +219,12 @@ pub fn check(exe: &Path, fmu_path: &Path, options: &CheckOptions) -> Result<Repo
 /// lines (and `call NAME` lines on stderr before the calls, so that a crash
 /// can be told where it happened).
 pub fn run_probe(probe: &str, fmu_path: &Path, options: &CheckOptions) -> Result<()> {
+    if probe.starts_with("fmi3-") {
+        for f in fmi3::run_probe3(probe, fmu_path, options)? {
+            println!("FINDING {}", serde_json::to_string(&f)?);
+        }
+        return Ok(());
+    }
     let fmu = Fmu::load(fmu_path)?;
     let probe_context = Probe {
         fmu: &fmu,

@@ -45,20 +45,32 @@ pub fn run(
     let exe = std::env::current_exe()?;
     let mut reports = Vec::new();
     for path in &fmus {
-        let fmu = Fmu::load(path)?;
-        let runs: Vec<Vec<(String, String)>> = match each.as_deref() {
-            Some(name) => {
-                let items = fmu
+        let items_of = |name: &str| -> Result<Vec<String>> {
+            Ok(if mrf_tools::check::is_fmi3(path)? {
+                let d = mrf_tools::importer3::Fmu3::load(path)?.description;
+                d.variable(name)
+                    .ok()
+                    .and_then(|v| v.declared_type.as_ref())
+                    .and_then(|t| d.enumerations.get(t))
+                    .map(|items| items.iter().map(|(n, _)| n.clone()).collect())
+                    .unwrap_or_default()
+            } else {
+                Fmu::load(path)?
                     .description
                     .variable(name)
-                    .map(|v| v.items.clone())
-                    .unwrap_or_default();
+                    .map(|v| v.items.iter().map(|(n, _)| n.clone()).collect())
+                    .unwrap_or_default()
+            })
+        };
+        let runs: Vec<Vec<(String, String)>> = match each.as_deref() {
+            Some(name) => {
+                let items = items_of(name)?;
                 if items.is_empty() {
                     vec![starts.clone()]
                 } else {
                     items
                         .iter()
-                        .map(|(item, _)| {
+                        .map(|item| {
                             let mut s = vec![(name.to_owned(), item.clone())];
                             s.extend(starts.iter().filter(|(n, _)| n != name).cloned());
                             s
