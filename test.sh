@@ -10,7 +10,7 @@ cargo run -q -p mrf-tools -- bundle
 cargo run -q -p mrf-tools -- ssp
 cargo run -q -p mrf-tools -- ssp --fmu-dir target/fmu3
 # FMUs broken on purpose, for the tests of `mrf-tools check`.
-cargo run -q -p mrf-tools -- bundle --out target/fmu-broken \
+cargo run -q -p mrf-tools -- bundle --out target/fmu-broken --out3 target/fmu-broken3 \
     --package broken-hidden-dependency --package broken-stale-initial-outputs \
     --package broken-wrong-derivative --package broken-refused-call --package broken-hidden-state-dependency
 cargo test -q --workspace

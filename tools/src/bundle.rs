@@ -104,8 +104,11 @@ fn cargo_command_for<'a>(
 
 /// Builds other FMU crates of the workspace (made with the export layer,
 /// such as the deliberately broken FMUs of the checker's tests) for this
-/// machine and bundles them into `out_dir`.
-pub fn build_and_bundle_packages(packages: &[String], out_dir: &Path) -> Result<Vec<PathBuf>> {
+/// machine and bundles them as every (version, folder) of `targets`.
+pub fn build_and_bundle_packages(
+    packages: &[String],
+    targets: &[(FmiVersion, &Path)],
+) -> Result<Vec<PathBuf>> {
     let workspace = workspace_root();
     let status = cargo_command_for(&workspace, "build", packages.iter().map(String::as_str))
         .status()
@@ -114,13 +117,14 @@ pub fn build_and_bundle_packages(packages: &[String], out_dir: &Path) -> Result<
         bail!("cargo build of {} failed ({status})", packages.join(", "));
     }
     let dir = target_dir(&workspace).join("release");
-    packages
-        .iter()
-        .map(|p| {
+    let mut fmus = Vec::new();
+    for &(version, out_dir) in targets {
+        for p in packages {
             let library = dir.join(format!("lib{}.so", p.replace('-', "_")));
-            bundle_library(&library, out_dir, FmiVersion::Two)
-        })
-        .collect()
+            fmus.push(bundle_library(&library, out_dir, version)?);
+        }
+    }
+    Ok(fmus)
 }
 
 /// Where cargo-zigbuild is: on PATH, or in the workspace's `.venv/bin`, where

@@ -28,6 +28,8 @@ pub struct Variable3 {
     pub max: Option<f64>,
     /// An Enumeration's type (its items are in `Description3::enumerations`).
     pub declared_type: Option<String>,
+    /// A Float64's `derivative` attribute: the value reference of its state.
+    pub derivative: Option<u32>,
 }
 
 /// What the importer reads from an FMI 3.0 modelDescription.xml.
@@ -118,6 +120,7 @@ impl Description3 {
                         min: get("min").and_then(|x| x.parse().ok()),
                         max: get("max").and_then(|x| x.parse().ok()),
                         declared_type: get("declaredType"),
+                        derivative: get("derivative").and_then(|x| x.parse().ok()),
                     });
                 }
                 _ => {}
@@ -212,6 +215,11 @@ impl Fmu3 {
 
     pub fn vr(&self, name: &str) -> Result<u32> {
         Ok(self.description.variable(name)?.value_reference)
+    }
+
+    /// The state that the derivative `name` is the derivative of.
+    pub fn derivative_of(&self, name: &str) -> Option<u32> {
+        self.description.variable(name).ok()?.derivative
     }
 
     fn env(&self) -> *mut c_void {

@@ -117,6 +117,44 @@ fn each_broken_fmu_is_caught_by_the_rule_it_breaks() {
     }
 }
 
+/// FMI 3.0: the same promises checked through the fmi3 entry points. Our
+/// FMUs pass every model; each broken toy (the same binary as its FMI 2.0
+/// twin) is caught by the FMI 3.0 probe of the rule it breaks.
+#[test]
+fn fmi3_probes_pass_our_fmus_and_catch_the_broken_ones() {
+    for name in ["MrfBearingPlant.fmu", "IgwoPidController.fmu"] {
+        let report = run(&fmu("fmu3", name), &[], 200);
+        assert_eq!(report.probes, mrf_tools::check::PROBES3.len());
+        assert!(report.findings.is_empty(), "{}", report.text());
+    }
+    for model in ["linearized", "nonlinear"] {
+        let starts = [("model", model), ("grid.n_theta", "24"), ("grid.n_z", "5")];
+        let report = run(&fmu("fmu3", "MrfBearingPlant.fmu"), &starts, 20);
+        assert!(report.findings.is_empty(), "{}", report.text());
+    }
+    for (name, rules) in [
+        ("BrokenHiddenDependency.fmu", &["undeclared-initial-dependency", "undeclared-dependency"][..]),
+        ("BrokenWrongDerivative.fmu", &["directional-derivative-mismatch"][..]),
+        ("BrokenRefusedCall.fmu", &["probe-failed"][..]),
+        // The stale output does not follow u in Initialization Mode: its central
+        // difference (0) disagrees with the directional derivative (2).
+        ("BrokenStaleInitialOutputs.fmu", &["directional-derivative-mismatch"][..]),
+        (
+            "BrokenHiddenStateDependency.fmu",
+            &["undeclared-dependency", "directional-derivative-mismatch"][..],
+        ),
+    ] {
+        let report = run(&fmu("fmu-broken3", name), &[], 0);
+        for rule in rules {
+            assert!(
+                report.findings.iter().any(|f| f.rule == *rule && f.severity == Severity::Violation),
+                "{name} (FMI 3.0): no violation of {rule}:\n{}",
+                report.text()
+            );
+        }
+    }
+}
+
 #[test]
 fn the_command_prints_a_line_per_finding_and_fails_on_violations() {
     let out = Command::new(exe())

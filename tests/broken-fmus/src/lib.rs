@@ -30,6 +30,8 @@ const GAIN: u32 = 2;
 /// Model Exchange (HIDDEN_STATE_DEPENDENCY): the sum and its derivative.
 const SUM: u32 = 3;
 const DER_SUM: u32 = 4;
+/// The independent variable: with it the toy is an FMI 3.0 FMU too.
+const TIME: u32 = 5;
 
 pub struct Toy<const D: u8> {
     sum: f64,
@@ -82,6 +84,7 @@ impl<const D: u8> Model for Toy<D> {
                 Variability::Fixed,
                 "Feedthrough gain",
             ),
+            Variable::independent_time(TIME),
         ];
         if exchange {
             variables.push(Variable::continuous_state(
@@ -101,7 +104,7 @@ impl<const D: u8> Model for Toy<D> {
                 "A deliberately broken FMU for the tests of mrf-tools check: it {what}"
             ),
             version: "1".into(),
-            units: vec![units::ONE],
+            units: vec![units::ONE, units::SECOND],
             variables,
             default_experiment: DefaultExperiment {
                 start_time_s: 0.0,

@@ -3,16 +3,17 @@
 //! modelDescription.xml promises. Each runs in a child process, as the FMI
 //! 2.0 probes do.
 
-use super::{close, trace, CheckOptions, Finding, Severity};
+use super::{close, rounding_noise, trace, CheckOptions, Finding, Severity};
 use crate::importer3::{Fmu3, Instance3, Variable3};
 use anyhow::{bail, Context, Result};
 
 /// The FMI 3.0 probes, in the order they run.
-pub const PROBES3: [&str; 5] = [
+pub const PROBES3: [&str; 6] = [
     "fmi3-dependencies",
     "fmi3-partial-derivatives",
     "fmi3-adjoint",
     "fmi3-fmu-state",
+    "fmi3-model-exchange",
     "fmi3-fuzz",
 ];
 
@@ -311,6 +312,109 @@ impl Probe3<'_> {
         Ok(findings)
     }
 
+    /// Model Exchange in Continuous-Time Mode: each state derivative
+    /// against central differences in each state and input, the dependencies
+    /// of ContinuousStateDerivative and the directional derivatives; the
+    /// counts against the description.
+    fn model_exchange(&self) -> Result<Vec<Finding>> {
+        let mut findings = Vec::new();
+        let d = &self.fmu.description;
+        if !d.model_exchange {
+            return Ok(findings);
+        }
+        let api = &self.fmu.api;
+        let derivatives: Vec<(u32, Option<&[u32]>)> = d.unknowns("ContinuousStateDerivative").collect();
+        let mut s = self.fmu.instantiate_me("check3-me")?;
+        let n = derivatives.len();
+        let mut count = 0;
+        // SAFETY: our instance and buffers of the lengths passed.
+        unsafe {
+            s.check("fmi3GetNumberOfContinuousStates", (api.get_number_of_continuous_states)(s.c, &mut count))?;
+            if count != n {
+                findings.push(self.violation("state-count", "FMI 3.0 3.2.1: fmi3GetNumberOfContinuousStates", format!("the binary has {count} states, the description {n} ContinuousStateDerivative elements")));
+                return Ok(findings);
+            }
+            s.enter_initialization_mode(0.0, None)?;
+            for (name, value) in &self.options.starts {
+                self.set_start(&mut s, name, value)?;
+            }
+            s.exit_initialization_mode()?;
+            let mut flags = [false; 5];
+            let mut next = 0.0;
+            let [a, b, c, e, f] = &mut flags;
+            s.check("fmi3UpdateDiscreteStates", (api.update_discrete_states)(s.c, a, b, c, e, f, &mut next))?;
+            s.check("fmi3EnterContinuousTimeMode", (api.enter_continuous_time_mode)(s.c))?;
+            let mut x = vec![0.0; n];
+            s.check("fmi3GetContinuousStates", (api.get_continuous_states)(s.c, x.as_mut_ptr(), n))?;
+            // The state vector's value references, in the order of the derivatives.
+            let state_vr: Vec<Option<u32>> = derivatives
+                .iter()
+                .map(|(dvr, _)| {
+                    let text = self.fmu.description.variables.iter().find(|v| v.value_reference == *dvr)?;
+                    self.fmu.derivative_of(&text.name)
+                })
+                .collect();
+            let dx_at = |s: &mut Instance3<'_>, x: &[f64]| -> Result<Vec<f64>> {
+                let mut dx = vec![0.0; n];
+                trace("fmi3SetContinuousStates");
+                s.check("fmi3SetContinuousStates", (api.set_continuous_states)(s.c, x.as_ptr(), n))?;
+                trace("fmi3GetContinuousStateDerivatives");
+                s.check("fmi3GetContinuousStateDerivatives", (api.get_continuous_state_derivatives)(s.c, dx.as_mut_ptr(), n))?;
+                Ok(dx)
+            };
+            let base = dx_at(&mut s, &x)?;
+            for k in 0..n {
+                let Some(state) = state_vr[k] else { continue };
+                let h = 1e-6 * x[k].abs().max(1.0);
+                let (mut up, mut down) = (x.clone(), x.clone());
+                up[k] += h;
+                down[k] -= h;
+                let (fu, fd) = (dx_at(&mut s, &up)?, dx_at(&mut s, &down)?);
+                let noise = rounding_noise(&base, h);
+                for (i, (dvr, declared)) in derivatives.iter().enumerate() {
+                    let difference = (fu[i] - fd[i]) / (2.0 * h);
+                    let listed = declared.is_none_or(|deps| deps.contains(&state));
+                    if difference.abs() > noise && !listed {
+                        findings.push(self.violation("undeclared-dependency", "FMI 3.0 2.4.8: ContinuousStateDerivative lists the states and inputs it depends on", format!(
+                            "{} changes with the state {} (d = {difference}) but does not list it",
+                            self.name_of(*dvr), self.name_of(state)
+                        )));
+                    }
+                }
+            }
+            for u in self.inputs() {
+                let u0: f64 = u.start.as_deref().unwrap_or("0").parse().unwrap_or(0.0);
+                let h = 1e-6 * u0.abs().max(1.0);
+                let mut at = |value: f64| -> Result<Vec<f64>> {
+                    s.set_float64(&[u.value_reference], &[value])?;
+                    dx_at(&mut s, &x)
+                };
+                let (fu, fd) = (at(u0 + h)?, at(u0 - h)?);
+                s.set_float64(&[u.value_reference], &[u0])?;
+                dx_at(&mut s, &x)?;
+                let noise = rounding_noise(&base, h);
+                for (i, (dvr, declared)) in derivatives.iter().enumerate() {
+                    let difference = (fu[i] - fd[i]) / (2.0 * h);
+                    let listed = declared.is_none_or(|deps| deps.contains(&u.value_reference));
+                    let dd = self.directional(&s, *dvr, u.value_reference)?;
+                    if (dd != 0.0 || difference.abs() > noise) && !listed {
+                        findings.push(self.violation("undeclared-dependency", "FMI 3.0 2.4.8: ContinuousStateDerivative lists the states and inputs it depends on", format!(
+                            "d {}/d {}: a central difference {difference}, the directional derivative {dd}, but it does not list {}",
+                            self.name_of(*dvr), u.name, u.name
+                        )));
+                    }
+                    if !close(dd, difference, 1e-3, 10.0 * noise) {
+                        findings.push(self.violation("directional-derivative-mismatch", "FMI 3.0 2.2.11: fmi3GetDirectionalDerivative", format!(
+                            "d {}/d {} in Continuous-Time Mode: the FMU says {dd}, a central difference {difference}",
+                            self.name_of(*dvr), u.name
+                        )));
+                    }
+                }
+            }
+        }
+        Ok(findings)
+    }
+
     fn fuzz(&self) -> Result<Vec<Finding>> {
         let r = crate::fuzz3::run(&[self.fmu], self.options.fuzz_sequences, self.options.seed)?;
         Ok(r.first_problem
@@ -337,6 +441,7 @@ pub fn run_probe3(probe: &str, fmu_path: &std::path::Path, options: &CheckOption
         "fmi3-partial-derivatives" => p.partial_derivatives(),
         "fmi3-adjoint" => p.adjoint(),
         "fmi3-fmu-state" => p.fmu_state(),
+        "fmi3-model-exchange" => p.model_exchange(),
         _ => p.fuzz(),
     }
 }

@@ -191,7 +191,12 @@ pub fn check(exe: &Path, fmu_path: &Path, options: &CheckOptions) -> Result<Repo
                 },
                 probe: probe.into(),
                 rule: if crashed { "crash" } else { "probe-failed" }.into(),
-                clause: "FMI 2.0 2.1: functions return a status".into(),
+                clause: if fmi3 {
+                    "FMI 3.0 2.2.3: functions return a status"
+                } else {
+                    "FMI 2.0 2.1: functions return a status"
+                }
+                .into(),
                 message: if crashed {
                     format!(
                         "the FMU crashed the process ({}) in {last_call}",
@@ -255,6 +260,13 @@ pub fn run_probe(probe: &str, fmu_path: &Path, options: &CheckOptions) -> Result
 
 fn trace(call: &str) {
     eprintln!("call {call}");
+}
+
+/// The size below which a central difference with step `h` of values of
+/// the size of `values` is the rounding of the evaluations (their solvers'
+/// tolerance, amplified by 1/h).
+fn rounding_noise(values: &[f64], h: f64) -> f64 {
+    1e-9 * values.iter().fold(1.0f64, |m, v| m.max(v.abs())) / h
 }
 
 /// Relative closeness with an absolute floor.

@@ -36,18 +36,18 @@ pub fn run(
 ) -> Result<()> {
     let out = out.unwrap_or_else(bundle::default_fmu_dir);
     let out3 = out3.unwrap_or_else(bundle::default_fmu3_dir);
+    let two = (bundle::FmiVersion::Two, out.as_path());
+    let three = (bundle::FmiVersion::Three, out3.as_path());
+    let targets = match fmi_version.as_str() {
+        "2" => vec![two],
+        "3" => vec![three],
+        _ => vec![two, three],
+    };
     if packages.is_empty() {
-        let two = (bundle::FmiVersion::Two, out.as_path());
-        let three = (bundle::FmiVersion::Three, out3.as_path());
-        let targets = match fmi_version.as_str() {
-            "2" => vec![two],
-            "3" => vec![three],
-            _ => vec![two, three],
-        };
         print_bundle(bundle::build_and_bundle_versions(&targets, native)?);
     } else {
         print_bundle((
-            bundle::build_and_bundle_packages(&packages, &out)?,
+            bundle::build_and_bundle_packages(&packages, &targets)?,
             bundle::BuildKind::Native,
         ));
     }

@@ -145,10 +145,12 @@ extern "C" fn mrf_tools_log_sink(
 impl LogSink {
     /// Keeps (and echoes, if asked) one message of an FMU.
     pub fn record(&self, instance: &str, status: c_int, category: &str, message: &str) {
+        // FMI 3.0's logger has no instance name (the FMU puts it in the message).
+        let prefix = if instance.is_empty() { String::new() } else { format!("[{instance}] ") };
         if self.echo && status >= self.echo_min_status {
-            eprintln!("[{instance}] {category}: {message}");
+            eprintln!("{prefix}{category}: {message}");
         }
-        let line = format!("[{instance}] {category} status {status}: {message}");
+        let line = format!("{prefix}{category} status {status}: {message}");
         if let Ok(mut m) = self.messages.lock() {
             m.push(line);
         }

@@ -105,7 +105,6 @@ impl Probe<'_> {
         if let Err(e) = s.completed_integrator_step() {
             findings.push(refused("fmi2CompletedIntegratorStep", e));
         }
-        let magnitude = base.iter().fold(1.0f64, |m, v| m.max(v.abs()));
         let provides = md
             .model_exchange
             .as_ref()
@@ -156,7 +155,7 @@ impl Probe<'_> {
             };
             s.set_continuous_states(&x)?;
             // Differences below this are the rounding of the evaluations.
-            let noise = 1e-9 * magnitude / h;
+            let noise = rounding_noise(&base, h);
             let known_variable = match known {
                 Known::State(j) => state_vars[j],
                 Known::Input(vr) => md.variables.iter().find(|v| v.value_reference == vr),
