@@ -8,6 +8,8 @@
 //! fmi2DoStep never returns fmi2Pending or fmi2Discard (a failed step is an
 //! error). A model-exchange instance has Event Mode and Continuous-Time Mode
 //! instead of Step Complete.
+//! FMI 3.0 adds Event Mode to a co-simulation instance created with
+//! eventModeUsed = true (`co_simulation_event_mode_mask`).
 //! Every entry point is checked against this table before it does anything;
 //! a call outside it is refused with fmi2Error and a message naming the state
 //! and the states where it is allowed.
@@ -171,7 +173,7 @@ impl Function {
             // Co-Simulation, no Scheduled Execution: never callable (each
             // refusal says why, `never_callable`).
             EnterConfigurationMode | ExitConfigurationMode | ClockTiming => 0,
-            EvaluateDiscreteStates | EnterStepMode | ActivateModelPartition => 0,
+            EvaluateDiscreteStates | ActivateModelPartition => 0,
             GetFmuState | SetFmuState | FreeFmuState => ANY,
             SerializedFmuStateSize | SerializeFmuState | DeSerializeFmuState => ANY,
             SetupExperiment | EnterInitializationMode => INSTANTIATED,
@@ -196,6 +198,29 @@ impl Function {
                 STEP_COMPLETE | TERMINATED
             }
             // Model Exchange only
+            _ => 0,
+        }
+    }
+
+    /// `allowed`, for an instance whose importer chose (eventModeUsed,
+    /// FMI 3.0 Co-Simulation only) whether it uses Event Mode.
+    pub const fn allowed_with(self, interface: Interface, event_mode_used: bool) -> u8 {
+        match interface {
+            Interface::CoSimulation if event_mode_used => {
+                self.allowed(interface) | self.co_simulation_event_mode_mask()
+            }
+            _ => self.allowed(interface),
+        }
+    }
+
+    /// FMI 3.0 section 4.2 with eventModeUsed = true: Step Mode leaves for
+    /// Event Mode (fmi3EnterEventMode) and comes back (fmi3EnterStepMode);
+    /// the discrete states are updated, and the simulation can end, there.
+    /// The getters and setters already allow Event Mode (`RUNNING`).
+    const fn co_simulation_event_mode_mask(self) -> u8 {
+        match self {
+            EnterEventMode => STEP_COMPLETE,
+            NewDiscreteStates | EnterStepMode | Terminate => EVENT_MODE,
             _ => 0,
         }
     }
@@ -249,37 +274,40 @@ impl Function {
         )
     }
 
+    /// Whether the function may be called in `state` (without Event Mode in
+    /// Co-Simulation, as in FMI 2.0).
     #[inline]
     pub const fn allowed_in(self, interface: Interface, state: State) -> bool {
         self.allowed(interface) & bit(state) != 0
     }
 
-    /// The states of `allowed`, for messages.
-    pub fn allowed_states(self, interface: Interface) -> Vec<State> {
+    /// The states of `allowed_with`, for messages.
+    pub fn allowed_states(self, interface: Interface, event_mode_used: bool) -> Vec<State> {
         State::ALL
             .into_iter()
-            .filter(|&s| self.allowed_in(interface, s))
+            .filter(|&s| self.allowed_with(interface, event_mode_used) & bit(s) != 0)
             .collect()
     }
 
     /// Why the call is refused in `state`, or None if it is allowed there.
     #[inline]
-    pub fn refusal(self, interface: Interface, state: State) -> Option<String> {
-        if self.allowed_in(interface, state) {
+    pub fn refusal(self, interface: Interface, event_mode_used: bool, state: State) -> Option<String> {
+        if self.allowed_with(interface, event_mode_used) & bit(state) != 0 {
             None
         } else {
-            Some(self.refusal_message(interface, state))
+            Some(self.refusal_message(interface, event_mode_used, state))
         }
     }
 
     #[cold]
-    fn refusal_message(self, interface: Interface, state: State) -> String {
-        let allowed = self.allowed_states(interface);
+    fn refusal_message(self, interface: Interface, event_mode_used: bool, state: State) -> String {
+        let allowed = self.allowed_states(interface, event_mode_used);
         if allowed.is_empty() {
             match (self, interface) {
                 (f, _) if f.never_callable().is_some() => {
                     format!("not allowed: {}", f.never_callable().unwrap_or_default())
                 }
+                (f, Interface::CoSimulation) if f.co_simulation_event_mode_mask() != 0 => "not allowed: this instance was created for Co-Simulation (fmuType fmi2CoSimulation) without Event Mode: in FMI 2.0 this is a Model Exchange function, in FMI 3.0 Co-Simulation it needs an instance created with eventModeUsed = true".to_owned(),
                 (_, Interface::CoSimulation) => "not allowed: this instance was created for Co-Simulation (fmuType fmi2CoSimulation), and this is a Model Exchange function".to_owned(),
                 (_, Interface::ModelExchange) => "not allowed: this instance was created for Model Exchange (fmuType fmi2ModelExchange), and this is a Co-Simulation function".to_owned(),
             }
@@ -332,7 +360,6 @@ impl Function {
             }
             ClockTiming => "this FMU has no clocks",
             EvaluateDiscreteStates => "the FMU declares providesEvaluateDiscreteStates = false",
-            EnterStepMode => "the FMU declares hasEventMode = false: a Co-Simulation instance goes from Initialization Mode straight to Step Mode",
             ActivateModelPartition => "this FMU does not provide Scheduled Execution",
             CancelStep => "fmi2CancelStep is for a step that returned fmi2Pending, and this FMU never returns it",
             _ => return None,
@@ -405,7 +432,7 @@ mod tests {
             assert!(Reset.allowed_in(Cs, s) && SetDebugLogging.allowed_in(Cs, s));
             assert!(!CancelStep.allowed_in(Cs, s) && !GetDerivatives.allowed_in(Cs, s));
         }
-        let why = DoStep.refusal(Cs, Terminated).unwrap();
+        let why = DoStep.refusal(Cs, false, Terminated).unwrap();
         assert!(
             why.contains("Terminated") && why.contains("StepComplete"),
             "{why}"
@@ -419,7 +446,7 @@ mod tests {
     /// standard has are named in it.
     #[test]
     fn fmi3_messages_use_fmi3_names() {
-        let why = DoStep.refusal(Interface::CoSimulation, State::Terminated).unwrap();
+        let why = DoStep.refusal(Interface::CoSimulation, false, State::Terminated).unwrap();
         let three = fmi3_wording(&format!("fmi2DoStep: {why}"), Interface::CoSimulation);
         assert!(three.starts_with("fmi3DoStep: "), "{three}");
         assert!(three.contains("FMI 3.0 section 4.2") && three.contains("StepMode"), "{three}");
@@ -430,15 +457,39 @@ mod tests {
         assert!(!SetRealInputDerivatives.in_standard(Standard::Fmi3));
         assert!(!GetInt64.in_standard(Standard::Fmi2) && GetInt64.in_standard(Standard::Fmi3));
         let why = EnterStepMode
-            .refusal(Interface::CoSimulation, State::StepComplete)
+            .refusal(Interface::CoSimulation, false, State::StepComplete)
             .unwrap();
-        assert!(why.contains("hasEventMode"), "{why}");
+        assert!(why.contains("eventModeUsed = true"), "{why}");
         let why = EnterConfigurationMode
-            .refusal(Interface::CoSimulation, State::Instantiated)
+            .refusal(Interface::CoSimulation, false, State::Instantiated)
             .unwrap();
         assert!(why.contains("structural parameters"), "{why}");
         assert!(GetNumberOfContinuousStates.allowed_in(Interface::ModelExchange, State::Instantiated));
         assert!(!GetNumberOfContinuousStates.allowed_in(Interface::CoSimulation, State::StepComplete));
+    }
+
+    /// FMI 3.0 section 4.2, Co-Simulation with eventModeUsed = true: Event
+    /// Mode between Initialization Mode and Step Mode, and between steps.
+    #[test]
+    fn co_simulation_event_mode_cells_of_fmi3() {
+        use Interface::CoSimulation as Cs;
+        use State::*;
+        let allowed = |f: Function, s: State| f.refusal(Cs, true, s).is_none();
+        assert!(allowed(EnterStepMode, EventMode) && !allowed(EnterStepMode, StepComplete));
+        assert!(allowed(EnterEventMode, StepComplete) && !allowed(EnterEventMode, EventMode));
+        assert!(allowed(NewDiscreteStates, EventMode) && !allowed(NewDiscreteStates, StepComplete));
+        assert!(allowed(Terminate, EventMode) && allowed(Terminate, StepComplete));
+        assert!(!allowed(DoStep, EventMode) && allowed(DoStep, StepComplete));
+        assert!(allowed(GetReal, EventMode) && allowed(SetReal, EventMode));
+        // The Model Exchange functions stay refused.
+        assert!(!allowed(EnterContinuousTimeMode, EventMode) && !allowed(SetTime, EventMode));
+        // Without Event Mode, as in FMI 2.0.
+        for s in State::ALL {
+            for f in [EnterStepMode, EnterEventMode, NewDiscreteStates] {
+                assert!(f.refusal(Cs, false, s).is_some());
+            }
+            assert_eq!(Terminate.refusal(Cs, false, s).is_none(), s == StepComplete);
+        }
     }
 
     /// Cells of the Model Exchange table of FMI 2.0 section 3.2.3.
@@ -476,9 +527,9 @@ mod tests {
                 "{f:?} is in both"
             );
         }
-        let why = DoStep.refusal(Me, EventMode).unwrap();
+        let why = DoStep.refusal(Me, false, EventMode).unwrap();
         assert!(why.contains("Model Exchange"), "{why}");
-        let why = SetContinuousStates.refusal(Me, EventMode).unwrap();
+        let why = SetContinuousStates.refusal(Me, false, EventMode).unwrap();
         assert!(
             why.contains("3.2.3") && why.contains("ContinuousTimeMode"),
             "{why}"

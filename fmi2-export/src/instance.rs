@@ -226,13 +226,13 @@ impl State {
         State::ContinuousTimeMode,
     ];
 
-    /// Whether an instance of `interface` can be in this state.
-    pub const fn belongs_to(self, interface: Interface) -> bool {
+    /// Whether an instance of `interface` (created with `event_mode_used`)
+    /// can be in this state.
+    pub const fn belongs_to(self, interface: Interface, event_mode_used: bool) -> bool {
         match self {
             State::StepComplete => matches!(interface, Interface::CoSimulation),
-            State::EventMode | State::ContinuousTimeMode => {
-                matches!(interface, Interface::ModelExchange)
-            }
+            State::EventMode => matches!(interface, Interface::ModelExchange) || event_mode_used,
+            State::ContinuousTimeMode => matches!(interface, Interface::ModelExchange),
             _ => true,
         }
     }
@@ -285,6 +285,9 @@ pub(crate) struct Instance<M: Model> {
     /// Which of [`LOG_CATEGORIES`] go to the logger.
     pub categories: [bool; LOG_CATEGORIES.len()],
     pub interface: Interface,
+    /// FMI 3.0 Co-Simulation created with eventModeUsed = true: Event Mode
+    /// after initialization and between steps (kept by fmi3Reset).
+    pub event_mode_used: bool,
     pub state: State,
     pub values: Values,
     pub model: M,
@@ -309,6 +312,7 @@ impl<M: Model> Instance<M> {
         model.set_interface(interface);
         Self {
             interface,
+            event_mode_used: false,
             magic: MAGIC,
             statics,
             name,
@@ -342,7 +346,7 @@ impl<M: Model> Instance<M> {
     /// Checks that `snapshot` can be restored: every parameter and input within
     /// its range, and a model the memory can be rebuilt from.
     pub fn check_snapshot(&self, snapshot: &Snapshot) -> Result<M, String> {
-        if !snapshot.state.belongs_to(self.interface) {
+        if !snapshot.state.belongs_to(self.interface, self.event_mode_used) {
             return Err(format!(
                 "the state was taken in state {:?}, which an instance of {:?} has not",
                 snapshot.state, self.interface

@@ -925,7 +925,7 @@ macro_rules! export_fmi3 {
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3EnterStepMode(c: Fmi3Instance) -> Fmi3Status {
-                api::not_callable::<$model>(c, Function::EnterStepMode)
+                api::enter_step_mode::<$model>(c)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetOutputDerivatives(

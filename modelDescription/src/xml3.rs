@@ -322,7 +322,9 @@ pub(crate) fn write(md: &ModelDescription) -> String {
             provides_intermediate_update: false,
             might_return_early_from_do_step: false,
             can_return_early_after_intermediate_update: false,
-            has_event_mode: false,
+            // Event Mode has nothing to do here (no discrete states, no
+            // clocks) but is offered for masters that always use it.
+            has_event_mode: true,
         },
         unit_definitions: unit_definitions(md),
         type_definitions: type_definitions(md),

@@ -63,6 +63,20 @@ def test_plant_alone_in_fmi3_matches_fmi2(plant_fmu, plant_fmu3, fmi_type):
         np.testing.assert_array_equal(runs[0][column], runs[1][column])
 
 
+def test_fmpy_event_mode_in_co_simulation_changes_nothing(plant_fmu3):
+    """hasEventMode = true (FMI 3.0 4.2): fmpy with use_event_mode goes
+    through Event Mode (fmi3UpdateDiscreteStates, fmi3EnterStepMode) after
+    initialization; the step response is the one without, to the bit."""
+    assert read_model_description(plant_fmu3).coSimulation.hasEventMode
+    runs = [
+        simulate_fmu(plant_fmu3, fmi_type="CoSimulation", stop_time=0.2, output_interval=1e-3,
+                     use_event_mode=event_mode, start_values={"coil_current": 1.0}, output=["rotor_y"])
+        for event_mode in [False, True]
+    ]
+    assert runs[0]["rotor_y"][-1] > 0
+    np.testing.assert_array_equal(runs[0]["rotor_y"], runs[1]["rotor_y"])
+
+
 def test_controller_alone_in_fmi3(controller_fmu3):
     """fmpy simulate of the controller alone: with the measurement held at 0
     and the setpoint at 10 um, its current is Kp e + the integral Ki e (t - h)

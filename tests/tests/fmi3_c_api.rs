@@ -144,9 +144,7 @@ fn instantiation_refuses_what_the_description_does_not_offer() {
     assert!(fmu.take_log().contains("instantiationToken {00000000-0000-0000-0000-000000000000} does not match"));
     assert!(fmu.co_simulation(null(), false, &[]).is_null());
     assert!(fmu.take_log().contains("instantiationToken is NULL"));
-    // hasEventMode = false and providesIntermediateUpdate = false (FMI 3.0 4.2.1).
-    assert!(fmu.co_simulation(fmu.token.as_ptr(), true, &[]).is_null());
-    assert!(fmu.take_log().contains("fmi3InstantiateCoSimulation: eventModeUsed = true"));
+    // providesIntermediateUpdate = false (FMI 3.0 4.2.1).
     assert!(fmu.co_simulation(fmu.token.as_ptr(), false, &[1]).is_null());
     assert!(fmu.take_log().contains("providesIntermediateUpdate = false"));
     let se: unsafe extern "C" fn(*const c_char, *const c_char, *const c_char, bool, bool, *mut c_void, Option<LogMessage>, *const c_void, *const c_void, *const c_void) -> Instance =
@@ -190,8 +188,9 @@ fn co_simulation_calls_and_bad_arguments() {
     assert!(b);
     assert_eq!(unsafe { set_bool(c, &literal, 1, &0u8, 1) }, OK);
     assert_eq!(fmu.simple("fmi3ExitInitializationMode", c), OK, "{}", fmu.take_log());
-    // Configuration Mode, Step Mode from Event Mode, clocks: not offered.
-    fmu.refused(fmu.simple("fmi3EnterStepMode", c), "hasEventMode = false");
+    // Event Mode only with eventModeUsed; Configuration Mode, clocks: not offered.
+    fmu.refused(fmu.simple("fmi3EnterStepMode", c), "eventModeUsed = true");
+    fmu.refused(fmu.simple("fmi3EnterEventMode", c), "eventModeUsed = true");
     fmu.refused(fmu.simple("fmi3EnterConfigurationMode", c), "no structural parameters");
     fmu.refused(fmu.simple("fmi3EvaluateDiscreteStates", c), "providesEvaluateDiscreteStates = false");
     let set_time: unsafe extern "C" fn(Instance, f64) -> i32 = fmu.f("fmi3SetTime");
@@ -217,6 +216,79 @@ fn co_simulation_calls_and_bad_arguments() {
     fmu.refused(unsafe { do_step(c, 1e-3, 1e-3, false, &mut event, &mut terminate, &mut early, &mut last) }, "not allowed in state Terminated");
     let free: unsafe extern "C" fn(Instance) = fmu.f("fmi3FreeInstance");
     unsafe { free(c) };
+}
+
+/// hasEventMode = true (FMI 3.0 4.2): an instance created with
+/// eventModeUsed = true starts in Event Mode after initialization and goes
+/// through it whenever the master wants to set inputs there; it steps
+/// exactly like one created without.
+#[test]
+fn co_simulation_with_event_mode_steps_as_without() {
+    let fmu = Fmu3::load("MrfBearingPlant.fmu");
+    assert!(fmu.xml.contains("hasEventMode=\"true\""));
+    let plain = fmu.co_simulation(fmu.token.as_ptr(), false, &[]);
+    let evented = fmu.co_simulation(fmu.token.as_ptr(), true, &[]);
+    assert!(!plain.is_null() && !evented.is_null(), "{}", fmu.take_log());
+    let (y, u) = (fmu.vr("rotor_y"), fmu.vr("coil_current"));
+    let do_step: unsafe extern "C" fn(Instance, f64, f64, bool, *mut bool, *mut bool, *mut bool, *mut f64) -> i32 = fmu.f("fmi3DoStep");
+    let set_f64: unsafe extern "C" fn(Instance, *const u32, usize, *const f64, usize) -> i32 = fmu.f("fmi3SetFloat64");
+    let update: unsafe extern "C" fn(Instance, *mut bool, *mut bool, *mut bool, *mut bool, *mut bool, *mut f64) -> i32 = fmu.f("fmi3UpdateDiscreteStates");
+    let step = |c: Instance, t: f64| {
+        let (mut event, mut terminate, mut early, mut last) = (true, true, true, 0.0);
+        let status = unsafe { do_step(c, t, 1e-3, false, &mut event, &mut terminate, &mut early, &mut last) };
+        assert_eq!(status, OK, "{}", fmu.take_log());
+        assert!(!event && !terminate && !early, "the event flags are always false");
+    };
+    let event_iteration = |c: Instance| {
+        let mut flags = [true; 5];
+        let mut next = f64::NAN;
+        let [a, b, cc, d, e] = &mut flags;
+        assert_eq!(unsafe { update(c, a, b, cc, d, e, &mut next) }, OK, "{}", fmu.take_log());
+        assert_eq!(flags, [false; 5], "no discrete states, no event, no next event time");
+    };
+    for c in [plain, evented] {
+        fmu.enter_initialization(c, Some(0.05));
+        assert_eq!(fmu.simple("fmi3ExitInitializationMode", c), OK, "{}", fmu.take_log());
+    }
+    // In Event Mode: no step until fmi3EnterStepMode.
+    let (mut event, mut terminate, mut early, mut last) = (false, false, false, 0.0);
+    fmu.refused(unsafe { do_step(evented, 0.0, 1e-3, false, &mut event, &mut terminate, &mut early, &mut last) }, "not allowed in state EventMode");
+    event_iteration(evented);
+    assert_eq!(fmu.simple("fmi3EnterStepMode", evented), OK, "{}", fmu.take_log());
+    fmu.refused(fmu.simple("fmi3EnterStepMode", evented), "not allowed in state StepMode");
+    fmu.refused(unsafe { update(evented, &mut event, &mut terminate, &mut early, &mut event, &mut early, &mut last) }, "not allowed in state StepMode");
+    for k in 0..40 {
+        let t = k as f64 * 1e-3;
+        if k == 10 || k == 25 {
+            // The current changes at an event of the evented instance; the other is set between steps.
+            let current = if k == 10 { 1.0 } else { 0.3 };
+            assert_eq!(fmu.simple("fmi3EnterEventMode", evented), OK, "{}", fmu.take_log());
+            assert_eq!(unsafe { set_f64(evented, &u, 1, &current, 1) }, OK, "{}", fmu.take_log());
+            // The outputs in Event Mode follow the input just set, as between steps.
+            assert_eq!(unsafe { set_f64(plain, &u, 1, &current, 1) }, OK);
+            assert_eq!(fmu.get_float64(evented, &[y], 1), fmu.get_float64(plain, &[y], 1));
+            event_iteration(evented);
+            assert_eq!(fmu.simple("fmi3EnterStepMode", evented), OK, "{}", fmu.take_log());
+        }
+        step(plain, t);
+        step(evented, t);
+        let (a, b) = (fmu.get_float64(plain, &[y], 1).1[0], fmu.get_float64(evented, &[y], 1).1[0]);
+        assert_eq!(a.to_bits(), b.to_bits(), "rotor_y at t = {} s", t + 1e-3);
+    }
+    assert!(fmu.get_float64(plain, &[y], 1).1[0] != 0.0, "the current moved the rotor");
+    // Terminate from Event Mode too.
+    assert_eq!(fmu.simple("fmi3EnterEventMode", evented), OK);
+    assert_eq!(fmu.simple("fmi3Terminate", evented), OK, "{}", fmu.take_log());
+    // fmi3Reset keeps the instance's eventModeUsed: Event Mode again after initialization.
+    assert_eq!(fmu.simple("fmi3Reset", evented), OK);
+    fmu.enter_initialization(evented, None);
+    assert_eq!(fmu.simple("fmi3ExitInitializationMode", evented), OK);
+    assert_eq!(fmu.simple("fmi3EnterStepMode", evented), OK, "{}", fmu.take_log());
+    let free: unsafe extern "C" fn(Instance) = fmu.f("fmi3FreeInstance");
+    unsafe {
+        free(plain);
+        free(evented);
+    }
 }
 
 #[test]

@@ -159,11 +159,11 @@ unsafe fn call(fmu: &Fmu3, c: Instance, states: &mut Vec<FmuState>, rng: &mut Rn
             }
             24 => (f.enter_event_mode)(c),
             25 => (f.enter_continuous_time_mode)(c),
-            26 => match rng.random_range(0..5) {
-                0 => (f.enter_step_mode)(c),
-                1 => (f.enter_configuration_mode)(c),
-                2 => (f.evaluate_discrete_states)(c),
-                3 => (f.get_shift_decimal)(c, real_vrs.as_ptr(), n, reals.as_mut_ptr()),
+            26 => match rng.random_range(0..7) {
+                0..=2 => (f.enter_step_mode)(c),
+                3 => (f.enter_configuration_mode)(c),
+                4 => (f.evaluate_discrete_states)(c),
+                5 => (f.get_shift_decimal)(c, real_vrs.as_ptr(), n, reals.as_mut_ptr()),
                 _ => (f.activate_model_partition)(c, 0, real(rng)),
             },
             27 => (f.terminate)(c),
@@ -199,10 +199,10 @@ pub fn run(fmus: &[&Fmu3], sequences: usize, seed: u64) -> Result<FuzzReport> {
             match rng.random_range(0..16) {
                 0 => (api.instantiate_co_simulation)(null(), token.as_ptr(), null(), false, false, false, false, null(), 0, env, log, null()),
                 1 => (api.instantiate_co_simulation)(c"x".as_ptr(), c"{bad}".as_ptr(), null(), false, false, false, false, null(), 0, env, log, null()),
-                2 => (api.instantiate_co_simulation)(c"x".as_ptr(), token.as_ptr(), null(), false, false, true, false, null(), 0, env, log, null()),
+                2 => (api.instantiate_co_simulation)(c"x".as_ptr(), token.as_ptr(), null(), false, false, true, false, [1u32].as_ptr(), 1, env, log, null()),
                 3 => (api.instantiate_scheduled_execution)(c"x".as_ptr(), token.as_ptr(), null(), false, false, env, log, null(), null(), null()),
                 4..=8 => (api.instantiate_model_exchange)(c"fuzz".as_ptr(), token.as_ptr(), null(), false, rng.random(), env, log),
-                _ => (api.instantiate_co_simulation)(c"fuzz".as_ptr(), token.as_ptr(), null(), false, rng.random(), false, rng.random(), null(), 0, env, log, null()),
+                _ => (api.instantiate_co_simulation)(c"fuzz".as_ptr(), token.as_ptr(), null(), false, rng.random(), rng.random(), rng.random(), null(), 0, env, log, null()),
             }
         };
         report.calls += 1;

@@ -233,10 +233,20 @@ impl Fmu3 {
 
     /// A new Co-Simulation instance (no event mode, no intermediate update).
     pub fn instantiate_cs(&self, name: &str) -> Result<Instance3<'_>> {
+        self.co_simulation(name, false)
+    }
+
+    /// A new Co-Simulation instance with eventModeUsed = true (FMI 3.0 4.2:
+    /// for an FMU that declares hasEventMode).
+    pub fn instantiate_cs_with_event_mode(&self, name: &str) -> Result<Instance3<'_>> {
+        self.co_simulation(name, true)
+    }
+
+    fn co_simulation(&self, name: &str, event_mode_used: bool) -> Result<Instance3<'_>> {
         let name_c = CString::new(name)?;
         // SAFETY: the arguments of fmi3InstantiateCoSimulation, alive during the call.
         let c = unsafe {
-            (self.api.instantiate_co_simulation)(name_c.as_ptr(), self.token.as_ptr(), null(), false, false, false, false, null(), 0, self.env(), Some(log_message), null())
+            (self.api.instantiate_co_simulation)(name_c.as_ptr(), self.token.as_ptr(), null(), false, false, event_mode_used, false, null(), 0, self.env(), Some(log_message), null())
         };
         self.instance(c)
     }
@@ -310,6 +320,31 @@ impl Instance3<'_> {
             bail!("fmi3DoStep at t = {t} s: eventHandlingNeeded {event}, terminateSimulation {terminate}, earlyReturn {early}");
         }
         Ok(())
+    }
+
+    /// fmi3UpdateDiscreteStates: its flags (discreteStatesNeedUpdate,
+    /// terminateSimulation, nominalsOfContinuousStatesChanged,
+    /// valuesOfContinuousStatesChanged, nextEventTimeDefined).
+    pub fn update_discrete_states(&mut self) -> Result<[bool; 5]> {
+        let mut flags = [false; 5];
+        let mut next = 0.0;
+        let [a, b, c, d, e] = &mut flags;
+        // SAFETY: our instance and output variables.
+        let s = unsafe { (self.fmu.api.update_discrete_states)(self.c, a, b, c, d, e, &mut next) };
+        self.check("fmi3UpdateDiscreteStates", s)?;
+        Ok(flags)
+    }
+
+    pub fn enter_event_mode(&mut self) -> Result<()> {
+        // SAFETY: our instance.
+        let s = unsafe { (self.fmu.api.enter_event_mode)(self.c) };
+        self.check("fmi3EnterEventMode", s)
+    }
+
+    pub fn enter_step_mode(&mut self) -> Result<()> {
+        // SAFETY: our instance.
+        let s = unsafe { (self.fmu.api.enter_step_mode)(self.c) };
+        self.check("fmi3EnterStepMode", s)
     }
 
     pub fn terminate(&mut self) -> Result<()> {

@@ -58,9 +58,6 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
     _intermediate_update: Option<Fmi3IntermediateUpdateCallback>,
 ) -> Fmi3Instance {
     let interface = |_: &FmuStatics| {
-        if event_mode_used {
-            return Err("eventModeUsed = true, but this FMU declares hasEventMode = false: a Co-Simulation instance has no Event Mode".to_owned());
-        }
         if n_required_intermediate_variables > 0 {
             return Err(format!(
                 "{n_required_intermediate_variables} requiredIntermediateVariables given, but this FMU declares providesIntermediateUpdate = false"
@@ -79,6 +76,7 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
                 environment,
                 log_message,
                 logging_on,
+                event_mode_used,
             ),
             interface,
         )
@@ -92,6 +90,7 @@ fn request3(
     environment: Fmi3InstanceEnvironment,
     log_message: Option<Fmi3LogMessageCallback>,
     logging_on: bool,
+    event_mode_used: bool,
 ) -> Request {
     Request {
         function,
@@ -101,6 +100,7 @@ fn request3(
         environment,
         logger: log_message.map(Logger::Fmi3),
         logging_on,
+        event_mode_used,
     }
 }
 
@@ -132,6 +132,7 @@ pub unsafe fn instantiate_model_exchange<M: Model>(
                 environment,
                 log_message,
                 logging_on,
+                false,
             ),
             interface,
         )
@@ -166,6 +167,7 @@ pub unsafe fn instantiate_scheduled_execution<M: Model>(
                 environment,
                 log_message,
                 logging_on,
+                false,
             ),
             interface,
         )
@@ -663,6 +665,20 @@ pub unsafe fn update_discrete_states<M: Model>(
         }
     }
     status
+}
+
+/// # Safety
+/// FMI 3.0 fmi3EnterStepMode: from Event Mode back to Step Mode (a
+/// co-simulation instance created with eventModeUsed; the table refuses it
+/// elsewhere).
+pub unsafe fn enter_step_mode<M: Model>(c: Fmi3Instance) -> Fmi3Status {
+    let body = |inst: &mut Instance<M>| -> CallResult {
+        inst.state = State::StepComplete;
+        inst.log_event(&format!("fmi3EnterStepMode at t = {} s", inst.time));
+        Ok(FMI2_OK)
+    };
+    // SAFETY: `c` is what fmi3InstantiateCoSimulation returned; `call` checks it.
+    unsafe { call::<M>(c, Function::EnterStepMode, body) }
 }
 
 /// # Safety

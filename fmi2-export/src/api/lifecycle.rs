@@ -44,6 +44,7 @@ pub unsafe fn instantiate<M: Model>(
                 environment: callbacks.component_environment,
                 logger: callbacks.logger.map(Logger::Fmi2),
                 logging_on: logging_on != FMI2_FALSE,
+                event_mode_used: false,
             },
             interface,
         )
@@ -60,6 +61,8 @@ pub(crate) struct Request {
     pub environment: *mut std::ffi::c_void,
     pub logger: Option<Logger>,
     pub logging_on: bool,
+    /// FMI 3.0 Co-Simulation's eventModeUsed (false elsewhere).
+    pub event_mode_used: bool,
 }
 
 /// Sends an error to the importer's logger before there is an instance.
@@ -130,7 +133,7 @@ pub(crate) unsafe fn create<M: Model>(
                 statics.guid
             ));
         }
-        let inst = Instance::<M>::new(
+        let mut inst = Instance::<M>::new(
             statics.clone(),
             interface,
             name_c,
@@ -138,6 +141,7 @@ pub(crate) unsafe fn create<M: Model>(
             request.logger,
             request.logging_on,
         );
+        inst.event_mode_used = request.event_mode_used && interface == Interface::CoSimulation;
         inst.log_event(&format!(
             "fmi2Instantiate: instance of {} created for {interface:?}",
             statics.description.model_identifier
@@ -285,10 +289,12 @@ pub unsafe fn exit_initialization_mode<M: Model>(c: Fmi2Component) -> Fmi2Status
                 ))
             })?;
         // Model Exchange continues in Event Mode (FMI 2.0 3.2.3), where the
-        // importer calls fmi2NewDiscreteStates before integrating.
+        // importer calls fmi2NewDiscreteStates before integrating; so does
+        // FMI 3.0 Co-Simulation with eventModeUsed (4.2), before
+        // fmi3EnterStepMode.
         inst.state = match inst.interface {
-            Interface::CoSimulation => State::StepComplete,
-            Interface::ModelExchange => State::EventMode,
+            Interface::CoSimulation if !inst.event_mode_used => State::StepComplete,
+            _ => State::EventMode,
         };
         inst.time = start;
         inst.outputs_stale = false;

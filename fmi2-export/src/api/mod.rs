@@ -68,7 +68,7 @@ unsafe fn call<M: Model>(
         // SAFETY: the magic number was checked above; FMI 2.0 forbids concurrent calls on one instance, so this is the only reference.
         let inst = unsafe { &mut *instance };
         // The calling sequence first, from the one table (calls.rs).
-        match function.refusal(inst.interface, inst.state) {
+        match function.refusal(inst.interface, inst.event_mode_used, inst.state) {
             Some(why) => Err(Refused(why)),
             None => f(inst),
         }

@@ -8,11 +8,12 @@ use crate::importer3::{Fmu3, Instance3, Variable3};
 use anyhow::{bail, Context, Result};
 
 /// The FMI 3.0 probes, in the order they run.
-pub const PROBES3: [&str; 6] = [
+pub const PROBES3: [&str; 7] = [
     "fmi3-dependencies",
     "fmi3-partial-derivatives",
     "fmi3-adjoint",
     "fmi3-fmu-state",
+    "fmi3-event-mode",
     "fmi3-model-exchange",
     "fmi3-fuzz",
 ];
@@ -312,6 +313,84 @@ impl Probe3<'_> {
         Ok(findings)
     }
 
+    /// hasEventMode = true: an instance created with eventModeUsed goes
+    /// through Event Mode after initialization and whenever the master
+    /// enters it (FMI 3.0 4.2); each call of that path must be answered.
+    /// An FMU with no discrete states should then step as one created
+    /// without; where it does not (an FMU with discrete states may have
+    /// reasons), a warning.
+    fn event_mode(&self) -> Result<Vec<Finding>> {
+        let mut findings = Vec::new();
+        if !self.fmu.description.flag("hasEventMode") {
+            return Ok(findings);
+        }
+        let refused = |what: &str, e: anyhow::Error| {
+            self.violation("event-mode-call-refused", "FMI 3.0 4.2: hasEventMode: the FMU supports Event Mode in Co-Simulation", format!("{what} on an instance created with eventModeUsed = true: {e}"))
+        };
+        let outputs: Vec<u32> = self.fmu.description.unknowns("Output").map(|(vr, _)| vr).collect();
+        let inputs: Vec<u32> = self.inputs().iter().map(|v| v.value_reference).collect();
+        let h = 1e-3;
+        let mut plain = self.initializing()?;
+        plain.exit_initialization_mode()?;
+        let mut evented = match self.fmu.instantiate_cs_with_event_mode("check3-event-mode") {
+            Ok(s) => s,
+            Err(e) => return Ok(vec![refused("fmi3InstantiateCoSimulation", e)]),
+        };
+        evented.enter_initialization_mode(0.0, None)?;
+        for (name, value) in &self.options.starts {
+            self.set_start(&mut evented, name, value)?;
+        }
+        evented.exit_initialization_mode()?;
+        // The event iteration after initialization, then between steps 5 and
+        // 6 with the inputs moved there (and between the steps of the other).
+        let mut differ = None;
+        for k in 0..10 {
+            if k == 0 || k == 5 {
+                if k == 5 {
+                    trace("fmi3EnterEventMode");
+                    if let Err(e) = evented.enter_event_mode() {
+                        return Ok(vec![refused("fmi3EnterEventMode", e)]);
+                    }
+                    let mut u = vec![0.0; inputs.len()];
+                    plain.get_float64(&inputs, &mut u)?;
+                    let moved: Vec<f64> = u.iter().map(|v| v + 0.01 * v.abs().max(1e-3)).collect();
+                    plain.set_float64(&inputs, &moved)?;
+                    evented.set_float64(&inputs, &moved)?;
+                }
+                trace("fmi3UpdateDiscreteStates");
+                match evented.update_discrete_states() {
+                    Ok([_, true, ..]) => {
+                        findings.push(finding(self.name, Severity::Warning, "event-mode-terminates", "FMI 3.0 4.2: Event Mode in Co-Simulation", format!("fmi3UpdateDiscreteStates before step {k} asks to terminate the simulation"), false));
+                        return Ok(findings);
+                    }
+                    Ok(_) => {}
+                    Err(e) => return Ok(vec![refused("fmi3UpdateDiscreteStates", e)]),
+                }
+                trace("fmi3EnterStepMode");
+                if let Err(e) = evented.enter_step_mode() {
+                    return Ok(vec![refused("fmi3EnterStepMode", e)]);
+                }
+            }
+            let (mut a, mut b) = (vec![0.0; outputs.len()], vec![0.0; outputs.len()]);
+            plain.get_float64(&outputs, &mut a)?;
+            evented.get_float64(&outputs, &mut b)?;
+            if differ.is_none() {
+                if let Some(i) = (0..outputs.len()).find(|&i| a[i].to_bits() != b[i].to_bits()) {
+                    differ = Some(format!("{} at t = {} s: {} without Event Mode, {} with", self.name_of(outputs[i]), k as f64 * h, a[i], b[i]));
+                }
+            }
+            trace("fmi3DoStep");
+            plain.do_step(k as f64 * h, h)?;
+            if let Err(e) = evented.do_step(k as f64 * h, h) {
+                return Ok(vec![refused("fmi3DoStep after fmi3EnterStepMode", e)]);
+            }
+        }
+        if let Some(d) = differ {
+            findings.push(finding(self.name, Severity::Warning, "event-mode-changes-results", "FMI 3.0 4.2: Event Mode in Co-Simulation", format!("the same inputs give other outputs with eventModeUsed = true: {d}"), false));
+        }
+        Ok(findings)
+    }
+
     /// Model Exchange in Continuous-Time Mode: each state derivative
     /// against central differences in each state and input, the dependencies
     /// of ContinuousStateDerivative and the directional derivatives; the
@@ -441,6 +520,7 @@ pub fn run_probe3(probe: &str, fmu_path: &std::path::Path, options: &CheckOption
         "fmi3-partial-derivatives" => p.partial_derivatives(),
         "fmi3-adjoint" => p.adjoint(),
         "fmi3-fmu-state" => p.fmu_state(),
+        "fmi3-event-mode" => p.event_mode(),
         "fmi3-model-exchange" => p.model_exchange(),
         _ => p.fuzz(),
     }
