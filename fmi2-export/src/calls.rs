@@ -291,7 +291,12 @@ impl Function {
 
     /// Why the call is refused in `state`, or None if it is allowed there.
     #[inline]
-    pub fn refusal(self, interface: Interface, event_mode_used: bool, state: State) -> Option<String> {
+    pub fn refusal(
+        self,
+        interface: Interface,
+        event_mode_used: bool,
+        state: State,
+    ) -> Option<String> {
         if self.allowed_with(interface, event_mode_used) & bit(state) != 0 {
             None
         } else {
@@ -391,8 +396,14 @@ pub fn fmi3_wording(message: &str, interface: Interface) -> String {
         ("fmi2Discard", "fmi3Discard"),
         ("fmi2Error", "fmi3Error"),
         ("fmi2Fatal", "fmi3Fatal"),
-        ("FMI 2.0 section 3.2.3", "FMI 3.0 section 3.2 (Model Exchange)"),
-        ("FMI 2.0 section 4.2.4", "FMI 3.0 section 4.2 (Co-Simulation)"),
+        (
+            "FMI 2.0 section 3.2.3",
+            "FMI 3.0 section 3.2 (Model Exchange)",
+        ),
+        (
+            "FMI 2.0 section 4.2.4",
+            "FMI 3.0 section 4.2 (Co-Simulation)",
+        ),
         ("StepComplete", "StepMode"),
     ]);
     // Longest first: fmi2GetRealOutputDerivatives before fmi2GetReal.
@@ -446,12 +457,20 @@ mod tests {
     /// standard has are named in it.
     #[test]
     fn fmi3_messages_use_fmi3_names() {
-        let why = DoStep.refusal(Interface::CoSimulation, false, State::Terminated).unwrap();
+        let why = DoStep
+            .refusal(Interface::CoSimulation, false, State::Terminated)
+            .unwrap();
         let three = fmi3_wording(&format!("fmi2DoStep: {why}"), Interface::CoSimulation);
         assert!(three.starts_with("fmi3DoStep: "), "{three}");
-        assert!(three.contains("FMI 3.0 section 4.2") && three.contains("StepMode"), "{three}");
+        assert!(
+            three.contains("FMI 3.0 section 4.2") && three.contains("StepMode"),
+            "{three}"
+        );
         assert_eq!(
-            fmi3_wording("fmi2GetRealOutputDerivatives, fmi2GetReal", Interface::CoSimulation),
+            fmi3_wording(
+                "fmi2GetRealOutputDerivatives, fmi2GetReal",
+                Interface::CoSimulation
+            ),
             "fmi3GetOutputDerivatives, fmi3GetFloat64"
         );
         assert!(!SetRealInputDerivatives.in_standard(Standard::Fmi3));
@@ -464,8 +483,12 @@ mod tests {
             .refusal(Interface::CoSimulation, false, State::Instantiated)
             .unwrap();
         assert!(why.contains("structural parameters"), "{why}");
-        assert!(GetNumberOfContinuousStates.allowed_in(Interface::ModelExchange, State::Instantiated));
-        assert!(!GetNumberOfContinuousStates.allowed_in(Interface::CoSimulation, State::StepComplete));
+        assert!(
+            GetNumberOfContinuousStates.allowed_in(Interface::ModelExchange, State::Instantiated)
+        );
+        assert!(
+            !GetNumberOfContinuousStates.allowed_in(Interface::CoSimulation, State::StepComplete)
+        );
     }
 
     /// FMI 3.0 section 4.2, Co-Simulation with eventModeUsed = true: Event

@@ -346,7 +346,10 @@ impl<M: Model> Instance<M> {
     /// Checks that `snapshot` can be restored: every parameter and input within
     /// its range, and a model the memory can be rebuilt from.
     pub fn check_snapshot(&self, snapshot: &Snapshot) -> Result<M, String> {
-        if !snapshot.state.belongs_to(self.interface, self.event_mode_used) {
+        if !snapshot
+            .state
+            .belongs_to(self.interface, self.event_mode_used)
+        {
             return Err(format!(
                 "the state was taken in state {:?}, which an instance of {:?} has not",
                 snapshot.state, self.interface

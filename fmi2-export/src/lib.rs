@@ -137,21 +137,15 @@ macro_rules! export_fmu {
                     stop,
                 )
             }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2EnterInitializationMode(c: Fmi2Component) -> Fmi2Status {
-                api::enter_initialization_mode::<$model>(c)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2ExitInitializationMode(c: Fmi2Component) -> Fmi2Status {
-                api::exit_initialization_mode::<$model>(c)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2Terminate(c: Fmi2Component) -> Fmi2Status {
-                api::terminate::<$model>(c)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2Reset(c: Fmi2Component) -> Fmi2Status {
-                api::reset::<$model>(c)
+            $crate::instance_entry_points! {
+                $model, Fmi2Component, Fmi2Status;
+                fmi2EnterInitializationMode => enter_initialization_mode;
+                fmi2ExitInitializationMode => exit_initialization_mode;
+                fmi2Terminate => terminate;
+                fmi2Reset => reset;
+                fmi2CancelStep => not_callable($crate::calls::Function::CancelStep);
+                fmi2EnterEventMode => enter_event_mode;
+                fmi2EnterContinuousTimeMode => enter_continuous_time_mode;
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetReal(
@@ -314,10 +308,6 @@ macro_rules! export_fmu {
                 api::do_step::<$model>(c, t, h, no_prior)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2CancelStep(c: Fmi2Component) -> Fmi2Status {
-                api::not_callable::<$model>(c, $crate::calls::Function::CancelStep)
-            }
-            #[no_mangle]
             pub unsafe extern "C" fn fmi2GetStatus(
                 c: Fmi2Component,
                 kind: Fmi2StatusKind,
@@ -362,19 +352,11 @@ macro_rules! export_fmu {
             // otherwise every call is refused (the table has no state for
             // them on a co-simulation instance).
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2EnterEventMode(c: Fmi2Component) -> Fmi2Status {
-                api::enter_event_mode::<$model>(c)
-            }
-            #[no_mangle]
             pub unsafe extern "C" fn fmi2NewDiscreteStates(
                 c: Fmi2Component,
                 e: *mut Fmi2EventInfo,
             ) -> Fmi2Status {
                 api::new_discrete_states::<$model>(c, e)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: Fmi2Component) -> Fmi2Status {
-                api::enter_continuous_time_mode::<$model>(c)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
@@ -521,7 +503,15 @@ macro_rules! export_fmi3 {
                 unlock: Option<Fmi3PreemptionCallback>,
             ) -> Fmi3Instance {
                 api::instantiate_scheduled_execution::<$model>(
-                    name, token, resources, visible, logging_on, env, log, clock_update, lock,
+                    name,
+                    token,
+                    resources,
+                    visible,
+                    logging_on,
+                    env,
+                    log,
+                    clock_update,
+                    lock,
                     unlock,
                 )
             }
@@ -547,21 +537,17 @@ macro_rules! export_fmi3 {
                     stop,
                 )
             }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3ExitInitializationMode(c: Fmi3Instance) -> Fmi3Status {
-                api::exit_initialization_mode::<$model>(c)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3EnterEventMode(c: Fmi3Instance) -> Fmi3Status {
-                api::enter_event_mode::<$model>(c)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3Terminate(c: Fmi3Instance) -> Fmi3Status {
-                api::terminate::<$model>(c)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3Reset(c: Fmi3Instance) -> Fmi3Status {
-                api::reset::<$model>(c)
+            $crate::instance_entry_points! {
+                $model, Fmi3Instance, Fmi3Status;
+                fmi3ExitInitializationMode => exit_initialization_mode;
+                fmi3EnterEventMode => enter_event_mode;
+                fmi3Terminate => terminate;
+                fmi3Reset => reset;
+                fmi3EnterConfigurationMode => not_callable(Function::EnterConfigurationMode);
+                fmi3ExitConfigurationMode => not_callable(Function::ExitConfigurationMode);
+                fmi3EvaluateDiscreteStates => not_callable(Function::EvaluateDiscreteStates);
+                fmi3EnterContinuousTimeMode => enter_continuous_time_mode;
+                fmi3EnterStepMode => enter_step_mode;
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetFloat64(
@@ -660,7 +646,14 @@ macro_rules! export_fmi3 {
                 v: *mut Fmi3Binary,
                 nv: usize,
             ) -> Fmi3Status {
-                api::get_other::<$model>(c, Fmi3Type::Binary, vr, nvr, v.is_null() || sizes.is_null(), nv)
+                api::get_other::<$model>(
+                    c,
+                    Fmi3Type::Binary,
+                    vr,
+                    nvr,
+                    v.is_null() || sizes.is_null(),
+                    nv,
+                )
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SetBinary(
@@ -671,7 +664,14 @@ macro_rules! export_fmi3 {
                 v: *const Fmi3Binary,
                 nv: usize,
             ) -> Fmi3Status {
-                api::set_other::<$model>(c, Fmi3Type::Binary, vr, nvr, v.is_null() || sizes.is_null(), nv)
+                api::set_other::<$model>(
+                    c,
+                    Fmi3Type::Binary,
+                    vr,
+                    nvr,
+                    v.is_null() || sizes.is_null(),
+                    nv,
+                )
             }
             // Clocks have no nValues: one value per value reference.
             #[no_mangle]
@@ -728,7 +728,10 @@ macro_rules! export_fmi3 {
                 api::get_fmu_state::<$model>(c, s)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetFMUState(c: Fmi3Instance, s: Fmi3FmuState) -> Fmi3Status {
+            pub unsafe extern "C" fn fmi3SetFMUState(
+                c: Fmi3Instance,
+                s: Fmi3FmuState,
+            ) -> Fmi3Status {
                 api::set_fmu_state::<$model>(c, s)
             }
             #[no_mangle]
@@ -812,26 +815,40 @@ macro_rules! export_fmi3 {
                     n_sensitivity,
                 )
             }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3EnterConfigurationMode(c: Fmi3Instance) -> Fmi3Status {
-                api::not_callable::<$model>(c, Function::EnterConfigurationMode)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3ExitConfigurationMode(c: Fmi3Instance) -> Fmi3Status {
-                api::not_callable::<$model>(c, Function::ExitConfigurationMode)
-            }
-            $crate::fmi3_clock_timing!($model, fmi3GetIntervalDecimal, *mut Fmi3Float64, *mut Fmi3IntervalQualifier);
-            $crate::fmi3_clock_timing!($model, fmi3GetIntervalFraction, *mut Fmi3UInt64, *mut Fmi3UInt64, *mut Fmi3IntervalQualifier);
+            $crate::fmi3_clock_timing!(
+                $model,
+                fmi3GetIntervalDecimal,
+                *mut Fmi3Float64,
+                *mut Fmi3IntervalQualifier
+            );
+            $crate::fmi3_clock_timing!(
+                $model,
+                fmi3GetIntervalFraction,
+                *mut Fmi3UInt64,
+                *mut Fmi3UInt64,
+                *mut Fmi3IntervalQualifier
+            );
             $crate::fmi3_clock_timing!($model, fmi3GetShiftDecimal, *mut Fmi3Float64);
-            $crate::fmi3_clock_timing!($model, fmi3GetShiftFraction, *mut Fmi3UInt64, *mut Fmi3UInt64);
+            $crate::fmi3_clock_timing!(
+                $model,
+                fmi3GetShiftFraction,
+                *mut Fmi3UInt64,
+                *mut Fmi3UInt64
+            );
             $crate::fmi3_clock_timing!($model, fmi3SetIntervalDecimal, *const Fmi3Float64);
-            $crate::fmi3_clock_timing!($model, fmi3SetIntervalFraction, *const Fmi3UInt64, *const Fmi3UInt64);
+            $crate::fmi3_clock_timing!(
+                $model,
+                fmi3SetIntervalFraction,
+                *const Fmi3UInt64,
+                *const Fmi3UInt64
+            );
             $crate::fmi3_clock_timing!($model, fmi3SetShiftDecimal, *const Fmi3Float64);
-            $crate::fmi3_clock_timing!($model, fmi3SetShiftFraction, *const Fmi3UInt64, *const Fmi3UInt64);
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3EvaluateDiscreteStates(c: Fmi3Instance) -> Fmi3Status {
-                api::not_callable::<$model>(c, Function::EvaluateDiscreteStates)
-            }
+            $crate::fmi3_clock_timing!(
+                $model,
+                fmi3SetShiftFraction,
+                *const Fmi3UInt64,
+                *const Fmi3UInt64
+            );
             #[no_mangle]
             pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
                 c: Fmi3Instance,
@@ -851,10 +868,6 @@ macro_rules! export_fmi3 {
                     next_defined,
                     next,
                 )
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(c: Fmi3Instance) -> Fmi3Status {
-                api::enter_continuous_time_mode::<$model>(c)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
@@ -924,10 +937,6 @@ macro_rules! export_fmi3 {
                 api::get_number_of_continuous_states::<$model>(c, n)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3EnterStepMode(c: Fmi3Instance) -> Fmi3Status {
-                api::enter_step_mode::<$model>(c)
-            }
-            #[no_mangle]
             pub unsafe extern "C" fn fmi3GetOutputDerivatives(
                 c: Fmi3Instance,
                 vr: *const Fmi3ValueReference,
@@ -969,6 +978,22 @@ macro_rules! export_fmi3 {
                 api::not_callable::<$model>(c, Function::ActivateModelPartition)
             }
         }
+    };
+}
+
+/// The entry points whose only argument is the instance, of either
+/// standard: a symbol and the shared function (with its fixed arguments)
+/// it calls.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! instance_entry_points {
+    ($model:ty, $instance:ty, $status:ty; $($symbol:ident => $function:ident $(($($fixed:expr),*))?;)*) => {
+        $(
+            #[no_mangle]
+            pub unsafe extern "C" fn $symbol(c: $instance) -> $status {
+                $crate::api::$function::<$model>(c $($(, $fixed)*)?)
+            }
+        )*
     };
 }
 

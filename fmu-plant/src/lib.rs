@@ -16,7 +16,8 @@ mod transfer_function;
 
 use fmi2_export::calls::Interface;
 use fmi2_export::model_description::{
-    units, Capabilities, DefaultExperiment, DisplayUnit, EnumItem, ModelDescription, Unit, Variability, Variable,
+    units, Capabilities, DefaultExperiment, DisplayUnit, EnumItem, ModelDescription, Unit,
+    Variability, Variable,
 };
 use fmi2_export::{Model, Values};
 use mrf_bearing::coefficients::Bearing;

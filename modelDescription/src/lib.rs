@@ -216,9 +216,8 @@ impl ModelDescription {
                 .any(|u| u.value_reference == vr)
                 .then_some(v.initial_depends_on.as_slice())
         } else {
-            let unknown = v.causality == Causality::Output
-                || v.derivative_of.is_some()
-                || v.event_indicator;
+            let unknown =
+                v.causality == Causality::Output || v.derivative_of.is_some() || v.event_indicator;
             unknown.then_some(v.depends_on.as_slice())
         }
     }

@@ -144,20 +144,35 @@ fn xml_has_the_fmi3_structure() {
     println!("{xml}");
     assert!(xml.contains("<fmiModelDescription fmiVersion=\"3.0\""));
     assert!(xml.contains(&format!("instantiationToken=\"{}\"", md.guid())));
-    assert!(xml.contains("<CoSimulation modelIdentifier=\"sample\""), "{xml}");
-    assert!(xml.contains("providesDirectionalDerivatives=\"false\""), "{xml}");
+    assert!(
+        xml.contains("<CoSimulation modelIdentifier=\"sample\""),
+        "{xml}"
+    );
+    assert!(
+        xml.contains("providesDirectionalDerivatives=\"false\""),
+        "{xml}"
+    );
     assert!(
         xml.contains("<Float64 name=\"u\" valueReference=\"0\" description=\"input\" causality=\"input\" variability=\"continuous\" unit=\"A\" start=\"0\"/>"),
         "{xml}"
     );
-    assert!(xml.contains("<Boolean name=\"flag\" valueReference=\"3\""), "{xml}");
+    assert!(
+        xml.contains("<Boolean name=\"flag\" valueReference=\"3\""),
+        "{xml}"
+    );
     assert!(xml.contains("causality=\"independent\""), "{xml}");
     // By value reference: y (vr 1) depends on u (vr 0); initially on u and k (vr 2).
-    assert!(xml.contains("<Output valueReference=\"1\" dependencies=\"0\"/>"), "{xml}");
+    assert!(
+        xml.contains("<Output valueReference=\"1\" dependencies=\"0\"/>"),
+        "{xml}"
+    );
     assert!(
         xml.contains("<InitialUnknown valueReference=\"1\" dependencies=\"0 2\"/>"),
         "{xml}"
     );
-    assert!(xml.contains("<DisplayUnit name=\"mm\" factor=\"0.001\"/>"), "{xml}");
+    assert!(
+        xml.contains("<DisplayUnit name=\"mm\" factor=\"0.001\"/>"),
+        "{xml}"
+    );
     assert!(!xml.contains("canInterpolateInputs"));
 }

@@ -443,7 +443,9 @@ pub(crate) fn write(md: &ModelDescription) -> String {
         })
         .collect();
     let unknown = |v: &crate::Variable, dependencies: &[u32]| Unknown {
-        index: md.index_of(v.value_reference).expect("a variable of the table"),
+        index: md
+            .index_of(v.value_reference)
+            .expect("a variable of the table"),
         dependencies: indices(md, dependencies),
     };
     let initial_unknowns: Vec<_> = md

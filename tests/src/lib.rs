@@ -33,7 +33,11 @@ pub fn fmu3_dir() -> PathBuf {
 /// `<fmu3_dir>/<name>`, which must exist.
 pub fn fmu3(name: &str) -> PathBuf {
     let p = fmu3_dir().join(name);
-    assert!(p.exists(), "{} is missing: run `cargo run -p mrf-tools -- bundle` first (./test.sh does)", p.display());
+    assert!(
+        p.exists(),
+        "{} is missing: run `cargo run -p mrf-tools -- bundle` first (./test.sh does)",
+        p.display()
+    );
     p
 }
 

@@ -32,7 +32,13 @@ fn import3(name: &str) -> Fmi3Import {
             let patched: Vec<String> = xml
                 .split("<BaseUnit")
                 .enumerate()
-                .map(|(k, part)| if k == 0 { part.to_owned() } else { part.replacen(" A=\"", " a=\"", 1) })
+                .map(|(k, part)| {
+                    if k == 0 {
+                        part.to_owned()
+                    } else {
+                        part.replacen(" A=\"", " a=\"", 1)
+                    }
+                })
                 .collect();
             let without_units: Vec<String> = patched
                 .join("<BaseUnit")
@@ -43,14 +49,19 @@ fn import3(name: &str) -> Fmi3Import {
                         part.to_owned()
                     } else {
                         // Drop the unit's name up to its closing quote.
-                        part.split_once('"').map_or(part, |(_, rest)| rest).to_owned()
+                        part.split_once('"')
+                            .map_or(part, |(_, rest)| rest)
+                            .to_owned()
                     }
                 })
                 .collect();
             bytes = without_units.concat().into_bytes();
         }
-        copy.start_file(entry.name(), zip::write::SimpleFileOptions::default().unix_permissions(0o755))
-            .unwrap();
+        copy.start_file(
+            entry.name(),
+            zip::write::SimpleFileOptions::default().unix_permissions(0o755),
+        )
+        .unwrap();
         copy.write_all(&bytes).unwrap();
     }
     let mut cursor = copy.finish().unwrap();
@@ -77,16 +88,26 @@ fn loop3(plant: &Fmi3Import, controller: &Fmi3Import, gains: [f64; 3]) -> Vec<f6
         vr3(controller, "measurement"),
         vr3(controller, "coil_current"),
     );
-    let k = [vr3(controller, "Kp"), vr3(controller, "Ki"), vr3(controller, "Kd")];
-    let mut p = plant.instantiate_cs("plant", false, false, false, false, &[]).unwrap();
-    let mut c = controller.instantiate_cs("controller", false, false, false, false, &[]).unwrap();
+    let k = [
+        vr3(controller, "Kp"),
+        vr3(controller, "Ki"),
+        vr3(controller, "Kd"),
+    ];
+    let mut p = plant
+        .instantiate_cs("plant", false, false, false, false, &[])
+        .unwrap();
+    let mut c = controller
+        .instantiate_cs("controller", false, false, false, false, &[])
+        .unwrap();
     for inst in [&mut p, &mut c] {
-        inst.enter_initialization_mode(None, 0.0, Some(exp.stop_time_s)).unwrap();
+        inst.enter_initialization_mode(None, 0.0, Some(exp.stop_time_s))
+            .unwrap();
     }
     c.set_float64(&k, &gains).unwrap();
     let (mut y, mut u) = ([0.0], [0.0]);
     p.get_float64(&[y_out], &mut y).unwrap();
-    c.set_float64(&[r_in, y_in], &[exp.setpoint_at(0.0), y[0]]).unwrap();
+    c.set_float64(&[r_in, y_in], &[exp.setpoint_at(0.0), y[0]])
+        .unwrap();
     p.exit_initialization_mode().unwrap();
     c.exit_initialization_mode().unwrap();
     let n = exp.step_count();
@@ -95,15 +116,24 @@ fn loop3(plant: &Fmi3Import, controller: &Fmi3Import, gains: [f64; 3]) -> Vec<f6
         let t = exp.time_at(step);
         p.get_float64(&[y_out], &mut y).unwrap();
         c.get_float64(&[u_out], &mut u).unwrap();
-        c.set_float64(&[r_in, y_in], &[exp.setpoint_at(t), y[0]]).unwrap();
+        c.set_float64(&[r_in, y_in], &[exp.setpoint_at(t), y[0]])
+            .unwrap();
         p.set_float64(&[u_in], &u).unwrap();
         ys.push(y[0]);
         if step < n {
             let h = exp.time_at(step + 1) - t;
             for inst in [&mut p, &mut c] {
                 let (mut event, mut terminate, mut early, mut last) = (true, true, true, 0.0);
-                inst.do_step(t, h, true, &mut event, &mut terminate, &mut early, &mut last)
-                    .unwrap();
+                inst.do_step(
+                    t,
+                    h,
+                    true,
+                    &mut event,
+                    &mut terminate,
+                    &mut early,
+                    &mut last,
+                )
+                .unwrap();
                 // fmi3DoStep's flags: no event, no early return (FMI 3.0 4.2.2).
                 assert!(!event && !terminate && !early && last == t + h);
             }
@@ -117,23 +147,38 @@ fn loop3(plant: &Fmi3Import, controller: &Fmi3Import, gains: [f64; 3]) -> Vec<f6
 /// The same sequence through FMI 2.0 and the fmi crate's fmi2 importer.
 fn loop2(plant: &Fmi2Import, controller: &Fmi2Import, gains: [f64; 3]) -> Vec<f64> {
     let vr = |import: &Fmi2Import, name: &str| {
-        import.model_description().model_variable_by_name(name).unwrap().value_reference
+        import
+            .model_description()
+            .model_variable_by_name(name)
+            .unwrap()
+            .value_reference
     };
     let exp = StepExperiment::default();
     let (u_in, y_out) = (vr(plant, "coil_current"), vr(plant, "rotor_y"));
-    let (r_in, y_in, u_out) =
-        (vr(controller, "setpoint"), vr(controller, "measurement"), vr(controller, "coil_current"));
-    let k = [vr(controller, "Kp"), vr(controller, "Ki"), vr(controller, "Kd")];
+    let (r_in, y_in, u_out) = (
+        vr(controller, "setpoint"),
+        vr(controller, "measurement"),
+        vr(controller, "coil_current"),
+    );
+    let k = [
+        vr(controller, "Kp"),
+        vr(controller, "Ki"),
+        vr(controller, "Kd"),
+    ];
     let mut p = plant.instantiate_cs("plant", false, false).unwrap();
-    let mut c = controller.instantiate_cs("controller", false, false).unwrap();
+    let mut c = controller
+        .instantiate_cs("controller", false, false)
+        .unwrap();
     for inst in [&mut p, &mut c] {
-        inst.setup_experiment(None, 0.0, Some(exp.stop_time_s)).unwrap();
+        inst.setup_experiment(None, 0.0, Some(exp.stop_time_s))
+            .unwrap();
         inst.enter_initialization_mode().unwrap();
     }
     c.set_real(&k, &gains).unwrap();
     let (mut y, mut u) = ([0.0], [0.0]);
     p.get_real(&[y_out], &mut y).unwrap();
-    c.set_real(&[r_in, y_in], &[exp.setpoint_at(0.0), y[0]]).unwrap();
+    c.set_real(&[r_in, y_in], &[exp.setpoint_at(0.0), y[0]])
+        .unwrap();
     p.exit_initialization_mode().unwrap();
     c.exit_initialization_mode().unwrap();
     let n = exp.step_count();
@@ -142,7 +187,8 @@ fn loop2(plant: &Fmi2Import, controller: &Fmi2Import, gains: [f64; 3]) -> Vec<f6
         let t = exp.time_at(step);
         p.get_real(&[y_out], &mut y).unwrap();
         c.get_real(&[u_out], &mut u).unwrap();
-        c.set_real(&[r_in, y_in], &[exp.setpoint_at(t), y[0]]).unwrap();
+        c.set_real(&[r_in, y_in], &[exp.setpoint_at(t), y[0]])
+            .unwrap();
         p.set_real(&[u_in], &u).unwrap();
         ys.push(y[0]);
         if step < n {
@@ -167,7 +213,10 @@ fn fmi3_model_descriptions_parse_with_fmi_schema() {
     // One interface, one token: the instantiationToken is the FMI 2.0 GUID.
     assert_eq!(md.instantiation_token, two.model_description().guid);
     assert_eq!(md.model_structure.outputs().count(), 10);
-    assert_eq!(md.model_structure.continuous_state_derivatives().count(), 16);
+    assert_eq!(
+        md.model_structure.continuous_state_derivatives().count(),
+        16
+    );
     assert_eq!(md.model_structure.event_indicators().count(), 1);
 }
 
@@ -183,7 +232,11 @@ fn fmi3_closed_loop_reproduces_table4_bit_for_bit_with_fmi2() {
         let gains = [row.kp, row.ki, row.kd];
         let y3 = loop3(&plant3, &controller3, gains);
         let y2 = loop2(&plant2, &controller2, gains);
-        assert!(y3.iter().zip(&y2).all(|(a, b)| a.to_bits() == b.to_bits()), "{}: FMI 3.0 and FMI 2.0 loops differ", row.controller);
+        assert!(
+            y3.iter().zip(&y2).all(|(a, b)| a.to_bits() == b.to_bits()),
+            "{}: FMI 3.0 and FMI 2.0 loops differ",
+            row.controller
+        );
         let m = StepMetrics::from_response(&time, &y3, exp.setpoint_um, 0.0);
         assert_matches_reference(&row, &m);
     }

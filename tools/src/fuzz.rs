@@ -30,6 +30,32 @@ pub struct FuzzReport {
     pub first_problem: Option<String>,
 }
 
+impl FuzzReport {
+    /// Counts one call of `model` that returned `status` and logged `log`:
+    /// a status outside the standard's, a caught panic or a refusal
+    /// (error or discard) without a message is a problem.
+    pub(crate) fn record(&mut self, model: &str, status: i32, log: &[String]) {
+        self.calls += 1;
+        if !(0..=4).contains(&status) {
+            self.first_problem
+                .get_or_insert_with(|| format!("{model} returned status {status}"));
+        }
+        if log.iter().any(|m| m.contains("internal error")) {
+            self.panics_caught += 1;
+            self.first_problem.get_or_insert_with(|| log.join(" | "));
+        }
+        if status == 2 || status == 3 {
+            self.refused += 1;
+            if log.is_empty() {
+                self.unexplained_refusals += 1;
+                self.first_problem.get_or_insert_with(|| {
+                    format!("{model} returned {status} without a log message")
+                });
+            }
+        }
+    }
+}
+
 struct Target<'a> {
     fmu: &'a Fmu,
     f: &'a Fmi2Api,
@@ -552,24 +578,7 @@ pub fn run_with(
                     }
                 }
             };
-            report.calls += 1;
-            let log = sink.take();
-            if log.iter().any(|m| m.contains("internal error")) {
-                report.panics_caught += 1;
-                report.first_problem.get_or_insert_with(|| log.join(" | "));
-            }
-            if status == 2 || status == 3 {
-                report.refused += 1;
-                if log.is_empty() {
-                    report.unexplained_refusals += 1;
-                    report.first_problem.get_or_insert_with(|| {
-                        format!(
-                            "{} returned {status} without a log message",
-                            t.fmu.description.model_identifier
-                        )
-                    });
-                }
-            }
+            report.record(&t.fmu.description.model_identifier, status, &sink.take());
         }
         unsafe {
             for mut s in states {

@@ -11,7 +11,7 @@ use crate::importer3::Fmu3;
 use anyhow::Result;
 use rand::Rng as _;
 use rand::SeedableRng;
-use std::ffi::CString;
+use std::ffi::{c_char, CString};
 use std::ptr::{null, null_mut};
 
 /// Value references to call with: the FMU's own of the type `of`, others of
@@ -43,6 +43,30 @@ fn n_values(n: usize, rng: &mut Rng) -> usize {
     }
 }
 
+/// fmi3Get<T> or fmi3Set<T>, at random, of the variables `v` with the
+/// buffer `x` (one longer than `v`) and a random nValues.
+macro_rules! get_or_set {
+    ($rng:expr, $c:expr, $get:expr, $set:expr, $v:expr, $x:expr) => {
+        if $rng.random() {
+            ($get)(
+                $c,
+                $v.as_ptr(),
+                $v.len(),
+                $x.as_mut_ptr(),
+                n_values($v.len(), $rng),
+            )
+        } else {
+            ($set)(
+                $c,
+                $v.as_ptr(),
+                $v.len(),
+                $x.as_ptr(),
+                n_values($v.len(), $rng),
+            )
+        }
+    };
+}
+
 /// One random FMI 3.0 call on `c`.
 unsafe fn call(fmu: &Fmu3, c: Instance, states: &mut Vec<FmuState>, rng: &mut Rng) -> i32 {
     let f = &fmu.api;
@@ -56,36 +80,45 @@ unsafe fn call(fmu: &Fmu3, c: Instance, states: &mut Vec<FmuState>, rng: &mut Rn
     // may exceed the references by one: the buffers have room), or NULL.
     unsafe {
         match rng.random_range(0..30) {
-            0 => (f.enter_initialization_mode)(c, rng.random(), real(rng), real(rng), rng.random(), real(rng)),
+            0 => (f.enter_initialization_mode)(
+                c,
+                rng.random(),
+                real(rng),
+                real(rng),
+                rng.random(),
+                real(rng),
+            ),
             1 => (f.exit_initialization_mode)(c),
-            2 => (f.get_float64)(c, ptr_or_null(&real_vrs, rng), n, mut_or_null(&mut reals, rng), n_values(n, rng)),
-            3 => (f.set_float64)(c, ptr_or_null(&real_vrs, rng), n, ptr_or_null(&reals, rng), n_values(n, rng)),
+            2 => (f.get_float64)(
+                c,
+                ptr_or_null(&real_vrs, rng),
+                n,
+                mut_or_null(&mut reals, rng),
+                n_values(n, rng),
+            ),
+            3 => (f.set_float64)(
+                c,
+                ptr_or_null(&real_vrs, rng),
+                n,
+                ptr_or_null(&reals, rng),
+                n_values(n, rng),
+            ),
             4 => {
                 let v = vrs(fmu, "Enumeration", rng);
                 let mut x: Vec<i64> = (0..v.len() + 1).map(|_| rng.random_range(-2..5)).collect();
-                if rng.random() {
-                    (f.get_int64)(c, v.as_ptr(), v.len(), x.as_mut_ptr(), n_values(v.len(), rng))
-                } else {
-                    (f.set_int64)(c, v.as_ptr(), v.len(), x.as_ptr(), n_values(v.len(), rng))
-                }
+                get_or_set!(rng, c, f.get_int64, f.set_int64, v, x)
             }
             5 => {
                 let v = vrs(fmu, "Int32", rng);
-                let mut x: Vec<i32> = (0..v.len() + 1).map(|_| rng.random_range(-5..200)).collect();
-                if rng.random() {
-                    (f.get_int32)(c, v.as_ptr(), v.len(), x.as_mut_ptr(), n_values(v.len(), rng))
-                } else {
-                    (f.set_int32)(c, v.as_ptr(), v.len(), x.as_ptr(), n_values(v.len(), rng))
-                }
+                let mut x: Vec<i32> = (0..v.len() + 1)
+                    .map(|_| rng.random_range(-5..200))
+                    .collect();
+                get_or_set!(rng, c, f.get_int32, f.set_int32, v, x)
             }
             6 => {
                 let v = vrs(fmu, "Boolean", rng);
                 let mut x = vec![false; v.len() + 1];
-                if rng.random() {
-                    (f.get_boolean)(c, v.as_ptr(), v.len(), x.as_mut_ptr(), v.len())
-                } else {
-                    (f.set_boolean)(c, v.as_ptr(), v.len(), x.as_ptr(), v.len())
-                }
+                get_or_set!(rng, c, f.get_boolean, f.set_boolean, v, x)
             }
             7 => {
                 let mut x = vec![0f32; n + 1];
@@ -95,20 +128,81 @@ unsafe fn call(fmu: &Fmu3, c: Instance, states: &mut Vec<FmuState>, rng: &mut Rn
                 let mut x = vec![false; n + 1];
                 (f.get_clock)(c, real_vrs.as_ptr(), n, x.as_mut_ptr())
             }
-            9 => (f.do_step)(c, t, real(rng).abs() * 1e-3, rng.random(), a, b, cc, if rng.random_range(0..10) == 0 { null_mut() } else { &mut t }),
-            10 => (f.get_output_derivatives)(c, real_vrs.as_ptr(), n, [1, 2, 0, -1][..n.min(4)].as_ptr(), reals.as_mut_ptr(), n),
+            9 => (f.do_step)(
+                c,
+                t,
+                real(rng).abs() * 1e-3,
+                rng.random(),
+                a,
+                b,
+                cc,
+                if rng.random_range(0..10) == 0 {
+                    null_mut()
+                } else {
+                    &mut t
+                },
+            ),
+            10 => (f.get_output_derivatives)(
+                c,
+                real_vrs.as_ptr(),
+                n,
+                [1, 2, 0, -1][..n.min(4)].as_ptr(),
+                reals.as_mut_ptr(),
+                n,
+            ),
             11 => {
                 let k = rng.random_range(0..3);
-                (f.get_directional_derivative)(c, real_vrs.as_ptr(), n, real_vrs.as_ptr(), n, reals.as_ptr(), n_values(n, rng), reals.as_mut_ptr(), n + k % 2)
+                (f.get_directional_derivative)(
+                    c,
+                    real_vrs.as_ptr(),
+                    n,
+                    real_vrs.as_ptr(),
+                    n,
+                    reals.as_ptr(),
+                    n_values(n, rng),
+                    reals.as_mut_ptr(),
+                    n + k % 2,
+                )
             }
-            12 => (f.get_adjoint_derivative)(c, real_vrs.as_ptr(), n, real_vrs.as_ptr(), n, reals.as_ptr(), n, reals.as_mut_ptr(), n_values(n, rng)),
+            12 => (f.get_adjoint_derivative)(
+                c,
+                real_vrs.as_ptr(),
+                n,
+                real_vrs.as_ptr(),
+                n,
+                reals.as_ptr(),
+                n,
+                reals.as_mut_ptr(),
+                n_values(n, rng),
+            ),
             13 => {
                 let vr = real_vrs.first().copied().unwrap_or(rng.random());
                 let mut count = 0;
-                let s = (f.get_number_of_variable_dependencies)(c, vr, if rng.random_range(0..8) == 0 { null_mut() } else { &mut count });
-                let m = if rng.random_range(0..4) == 0 { count + 1 } else { count };
-                let (mut de, mut ind, mut ie, mut kinds) = (vec![0; m], vec![0; m], vec![0; m], vec![0; m]);
-                let _ = (f.get_variable_dependencies)(c, vr, de.as_mut_ptr(), ind.as_mut_ptr(), ie.as_mut_ptr(), kinds.as_mut_ptr(), m);
+                let s = (f.get_number_of_variable_dependencies)(
+                    c,
+                    vr,
+                    if rng.random_range(0..8) == 0 {
+                        null_mut()
+                    } else {
+                        &mut count
+                    },
+                );
+                let m = if rng.random_range(0..4) == 0 {
+                    count + 1
+                } else {
+                    count
+                };
+                let (mut de, mut ind, mut ie, mut kinds) =
+                    (vec![0; m], vec![0; m], vec![0; m], vec![0; m]);
+                let _ = (f.get_variable_dependencies)(
+                    c,
+                    vr,
+                    de.as_mut_ptr(),
+                    ind.as_mut_ptr(),
+                    ie.as_mut_ptr(),
+                    kinds.as_mut_ptr(),
+                    m,
+                );
                 s
             }
             14 => {
@@ -119,7 +213,9 @@ unsafe fn call(fmu: &Fmu3, c: Instance, states: &mut Vec<FmuState>, rng: &mut Rn
                 }
                 st
             }
-            15 if !states.is_empty() => (f.set_fmu_state)(c, states[rng.random_range(0..states.len())]),
+            15 if !states.is_empty() => {
+                (f.set_fmu_state)(c, states[rng.random_range(0..states.len())])
+            }
             16 if !states.is_empty() => {
                 let s = states[rng.random_range(0..states.len())];
                 let mut size = 0;
@@ -141,12 +237,37 @@ unsafe fn call(fmu: &Fmu3, c: Instance, states: &mut Vec<FmuState>, rng: &mut Rn
                 }
                 st
             }
-            17 => (f.update_discrete_states)(c, a, b, cc, d, if rng.random_range(0..8) == 0 { null_mut() } else { e }, &mut t),
-            18 => (f.completed_integrator_step)(c, rng.random(), a, if rng.random_range(0..8) == 0 { null_mut() } else { b }),
+            17 => (f.update_discrete_states)(
+                c,
+                a,
+                b,
+                cc,
+                d,
+                if rng.random_range(0..8) == 0 {
+                    null_mut()
+                } else {
+                    e
+                },
+                &mut t,
+            ),
+            18 => (f.completed_integrator_step)(
+                c,
+                rng.random(),
+                a,
+                if rng.random_range(0..8) == 0 {
+                    null_mut()
+                } else {
+                    b
+                },
+            ),
             19 => (f.set_time)(c, real(rng)),
             20 => {
                 let k = [16, 2, rng.random_range(0..20)][rng.random_range(0..3)];
-                (f.set_continuous_states)(c, ptr_or_null(&reals[..k.min(reals.len())], rng), k.min(reals.len()))
+                (f.set_continuous_states)(
+                    c,
+                    ptr_or_null(&reals[..k.min(reals.len())], rng),
+                    k.min(reals.len()),
+                )
             }
             21 => {
                 let k = [16, 2, rng.random_range(0..17)][rng.random_range(0..3)];
@@ -169,11 +290,20 @@ unsafe fn call(fmu: &Fmu3, c: Instance, states: &mut Vec<FmuState>, rng: &mut Rn
             27 => (f.terminate)(c),
             28 => (f.reset)(c),
             _ => {
-                let categories = [c"logEvents".as_ptr(), c"logAll".as_ptr(), c"logNothing".as_ptr()];
+                let categories = [
+                    c"logEvents".as_ptr(),
+                    c"logAll".as_ptr(),
+                    c"logNothing".as_ptr(),
+                ];
                 let k = rng.random_range(0..3);
-                let s = (f.set_debug_logging)(c, rng.random(), k, ptr_or_null(&categories[..k], rng));
+                let s =
+                    (f.set_debug_logging)(c, rng.random(), k, ptr_or_null(&categories[..k], rng));
                 // The status categories on again: later refusals must explain themselves.
-                let status = [c"logStatusWarning".as_ptr(), c"logStatusDiscard".as_ptr(), c"logStatusError".as_ptr()];
+                let status = [
+                    c"logStatusWarning".as_ptr(),
+                    c"logStatusDiscard".as_ptr(),
+                    c"logStatusError".as_ptr(),
+                ];
                 (f.set_debug_logging)(c, true, status.len(), status.as_ptr());
                 s
             }
@@ -194,16 +324,61 @@ pub fn run(fmus: &[&Fmu3], sequences: usize, seed: u64) -> Result<FuzzReport> {
         let api = &fmu.api;
         let env = &*fmu.sink as *const _ as *mut std::ffi::c_void;
         let log = Some(crate::importer3::log_message as crate::fmi3_api::LogMessage);
-        // SAFETY: the arguments of the instantiation functions, alive during the call.
-        let c = unsafe {
-            match rng.random_range(0..16) {
-                0 => (api.instantiate_co_simulation)(null(), token.as_ptr(), null(), false, false, false, false, null(), 0, env, log, null()),
-                1 => (api.instantiate_co_simulation)(c"x".as_ptr(), c"{bad}".as_ptr(), null(), false, false, false, false, null(), 0, env, log, null()),
-                2 => (api.instantiate_co_simulation)(c"x".as_ptr(), token.as_ptr(), null(), false, false, true, false, [1u32].as_ptr(), 1, env, log, null()),
-                3 => (api.instantiate_scheduled_execution)(c"x".as_ptr(), token.as_ptr(), null(), false, false, env, log, null(), null(), null()),
-                4..=8 => (api.instantiate_model_exchange)(c"fuzz".as_ptr(), token.as_ptr(), null(), false, rng.random(), env, log),
-                _ => (api.instantiate_co_simulation)(c"fuzz".as_ptr(), token.as_ptr(), null(), false, rng.random(), rng.random(), rng.random(), null(), 0, env, log, null()),
-            }
+        // fmi3InstantiateCoSimulation(instanceName, instantiationToken,
+        // loggingOn, eventModeUsed, earlyReturnAllowed, requiredIntermediateVariables).
+        let co_simulation =
+            |name: *const c_char, token: *const c_char, flags: [bool; 3], required: &[u32]| {
+                let [logging, event_mode, early_return] = flags;
+                // SAFETY: the arguments, alive during the call.
+                unsafe {
+                    (api.instantiate_co_simulation)(
+                        name,
+                        token,
+                        null(),
+                        false,
+                        logging,
+                        event_mode,
+                        early_return,
+                        required.as_ptr(),
+                        required.len(),
+                        env,
+                        log,
+                        null(),
+                    )
+                }
+            };
+        let c = match rng.random_range(0..16) {
+            0 => co_simulation(null(), token.as_ptr(), [false; 3], &[]),
+            1 => co_simulation(c"x".as_ptr(), c"{bad}".as_ptr(), [false; 3], &[]),
+            2 => co_simulation(c"x".as_ptr(), token.as_ptr(), [false, true, false], &[1]),
+            // SAFETY: the arguments, alive during the call.
+            3 => unsafe {
+                (api.instantiate_scheduled_execution)(
+                    c"x".as_ptr(),
+                    token.as_ptr(),
+                    null(),
+                    false,
+                    false,
+                    env,
+                    log,
+                    null(),
+                    null(),
+                    null(),
+                )
+            },
+            // SAFETY: the arguments, alive during the call.
+            4..=8 => unsafe {
+                (api.instantiate_model_exchange)(
+                    c"fuzz".as_ptr(),
+                    token.as_ptr(),
+                    null(),
+                    false,
+                    rng.random(),
+                    env,
+                    log,
+                )
+            },
+            _ => co_simulation(c"fuzz".as_ptr(), token.as_ptr(), rng.random(), &[]),
         };
         report.calls += 1;
         fmu.take_log();
@@ -214,24 +389,7 @@ pub fn run(fmus: &[&Fmu3], sequences: usize, seed: u64) -> Result<FuzzReport> {
         for _ in 0..rng.random_range(1..40) {
             // SAFETY: `c` is a live instance of `fmu`.
             let status = unsafe { call(fmu, c, &mut states, &mut rng) };
-            report.calls += 1;
-            let log = fmu.take_log();
-            if !(0..=3).contains(&status) {
-                report.first_problem.get_or_insert_with(|| format!("{} returned status {status}", fmu.description.model_identifier));
-            }
-            if log.iter().any(|m| m.contains("internal error")) {
-                report.panics_caught += 1;
-                report.first_problem.get_or_insert_with(|| log.join(" | "));
-            }
-            if status == 2 || status == 3 {
-                report.refused += 1;
-                if log.is_empty() {
-                    report.unexplained_refusals += 1;
-                    report.first_problem.get_or_insert_with(|| {
-                        format!("{} returned {status} without a log message", fmu.description.model_identifier)
-                    });
-                }
-            }
+            report.record(&fmu.description.model_identifier, status, &fmu.take_log());
         }
         // SAFETY: our states and instance, each freed once.
         unsafe {

@@ -95,19 +95,27 @@ impl Description3 {
                     enumeration = Some(name);
                 }
                 "Item" => {
-                    if let Some(items) = enumeration.as_ref().and_then(|t| d.enumerations.get_mut(t)) {
-                        items.push((get("name").unwrap_or_default(), get("value").unwrap_or_default().parse()?));
+                    if let Some(items) =
+                        enumeration.as_ref().and_then(|t| d.enumerations.get_mut(t))
+                    {
+                        items.push((
+                            get("name").unwrap_or_default(),
+                            get("value").unwrap_or_default().parse()?,
+                        ));
                     }
                 }
                 _ if in_structure => {
                     let vr = get("valueReference").context("an unknown without valueReference")?;
                     let dependencies = get("dependencies").map(|s| {
-                        s.split_whitespace().filter_map(|x| x.parse().ok()).collect()
+                        s.split_whitespace()
+                            .filter_map(|x| x.parse().ok())
+                            .collect()
                     });
                     d.structure.push((tag, vr.parse()?, dependencies));
                 }
-                "Float32" | "Float64" | "Int8" | "UInt8" | "Int16" | "UInt16" | "Int32" | "UInt32"
-                | "Int64" | "UInt64" | "Boolean" | "String" | "Binary" | "Clock" | "Enumeration"
+                "Float32" | "Float64" | "Int8" | "UInt8" | "Int16" | "UInt16" | "Int32"
+                | "UInt32" | "Int64" | "UInt64" | "Boolean" | "String" | "Binary" | "Clock"
+                | "Enumeration"
                     if attributes.contains_key("valueReference") =>
                 {
                     d.variables.push(Variable3 {
@@ -140,7 +148,10 @@ impl Description3 {
     }
 
     /// The entries of ModelStructure element `element`.
-    pub fn unknowns<'a>(&'a self, element: &'a str) -> impl Iterator<Item = (u32, Option<&'a [u32]>)> + 'a {
+    pub fn unknowns<'a>(
+        &'a self,
+        element: &'a str,
+    ) -> impl Iterator<Item = (u32, Option<&'a [u32]>)> + 'a {
         self.structure
             .iter()
             .filter(move |(tag, _, _)| tag == element)
@@ -165,7 +176,16 @@ pub struct Fmu3 {
 }
 
 /// The FMI 3.0 log callback: the message into the `LogSink` behind `env`.
-pub unsafe extern "C" fn log_message(env: *mut c_void, status: i32, category: *const c_char, message: *const c_char) {
+///
+/// # Safety
+/// `env` is NULL or the `LogSink` this importer passed as instanceEnvironment;
+/// `category` and `message` are NULL or C strings (FMI 3.0 2.3.1).
+pub unsafe extern "C" fn log_message(
+    env: *mut c_void,
+    status: i32,
+    category: *const c_char,
+    message: *const c_char,
+) {
     let _ = std::panic::catch_unwind(|| {
         if env.is_null() {
             return;
@@ -187,7 +207,8 @@ pub unsafe extern "C" fn log_message(env: *mut c_void, status: i32, category: *c
 impl Fmu3 {
     /// Unpacks `path` into a temporary folder and loads its binary.
     pub fn load(path: &Path) -> Result<Self> {
-        let file = std::fs::File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
+        let file =
+            std::fs::File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
         let mut archive = zip::ZipArchive::new(file)?;
         let dir = tempfile::tempdir()?;
         archive.extract(dir.path())?;
@@ -199,7 +220,8 @@ impl Fmu3 {
             .join("binaries/x86_64-linux")
             .join(format!("{}.so", description.model_identifier));
         // SAFETY: loading the FMU's binary runs no code of ours but its initialisers.
-        let library = unsafe { Library::new(&so) }.with_context(|| format!("cannot load {}", so.display()))?;
+        let library = unsafe { Library::new(&so) }
+            .with_context(|| format!("cannot load {}", so.display()))?;
         // SAFETY: an FMI 3.0 binary: its symbols have the types of fmi3FunctionTypes.h.
         let api = unsafe { Fmi3Api::load(&library)? };
         Ok(Self {
@@ -228,7 +250,11 @@ impl Fmu3 {
 
     /// The messages since the last call.
     pub fn take_log(&self) -> Vec<String> {
-        self.sink.messages.lock().map(|mut m| std::mem::take(&mut *m)).unwrap_or_default()
+        self.sink
+            .messages
+            .lock()
+            .map(|mut m| std::mem::take(&mut *m))
+            .unwrap_or_default()
     }
 
     /// A new Co-Simulation instance (no event mode, no intermediate update).
@@ -246,7 +272,20 @@ impl Fmu3 {
         let name_c = CString::new(name)?;
         // SAFETY: the arguments of fmi3InstantiateCoSimulation, alive during the call.
         let c = unsafe {
-            (self.api.instantiate_co_simulation)(name_c.as_ptr(), self.token.as_ptr(), null(), false, false, event_mode_used, false, null(), 0, self.env(), Some(log_message), null())
+            (self.api.instantiate_co_simulation)(
+                name_c.as_ptr(),
+                self.token.as_ptr(),
+                null(),
+                false,
+                false,
+                event_mode_used,
+                false,
+                null(),
+                0,
+                self.env(),
+                Some(log_message),
+                null(),
+            )
         };
         self.instance(c)
     }
@@ -256,7 +295,15 @@ impl Fmu3 {
         let name_c = CString::new(name)?;
         // SAFETY: the arguments of fmi3InstantiateModelExchange, alive during the call.
         let c = unsafe {
-            (self.api.instantiate_model_exchange)(name_c.as_ptr(), self.token.as_ptr(), null(), false, false, self.env(), Some(log_message))
+            (self.api.instantiate_model_exchange)(
+                name_c.as_ptr(),
+                self.token.as_ptr(),
+                null(),
+                false,
+                false,
+                self.env(),
+                Some(log_message),
+            )
         };
         self.instance(c)
     }
@@ -279,14 +326,26 @@ impl Instance3<'_> {
     /// `status` as a result, with the FMU's messages on failure.
     pub fn check(&self, what: &str, status: Status) -> Result<()> {
         if status > fmi2_sys::fmi3::FMI3_WARNING {
-            bail!("{what} returned {status}: {}", self.fmu.take_log().join("; "));
+            bail!(
+                "{what} returned {status}: {}",
+                self.fmu.take_log().join("; ")
+            );
         }
         Ok(())
     }
 
     pub fn enter_initialization_mode(&mut self, start: f64, stop: Option<f64>) -> Result<()> {
         // SAFETY: our instance.
-        let s = unsafe { (self.fmu.api.enter_initialization_mode)(self.c, false, 0.0, start, stop.is_some(), stop.unwrap_or(0.0)) };
+        let s = unsafe {
+            (self.fmu.api.enter_initialization_mode)(
+                self.c,
+                false,
+                0.0,
+                start,
+                stop.is_some(),
+                stop.unwrap_or(0.0),
+            )
+        };
         self.check("fmi3EnterInitializationMode", s)
     }
 
@@ -299,14 +358,30 @@ impl Instance3<'_> {
     pub fn get_float64(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<()> {
         assert_eq!(vrs.len(), values.len());
         // SAFETY: our instance and arrays of the given lengths.
-        let s = unsafe { (self.fmu.api.get_float64)(self.c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr(), values.len()) };
+        let s = unsafe {
+            (self.fmu.api.get_float64)(
+                self.c,
+                vrs.as_ptr(),
+                vrs.len(),
+                values.as_mut_ptr(),
+                values.len(),
+            )
+        };
         self.check("fmi3GetFloat64", s)
     }
 
     pub fn set_float64(&mut self, vrs: &[u32], values: &[f64]) -> Result<()> {
         assert_eq!(vrs.len(), values.len());
         // SAFETY: our instance and arrays of the given lengths.
-        let s = unsafe { (self.fmu.api.set_float64)(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr(), values.len()) };
+        let s = unsafe {
+            (self.fmu.api.set_float64)(
+                self.c,
+                vrs.as_ptr(),
+                vrs.len(),
+                values.as_ptr(),
+                values.len(),
+            )
+        };
         self.check("fmi3SetFloat64", s)
     }
 
@@ -314,7 +389,18 @@ impl Instance3<'_> {
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<()> {
         let (mut event, mut terminate, mut early, mut last) = (false, false, false, 0.0);
         // SAFETY: our instance and output variables.
-        let s = unsafe { (self.fmu.api.do_step)(self.c, t, h, true, &mut event, &mut terminate, &mut early, &mut last) };
+        let s = unsafe {
+            (self.fmu.api.do_step)(
+                self.c,
+                t,
+                h,
+                true,
+                &mut event,
+                &mut terminate,
+                &mut early,
+                &mut last,
+            )
+        };
         self.check("fmi3DoStep", s)?;
         if event || terminate || early {
             bail!("fmi3DoStep at t = {t} s: eventHandlingNeeded {event}, terminateSimulation {terminate}, earlyReturn {early}");
@@ -361,9 +447,15 @@ impl Instance3<'_> {
         unsafe {
             self.check("fmi3GetFMUState", (api.get_fmu_state)(self.c, &mut state))?;
             let mut n = 0;
-            self.check("fmi3SerializedFMUStateSize", (api.serialized_fmu_state_size)(self.c, state, &mut n))?;
+            self.check(
+                "fmi3SerializedFMUStateSize",
+                (api.serialized_fmu_state_size)(self.c, state, &mut n),
+            )?;
             let mut bytes = vec![0u8; n];
-            self.check("fmi3SerializeFMUState", (api.serialize_fmu_state)(self.c, state, bytes.as_mut_ptr(), n))?;
+            self.check(
+                "fmi3SerializeFMUState",
+                (api.serialize_fmu_state)(self.c, state, bytes.as_mut_ptr(), n),
+            )?;
             self.check("fmi3FreeFMUState", (api.free_fmu_state)(self.c, &mut state))?;
             Ok(bytes)
         }
@@ -375,7 +467,10 @@ impl Instance3<'_> {
         let mut state = std::ptr::null_mut();
         // SAFETY: our instance; the state is freed below.
         unsafe {
-            self.check("fmi3DeserializeFMUState", (api.deserialize_fmu_state)(self.c, bytes.as_ptr(), bytes.len(), &mut state))?;
+            self.check(
+                "fmi3DeserializeFMUState",
+                (api.deserialize_fmu_state)(self.c, bytes.as_ptr(), bytes.len(), &mut state),
+            )?;
             self.check("fmi3SetFMUState", (api.set_fmu_state)(self.c, state))?;
             self.check("fmi3FreeFMUState", (api.free_fmu_state)(self.c, &mut state))
         }

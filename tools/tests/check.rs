@@ -133,12 +133,21 @@ fn fmi3_probes_pass_our_fmus_and_catch_the_broken_ones() {
         assert!(report.findings.is_empty(), "{}", report.text());
     }
     for (name, rules) in [
-        ("BrokenHiddenDependency.fmu", &["undeclared-initial-dependency", "undeclared-dependency"][..]),
-        ("BrokenWrongDerivative.fmu", &["directional-derivative-mismatch"][..]),
+        (
+            "BrokenHiddenDependency.fmu",
+            &["undeclared-initial-dependency", "undeclared-dependency"][..],
+        ),
+        (
+            "BrokenWrongDerivative.fmu",
+            &["directional-derivative-mismatch"][..],
+        ),
         ("BrokenRefusedCall.fmu", &["probe-failed"][..]),
         // The stale output does not follow u in Initialization Mode: its central
         // difference (0) disagrees with the directional derivative (2).
-        ("BrokenStaleInitialOutputs.fmu", &["directional-derivative-mismatch"][..]),
+        (
+            "BrokenStaleInitialOutputs.fmu",
+            &["directional-derivative-mismatch"][..],
+        ),
         (
             "BrokenHiddenStateDependency.fmu",
             &["undeclared-dependency", "directional-derivative-mismatch"][..],
@@ -147,7 +156,10 @@ fn fmi3_probes_pass_our_fmus_and_catch_the_broken_ones() {
         let report = run(&fmu("fmu-broken3", name), &[], 0);
         for rule in rules {
             assert!(
-                report.findings.iter().any(|f| f.rule == *rule && f.severity == Severity::Violation),
+                report
+                    .findings
+                    .iter()
+                    .any(|f| f.rule == *rule && f.severity == Severity::Violation),
                 "{name} (FMI 3.0): no violation of {rule}:\n{}",
                 report.text()
             );

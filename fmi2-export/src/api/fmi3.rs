@@ -119,7 +119,10 @@ pub unsafe fn instantiate_model_exchange<M: Model>(
         if statics.description.capabilities.model_exchange {
             Ok(Interface::ModelExchange)
         } else {
-            Err("this FMU provides Co-Simulation only (no <ModelExchange> in its description)".to_owned())
+            Err(
+                "this FMU provides Co-Simulation only (no <ModelExchange> in its description)"
+                    .to_owned(),
+            )
         }
     };
     // SAFETY: the importer's arguments (FMI 3.0), checked by `create`.
@@ -412,7 +415,10 @@ pub unsafe fn set_other<M: Model>(
 }
 
 /// What `vr` depends on now: ModelStructure's entry (FMI 3.0 2.2.10).
-fn dependencies_of<M: Model>(inst: &Instance<M>, vr: Fmi3ValueReference) -> Result<&[u32], CallError> {
+fn dependencies_of<M: Model>(
+    inst: &Instance<M>,
+    vr: Fmi3ValueReference,
+) -> Result<&[u32], CallError> {
     let initializing = matches!(inst.state, State::Instantiated | State::InitializationMode);
     inst.description()
         .dependencies(vr, initializing)
@@ -478,7 +484,11 @@ pub unsafe fn get_variable_dependencies<M: Model>(
             (
                 slice_mut(element_indices_of_dependent, n, "elementIndicesOfDependent")?,
                 slice_mut(independents, n, "independents")?,
-                slice_mut(element_indices_of_independents, n, "elementIndicesOfIndependents")?,
+                slice_mut(
+                    element_indices_of_independents,
+                    n,
+                    "elementIndicesOfIndependents",
+                )?,
                 slice_mut(dependency_kinds, n, "dependencyKinds")?,
             )
         };
@@ -516,7 +526,15 @@ pub unsafe fn get_directional_derivative3<M: Model>(
     }
     // SAFETY: the importer's pointers go on unchanged; the FMI 2.0 function checks them.
     unsafe {
-        get_directional_derivative::<M>(c, unknowns, n_unknowns, knowns, n_knowns, seed, sensitivity)
+        get_directional_derivative::<M>(
+            c,
+            unknowns,
+            n_unknowns,
+            knowns,
+            n_knowns,
+            seed,
+            sensitivity,
+        )
     }
 }
 
@@ -632,9 +650,15 @@ pub unsafe fn update_discrete_states<M: Model>(
     next_event_time: *mut Fmi3Float64,
 ) -> Fmi3Status {
     let outputs = [
-        (discrete_states_need_update.is_null(), "discreteStatesNeedUpdate"),
+        (
+            discrete_states_need_update.is_null(),
+            "discreteStatesNeedUpdate",
+        ),
         (terminate_simulation.is_null(), "terminateSimulation"),
-        (nominals_changed.is_null(), "nominalsOfContinuousStatesChanged"),
+        (
+            nominals_changed.is_null(),
+            "nominalsOfContinuousStatesChanged",
+        ),
         (values_changed.is_null(), "valuesOfContinuousStatesChanged"),
         (next_event_time_defined.is_null(), "nextEventTimeDefined"),
         (next_event_time.is_null(), "nextEventTime"),
@@ -699,7 +723,11 @@ pub unsafe fn completed_integrator_step3<M: Model>(
         return status;
     }
     let (mut enter, mut terminate) = (FMI2_FALSE, FMI2_FALSE);
-    let no_prior = if no_set_fmu_state_prior { FMI2_TRUE } else { FMI2_FALSE };
+    let no_prior = if no_set_fmu_state_prior {
+        FMI2_TRUE
+    } else {
+        FMI2_FALSE
+    };
     // SAFETY: the importer's instance; the flags are ours.
     let status = unsafe { completed_integrator_step::<M>(c, no_prior, &mut enter, &mut terminate) };
     if status <= FMI3_WARNING {
@@ -733,14 +761,24 @@ unsafe fn get_count<M: Model>(
 
 /// # Safety
 /// FMI 3.0 fmi3GetNumberOfContinuousStates.
-pub unsafe fn get_number_of_continuous_states<M: Model>(c: Fmi3Instance, n: *mut usize) -> Fmi3Status {
+pub unsafe fn get_number_of_continuous_states<M: Model>(
+    c: Fmi3Instance,
+    n: *mut usize,
+) -> Fmi3Status {
     // SAFETY: the importer's pointers go on unchanged.
-    unsafe { get_count::<M>(c, Function::GetNumberOfContinuousStates, n, |s| s.state_count) }
+    unsafe {
+        get_count::<M>(c, Function::GetNumberOfContinuousStates, n, |s| {
+            s.state_count
+        })
+    }
 }
 
 /// # Safety
 /// FMI 3.0 fmi3GetNumberOfEventIndicators.
-pub unsafe fn get_number_of_event_indicators<M: Model>(c: Fmi3Instance, n: *mut usize) -> Fmi3Status {
+pub unsafe fn get_number_of_event_indicators<M: Model>(
+    c: Fmi3Instance,
+    n: *mut usize,
+) -> Fmi3Status {
     // SAFETY: the importer's pointers go on unchanged.
     unsafe {
         get_count::<M>(c, Function::GetNumberOfEventIndicators, n, |s| {

@@ -257,7 +257,12 @@ pub unsafe fn setup_experiment<M: Model>(
     stop: Fmi2Real,
 ) -> Fmi2Status {
     let body = |inst: &mut Instance<M>| -> CallResult {
-        setup(inst, tolerance, start, (stop_defined != FMI2_FALSE).then_some(stop))
+        setup(
+            inst,
+            tolerance,
+            start,
+            (stop_defined != FMI2_FALSE).then_some(stop),
+        )
     };
     // SAFETY: `c` is what fmi2Instantiate returned (the importer guarantees it, FMI 2.0);
     // `call` checks it for NULL and for our magic number before it touches it.

@@ -71,7 +71,11 @@ pub(crate) unsafe fn get_reals<M: Model>(
     value: *mut f64,
 ) -> Fmi2Status {
     // SAFETY: the importer's pointers go on unchanged; get_values checks them.
-    unsafe { get_values::<M, f64>(c, Function::GetReal, expected, vr, n, value, |v, r| v.real(r)) }
+    unsafe {
+        get_values::<M, f64>(c, Function::GetReal, expected, vr, n, value, |v, r| {
+            v.real(r)
+        })
+    }
 }
 
 /// # Safety
@@ -181,7 +185,16 @@ pub unsafe fn set_integer<M: Model>(
     value: *const Fmi2Integer,
 ) -> Fmi2Status {
     // SAFETY: the importer's pointers go on unchanged; set_integers checks them.
-    unsafe { set_integers::<M>(c, Function::SetInteger, ScalarType::Integer.into(), vr, n, value) }
+    unsafe {
+        set_integers::<M>(
+            c,
+            Function::SetInteger,
+            ScalarType::Integer.into(),
+            vr,
+            n,
+            value,
+        )
+    }
 }
 
 /// fmi2SetInteger and fmi3SetInt32.

@@ -4,10 +4,10 @@
 //! `valgrind --leak-check=full fmu-cycles 1000`.
 
 use integration_tests::{controller_fmu, fmu3, plant_fmu};
-use mrf_tools::importer3::Fmu3;
 use mrf_models::closed_loop::StepExperiment;
 use mrf_tools::continuous_master;
 use mrf_tools::importer::{Fmu, LogLevel};
+use mrf_tools::importer3::Fmu3;
 use mrf_tools::master::{gains, ClosedLoop};
 
 /// One instance: initialize with `parameters`, step, serialize and restore
@@ -74,7 +74,12 @@ fn fmi3_cycle(fmu: &Fmu3) -> anyhow::Result<f64> {
     let mut s = fmu.instantiate_cs("fmi3-cycle")?;
     s.enter_initialization_mode(0.0, None)?;
     s.exit_initialization_mode()?;
-    let output = fmu.description.unknowns("Output").next().map(|(vr, _)| vr).unwrap_or(0);
+    let output = fmu
+        .description
+        .unknowns("Output")
+        .next()
+        .map(|(vr, _)| vr)
+        .unwrap_or(0);
     s.do_step(0.0, 1e-4)?;
     let bytes = s.serialize_state()?;
     s.restore_state(&bytes)?;
@@ -84,9 +89,23 @@ fn fmi3_cycle(fmu: &Fmu3) -> anyhow::Result<f64> {
     let mut n = 0;
     // SAFETY: our instance and output variables.
     unsafe {
-        s.check("fmi3GetNumberOfVariableDependencies", (api.get_number_of_variable_dependencies)(s.c, output, &mut n))?;
+        s.check(
+            "fmi3GetNumberOfVariableDependencies",
+            (api.get_number_of_variable_dependencies)(s.c, output, &mut n),
+        )?;
         let (mut de, mut ind, mut ie, mut kinds) = (vec![0; n], vec![0; n], vec![0; n], vec![0; n]);
-        s.check("fmi3GetVariableDependencies", (api.get_variable_dependencies)(s.c, output, de.as_mut_ptr(), ind.as_mut_ptr(), ie.as_mut_ptr(), kinds.as_mut_ptr(), n))?;
+        s.check(
+            "fmi3GetVariableDependencies",
+            (api.get_variable_dependencies)(
+                s.c,
+                output,
+                de.as_mut_ptr(),
+                ind.as_mut_ptr(),
+                ie.as_mut_ptr(),
+                kinds.as_mut_ptr(),
+                n,
+            ),
+        )?;
     }
     s.terminate()?;
     drop(s);
@@ -94,16 +113,34 @@ fn fmi3_cycle(fmu: &Fmu3) -> anyhow::Result<f64> {
     let mut nx = 0;
     // SAFETY: our instance and buffers of the lengths passed.
     unsafe {
-        me.check("fmi3GetNumberOfContinuousStates", (api.get_number_of_continuous_states)(me.c, &mut nx))?;
-        me.check("fmi3EnterInitializationMode", (api.enter_initialization_mode)(me.c, false, 0.0, 0.0, false, 0.0))?;
-        me.check("fmi3ExitInitializationMode", (api.exit_initialization_mode)(me.c))?;
+        me.check(
+            "fmi3GetNumberOfContinuousStates",
+            (api.get_number_of_continuous_states)(me.c, &mut nx),
+        )?;
+        me.check(
+            "fmi3EnterInitializationMode",
+            (api.enter_initialization_mode)(me.c, false, 0.0, 0.0, false, 0.0),
+        )?;
+        me.check(
+            "fmi3ExitInitializationMode",
+            (api.exit_initialization_mode)(me.c),
+        )?;
         let mut flags = [false; 5];
         let mut next = 0.0;
         let [a, b, c, d, e] = &mut flags;
-        me.check("fmi3UpdateDiscreteStates", (api.update_discrete_states)(me.c, a, b, c, d, e, &mut next))?;
-        me.check("fmi3EnterContinuousTimeMode", (api.enter_continuous_time_mode)(me.c))?;
+        me.check(
+            "fmi3UpdateDiscreteStates",
+            (api.update_discrete_states)(me.c, a, b, c, d, e, &mut next),
+        )?;
+        me.check(
+            "fmi3EnterContinuousTimeMode",
+            (api.enter_continuous_time_mode)(me.c),
+        )?;
         let mut dx = vec![0.0; nx];
-        me.check("fmi3GetContinuousStateDerivatives", (api.get_continuous_state_derivatives)(me.c, dx.as_mut_ptr(), nx))?;
+        me.check(
+            "fmi3GetContinuousStateDerivatives",
+            (api.get_continuous_state_derivatives)(me.c, dx.as_mut_ptr(), nx),
+        )?;
         me.check("fmi3Terminate", (api.terminate)(me.c))?;
     }
     Ok(y[0])
@@ -120,7 +157,10 @@ fn main() -> anyhow::Result<()> {
         stop_time_s: 2e-3,
         ..Default::default()
     };
-    let fmus3 = [Fmu3::load(&fmu3("MrfBearingPlant.fmu"))?, Fmu3::load(&fmu3("IgwoPidController.fmu"))?];
+    let fmus3 = [
+        Fmu3::load(&fmu3("MrfBearingPlant.fmu"))?,
+        Fmu3::load(&fmu3("IgwoPidController.fmu"))?,
+    ];
     let mut checksum = 0.0;
     for k in 0..cycles {
         for fmu in &fmus3 {

@@ -32,7 +32,14 @@ struct Probe3<'a> {
     name: &'static str,
 }
 
-fn finding(probe: &str, severity: Severity, rule: &str, clause: &str, message: String, lenient: bool) -> Finding {
+fn finding(
+    probe: &str,
+    severity: Severity,
+    rule: &str,
+    clause: &str,
+    message: String,
+    lenient: bool,
+) -> Finding {
     Finding {
         severity,
         probe: probe.into(),
@@ -85,7 +92,9 @@ impl Probe3<'_> {
                         .and_then(|t| self.fmu.description.enumerations.get(t));
                     let value = match items.and_then(|i| i.iter().find(|(n, _)| n == text)) {
                         Some((_, value)) => *value,
-                        None => text.parse::<i64>().with_context(|| format!("{text} is no item of {name}"))?,
+                        None => text
+                            .parse::<i64>()
+                            .with_context(|| format!("{text} is no item of {name}"))?,
                     };
                     (api.set_int64)(s.c, &vr, 1, &value, 1)
                 }
@@ -93,6 +102,15 @@ impl Probe3<'_> {
             }
         };
         s.check(&format!("setting {name} = {text}"), status)
+    }
+
+    /// The value references of the Output elements.
+    fn outputs(&self) -> Vec<u32> {
+        self.fmu
+            .description
+            .unknowns("Output")
+            .map(|(vr, _)| vr)
+            .collect()
     }
 
     fn inputs(&self) -> Vec<&Variable3> {
@@ -116,7 +134,11 @@ impl Probe3<'_> {
         let mut d = 0.0;
         trace("fmi3GetDirectionalDerivative");
         // SAFETY: our instance, arrays of one element.
-        let status = unsafe { (self.fmu.api.get_directional_derivative)(s.c, &unknown, 1, &known, 1, &1.0, 1, &mut d, 1) };
+        let status = unsafe {
+            (self.fmu.api.get_directional_derivative)(
+                s.c, &unknown, 1, &known, 1, &1.0, 1, &mut d, 1,
+            )
+        };
         s.check("fmi3GetDirectionalDerivative", status)?;
         Ok(d)
     }
@@ -149,9 +171,18 @@ impl Probe3<'_> {
                 self.fmu.take_log();
                 return Ok(None);
             }
-            let (mut de, mut ind, mut ie, mut kinds) = (vec![0; n], vec![0; n], vec![0; n], vec![0; n]);
+            let (mut de, mut ind, mut ie, mut kinds) =
+                (vec![0; n], vec![0; n], vec![0; n], vec![0; n]);
             trace("fmi3GetVariableDependencies");
-            let status = (api.get_variable_dependencies)(s.c, vr, de.as_mut_ptr(), ind.as_mut_ptr(), ie.as_mut_ptr(), kinds.as_mut_ptr(), n);
+            let status = (api.get_variable_dependencies)(
+                s.c,
+                vr,
+                de.as_mut_ptr(),
+                ind.as_mut_ptr(),
+                ie.as_mut_ptr(),
+                kinds.as_mut_ptr(),
+                n,
+            );
             s.check("fmi3GetVariableDependencies", status)?;
             ind.sort_unstable();
             Ok(Some(ind))
@@ -161,7 +192,8 @@ impl Probe3<'_> {
     /// fmi3GetVariableDependencies against ModelStructure, in Initialization
     /// Mode (InitialUnknown) and after it (Output).
     fn dependencies(&self) -> Result<Vec<Finding>> {
-        let clause = "FMI 3.0 2.2.10: fmi3GetVariableDependencies gives ModelStructure's dependencies";
+        let clause =
+            "FMI 3.0 2.2.10: fmi3GetVariableDependencies gives ModelStructure's dependencies";
         let mut findings = Vec::new();
         let mut s = self.initializing()?;
         let mut compare = |s: &Instance3<'_>, element: &str| -> Result<()> {
@@ -170,13 +202,27 @@ impl Probe3<'_> {
                 let mut declared = declared.to_vec();
                 declared.sort_unstable();
                 match self.answered(s, vr)? {
-                    None => findings.push(finding(self.name, Severity::Warning, "dependencies-not-answered", clause, format!("{}: fmi3GetNumberOfVariableDependencies refused ({element})", self.name_of(vr)), false)),
-                    Some(answer) if answer != declared => findings.push(self.violation("dependencies-differ", clause, format!(
+                    None => findings.push(finding(
+                        self.name,
+                        Severity::Warning,
+                        "dependencies-not-answered",
+                        clause,
+                        format!(
+                            "{}: fmi3GetNumberOfVariableDependencies refused ({element})",
+                            self.name_of(vr)
+                        ),
+                        false,
+                    )),
+                    Some(answer) if answer != declared => findings.push(self.violation(
+                        "dependencies-differ",
+                        clause,
+                        format!(
                         "{} ({element}): the binary says {:?}, the description {:?}",
                         self.name_of(vr),
                         answer.iter().map(|&d| self.name_of(d)).collect::<Vec<_>>(),
                         declared.iter().map(|&d| self.name_of(d)).collect::<Vec<_>>()
-                    ))),
+                    ),
+                    )),
                     _ => {}
                 }
             }
@@ -197,7 +243,13 @@ impl Probe3<'_> {
         let inputs = self.inputs();
         let mut s = self.initializing()?;
         for (y, declared) in self.fmu.description.unknowns("InitialUnknown") {
-            if self.fmu.description.variables.iter().all(|v| v.value_reference != y || v.causality != "output") {
+            if self
+                .fmu
+                .description
+                .variables
+                .iter()
+                .all(|v| v.value_reference != y || v.causality != "output")
+            {
                 continue;
             }
             for u in &inputs {
@@ -249,7 +301,7 @@ impl Probe3<'_> {
             return Ok(findings);
         }
         let inputs: Vec<u32> = self.inputs().iter().map(|v| v.value_reference).collect();
-        let outputs: Vec<u32> = self.fmu.description.unknowns("Output").map(|(vr, _)| vr).collect();
+        let outputs = self.outputs();
         let mut s = self.initializing()?;
         for mode in ["Initialization Mode", "Step Mode"] {
             if mode == "Step Mode" {
@@ -260,7 +312,17 @@ impl Probe3<'_> {
                 trace("fmi3GetAdjointDerivative");
                 // SAFETY: our instance, arrays of the lengths passed.
                 let status = unsafe {
-                    (self.fmu.api.get_adjoint_derivative)(s.c, &y, 1, inputs.as_ptr(), inputs.len(), &1.0, 1, row.as_mut_ptr(), row.len())
+                    (self.fmu.api.get_adjoint_derivative)(
+                        s.c,
+                        &y,
+                        1,
+                        inputs.as_ptr(),
+                        inputs.len(),
+                        &1.0,
+                        1,
+                        row.as_mut_ptr(),
+                        row.len(),
+                    )
                 };
                 s.check("fmi3GetAdjointDerivative", status)?;
                 for (k, &u) in inputs.iter().enumerate() {
@@ -284,7 +346,7 @@ impl Probe3<'_> {
         if !self.fmu.description.flag("canSerializeFMUState") {
             return Ok(findings);
         }
-        let outputs: Vec<u32> = self.fmu.description.unknowns("Output").map(|(vr, _)| vr).collect();
+        let outputs = self.outputs();
         let h = 1e-3;
         let run = |s: &mut Instance3<'_>, from: usize, to: usize| -> Result<Vec<u64>> {
             let mut seen = Vec::new();
@@ -325,9 +387,13 @@ impl Probe3<'_> {
             return Ok(findings);
         }
         let refused = |what: &str, e: anyhow::Error| {
-            self.violation("event-mode-call-refused", "FMI 3.0 4.2: hasEventMode: the FMU supports Event Mode in Co-Simulation", format!("{what} on an instance created with eventModeUsed = true: {e}"))
+            self.violation(
+                "event-mode-call-refused",
+                "FMI 3.0 4.2: hasEventMode: the FMU supports Event Mode in Co-Simulation",
+                format!("{what} on an instance created with eventModeUsed = true: {e}"),
+            )
         };
-        let outputs: Vec<u32> = self.fmu.description.unknowns("Output").map(|(vr, _)| vr).collect();
+        let outputs = self.outputs();
         let inputs: Vec<u32> = self.inputs().iter().map(|v| v.value_reference).collect();
         let h = 1e-3;
         let mut plain = self.initializing()?;
@@ -376,7 +442,13 @@ impl Probe3<'_> {
             evented.get_float64(&outputs, &mut b)?;
             if differ.is_none() {
                 if let Some(i) = (0..outputs.len()).find(|&i| a[i].to_bits() != b[i].to_bits()) {
-                    differ = Some(format!("{} at t = {} s: {} without Event Mode, {} with", self.name_of(outputs[i]), k as f64 * h, a[i], b[i]));
+                    differ = Some(format!(
+                        "{} at t = {} s: {} without Event Mode, {} with",
+                        self.name_of(outputs[i]),
+                        k as f64 * h,
+                        a[i],
+                        b[i]
+                    ));
                 }
             }
             trace("fmi3DoStep");
@@ -386,7 +458,14 @@ impl Probe3<'_> {
             }
         }
         if let Some(d) = differ {
-            findings.push(finding(self.name, Severity::Warning, "event-mode-changes-results", "FMI 3.0 4.2: Event Mode in Co-Simulation", format!("the same inputs give other outputs with eventModeUsed = true: {d}"), false));
+            findings.push(finding(
+                self.name,
+                Severity::Warning,
+                "event-mode-changes-results",
+                "FMI 3.0 4.2: Event Mode in Co-Simulation",
+                format!("the same inputs give other outputs with eventModeUsed = true: {d}"),
+                false,
+            ));
         }
         Ok(findings)
     }
@@ -402,13 +481,17 @@ impl Probe3<'_> {
             return Ok(findings);
         }
         let api = &self.fmu.api;
-        let derivatives: Vec<(u32, Option<&[u32]>)> = d.unknowns("ContinuousStateDerivative").collect();
+        let derivatives: Vec<(u32, Option<&[u32]>)> =
+            d.unknowns("ContinuousStateDerivative").collect();
         let mut s = self.fmu.instantiate_me("check3-me")?;
         let n = derivatives.len();
         let mut count = 0;
         // SAFETY: our instance and buffers of the lengths passed.
         unsafe {
-            s.check("fmi3GetNumberOfContinuousStates", (api.get_number_of_continuous_states)(s.c, &mut count))?;
+            s.check(
+                "fmi3GetNumberOfContinuousStates",
+                (api.get_number_of_continuous_states)(s.c, &mut count),
+            )?;
             if count != n {
                 findings.push(self.violation("state-count", "FMI 3.0 3.2.1: fmi3GetNumberOfContinuousStates", format!("the binary has {count} states, the description {n} ContinuousStateDerivative elements")));
                 return Ok(findings);
@@ -421,24 +504,44 @@ impl Probe3<'_> {
             let mut flags = [false; 5];
             let mut next = 0.0;
             let [a, b, c, e, f] = &mut flags;
-            s.check("fmi3UpdateDiscreteStates", (api.update_discrete_states)(s.c, a, b, c, e, f, &mut next))?;
-            s.check("fmi3EnterContinuousTimeMode", (api.enter_continuous_time_mode)(s.c))?;
+            s.check(
+                "fmi3UpdateDiscreteStates",
+                (api.update_discrete_states)(s.c, a, b, c, e, f, &mut next),
+            )?;
+            s.check(
+                "fmi3EnterContinuousTimeMode",
+                (api.enter_continuous_time_mode)(s.c),
+            )?;
             let mut x = vec![0.0; n];
-            s.check("fmi3GetContinuousStates", (api.get_continuous_states)(s.c, x.as_mut_ptr(), n))?;
+            s.check(
+                "fmi3GetContinuousStates",
+                (api.get_continuous_states)(s.c, x.as_mut_ptr(), n),
+            )?;
             // The state vector's value references, in the order of the derivatives.
             let state_vr: Vec<Option<u32>> = derivatives
                 .iter()
                 .map(|(dvr, _)| {
-                    let text = self.fmu.description.variables.iter().find(|v| v.value_reference == *dvr)?;
+                    let text = self
+                        .fmu
+                        .description
+                        .variables
+                        .iter()
+                        .find(|v| v.value_reference == *dvr)?;
                     self.fmu.derivative_of(&text.name)
                 })
                 .collect();
             let dx_at = |s: &mut Instance3<'_>, x: &[f64]| -> Result<Vec<f64>> {
                 let mut dx = vec![0.0; n];
                 trace("fmi3SetContinuousStates");
-                s.check("fmi3SetContinuousStates", (api.set_continuous_states)(s.c, x.as_ptr(), n))?;
+                s.check(
+                    "fmi3SetContinuousStates",
+                    (api.set_continuous_states)(s.c, x.as_ptr(), n),
+                )?;
                 trace("fmi3GetContinuousStateDerivatives");
-                s.check("fmi3GetContinuousStateDerivatives", (api.get_continuous_state_derivatives)(s.c, dx.as_mut_ptr(), n))?;
+                s.check(
+                    "fmi3GetContinuousStateDerivatives",
+                    (api.get_continuous_state_derivatives)(s.c, dx.as_mut_ptr(), n),
+                )?;
                 Ok(dx)
             };
             let base = dx_at(&mut s, &x)?;
@@ -498,10 +601,17 @@ impl Probe3<'_> {
         let r = crate::fuzz3::run(&[self.fmu], self.options.fuzz_sequences, self.options.seed)?;
         Ok(r.first_problem
             .map(|p| {
-                finding(self.name, Severity::Warning, "fuzz", "FMI 3.0 2.2.3: functions return a status and log why", format!(
-                    "{} calls, {} panics caught, {} refusals without a message; first: {p}",
-                    r.calls, r.panics_caught, r.unexplained_refusals
-                ), false)
+                finding(
+                    self.name,
+                    Severity::Warning,
+                    "fuzz",
+                    "FMI 3.0 2.2.3: functions return a status and log why",
+                    format!(
+                        "{} calls, {} panics caught, {} refusals without a message; first: {p}",
+                        r.calls, r.panics_caught, r.unexplained_refusals
+                    ),
+                    false,
+                )
             })
             .into_iter()
             .collect())
@@ -509,12 +619,23 @@ impl Probe3<'_> {
 }
 
 /// The child side of one FMI 3.0 probe.
-pub fn run_probe3(probe: &str, fmu_path: &std::path::Path, options: &CheckOptions) -> Result<Vec<Finding>> {
+pub fn run_probe3(
+    probe: &str,
+    fmu_path: &std::path::Path,
+    options: &CheckOptions,
+) -> Result<Vec<Finding>> {
     let fmu = Fmu3::load(fmu_path)?;
     let Some(&name) = PROBES3.iter().find(|p| **p == probe) else {
-        bail!("unknown probe {probe:?}; the FMI 3.0 probes are {}", PROBES3.join(", "));
+        bail!(
+            "unknown probe {probe:?}; the FMI 3.0 probes are {}",
+            PROBES3.join(", ")
+        );
     };
-    let p = Probe3 { fmu: &fmu, options, name };
+    let p = Probe3 {
+        fmu: &fmu,
+        options,
+        name,
+    };
     match name {
         "fmi3-dependencies" => p.dependencies(),
         "fmi3-partial-derivatives" => p.partial_derivatives(),

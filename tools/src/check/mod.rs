@@ -142,7 +142,8 @@ impl Report {
 /// program), and collects the findings.
 pub fn check(exe: &Path, fmu_path: &Path, options: &CheckOptions) -> Result<Report> {
     // Fail early, in this process, on what is not an FMU at all.
-    let fmi3 = is_fmi3(fmu_path).with_context(|| format!("{} is not an FMU", fmu_path.display()))?;
+    let fmi3 =
+        is_fmi3(fmu_path).with_context(|| format!("{} is not an FMU", fmu_path.display()))?;
     let probes: &[&str] = if fmi3 {
         crate::importer3::Fmu3::load(fmu_path)
             .with_context(|| format!("{} cannot be loaded", fmu_path.display()))?;

@@ -37,7 +37,10 @@ pub fn run(
         if !presets.is_empty() {
             bail!("--preset is for the FMI 2.0 fuzzer");
         }
-        let dir = fmus.fmu_dir.clone().unwrap_or_else(bundle::default_fmu3_dir);
+        let dir = fmus
+            .fmu_dir
+            .clone()
+            .unwrap_or_else(bundle::default_fmu3_dir);
         let (p, c) = bundle::fmu_paths(&dir);
         let (plant, controller) = (Fmu3::load(&p)?, Fmu3::load(&c)?);
         mrf_tools::fuzz3::run(&[&plant, &controller], sequences, seed)?

@@ -146,7 +146,11 @@ impl LogSink {
     /// Keeps (and echoes, if asked) one message of an FMU.
     pub fn record(&self, instance: &str, status: c_int, category: &str, message: &str) {
         // FMI 3.0's logger has no instance name (the FMU puts it in the message).
-        let prefix = if instance.is_empty() { String::new() } else { format!("[{instance}] ") };
+        let prefix = if instance.is_empty() {
+            String::new()
+        } else {
+            format!("[{instance}] ")
+        };
         if self.echo && status >= self.echo_min_status {
             eprintln!("{prefix}{category}: {message}");
         }
