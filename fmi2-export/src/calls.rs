@@ -156,6 +156,23 @@ functions! {
 
 use Function::*;
 
+/// `allowed_with` of every function: Model Exchange, Co-Simulation, and
+/// Co-Simulation with Event Mode.
+const MASKS: [[u8; 3]; Function::ALL.len()] = {
+    let mut masks = [[0; 3]; Function::ALL.len()];
+    let mut i = 0;
+    while i < Function::ALL.len() {
+        let f = Function::ALL[i];
+        masks[f as usize] = [
+            f.allowed(Interface::ModelExchange),
+            f.allowed(Interface::CoSimulation),
+            f.allowed_with(Interface::CoSimulation, true),
+        ];
+        i += 1;
+    }
+    masks
+};
+
 impl Function {
     /// The states in which FMI 2.0 lets a master call the function on an
     /// instance of `interface` (3.2.3 for Model Exchange, 4.2.4 for
@@ -274,6 +291,18 @@ impl Function {
         )
     }
 
+    /// `allowed_with` from the table built at compile time: the check every
+    /// call makes is one load and one bit test.
+    #[inline]
+    const fn mask(self, interface: Interface, event_mode_used: bool) -> u8 {
+        let column = match interface {
+            Interface::ModelExchange => 0,
+            Interface::CoSimulation if event_mode_used => 2,
+            Interface::CoSimulation => 1,
+        };
+        MASKS[self as usize][column]
+    }
+
     /// Whether the function may be called in `state` (without Event Mode in
     /// Co-Simulation, as in FMI 2.0).
     #[inline]
@@ -297,7 +326,7 @@ impl Function {
         event_mode_used: bool,
         state: State,
     ) -> Option<String> {
-        if self.allowed_with(interface, event_mode_used) & bit(state) != 0 {
+        if self.mask(interface, event_mode_used) & bit(state) != 0 {
             None
         } else {
             Some(self.refusal_message(interface, event_mode_used, state))

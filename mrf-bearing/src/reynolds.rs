@@ -275,8 +275,12 @@ pub fn solve_state_on(
     let mut sweeps = 0;
     loop {
         sweeps += 1;
-        let mut max_change: f64 = 0.0;
-        let mut max_p: f64 = 0.0;
+        // Two pairs of running maxima (of the change and of the pressure),
+        // for alternate nodes: one chain of max operations per node would
+        // bound the sweep by its latency. A maximum does not depend on the
+        // order it is taken in, so the result is the same to the bit.
+        let mut max_change = [0.0f64; 2];
+        let mut max_p = [0.0f64; 2];
         // Red-black ordering when the ring has an even node count: the nodes
         // of one colour do not depend on each other, so a sweep has no long
         // dependency chain (same convergence rate as the lexicographic order).
@@ -288,7 +292,8 @@ pub fn solve_state_on(
             let (row, after) = rest.split_at_mut(nt);
             let (south, north) = (&before[(j - 1) * nt..], &after[..nt]);
             let first = if stride == 2 { (colour + j) % 2 } else { 0 };
-            let mut relax = |i: usize, east: f64, west: f64, row_i: &mut f64| {
+            let coefficients = &coefficients[..nt];
+            let mut relax = |i: usize, east: f64, west: f64, row_i: &mut f64, lane: usize| {
                 let [ae, aw, an, asouth, f] = coefficients[i];
                 let gs = ae * east + aw * west + an * north[i] + asouth * south[i] - f;
                 let old = *row_i;
@@ -296,26 +301,38 @@ pub fn solve_state_on(
                 if clamp {
                     new = new.max(0.0);
                 }
-                max_change = max_change.max((new - old).abs());
-                max_p = max_p.max(new.abs());
+                max_change[lane] = max_change[lane].max((new - old).abs());
+                max_p[lane] = max_p[lane].max(new.abs());
                 *row_i = new;
             };
             // The ends of the ring wrap around; the nodes between do not.
             if first == 0 {
                 let (east, west) = (row[1], row[nt - 1]);
-                relax(0, east, west, &mut row[0]);
+                relax(0, east, west, &mut row[0], 0);
             }
             let last = nt - 1;
             let start = if first == 0 { stride } else { first };
-            for i in (start..last).step_by(stride) {
+            // Two nodes at a time, each into its own pair of maxima.
+            let mut i = start;
+            while i + stride < last {
                 let (east, west) = (row[i + 1], row[i - 1]);
-                relax(i, east, west, &mut row[i]);
+                relax(i, east, west, &mut row[i], 0);
+                let k = i + stride;
+                let (east, west) = (row[k + 1], row[k - 1]);
+                relax(k, east, west, &mut row[k], 1);
+                i += 2 * stride;
+            }
+            if i < last {
+                let (east, west) = (row[i + 1], row[i - 1]);
+                relax(i, east, west, &mut row[i], 0);
             }
             if (last - first) % stride == 0 && last != 0 {
                 let (east, west) = (row[0], row[last - 1]);
-                relax(last, east, west, &mut row[last]);
+                relax(last, east, west, &mut row[last], 1);
             }
         }
+        let max_change = max_change[0].max(max_change[1]);
+        let max_p = max_p[0].max(max_p[1]);
         if max_change <= options.tolerance * max_p.max(1e-300) {
             break;
         }

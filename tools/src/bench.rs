@@ -106,6 +106,40 @@ pub fn continuous_loop(
     Ok((best(times).as_secs_f64(), stats))
 }
 
+/// ns per fmi2GetReal and per fmi2SetReal of one value (`output` read,
+/// `input` written with a new value each time, as a master does between
+/// steps), after initialization; best of `repeats` runs of `n` each.
+pub fn ns_per_get_and_set(
+    fmu: &Fmu,
+    output: &str,
+    input: &str,
+    n: usize,
+    repeats: usize,
+) -> Result<(f64, f64)> {
+    let (y, u) = (fmu.vr(output)?, fmu.vr(input)?);
+    let mut slave = fmu.instantiate("bench", false)?;
+    initialize(&mut slave, 1.0, &[])?;
+    let (mut gets, mut sets) = (Vec::new(), Vec::new());
+    let mut v = [0.0];
+    for _ in 0..repeats {
+        let start = Instant::now();
+        for k in 0..n {
+            slave.set_real(&[u], &[1e-3 * (k % 7) as f64])?;
+        }
+        sets.push(start.elapsed());
+        // The outputs after the last set are brought up to date once; the
+        // rest of the reads are the layer's own cost.
+        let start = Instant::now();
+        for _ in 0..n {
+            slave.get_real(&[y], &mut v)?;
+        }
+        gets.push(start.elapsed());
+    }
+    std::hint::black_box(v);
+    let ns = |t: Vec<Duration>| best(t).as_nanos() as f64 / n as f64;
+    Ok((ns(gets), ns(sets)))
+}
+
 /// us per fmi2Instantiate + fmi2FreeInstance, best of `repeats` runs of `n`.
 pub fn us_per_instantiate(fmu: &Fmu, n: usize, repeats: usize) -> Result<f64> {
     let mut times = Vec::with_capacity(repeats);
@@ -123,6 +157,8 @@ pub struct BenchReport {
     pub plant_ns_per_step: f64,
     pub controller_ns_per_step: f64,
     pub closed_loop_fmu_s: f64,
+    /// The same loop reading only the coupled outputs (the tuner's ITAE).
+    pub closed_loop_coupled_fmu_s: f64,
     /// The in-process loop as the tuner runs it (the ITAE, nothing stored).
     pub closed_loop_in_process_s: f64,
     pub steps: usize,
@@ -134,11 +170,15 @@ pub fn run(plant: &Fmu, controller: &Fmu, repeats: usize) -> Result<BenchReport>
     let experiment = StepExperiment::default();
     let mut closed_loop = ClosedLoop::new(plant, controller, false)?;
     let mut fmu_times = Vec::new();
+    let mut coupled_times = Vec::new();
     let mut in_process_times = Vec::new();
     for _ in 0..repeats {
         let start = Instant::now();
         closed_loop.run(&experiment, &[], &[])?;
         fmu_times.push(start.elapsed());
+        let start = Instant::now();
+        std::hint::black_box(closed_loop.itae(&experiment, &[], &[])?);
+        coupled_times.push(start.elapsed());
         let mut plant = IdentifiedPlant::paper();
         let start = Instant::now();
         std::hint::black_box(itae(&mut plant, &PidConfig::paper_igwo(), &experiment));
@@ -148,6 +188,7 @@ pub fn run(plant: &Fmu, controller: &Fmu, repeats: usize) -> Result<BenchReport>
         plant_ns_per_step,
         controller_ns_per_step,
         closed_loop_fmu_s: best(fmu_times).as_secs_f64(),
+        closed_loop_coupled_fmu_s: best(coupled_times).as_secs_f64(),
         closed_loop_in_process_s: best(in_process_times).as_secs_f64(),
         steps: experiment.step_count(),
     })

@@ -112,6 +112,16 @@ pub fn run(
             bench::us_per_instantiate(fmu, 1000, repeats.max(1))?
         );
     }
+    for (fmu, output, input) in [
+        (&plant, "rotor_y", "coil_current"),
+        (&controller, "coil_current", "measurement"),
+    ] {
+        let (get, set) = bench::ns_per_get_and_set(fmu, output, input, 200_000, repeats.max(1))?;
+        println!(
+            "fmi2GetReal of {output} / fmi2SetReal of {input}, {}: {get:6.1} / {set:6.1} ns per call",
+            fmu.description.model_identifier
+        );
+    }
     let r = bench::run(&plant, &controller, repeats.max(1))?;
     println!(
         "fmi2DoStep, MrfBearingPlant (h = 1e-4 s):     {:8.1} ns/step",
@@ -133,6 +143,11 @@ pub fn run(
     println!(
         "closed loop 5 s at h = 1e-4 s, C API:         {:8.1} ns per step",
         r.closed_loop_fmu_s * 1e9 / r.steps as f64
+    );
+    println!(
+        "closed loop 5 s, C API, only the coupled outputs read (the tuner's ITAE): {:8.2} ms ({:.1} ns per step)",
+        r.closed_loop_coupled_fmu_s * 1e3,
+        r.closed_loop_coupled_fmu_s * 1e9 / r.steps as f64
     );
     if tuning {
         for t in bench::tuning(&plant, &controller)? {

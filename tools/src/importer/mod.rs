@@ -312,10 +312,20 @@ pub struct Slave<'a> {
 unsafe impl Send for Slave<'_> {}
 
 impl Slave<'_> {
+    #[inline]
     fn check(&self, function: &str, status: Status) -> Result<()> {
         if status == OK || status == WARNING {
-            return Ok(());
+            Ok(())
+        } else {
+            self.failed(function, status)
         }
+    }
+
+    /// The error of a call that failed: kept out of line, so that the
+    /// check of every successful call is one comparison.
+    #[cold]
+    #[inline(never)]
+    fn failed(&self, function: &str, status: Status) -> Result<()> {
         let log = self
             .sink
             .messages
