@@ -228,6 +228,26 @@ pub fn tuning(plant: &Fmu, controller: &Fmu) -> Result<Vec<String>> {
             "ITAE evaluation (5 s at 1e-4 s), {name}: {:8.2} ms",
             start.elapsed().as_secs_f64() * 1e3 / n as f64
         ));
+        // The same evaluations on two threads at once, each its own
+        // instances: what the hardware and the FMUs give to a parallel tuner
+        // without its synchronisation.
+        let start = Instant::now();
+        std::thread::scope(|s| {
+            for _ in 0..2 {
+                s.spawn(|| {
+                    let objective = make();
+                    for _ in 0..n {
+                        std::hint::black_box(
+                            objective.itae(&x, &crate::tune::PlantVariant::NOMINAL),
+                        );
+                    }
+                });
+            }
+        });
+        lines.push(format!(
+            "ITAE evaluations, {name}, 2 threads each with its own objective: {:8.2} ms per evaluation per thread",
+            start.elapsed().as_secs_f64() * 1e3 / n as f64
+        ));
         let mut one_thread_s = f64::NAN;
         for threads in [1, 2] {
             let objective = make();

@@ -82,20 +82,31 @@ pub enum BuildKind {
     Native,
 }
 
+/// The cargo profile of the shipped FMUs (Cargo.toml says why it is not
+/// `release`); its libraries land in `target/[triple/]fmu-release`.
+const FMU_PROFILE: &str = "fmu-release";
+
 fn cargo_command(workspace: &Path, subcommand: &str) -> Command {
-    cargo_command_for(workspace, subcommand, FMU_CRATES.iter().map(|(p, _)| *p))
+    cargo_command_for(
+        workspace,
+        subcommand,
+        FMU_PROFILE,
+        FMU_CRATES.iter().map(|(p, _)| *p),
+    )
 }
 
 fn cargo_command_for<'a>(
     workspace: &Path,
     subcommand: &str,
+    profile: &str,
     packages: impl IntoIterator<Item = &'a str>,
 ) -> Command {
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let mut cmd = Command::new(cargo);
     // Not --quiet: on a fresh clone this compiles for a minute or two, and
     // cargo's "Compiling" lines show that something happens.
-    cmd.current_dir(workspace).args([subcommand, "--release"]);
+    cmd.current_dir(workspace)
+        .args([subcommand, "--profile", profile]);
     for package in packages {
         cmd.args(["-p", package]);
     }
@@ -110,9 +121,15 @@ pub fn build_and_bundle_packages(
     targets: &[(FmiVersion, &Path)],
 ) -> Result<Vec<PathBuf>> {
     let workspace = workspace_root();
-    let status = cargo_command_for(&workspace, "build", packages.iter().map(String::as_str))
-        .status()
-        .context("cannot run cargo")?;
+    // Test FMUs: the quicker release profile (their speed does not matter).
+    let status = cargo_command_for(
+        &workspace,
+        "build",
+        "release",
+        packages.iter().map(String::as_str),
+    )
+    .status()
+    .context("cannot run cargo")?;
     if !status.success() {
         bail!("cargo build of {} failed ({status})", packages.join(", "));
     }
@@ -162,7 +179,11 @@ pub fn build_release(workspace: &Path, portable: bool) -> Result<(PathBuf, Build
                 cmd.env("PATH", std::env::join_paths(dirs)?);
             }
             match cmd.status() {
-                Ok(s) if s.success() => return Ok((target.join("x86_64-unknown-linux-gnu/release"), BuildKind::Portable)),
+                Ok(s) if s.success() => {
+                    // cargo-zigbuild drops the glibc suffix from the folder name.
+                    let dir = target.join("x86_64-unknown-linux-gnu").join(FMU_PROFILE);
+                    return Ok((dir, BuildKind::Portable));
+                }
                 other => eprintln!("note: cargo zigbuild failed ({other:?}); building for this machine's glibc instead"),
             }
         } else {
@@ -178,7 +199,7 @@ pub fn build_release(workspace: &Path, portable: bool) -> Result<(PathBuf, Build
     if !status.success() {
         bail!("cargo build of the FMU crates failed ({status})");
     }
-    Ok((target.join("release"), BuildKind::Native))
+    Ok((target.join(FMU_PROFILE), BuildKind::Native))
 }
 
 /// The glibc this process runs on, e.g. "2.36".
