@@ -272,6 +272,30 @@ pub fn solve_state_on(
     };
     let clamp = options.cavitation == Cavitation::Reynolds;
     let omega = options.relaxation;
+    let iteration = Iteration {
+        nt,
+        nz,
+        omega,
+        clamp,
+        options,
+        state,
+    };
+    // A cold start iterates for long: there the colour-split sweeps, which
+    // vectorize, pay for their change of layout; a warm start (a time step)
+    // converges in a sweep or two, in place.
+    if nt % 2 == 0 && nt >= 16 && (initial_pressure.is_none() || !clamp) {
+        let sweeps = iteration.colour_split(&mut p, &coefficients)?;
+        return Ok(finish(
+            p,
+            &iteration,
+            grid,
+            eps,
+            length_over_radius,
+            dt,
+            dz,
+            sweeps,
+        ));
+    }
     let mut sweeps = 0;
     loop {
         sweeps += 1;
@@ -331,22 +355,42 @@ pub fn solve_state_on(
                 relax(last, east, west, &mut row[last], 1);
             }
         }
-        let max_change = max_change[0].max(max_change[1]);
-        let max_p = max_p[0].max(max_p[1]);
-        if max_change <= options.tolerance * max_p.max(1e-300) {
+        let maxima = [max_change[0].max(max_change[1]), max_p[0].max(max_p[1])];
+        if iteration.converged(maxima, sweeps)? {
             break;
         }
-        if !max_change.is_finite() {
-            return Err(format!(
-                "the film pressure is not finite after {sweeps} sweeps (state {state:?})"
-            ));
-        }
-        if sweeps >= options.max_sweeps {
-            return Err(format!(
-                "no convergence in {sweeps} sweeps (last change {max_change:e} of {max_p:e})"
-            ));
-        }
     }
+    Ok(finish(
+        p,
+        &iteration,
+        grid,
+        eps,
+        length_over_radius,
+        dt,
+        dz,
+        sweeps,
+    ))
+}
+
+/// The film from its converged pressure: the forces (eqs. 3-4).
+#[allow(clippy::too_many_arguments)]
+fn finish(
+    mut p: Vec<f64>,
+    iteration: &Iteration<'_>,
+    grid: &FilmGrid,
+    eps: f64,
+    length_over_radius: f64,
+    dt: f64,
+    dz: f64,
+    sweeps: usize,
+) -> Film {
+    let (nt, nz, clamp, options) = (
+        iteration.nt,
+        iteration.nz,
+        iteration.clamp,
+        iteration.options,
+    );
+    let (cos_node, sin_node) = (&grid.cos_node, &grid.sin_node);
     if !clamp {
         p.iter_mut().for_each(|v| *v = v.max(0.0));
     }
@@ -359,7 +403,7 @@ pub fn solve_state_on(
             fy -= a * sin_node[i];
         }
     }
-    Ok(Film {
+    Film {
         options: *options,
         eccentricity: eps,
         length_over_radius,
@@ -367,7 +411,231 @@ pub fn solve_state_on(
         force_x: fx,
         force_y: fy,
         sweeps,
-    })
+    }
+}
+
+/// One film's projected SOR iteration: the grid, the relaxation, when to stop.
+struct Iteration<'a> {
+    nt: usize,
+    nz: usize,
+    omega: f64,
+    clamp: bool,
+    options: &'a SolverOptions,
+    state: &'a JournalState,
+}
+
+/// Nodes relaxed together in a vectorized run: two AVX2 registers of four
+/// doubles, so that the running maxima form two independent chains (one
+/// chain of max operations would bound the run by its latency).
+const LANES: usize = 8;
+
+impl Iteration<'_> {
+    /// Whether the sweeps have converged, given the largest change and the
+    /// largest pressure of the last; an error if they diverged or ran out.
+    fn converged(&self, [max_change, max_p]: [f64; 2], sweeps: usize) -> Result<bool, String> {
+        if max_change <= self.options.tolerance * max_p.max(1e-300) {
+            return Ok(true);
+        }
+        if !max_change.is_finite() {
+            return Err(format!(
+                "the film pressure is not finite after {sweeps} sweeps (state {:?})",
+                self.state
+            ));
+        }
+        if sweeps >= self.options.max_sweeps {
+            return Err(format!(
+                "no convergence in {sweeps} sweeps (last change {max_change:e} of {max_p:e})"
+            ));
+        }
+        Ok(false)
+    }
+
+    /// One node relaxed from its neighbours: the arithmetic of the in-place
+    /// sweep, operation for operation.
+    #[inline(always)]
+    fn relax(
+        &self,
+        old: f64,
+        [e, w, n, s, f]: [f64; 5],
+        [east, west, north, south]: [f64; 4],
+    ) -> f64 {
+        let gs = e * east + w * west + n * north + s * south - f;
+        let new = old + self.omega * (gs - old);
+        if self.clamp {
+            new.max(0.0)
+        } else {
+            new
+        }
+    }
+
+    /// The red-black sweeps with each colour in an array of its own, row by
+    /// row (node (i, j) has colour (i + j) % 2 and index j * nt/2 + i/2
+    /// there): a colour's nodes depend only on the other colour, so a row of
+    /// one colour is a run of independent nodes, which the compiler
+    /// vectorizes (for AVX2 where the CPU has it). The same operations on
+    /// the same values as the in-place sweep, in an order that cannot change
+    /// them, so the same bits. `p` is in natural order before and after.
+    fn colour_split(&self, p: &mut [f64], coefficients: &[[f64; 5]]) -> Result<usize, String> {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2, checked just above.
+            return unsafe { self.colour_split_avx2(p, coefficients) };
+        }
+        self.colour_split_portable(p, coefficients)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn colour_split_avx2(&self, p: &mut [f64], coefficients: &[[f64; 5]]) -> Result<usize, String> {
+        self.colour_split_portable(p, coefficients)
+    }
+
+    #[inline(always)]
+    fn colour_split_portable(
+        &self,
+        p: &mut [f64],
+        coefficients: &[[f64; 5]],
+    ) -> Result<usize, String> {
+        let (nt, nz) = (self.nt, self.nz);
+        let m = nt / 2;
+        let mut colours = [vec![0.0; m * nz], vec![0.0; m * nz]];
+        for (j, row) in p.chunks_exact(nt).enumerate() {
+            for (k, pair) in row.chunks_exact(2).enumerate() {
+                // i = 2k has colour j % 2, i = 2k + 1 the other.
+                colours[j % 2][j * m + k] = pair[0];
+                colours[1 - j % 2][j * m + k] = pair[1];
+            }
+        }
+        // The coefficients of the nodes i = 2k + parity, one array per kind.
+        let by_parity = |parity: usize| -> [Vec<f64>; 5] {
+            std::array::from_fn(|kind| {
+                coefficients[..nt]
+                    .iter()
+                    .skip(parity)
+                    .step_by(2)
+                    .map(|c| c[kind])
+                    .collect()
+            })
+        };
+        let parities = [by_parity(0), by_parity(1)];
+        let mut sweeps = 0;
+        loop {
+            sweeps += 1;
+            let mut maxima = [[0.0f64; LANES]; 2];
+            for colour in 0..2 {
+                let [red, black] = &mut colours;
+                let (this, other) = if colour == 0 {
+                    (red, &*black)
+                } else {
+                    (black, &*red)
+                };
+                for j in 1..nz - 1 {
+                    let parity = (colour + j) % 2;
+                    let row = &mut this[j * m..(j + 1) * m];
+                    let around = [
+                        &other[j * m..(j + 1) * m],
+                        &other[(j + 1) * m..(j + 2) * m],
+                        &other[(j - 1) * m..j * m],
+                    ];
+                    self.relax_run(row, around, &parities[parity], parity, &mut maxima);
+                }
+            }
+            let reduce = |lanes: &[f64; LANES]| lanes.iter().copied().fold(0.0, f64::max);
+            if self.converged([reduce(&maxima[0]), reduce(&maxima[1])], sweeps)? {
+                break;
+            }
+        }
+        for (j, row) in p.chunks_exact_mut(nt).enumerate() {
+            for (k, pair) in row.chunks_exact_mut(2).enumerate() {
+                pair[0] = colours[j % 2][j * m + k];
+                pair[1] = colours[1 - j % 2][j * m + k];
+            }
+        }
+        Ok(sweeps)
+    }
+
+    /// One colour's nodes of one row, i = 2k + parity. `around` is the other
+    /// colour's row j (whose nodes k and k - 1, or k + 1 and k, are the
+    /// east and west neighbours, wrapping around the ring), row j + 1 and
+    /// row j - 1 (node k the north and south neighbour).
+    #[inline(always)]
+    fn relax_run(
+        &self,
+        row: &mut [f64],
+        [beside, north, south]: [&[f64]; 3],
+        c: &[Vec<f64>; 5],
+        parity: usize,
+        maxima: &mut [[f64; LANES]; 2],
+    ) {
+        let m = row.len();
+        let mut node = |k: usize, east: f64, west: f64, lane: usize, row: &mut [f64]| {
+            let old = row[k];
+            let coefficient = [c[0][k], c[1][k], c[2][k], c[3][k], c[4][k]];
+            let new = self.relax(old, coefficient, [east, west, north[k], south[k]]);
+            maxima[0][lane] = maxima[0][lane].max((new - old).abs());
+            maxima[1][lane] = maxima[1][lane].max(new.abs());
+            row[k] = new;
+        };
+        // The node whose neighbour is across the seam of the ring.
+        node(
+            if parity == 0 { 0 } else { m - 1 },
+            beside[0],
+            beside[m - 1],
+            0,
+            row,
+        );
+        // The run between: east beside[k + parity], west beside[k + parity - 1];
+        // every slice cut to the run's length, so no index is checked in it.
+        let (start, n) = (1 - parity, m - 1);
+        let run = start..start + n;
+        let row = &mut row[run.clone()];
+        let east = &beside[start + parity..start + parity + n];
+        let west = &beside[start + parity - 1..start + parity - 1 + n];
+        let (north, south) = (&north[run.clone()], &south[run.clone()]);
+        let c: [&[f64]; 5] = std::array::from_fn(|kind| &c[kind][run.clone()]);
+        let lanes = |s: &[f64], at: usize| -> [f64; LANES] {
+            s[at..at + LANES].try_into().expect("LANES values")
+        };
+        let whole = n - n % LANES;
+        for at in (0..whole).step_by(LANES) {
+            let old = lanes(row, at);
+            let (ce, cw, cn, cs, cf) = (
+                lanes(c[0], at),
+                lanes(c[1], at),
+                lanes(c[2], at),
+                lanes(c[3], at),
+                lanes(c[4], at),
+            );
+            let (e, w, no, so) = (
+                lanes(east, at),
+                lanes(west, at),
+                lanes(north, at),
+                lanes(south, at),
+            );
+            let mut new = [0.0; LANES];
+            for l in 0..LANES {
+                new[l] = self.relax(
+                    old[l],
+                    [ce[l], cw[l], cn[l], cs[l], cf[l]],
+                    [e[l], w[l], no[l], so[l]],
+                );
+                maxima[0][l] = maxima[0][l].max((new[l] - old[l]).abs());
+                maxima[1][l] = maxima[1][l].max(new[l].abs());
+            }
+            row[at..at + LANES].copy_from_slice(&new);
+        }
+        for k in whole..n {
+            let old = row[k];
+            let new = self.relax(
+                old,
+                [c[0][k], c[1][k], c[2][k], c[3][k], c[4][k]],
+                [east[k], west[k], north[k], south[k]],
+            );
+            maxima[0][0] = maxima[0][0].max((new - old).abs());
+            maxima[1][0] = maxima[1][0].max(new.abs());
+            row[k] = new;
+        }
+    }
 }
 
 #[cfg(test)]
@@ -376,6 +644,53 @@ mod tests {
 
     fn newtonian(_: f64, _: f64) -> f64 {
         1.0
+    }
+
+    /// A cold start runs the colour-split (vectorized) sweeps, a start from
+    /// a given field the in-place ones: from the same zero field they must
+    /// give the same film to the bit (pressure, forces, sweep count), on
+    /// rings whose runs end in every remainder of the vector lanes.
+    #[test]
+    fn colour_split_sweeps_give_the_in_place_bits() {
+        let mu = |theta: f64, h: f64| {
+            if theta.sin() < 0.0 {
+                1.0 + 0.4 * h
+            } else {
+                1.0
+            }
+        };
+        for (n_theta, n_z) in [(16, 5), (36, 7), (60, 11), (58, 9), (120, 21)] {
+            let options = SolverOptions {
+                n_theta,
+                n_z,
+                tolerance: 1e-8,
+                ..Default::default()
+            };
+            let state = JournalState {
+                x: 0.2,
+                y: -0.5,
+                vx: 0.01,
+                vy: -0.02,
+            };
+            let cold = solve_state(&state, 2.0, &options, &mu).unwrap();
+            let zeros = vec![0.0; n_theta * n_z];
+            let in_place = solve_state_from(&state, 2.0, &options, &mu, Some(&zeros)).unwrap();
+            let bits = |f: &Film| f.pressure.iter().map(|p| p.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&cold), bits(&in_place), "{n_theta} x {n_z}");
+            assert_eq!(
+                (cold.force_x.to_bits(), cold.force_y.to_bits(), cold.sweeps),
+                (
+                    in_place.force_x.to_bits(),
+                    in_place.force_y.to_bits(),
+                    in_place.sweeps
+                )
+            );
+            assert!(
+                cold.sweeps > 10 && cold.load() > 0.0,
+                "a real solve: {} sweeps",
+                cold.sweeps
+            );
+        }
     }
 
     /// Raimondi and Boyd, L/D = 1 (REFERENCE.md section 3): S at eccentricity
