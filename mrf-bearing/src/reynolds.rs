@@ -283,83 +283,11 @@ pub fn solve_state_on(
     // A cold start iterates for long: there the colour-split sweeps, which
     // vectorize, pay for their change of layout; a warm start (a time step)
     // converges in a sweep or two, in place.
-    if nt % 2 == 0 && nt >= 16 && (initial_pressure.is_none() || !clamp) {
-        let sweeps = iteration.colour_split(&mut p, &coefficients)?;
-        return Ok(finish(
-            p,
-            &iteration,
-            grid,
-            eps,
-            length_over_radius,
-            dt,
-            dz,
-            sweeps,
-        ));
-    }
-    let mut sweeps = 0;
-    loop {
-        sweeps += 1;
-        // Two pairs of running maxima (of the change and of the pressure),
-        // for alternate nodes: one chain of max operations per node would
-        // bound the sweep by its latency. A maximum does not depend on the
-        // order it is taken in, so the result is the same to the bit.
-        let mut max_change = [0.0f64; 2];
-        let mut max_p = [0.0f64; 2];
-        // Red-black ordering when the ring has an even node count: the nodes
-        // of one colour do not depend on each other, so a sweep has no long
-        // dependency chain (same convergence rate as the lexicographic order).
-        let (colours, stride) = if nt % 2 == 0 { (2, 2) } else { (1, 1) };
-        for (colour, j) in (0..colours).flat_map(|c| (1..nz - 1).map(move |j| (c, j))) {
-            // The row and its neighbours as slices of length nt: no index
-            // checks inside the row.
-            let (before, rest) = p.split_at_mut(j * nt);
-            let (row, after) = rest.split_at_mut(nt);
-            let (south, north) = (&before[(j - 1) * nt..], &after[..nt]);
-            let first = if stride == 2 { (colour + j) % 2 } else { 0 };
-            let coefficients = &coefficients[..nt];
-            let mut relax = |i: usize, east: f64, west: f64, row_i: &mut f64, lane: usize| {
-                let [ae, aw, an, asouth, f] = coefficients[i];
-                let gs = ae * east + aw * west + an * north[i] + asouth * south[i] - f;
-                let old = *row_i;
-                let mut new = old + omega * (gs - old);
-                if clamp {
-                    new = new.max(0.0);
-                }
-                max_change[lane] = max_change[lane].max((new - old).abs());
-                max_p[lane] = max_p[lane].max(new.abs());
-                *row_i = new;
-            };
-            // The ends of the ring wrap around; the nodes between do not.
-            if first == 0 {
-                let (east, west) = (row[1], row[nt - 1]);
-                relax(0, east, west, &mut row[0], 0);
-            }
-            let last = nt - 1;
-            let start = if first == 0 { stride } else { first };
-            // Two nodes at a time, each into its own pair of maxima.
-            let mut i = start;
-            while i + stride < last {
-                let (east, west) = (row[i + 1], row[i - 1]);
-                relax(i, east, west, &mut row[i], 0);
-                let k = i + stride;
-                let (east, west) = (row[k + 1], row[k - 1]);
-                relax(k, east, west, &mut row[k], 1);
-                i += 2 * stride;
-            }
-            if i < last {
-                let (east, west) = (row[i + 1], row[i - 1]);
-                relax(i, east, west, &mut row[i], 0);
-            }
-            if (last - first) % stride == 0 && last != 0 {
-                let (east, west) = (row[0], row[last - 1]);
-                relax(last, east, west, &mut row[last], 1);
-            }
-        }
-        let maxima = [max_change[0].max(max_change[1]), max_p[0].max(max_p[1])];
-        if iteration.converged(maxima, sweeps)? {
-            break;
-        }
-    }
+    let sweeps = if nt % 2 == 0 && nt >= 16 && (initial_pressure.is_none() || !clamp) {
+        iteration.colour_split(&mut p, &coefficients)?
+    } else {
+        iteration.in_place(&mut p, &coefficients)?
+    };
     Ok(finish(
         p,
         &iteration,
@@ -370,6 +298,78 @@ pub fn solve_state_on(
         dz,
         sweeps,
     ))
+}
+
+impl Iteration<'_> {
+    /// The sweeps on `p` in natural order: red-black on an even ring,
+    /// lexicographic on an odd one.
+    fn in_place(&self, p: &mut [f64], coefficients: &[[f64; 5]]) -> Result<usize, String> {
+        let (nt, nz, omega, clamp) = (self.nt, self.nz, self.omega, self.clamp);
+        let mut sweeps = 0;
+        loop {
+            sweeps += 1;
+            // Two pairs of running maxima (of the change and of the pressure),
+            // for alternate nodes: one chain of max operations per node would
+            // bound the sweep by its latency. A maximum does not depend on the
+            // order it is taken in, so the result is the same to the bit.
+            let mut max_change = [0.0f64; 2];
+            let mut max_p = [0.0f64; 2];
+            // Red-black ordering when the ring has an even node count: the nodes
+            // of one colour do not depend on each other, so a sweep has no long
+            // dependency chain (same convergence rate as the lexicographic order).
+            let (colours, stride) = if nt % 2 == 0 { (2, 2) } else { (1, 1) };
+            for (colour, j) in (0..colours).flat_map(|c| (1..nz - 1).map(move |j| (c, j))) {
+                // The row and its neighbours as slices of length nt: no index
+                // checks inside the row.
+                let (before, rest) = p.split_at_mut(j * nt);
+                let (row, after) = rest.split_at_mut(nt);
+                let (south, north) = (&before[(j - 1) * nt..], &after[..nt]);
+                let first = if stride == 2 { (colour + j) % 2 } else { 0 };
+                let coefficients = &coefficients[..nt];
+                let mut relax = |i: usize, east: f64, west: f64, row_i: &mut f64, lane: usize| {
+                    let [ae, aw, an, asouth, f] = coefficients[i];
+                    let gs = ae * east + aw * west + an * north[i] + asouth * south[i] - f;
+                    let old = *row_i;
+                    let mut new = old + omega * (gs - old);
+                    if clamp {
+                        new = new.max(0.0);
+                    }
+                    max_change[lane] = max_change[lane].max((new - old).abs());
+                    max_p[lane] = max_p[lane].max(new.abs());
+                    *row_i = new;
+                };
+                // The ends of the ring wrap around; the nodes between do not.
+                if first == 0 {
+                    let (east, west) = (row[1], row[nt - 1]);
+                    relax(0, east, west, &mut row[0], 0);
+                }
+                let last = nt - 1;
+                let start = if first == 0 { stride } else { first };
+                // Two nodes at a time, each into its own pair of maxima.
+                let mut i = start;
+                while i + stride < last {
+                    let (east, west) = (row[i + 1], row[i - 1]);
+                    relax(i, east, west, &mut row[i], 0);
+                    let k = i + stride;
+                    let (east, west) = (row[k + 1], row[k - 1]);
+                    relax(k, east, west, &mut row[k], 1);
+                    i += 2 * stride;
+                }
+                if i < last {
+                    let (east, west) = (row[i + 1], row[i - 1]);
+                    relax(i, east, west, &mut row[i], 0);
+                }
+                if (last - first) % stride == 0 && last != 0 {
+                    let (east, west) = (row[0], row[last - 1]);
+                    relax(last, east, west, &mut row[last], 1);
+                }
+            }
+            let maxima = [max_change[0].max(max_change[1]), max_p[0].max(max_p[1])];
+            if self.converged(maxima, sweeps)? {
+                return Ok(sweeps);
+            }
+        }
+    }
 }
 
 /// The film from its converged pressure: the forces (eqs. 3-4).

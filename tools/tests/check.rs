@@ -67,6 +67,23 @@ fn our_fmus_have_no_finding_in_any_plant_model() {
     }
 }
 
+/// The report of the FMU at `path`, which must show a violation of each of `rules`.
+fn caught(path: &Path, rules: &[&str]) -> Report {
+    let report = run(path, &[], 0);
+    for rule in rules {
+        assert!(
+            report
+                .findings
+                .iter()
+                .any(|f| f.rule == *rule && f.severity == Severity::Violation),
+            "{}: no violation of {rule}:\n{}",
+            path.display(),
+            report.text()
+        );
+    }
+    report
+}
+
 #[test]
 fn each_broken_fmu_is_caught_by_the_rule_it_breaks() {
     for (name, rules) in [
@@ -95,17 +112,7 @@ fn each_broken_fmu_is_caught_by_the_rule_it_breaks() {
             &["undeclared-dependency", "directional-derivative-mismatch"][..],
         ),
     ] {
-        let report = run(&fmu("fmu-broken", name), &[], 0);
-        for rule in rules {
-            assert!(
-                report
-                    .findings
-                    .iter()
-                    .any(|f| f.rule == *rule && f.severity == Severity::Violation),
-                "{name}: no violation of {rule}:\n{}",
-                report.text()
-            );
-        }
+        let report = caught(&fmu("fmu-broken", name), rules);
         // The undeclared dependency in Initialization Mode is found with a
         // conformant sequence, not only with the lenient one.
         if name == "BrokenHiddenDependency.fmu" {
@@ -153,17 +160,7 @@ fn fmi3_probes_pass_our_fmus_and_catch_the_broken_ones() {
             &["undeclared-dependency", "directional-derivative-mismatch"][..],
         ),
     ] {
-        let report = run(&fmu("fmu-broken3", name), &[], 0);
-        for rule in rules {
-            assert!(
-                report
-                    .findings
-                    .iter()
-                    .any(|f| f.rule == *rule && f.severity == Severity::Violation),
-                "{name} (FMI 3.0): no violation of {rule}:\n{}",
-                report.text()
-            );
-        }
+        caught(&fmu("fmu-broken3", name), rules);
     }
 }
 
