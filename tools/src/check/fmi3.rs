@@ -32,27 +32,9 @@ struct Probe3<'a> {
     name: &'static str,
 }
 
-fn finding(
-    probe: &str,
-    severity: Severity,
-    rule: &str,
-    clause: &str,
-    message: String,
-    lenient: bool,
-) -> Finding {
-    Finding {
-        severity,
-        probe: probe.into(),
-        rule: rule.into(),
-        clause: clause.into(),
-        message,
-        lenient_sequence: lenient,
-    }
-}
-
 impl Probe3<'_> {
     fn violation(&self, rule: &str, clause: &str, message: String) -> Finding {
-        finding(self.name, Severity::Violation, rule, clause, message, false)
+        Finding::new(self.name, Severity::Violation, rule, clause, message, false)
     }
 
     fn name_of(&self, vr: u32) -> String {
@@ -202,7 +184,7 @@ impl Probe3<'_> {
                 let mut declared = declared.to_vec();
                 declared.sort_unstable();
                 match self.answered(s, vr)? {
-                    None => findings.push(finding(
+                    None => findings.push(Finding::new(
                         self.name,
                         Severity::Warning,
                         "dependencies-not-answered",
@@ -284,7 +266,7 @@ impl Probe3<'_> {
                 }
                 let fd = self.difference(&mut s, y, u)?;
                 if !close(fd, 0.0, 0.0, 1e-9) && !listed {
-                    findings.push(finding(self.name, Severity::Violation, "undeclared-dependency", "FMI 3.0 2.4.8: Output lists the inputs it depends on", format!(
+                    findings.push(Finding::new(self.name, Severity::Violation, "undeclared-dependency", "FMI 3.0 2.4.8: Output lists the inputs it depends on", format!(
                         "{} changes with {} at a communication point (d = {fd}), but its Output does not list it",
                         self.name_of(y), u.name
                     ), true));
@@ -426,7 +408,7 @@ impl Probe3<'_> {
                 trace("fmi3UpdateDiscreteStates");
                 match evented.update_discrete_states() {
                     Ok([_, true, ..]) => {
-                        findings.push(finding(self.name, Severity::Warning, "event-mode-terminates", "FMI 3.0 4.2: Event Mode in Co-Simulation", format!("fmi3UpdateDiscreteStates before step {k} asks to terminate the simulation"), false));
+                        findings.push(Finding::new(self.name, Severity::Warning, "event-mode-terminates", "FMI 3.0 4.2: Event Mode in Co-Simulation", format!("fmi3UpdateDiscreteStates before step {k} asks to terminate the simulation"), false));
                         return Ok(findings);
                     }
                     Ok(_) => {}
@@ -458,7 +440,7 @@ impl Probe3<'_> {
             }
         }
         if let Some(d) = differ {
-            findings.push(finding(
+            findings.push(Finding::new(
                 self.name,
                 Severity::Warning,
                 "event-mode-changes-results",
@@ -601,7 +583,7 @@ impl Probe3<'_> {
         let r = crate::fuzz3::run(&[self.fmu], self.options.fuzz_sequences, self.options.seed)?;
         Ok(r.first_problem
             .map(|p| {
-                finding(
+                Finding::new(
                     self.name,
                     Severity::Warning,
                     "fuzz",

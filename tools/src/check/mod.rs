@@ -52,6 +52,26 @@ pub struct Finding {
     pub lenient_sequence: bool,
 }
 
+impl Finding {
+    pub fn new(
+        probe: &str,
+        severity: Severity,
+        rule: &str,
+        clause: &str,
+        message: String,
+        lenient_sequence: bool,
+    ) -> Self {
+        Self {
+            severity,
+            probe: probe.into(),
+            rule: rule.into(),
+            clause: clause.into(),
+            message,
+            lenient_sequence,
+        }
+    }
+}
+
 /// What the probes are given.
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub struct CheckOptions {

@@ -46,14 +46,7 @@ impl Probe<'_> {
         message: String,
         lenient: bool,
     ) -> Finding {
-        Finding {
-            severity,
-            probe: self.name.into(),
-            rule: rule.into(),
-            clause: clause.into(),
-            message,
-            lenient_sequence: lenient,
-        }
+        Finding::new(self.name, severity, rule, clause, message, lenient)
     }
 
     fn description(&self) -> &crate::importer::ImportedDescription {
