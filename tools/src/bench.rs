@@ -140,6 +140,29 @@ pub fn ns_per_get_and_set(
     Ok((ns(gets), ns(sets)))
 }
 
+/// ns per fmi2GetReal of every output at once (as a recording master reads
+/// them), best of `repeats` runs of `n`.
+pub fn ns_per_get_of_every_output(fmu: &Fmu, n: usize, repeats: usize) -> Result<(usize, f64)> {
+    let vrs: Vec<u32> = fmu
+        .description
+        .outputs()
+        .map(|v| v.value_reference)
+        .collect();
+    let mut slave = fmu.instantiate("bench", false)?;
+    initialize(&mut slave, 1.0, &[])?;
+    let mut v = vec![0.0; vrs.len()];
+    let mut times = Vec::new();
+    for _ in 0..repeats {
+        let start = Instant::now();
+        for _ in 0..n {
+            slave.get_real(&vrs, &mut v)?;
+        }
+        times.push(start.elapsed());
+    }
+    std::hint::black_box(&v);
+    Ok((vrs.len(), best(times).as_nanos() as f64 / n as f64))
+}
+
 /// us per fmi2Instantiate + fmi2FreeInstance, best of `repeats` runs of `n`.
 pub fn us_per_instantiate(fmu: &Fmu, n: usize, repeats: usize) -> Result<f64> {
     let mut times = Vec::with_capacity(repeats);

@@ -122,6 +122,13 @@ pub fn run(
             fmu.description.model_identifier
         );
     }
+    for fmu in [&plant, &controller] {
+        let (count, ns) = bench::ns_per_get_of_every_output(fmu, 200_000, repeats.max(1))?;
+        println!(
+            "fmi2GetReal of all {count} outputs, {}: {ns:6.1} ns per call",
+            fmu.description.model_identifier
+        );
+    }
     let r = bench::run(&plant, &controller, repeats.max(1))?;
     println!(
         "fmi2DoStep, MrfBearingPlant (h = 1e-4 s):     {:8.1} ns/step",
