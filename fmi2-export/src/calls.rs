@@ -310,11 +310,11 @@ impl Function {
         self.allowed(interface) & bit(state) != 0
     }
 
-    /// The states of `allowed_with`, for messages.
+    /// The states the table allows, for messages.
     pub fn allowed_states(self, interface: Interface, event_mode_used: bool) -> Vec<State> {
         State::ALL
             .into_iter()
-            .filter(|&s| self.allowed_with(interface, event_mode_used) & bit(s) != 0)
+            .filter(|&s| self.mask(interface, event_mode_used) & bit(s) != 0)
             .collect()
     }
 

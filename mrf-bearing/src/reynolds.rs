@@ -271,11 +271,14 @@ pub fn solve_state_on(
         _ => vec![0.0; nt * nz],
     };
     let clamp = options.cavitation == Cavitation::Reynolds;
-    let omega = options.relaxation;
     let iteration = Iteration {
         nt,
         nz,
-        omega,
+        dt,
+        dz,
+        eps,
+        length_over_radius,
+        omega: options.relaxation,
         clamp,
         options,
         state,
@@ -288,32 +291,19 @@ pub fn solve_state_on(
     } else {
         iteration.in_place(&mut p, &coefficients)?
     };
-    Ok(finish(
-        p,
-        &iteration,
-        grid,
-        eps,
-        length_over_radius,
-        dt,
-        dz,
-        sweeps,
-    ))
+    Ok(iteration.film(p, grid, sweeps))
 }
 
 impl Iteration<'_> {
     /// The sweeps on `p` in natural order: red-black on an even ring,
     /// lexicographic on an odd one.
     fn in_place(&self, p: &mut [f64], coefficients: &[[f64; 5]]) -> Result<usize, String> {
-        let (nt, nz, omega, clamp) = (self.nt, self.nz, self.omega, self.clamp);
+        let (nt, nz) = (self.nt, self.nz);
         let mut sweeps = 0;
         loop {
             sweeps += 1;
-            // Two pairs of running maxima (of the change and of the pressure),
-            // for alternate nodes: one chain of max operations per node would
-            // bound the sweep by its latency. A maximum does not depend on the
-            // order it is taken in, so the result is the same to the bit.
-            let mut max_change = [0.0f64; 2];
-            let mut max_p = [0.0f64; 2];
+            // Two lanes of running maxima, for alternate nodes (`record`).
+            let mut maxima = [[0.0f64; 2]; 2];
             // Red-black ordering when the ring has an even node count: the nodes
             // of one colour do not depend on each other, so a sweep has no long
             // dependency chain (same convergence rate as the lexicographic order).
@@ -327,16 +317,9 @@ impl Iteration<'_> {
                 let first = if stride == 2 { (colour + j) % 2 } else { 0 };
                 let coefficients = &coefficients[..nt];
                 let mut relax = |i: usize, east: f64, west: f64, row_i: &mut f64, lane: usize| {
-                    let [ae, aw, an, asouth, f] = coefficients[i];
-                    let gs = ae * east + aw * west + an * north[i] + asouth * south[i] - f;
                     let old = *row_i;
-                    let mut new = old + omega * (gs - old);
-                    if clamp {
-                        new = new.max(0.0);
-                    }
-                    max_change[lane] = max_change[lane].max((new - old).abs());
-                    max_p[lane] = max_p[lane].max(new.abs());
-                    *row_i = new;
+                    *row_i = self.relax(old, coefficients[i], [east, west, north[i], south[i]]);
+                    record(&mut maxima, lane, old, *row_i);
                 };
                 // The ends of the ring wrap around; the nodes between do not.
                 if first == 0 {
@@ -364,53 +347,40 @@ impl Iteration<'_> {
                     relax(last, east, west, &mut row[last], 1);
                 }
             }
-            let maxima = [max_change[0].max(max_change[1]), max_p[0].max(max_p[1])];
-            if self.converged(maxima, sweeps)? {
+            if self.converged(reduce(&maxima), sweeps)? {
                 return Ok(sweeps);
             }
         }
     }
 }
 
-/// The film from its converged pressure: the forces (eqs. 3-4).
-#[allow(clippy::too_many_arguments)]
-fn finish(
-    mut p: Vec<f64>,
-    iteration: &Iteration<'_>,
-    grid: &FilmGrid,
-    eps: f64,
-    length_over_radius: f64,
-    dt: f64,
-    dz: f64,
-    sweeps: usize,
-) -> Film {
-    let (nt, nz, clamp, options) = (
-        iteration.nt,
-        iteration.nz,
-        iteration.clamp,
-        iteration.options,
-    );
-    let (cos_node, sin_node) = (&grid.cos_node, &grid.sin_node);
-    if !clamp {
-        p.iter_mut().for_each(|v| *v = v.max(0.0));
-    }
-    // The pressure pushes the journal along -n, n = (cos, sin)(theta) (eqs. 3-4).
-    let (mut fx, mut fy) = (0.0, 0.0);
-    for j in 1..nz - 1 {
-        for i in 0..nt {
-            let a = p[j * nt + i] * dt * dz;
-            fx -= a * cos_node[i];
-            fy -= a * sin_node[i];
+impl Iteration<'_> {
+    /// The film from its converged pressure: the forces (eqs. 3-4).
+    fn film(&self, mut p: Vec<f64>, grid: &FilmGrid, sweeps: usize) -> Film {
+        let (nt, nz, clamp, options) = (self.nt, self.nz, self.clamp, self.options);
+        let (dt, dz) = (self.dt, self.dz);
+        let (cos_node, sin_node) = (&grid.cos_node, &grid.sin_node);
+        if !clamp {
+            p.iter_mut().for_each(|v| *v = v.max(0.0));
         }
-    }
-    Film {
-        options: *options,
-        eccentricity: eps,
-        length_over_radius,
-        pressure: p,
-        force_x: fx,
-        force_y: fy,
-        sweeps,
+        // The pressure pushes the journal along -n, n = (cos, sin)(theta) (eqs. 3-4).
+        let (mut fx, mut fy) = (0.0, 0.0);
+        for j in 1..nz - 1 {
+            for i in 0..nt {
+                let a = p[j * nt + i] * dt * dz;
+                fx -= a * cos_node[i];
+                fy -= a * sin_node[i];
+            }
+        }
+        Film {
+            options: *options,
+            eccentricity: self.eps,
+            length_over_radius: self.length_over_radius,
+            pressure: p,
+            force_x: fx,
+            force_y: fy,
+            sweeps,
+        }
     }
 }
 
@@ -418,10 +388,31 @@ fn finish(
 struct Iteration<'a> {
     nt: usize,
     nz: usize,
+    /// The node spacings around the ring and along the length.
+    dt: f64,
+    dz: f64,
+    eps: f64,
+    length_over_radius: f64,
     omega: f64,
     clamp: bool,
     options: &'a SolverOptions,
     state: &'a JournalState,
+}
+
+/// Takes one relaxed node (`old` -> `new`) into lane `lane` of the running
+/// maxima of the change and of the pressure. Several lanes, for successive
+/// nodes, keep the chains of max operations independent (one chain would
+/// bound the sweep by its latency); a maximum does not depend on the order
+/// it is taken in, so the result is the same to the bit.
+#[inline(always)]
+fn record<const N: usize>(maxima: &mut [[f64; N]; 2], lane: usize, old: f64, new: f64) {
+    maxima[0][lane] = maxima[0][lane].max((new - old).abs());
+    maxima[1][lane] = maxima[1][lane].max(new.abs());
+}
+
+/// The largest change and the largest pressure of a sweep, from its lanes.
+fn reduce<const N: usize>(maxima: &[[f64; N]; 2]) -> [f64; 2] {
+    maxima.map(|lanes| lanes.iter().copied().fold(0.0, f64::max))
 }
 
 /// Nodes relaxed together in a vectorized run: two AVX2 registers of four
@@ -540,8 +531,7 @@ impl Iteration<'_> {
                     self.relax_run(row, around, &parities[parity], parity, &mut maxima);
                 }
             }
-            let reduce = |lanes: &[f64; LANES]| lanes.iter().copied().fold(0.0, f64::max);
-            if self.converged([reduce(&maxima[0]), reduce(&maxima[1])], sweeps)? {
+            if self.converged(reduce(&maxima), sweeps)? {
                 break;
             }
         }
@@ -571,10 +561,8 @@ impl Iteration<'_> {
         let mut node = |k: usize, east: f64, west: f64, lane: usize, row: &mut [f64]| {
             let old = row[k];
             let coefficient = [c[0][k], c[1][k], c[2][k], c[3][k], c[4][k]];
-            let new = self.relax(old, coefficient, [east, west, north[k], south[k]]);
-            maxima[0][lane] = maxima[0][lane].max((new - old).abs());
-            maxima[1][lane] = maxima[1][lane].max(new.abs());
-            row[k] = new;
+            row[k] = self.relax(old, coefficient, [east, west, north[k], south[k]]);
+            record(maxima, lane, old, row[k]);
         };
         // The node whose neighbour is across the seam of the ring.
         node(
@@ -619,21 +607,18 @@ impl Iteration<'_> {
                     [ce[l], cw[l], cn[l], cs[l], cf[l]],
                     [e[l], w[l], no[l], so[l]],
                 );
-                maxima[0][l] = maxima[0][l].max((new[l] - old[l]).abs());
-                maxima[1][l] = maxima[1][l].max(new[l].abs());
+                record(maxima, l, old[l], new[l]);
             }
             row[at..at + LANES].copy_from_slice(&new);
         }
         for k in whole..n {
             let old = row[k];
-            let new = self.relax(
+            row[k] = self.relax(
                 old,
                 [c[0][k], c[1][k], c[2][k], c[3][k], c[4][k]],
                 [east[k], west[k], north[k], south[k]],
             );
-            maxima[0][0] = maxima[0][0].max((new - old).abs());
-            maxima[1][0] = maxima[1][0].max(new.abs());
-            row[k] = new;
+            record(maxima, 0, old, row[k]);
         }
     }
 }

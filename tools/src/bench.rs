@@ -119,25 +119,27 @@ pub fn ns_per_get_and_set(
     let (y, u) = (fmu.vr(output)?, fmu.vr(input)?);
     let mut slave = fmu.instantiate("bench", false)?;
     initialize(&mut slave, 1.0, &[])?;
-    let (mut gets, mut sets) = (Vec::new(), Vec::new());
+    let set = ns_per_call(n, repeats, |k| {
+        slave.set_real(&[u], &[1e-3 * (k % 7) as f64])
+    })?;
+    // The outputs after the last set are brought up to date once; the rest
+    // of the reads are the layer's own cost.
     let mut v = [0.0];
+    let get = ns_per_call(n, repeats, |_| slave.get_real(&[y], &mut v))?;
+    Ok((get, set))
+}
+
+/// ns per `call(k)`, k = 0 .. n, best of `repeats` runs.
+fn ns_per_call(n: usize, repeats: usize, mut call: impl FnMut(usize) -> Result<()>) -> Result<f64> {
+    let mut times = Vec::with_capacity(repeats);
     for _ in 0..repeats {
         let start = Instant::now();
         for k in 0..n {
-            slave.set_real(&[u], &[1e-3 * (k % 7) as f64])?;
+            std::hint::black_box(call(k)?);
         }
-        sets.push(start.elapsed());
-        // The outputs after the last set are brought up to date once; the
-        // rest of the reads are the layer's own cost.
-        let start = Instant::now();
-        for _ in 0..n {
-            slave.get_real(&[y], &mut v)?;
-        }
-        gets.push(start.elapsed());
+        times.push(start.elapsed());
     }
-    std::hint::black_box(v);
-    let ns = |t: Vec<Duration>| best(t).as_nanos() as f64 / n as f64;
-    Ok((ns(gets), ns(sets)))
+    Ok(best(times).as_nanos() as f64 / n as f64)
 }
 
 /// ns per fmi2GetReal of every output at once (as a recording master reads
@@ -151,29 +153,14 @@ pub fn ns_per_get_of_every_output(fmu: &Fmu, n: usize, repeats: usize) -> Result
     let mut slave = fmu.instantiate("bench", false)?;
     initialize(&mut slave, 1.0, &[])?;
     let mut v = vec![0.0; vrs.len()];
-    let mut times = Vec::new();
-    for _ in 0..repeats {
-        let start = Instant::now();
-        for _ in 0..n {
-            slave.get_real(&vrs, &mut v)?;
-        }
-        times.push(start.elapsed());
-    }
-    std::hint::black_box(&v);
-    Ok((vrs.len(), best(times).as_nanos() as f64 / n as f64))
+    let ns = ns_per_call(n, repeats, |_| slave.get_real(&vrs, &mut v))?;
+    Ok((vrs.len(), ns))
 }
 
 /// us per fmi2Instantiate + fmi2FreeInstance, best of `repeats` runs of `n`.
 pub fn us_per_instantiate(fmu: &Fmu, n: usize, repeats: usize) -> Result<f64> {
-    let mut times = Vec::with_capacity(repeats);
-    for _ in 0..repeats {
-        let start = Instant::now();
-        for _ in 0..n {
-            drop(fmu.instantiate("bench", false)?);
-        }
-        times.push(start.elapsed());
-    }
-    Ok(best(times).as_secs_f64() * 1e6 / n as f64)
+    let ns = ns_per_call(n, repeats, |_| fmu.instantiate("bench", false).map(drop))?;
+    Ok(ns * 1e-3)
 }
 
 pub struct BenchReport {
