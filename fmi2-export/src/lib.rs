@@ -24,7 +24,8 @@
 //!
 //! There is no mutable global state: every instance owns its data, so several
 //! instances may run in one process on several threads. The only statics are
-//! write-once ([`FmuStatics`]: the table, its XML and GUID).
+//! write-once ([`FmuStatics`]: the table, its XML and GUID). Nor do instances
+//! share cache lines: the FMU library's heap is [`IsolatingAllocator`].
 
 #![deny(unsafe_op_in_unsafe_fn)]
 #![warn(clippy::undocumented_unsafe_blocks)]
@@ -35,6 +36,7 @@ pub mod calls;
 pub use fmi2_sys as ffi;
 mod fmu_state;
 mod instance;
+mod isolating_alloc;
 mod model;
 pub mod parameters;
 mod values;
@@ -43,13 +45,15 @@ mod values;
 mod tests;
 
 pub use instance::{ExportedTexts, FmuStatics, State};
+pub use isolating_alloc::{IsolatingAllocator, ISOLATION_BYTES};
 pub use model::Model;
 pub use model_description;
 pub use values::Values;
 
 /// Exports the FMI 2.0 C API for the model type `$model`, plus three helper
 /// symbols that the bundler reads (`mrf_fmu_model_description_xml`,
-/// `mrf_fmu_documentation_html`, `mrf_fmu_model_identifier`).
+/// `mrf_fmu_documentation_html`, `mrf_fmu_model_identifier`), and installs
+/// [`IsolatingAllocator`] as the library's heap: use it once, in a cdylib.
 #[macro_export]
 macro_rules! export_fmu {
     ($model:ty) => {
@@ -59,6 +63,10 @@ macro_rules! export_fmu {
             use std::ffi::c_char;
             use $crate::api;
             use $crate::ffi::*;
+
+            /// Instances on several threads never share a cache line.
+            #[global_allocator]
+            static FMU_HEAP: $crate::IsolatingAllocator = $crate::IsolatingAllocator;
 
             fn texts() -> &'static $crate::ExportedTexts {
                 // Only the bundler asks for these; importers never build them.

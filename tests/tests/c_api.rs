@@ -317,6 +317,30 @@ fn absurdly_long_step_is_refused_not_hung() {
     }
 }
 
+/// Instances made one after the other on one thread (as most masters make
+/// them) still own whole cache lines: the FMU's heap hands out 128-byte
+/// blocks, so two instances stepped on two cores never write one line. The
+/// component pointer is the instance's own allocation; without the FMU's
+/// allocator it would be 16-byte aligned.
+#[test]
+fn instances_start_on_their_own_cache_lines() {
+    for path in [plant_fmu(), controller_fmu()] {
+        let api = Api::load(path);
+        let instances: Vec<_> = (0..8).map(|_| api.new_instance()).collect();
+        for &c in &instances {
+            assert_eq!(
+                c as usize % fmi2_export::ISOLATION_BYTES,
+                0,
+                "{c:?} of {}",
+                api.fmu.description.model_name
+            );
+        }
+        for c in instances {
+            unsafe { (api.free_instance)(c) };
+        }
+    }
+}
+
 #[test]
 fn reset_returns_to_the_just_instantiated_state() {
     let api = Api::load(controller_fmu());

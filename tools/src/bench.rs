@@ -234,10 +234,13 @@ pub fn tuning(plant: &Fmu, controller: &Fmu) -> Result<Vec<String>> {
         for _ in 0..n {
             std::hint::black_box(run());
         }
+        let single_s = start.elapsed().as_secs_f64() / n as f64;
         lines.push(format!(
             "ITAE evaluation (5 s at 1e-4 s), {name}: {:8.2} ms",
-            start.elapsed().as_secs_f64() * 1e3 / n as f64
+            single_s * 1e3
         ));
+        // Long enough (about 0.5 s) that starting the threads does not count.
+        let n = ((0.5 / single_s) as usize).max(n);
         // The same evaluations on two threads at once, each its own
         // instances: what the hardware and the FMUs give to a parallel tuner
         // without its synchronisation.
@@ -256,6 +259,30 @@ pub fn tuning(plant: &Fmu, controller: &Fmu) -> Result<Vec<String>> {
         });
         lines.push(format!(
             "ITAE evaluations, {name}, 2 threads each with its own objective: {:8.2} ms per evaluation per thread",
+            start.elapsed().as_secs_f64() * 1e3 / n as f64
+        ));
+        // The same, but every instance made and first run on this thread, as
+        // a master does that instantiates everything before it hands the
+        // instances to its workers: the instances' memory comes from one
+        // heap, where two instances' data may share a cache line.
+        let objectives = [make(), make()];
+        for o in &objectives {
+            o.itae(&x, &crate::tune::PlantVariant::NOMINAL);
+        }
+        let start = Instant::now();
+        std::thread::scope(|s| {
+            for objective in &objectives {
+                s.spawn(move || {
+                    for _ in 0..n {
+                        std::hint::black_box(
+                            objective.itae(&x, &crate::tune::PlantVariant::NOMINAL),
+                        );
+                    }
+                });
+            }
+        });
+        lines.push(format!(
+            "ITAE evaluations, {name}, 2 threads, instances made on one thread: {:8.2} ms per evaluation per thread",
             start.elapsed().as_secs_f64() * 1e3 / n as f64
         ));
         let mut one_thread_s = f64::NAN;
