@@ -41,6 +41,51 @@ pub fn ns_per_do_step_with(
     Ok(best(times).as_nanos() as f64 / steps as f64)
 }
 
+/// ns per fmi2DoStep per thread when `threads` instances, made and
+/// initialized one after the other on this thread (as a master that
+/// instantiates everything before it hands instances to its workers), step
+/// at once, each on a thread of its own; best of `repeats`. Against
+/// [`ns_per_do_step`] it shows what the instances cost each other.
+pub fn ns_per_do_step_on_threads(
+    fmu: &Fmu,
+    threads: usize,
+    steps: usize,
+    repeats: usize,
+) -> Result<f64> {
+    let h = 1e-4;
+    let mut slaves = (0..threads)
+        .map(|i| fmu.instantiate(&format!("bench{i}"), false))
+        .collect::<Result<Vec<_>>>()?;
+    let mut times = Vec::with_capacity(repeats);
+    for _ in 0..repeats {
+        for slave in &mut slaves {
+            slave.reset()?;
+            initialize(slave, steps as f64 * h * 2.0, &[])?;
+        }
+        let start = Instant::now();
+        std::thread::scope(|s| -> Result<()> {
+            let running: Vec<_> = slaves
+                .iter_mut()
+                .map(|slave| {
+                    s.spawn(move || -> Result<()> {
+                        for k in 0..steps {
+                            slave.do_step(k as f64 * h, h)?;
+                        }
+                        Ok(())
+                    })
+                })
+                .collect();
+            for r in running {
+                r.join()
+                    .map_err(|_| anyhow::anyhow!("a bench thread panicked"))??;
+            }
+            Ok(())
+        })?;
+        times.push(start.elapsed());
+    }
+    Ok(best(times).as_nanos() as f64 / steps as f64)
+}
+
 /// us per derivative evaluation under Model Exchange, as a solver makes it:
 /// fmi2SetTime, fmi2SetContinuousStates (a new state each time), then
 /// fmi2GetDerivatives; best of `repeats` runs of `n`.
@@ -259,30 +304,6 @@ pub fn tuning(plant: &Fmu, controller: &Fmu) -> Result<Vec<String>> {
         });
         lines.push(format!(
             "ITAE evaluations, {name}, 2 threads each with its own objective: {:8.2} ms per evaluation per thread",
-            start.elapsed().as_secs_f64() * 1e3 / n as f64
-        ));
-        // The same, but every instance made and first run on this thread, as
-        // a master does that instantiates everything before it hands the
-        // instances to its workers: the instances' memory comes from one
-        // heap, where two instances' data may share a cache line.
-        let objectives = [make(), make()];
-        for o in &objectives {
-            o.itae(&x, &crate::tune::PlantVariant::NOMINAL);
-        }
-        let start = Instant::now();
-        std::thread::scope(|s| {
-            for objective in &objectives {
-                s.spawn(move || {
-                    for _ in 0..n {
-                        std::hint::black_box(
-                            objective.itae(&x, &crate::tune::PlantVariant::NOMINAL),
-                        );
-                    }
-                });
-            }
-        });
-        lines.push(format!(
-            "ITAE evaluations, {name}, 2 threads, instances made on one thread: {:8.2} ms per evaluation per thread",
             start.elapsed().as_secs_f64() * 1e3 / n as f64
         ));
         let mut one_thread_s = f64::NAN;

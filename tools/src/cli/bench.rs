@@ -156,6 +156,13 @@ pub fn run(
         r.closed_loop_coupled_fmu_s * 1e3,
         r.closed_loop_coupled_fmu_s * 1e9 / r.steps as f64
     );
+    for fmu in [&plant, &controller] {
+        println!(
+            "fmi2DoStep, {}, 2 instances made on one thread, stepped on 2 threads at once: {:6.1} ns/step per thread",
+            fmu.description.model_identifier,
+            bench::ns_per_do_step_on_threads(fmu, 2, 1_000_000, repeats.max(1))?
+        );
+    }
     if tuning {
         for t in bench::tuning(&plant, &controller)? {
             println!("{t}");
