@@ -27,6 +27,8 @@ pub struct LinearizedPlant {
     flux_c: DVector<f64>,
     flux_direct: f64,
     state: DVector<f64>,
+    /// The next state while a step computes it (no allocation per step).
+    scratch: DVector<f64>,
 }
 
 impl LinearizedPlant {
@@ -75,6 +77,7 @@ impl LinearizedPlant {
             flux_c,
             flux_direct: direct,
             linear,
+            scratch: state.clone(),
             state,
         })
     }
@@ -109,16 +112,23 @@ impl LinearizedPlant {
             .cache_current
             .get(&self.by_current, step_s)
             .map_err(|e| e.to_string())?;
-        let mut next = &dc.ad * &self.state + &dc.bd * di + &dc.bd_slope * current_rate;
         let dl = self
             .cache_load
             .get(&self.by_load, step_s)
             .map_err(|e| e.to_string())?;
-        next += &dl.bd * dw + &dl.bd_slope * load_rate;
+        // next = Ad x + Bd di + Bs di' + (Bd_w dw + Bs_w dw'), summed in
+        // this order (the bits of the matrix expression it replaces), into
+        // the scratch vector rather than temporaries.
+        let next = &mut self.scratch;
+        next.gemm(1.0, &dc.ad, &self.state, 0.0);
+        for (i, x) in next.iter_mut().enumerate() {
+            let by_load = dl.bd[i] * dw + dl.bd_slope[i] * load_rate;
+            *x = *x + dc.bd[i] * di + dc.bd_slope[i] * current_rate + by_load;
+        }
         if next.iter().any(|v| !v.is_finite()) {
             return Err("the linearized rotor state overflowed".into());
         }
-        self.state = next;
+        std::mem::swap(&mut self.state, &mut self.scratch);
         Ok(())
     }
 
