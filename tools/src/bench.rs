@@ -101,19 +101,22 @@ pub fn us_per_derivative_evaluation(
     s.settle_events()?;
     s.enter_continuous_time_mode()?;
     let nx = s.state_count();
-    let (mut x, mut dx) = (vec![0.0; nx], vec![0.0; nx]);
-    s.get_continuous_states(&mut x)?;
+    let mut dx = vec![0.0; nx];
+    // Small moves of every state, as between a solver's stages; made before
+    // the clock starts, so that the figure is the FMU's.
+    let moves: Vec<Vec<f64>> = (0..64)
+        .map(|k| {
+            (0..nx)
+                .map(|i| 1e-3 * ((k + i) as f64 * 0.1).sin())
+                .collect()
+        })
+        .collect();
     let mut times = Vec::with_capacity(repeats);
     for _ in 0..repeats {
         let start = Instant::now();
         for k in 0..n {
-            // A small move of every state, as between a solver's stages.
-            let t = k as f64 * 1e-6;
-            for (i, xi) in x.iter_mut().enumerate() {
-                *xi = 1e-3 * ((k + i) as f64 * 0.1).sin();
-            }
-            s.set_time(t)?;
-            s.set_continuous_states(&x)?;
+            s.set_time(k as f64 * 1e-6)?;
+            s.set_continuous_states(&moves[k % moves.len()])?;
             s.get_derivatives(&mut dx)?;
         }
         times.push(start.elapsed());
