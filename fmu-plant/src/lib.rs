@@ -408,22 +408,28 @@ impl PlantFmu {
         }
     }
 
-    /// dz/dt of `p` for the inputs in `values`.
+    /// dz/dt of `p` for the inputs in `values`, into `dz` (as many values as
+    /// the model has states; at most MAX_STATES).
     fn model_derivatives(
         p: &mut dyn PlantModel,
         form: Option<&LinearForm>,
         values: &Values,
         time_s: f64,
-    ) -> Result<Vec<f64>, String> {
-        let z = p.me_state();
-        let mut dz = vec![0.0; z.len()];
+    ) -> Result<[f64; MAX_STATES], String> {
+        let mut dz = [0.0; MAX_STATES];
         let (i, w) = (
             values.real(vr::COIL_CURRENT),
             values.real(vr::EXTERNAL_LOAD),
         );
         match form {
-            Some(f) => f.derivatives(&z, i, w, &mut dz),
-            None => p.me_derivatives(i, w, time_s, &mut dz)?,
+            Some(f) => {
+                let z = p.me_state();
+                f.derivatives(&z, i, w, &mut dz[..z.len()])
+            }
+            None => {
+                let n = p.me_state().len();
+                p.me_derivatives(i, w, time_s, &mut dz[..n])?
+            }
         }
         Ok(dz)
     }
@@ -730,8 +736,7 @@ impl Model for PlantFmu {
     }
 
     fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), String> {
-        let scales = self.exchange()?.1.scales.clone();
-        let n = scales.len();
+        let n = self.exchange()?.1.scales.len();
         self.unused_states = [0.0; MAX_STATES];
         self.unused_states[n..x.len()].copy_from_slice(&x[n..]);
         // The model's states as they are (a solver setting every state when
@@ -740,12 +745,18 @@ impl Model for PlantFmu {
         if self.states_set.as_deref() == Some(&x[..n]) {
             return Ok(());
         }
-        self.states_set = Some(x[..n].to_vec());
-        let z: Vec<f64> = x.iter().zip(&scales).map(|(x, s)| x * s).collect();
-        self.plant
-            .as_mut()
-            .ok_or("the plant is not initialized")?
-            .set_me_state(&z)
+        // In place: a solver sets the states before every evaluation.
+        let set = self.states_set.get_or_insert_with(Vec::new);
+        set.clear();
+        set.extend_from_slice(&x[..n]);
+        let (Some(p), Some(e)) = (self.plant.as_mut(), &self.exchange) else {
+            return Err("the plant is not initialized".into());
+        };
+        let mut z = [0.0; MAX_STATES];
+        for ((zk, x), s) in z.iter_mut().zip(x).zip(&e.scales) {
+            *zk = x * s;
+        }
+        p.set_me_state(&z[..n])
     }
 
     fn derivatives(&mut self, values: &Values, time_s: f64, dx: &mut [f64]) -> Result<(), String> {
