@@ -8,7 +8,7 @@ use integration_tests::{controller_fmu, plant_fmu};
 use mrf_models::closed_loop::StepExperiment;
 use mrf_models::paper::TABLE4;
 use mrf_models::StepMetrics;
-use mrf_tools::continuous_master::{self, Tolerances};
+use mrf_tools::continuous_master::{self, OdeSolver, Tolerances};
 use mrf_tools::importer::{Fmu, LogLevel, Slave};
 
 /// An ME instance through Initialization Mode with `parameters`, then in
@@ -387,4 +387,87 @@ fn continuous_loop_reproduces_the_reference_table4() {
         );
         assert!(stats.accepted_steps > 10 && stats.derivative_evaluations > stats.accepted_steps);
     }
+}
+
+/// The ROS2 integrator of the master gives the same continuous loop as
+/// Dormand-Prince where both apply: REFERENCE.md section 1's IGWO row, tr
+/// and ts within 0.5 %, Mp within 0.05 points, as above.
+#[test]
+fn ros2_reproduces_the_reference_igwo_row() {
+    let plant = Fmu::load(&plant_fmu()).unwrap();
+    let controller = Fmu::load(&controller_fmu()).unwrap();
+    let experiment = StepExperiment {
+        setpoint_um: 10.0,
+        step_time_s: 0.0,
+        stop_time_s: 5.0,
+        step_s: 1e-3,
+    };
+    let row = &TABLE4[3];
+    let gains: Vec<(String, String)> = [("Kp", row.kp), ("Ki", row.ki), ("Kd", row.kd)]
+        .iter()
+        .map(|(n, v)| (n.to_string(), v.to_string()))
+        .collect();
+    let ros2 = Tolerances {
+        solver: OdeSolver::Ros2,
+        ..Tolerances::default()
+    };
+    let (rec, stats) =
+        continuous_master::run(&plant, &controller, &experiment, &[], &gains, ros2).unwrap();
+    let m = StepMetrics::from_response(&rec.time_s, rec.column("rotor_y").unwrap(), 10.0, 0.0);
+    let (tr, ts) = (m.rise_time_s.unwrap(), m.settling_time_s.unwrap());
+    assert!(
+        (tr / row.reference_rise_time_s - 1.0).abs() < 5e-3,
+        "tr {tr}"
+    );
+    assert!(
+        (ts / row.reference_settling_time_s - 1.0).abs() < 5e-3,
+        "ts {ts}"
+    );
+    assert!(
+        (m.overshoot_percent - row.reference_overshoot_percent).abs() < 0.05,
+        "Mp {}",
+        m.overshoot_percent
+    );
+    assert_eq!(rec.time_s.len(), 5001);
+    assert!(stats.accepted_steps > 10);
+}
+
+/// The linearized physics plant is stiff (the squeeze film's damping):
+/// Dormand-Prince gives up with a message that names the way out, and the
+/// default solver choice (auto) then runs ROS2, to the bit as asked for
+/// directly, with a response that moves.
+#[test]
+fn a_stiff_plant_falls_back_to_ros2() {
+    let plant = Fmu::load(&plant_fmu()).unwrap();
+    let controller = Fmu::load(&controller_fmu()).unwrap();
+    let experiment = StepExperiment {
+        setpoint_um: 10.0,
+        step_time_s: 0.05,
+        stop_time_s: 0.2,
+        step_s: 1e-3,
+    };
+    let linearized = [("model".to_string(), "linearized".to_string())];
+    let run = |solver| {
+        continuous_master::run(
+            &plant,
+            &controller,
+            &experiment,
+            &linearized,
+            &[],
+            Tolerances {
+                relative: 1e-7,
+                absolute: 1e-9,
+                solver,
+            },
+        )
+    };
+    let err = run(OdeSolver::Dopri5).unwrap_err().to_string();
+    assert!(err.contains("stiff") && err.contains("ROS2"), "{err}");
+    let (auto, _) = run(OdeSolver::Auto).unwrap();
+    let (ros2, _) = run(OdeSolver::Ros2).unwrap();
+    assert_eq!(auto.columns, ros2.columns);
+    let y = auto.column("rotor_y").unwrap();
+    assert_eq!(y.len(), 201);
+    assert_eq!(y[49], 0.0, "at rest before the step");
+    assert!(y[200] > 1.0, "the rotor follows the setpoint: {}", y[200]);
 }

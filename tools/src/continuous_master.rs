@@ -1,7 +1,9 @@
 //! The Model Exchange master: the plant and controller FMUs instantiated for
 //! Model Exchange and their states integrated together by an adaptive
-//! Dormand-Prince 5(4) solver (the `ode_solvers` crate), the paper's
-//! continuous loop u = (Kp + Ki/s)(r - y) - Kd s y:
+//! Dormand-Prince 5(4) solver (the `ode_solvers` crate), or for stiff
+//! equations (the physics plant models) the Rosenbrock method ROS2
+//! ([`crate::rosenbrock`]), the paper's continuous loop
+//! u = (Kp + Ki/s)(r - y) - Kd s y:
 //!
 //! * plant `rotor_y` -> controller `measurement`, plant `rotor_y_rate` ->
 //!   controller `measurement_rate` (neither has direct feedthrough from the
@@ -25,6 +27,7 @@ use std::cell::RefCell;
 pub struct Tolerances {
     pub relative: f64,
     pub absolute: f64,
+    pub solver: OdeSolver,
 }
 
 impl Default for Tolerances {
@@ -34,9 +37,42 @@ impl Default for Tolerances {
         Self {
             relative: 1e-9,
             absolute: 1e-11,
+            solver: OdeSolver::Auto,
         }
     }
 }
+
+/// The integrator of the continuous loop.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum OdeSolver {
+    /// Dormand-Prince; if it finds the equations stiff, the run starts
+    /// again with ROS2
+    #[default]
+    Auto,
+    /// Dormand-Prince 5(4), explicit (the transfer_function plant)
+    Dopri5,
+    /// Rosenbrock ROS2, linearly implicit, for stiff equations (the physics
+    /// plant models: the squeeze film's damping)
+    Ros2,
+}
+
+/// Dormand-Prince gave up: the equations are stiff.
+#[derive(Debug)]
+struct StiffnessDetected {
+    time_s: f64,
+}
+
+impl std::fmt::Display for StiffnessDetected {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "the equations are stiff (Dormand-Prince gave up at t = {} s): use the ROS2 solver",
+            self.time_s
+        )
+    }
+}
+
+impl std::error::Error for StiffnessDetected {}
 
 /// What the solver did.
 #[derive(Debug, Clone, Copy, Default)]
@@ -109,6 +145,25 @@ impl Pair<'_> {
         Ok(x)
     }
 
+    /// After an accepted step at (t, x): the FMUs' step hook and the event
+    /// indicators; true (and the time kept) if one changed sign.
+    fn after_step(&mut self, t: f64, x: &[f64]) -> Result<bool> {
+        self.set_point(t, x)?;
+        self.plant.completed_integrator_step()?;
+        self.controller.completed_integrator_step()?;
+        let mut z = vec![0.0; self.indicators.len()];
+        self.plant.get_event_indicators(&mut z)?;
+        let crossed = z
+            .iter()
+            .zip(&self.indicators)
+            .any(|(now, before)| (now > &0.0) != (before > &0.0));
+        self.indicators = z;
+        if crossed {
+            self.event_at = Some(t);
+        }
+        Ok(crossed)
+    }
+
     /// Event Mode for both, the setpoint, the event iteration, back to
     /// Continuous-Time Mode.
     fn event(&mut self, setpoint_um: f64) -> Result<()> {
@@ -154,25 +209,8 @@ impl System<f64, DVector<f64>> for Equations<'_, '_> {
         if pair.failure.is_some() {
             return true;
         }
-        let check = |pair: &mut Pair<'_>| -> Result<bool> {
-            pair.set_point(t, x.as_slice())?;
-            pair.plant.completed_integrator_step()?;
-            pair.controller.completed_integrator_step()?;
-            let mut z = vec![0.0; pair.indicators.len()];
-            pair.plant.get_event_indicators(&mut z)?;
-            let crossed = z
-                .iter()
-                .zip(&pair.indicators)
-                .any(|(now, before)| (now > &0.0) != (before > &0.0));
-            pair.indicators = z;
-            Ok(crossed)
-        };
-        match check(&mut pair) {
-            Ok(true) => {
-                pair.event_at = Some(t);
-                true
-            }
-            Ok(false) => false,
+        match pair.after_step(t, x.as_slice()) {
+            Ok(stop) => stop,
             Err(e) => {
                 pair.failure = Some(e);
                 true
@@ -183,8 +221,39 @@ impl System<f64, DVector<f64>> for Equations<'_, '_> {
 
 /// Runs the step experiment on the two FMUs under Model Exchange. The
 /// recording holds rotor_y, rotor_y_rate and coil_current every
-/// `experiment.step_s`.
+/// `experiment.step_s`. With [`OdeSolver::Auto`], a run that Dormand-Prince
+/// finds stiff starts again, on fresh instances, with ROS2.
 pub fn run(
+    plant_fmu: &Fmu,
+    controller_fmu: &Fmu,
+    experiment: &StepExperiment,
+    plant_parameters: &[(String, String)],
+    controller_parameters: &[(String, String)],
+    tolerances: Tolerances,
+) -> Result<(Recording, SolverStats)> {
+    let with = |solver: OdeSolver| {
+        run_with(
+            plant_fmu,
+            controller_fmu,
+            experiment,
+            plant_parameters,
+            controller_parameters,
+            Tolerances {
+                solver,
+                ..tolerances
+            },
+        )
+    };
+    match tolerances.solver {
+        OdeSolver::Auto => match with(OdeSolver::Dopri5) {
+            Err(e) if e.downcast_ref::<StiffnessDetected>().is_some() => with(OdeSolver::Ros2),
+            other => other,
+        },
+        solver => with(solver),
+    }
+}
+
+fn run_with(
     plant_fmu: &Fmu,
     controller_fmu: &Fmu,
     experiment: &StepExperiment,
@@ -260,37 +329,66 @@ pub fn run(
         // past t1; the samples are then labelled t0 + k h (at most 1e-9 s
         // off, far below the solver's tolerance in any output).
         let samples = ((t1 - t0) / h).round() as usize + 1;
-        let mut solver = Dopri5::new(
-            Equations(&pair),
-            t0,
-            t1,
-            h * (1.0 - 1e-10),
-            x0,
-            tolerances.relative,
-            tolerances.absolute,
-        );
-        let result = solver.integrate();
-        if let Some(e) = pair.borrow_mut().failure.take() {
-            return Err(e.context(format!("the continuous loop failed in [{t0}, {t1}] s")));
-        }
-        let s = result.map_err(|e| anyhow::anyhow!("the ODE solver failed: {e:?}"))?;
-        stats.accepted_steps += s.accepted_steps as u64;
-        stats.rejected_steps += s.rejected_steps as u64;
+        let failed =
+            |e: anyhow::Error| e.context(format!("the continuous loop failed in [{t0}, {t1}] s"));
+        let dense: Vec<Vec<f64>> = match tolerances.solver {
+            OdeSolver::Ros2 => {
+                let (dense, s) = crate::rosenbrock::integrate(
+                    &mut |t, x, dx| pair.borrow_mut().derivatives(t, x, dx),
+                    &mut |t, x| pair.borrow_mut().after_step(t, x),
+                    (t0, t1),
+                    x0.as_slice(),
+                    h,
+                    (tolerances.relative, tolerances.absolute),
+                )
+                .map_err(failed)?;
+                stats.accepted_steps += s.accepted_steps;
+                stats.rejected_steps += s.rejected_steps;
+                dense
+            }
+            _ => {
+                let mut solver = Dopri5::new(
+                    Equations(&pair),
+                    t0,
+                    t1,
+                    h * (1.0 - 1e-10),
+                    x0,
+                    tolerances.relative,
+                    tolerances.absolute,
+                );
+                let result = solver.integrate();
+                if let Some(e) = pair.borrow_mut().failure.take() {
+                    return Err(failed(e));
+                }
+                let s = result.map_err(|e| match e {
+                    ode_solvers::dop_shared::IntegrationError::StiffnessDetected { x } => {
+                        anyhow::Error::new(StiffnessDetected { time_s: x })
+                    }
+                    other => anyhow::anyhow!("the ODE solver failed: {other:?}"),
+                })?;
+                stats.accepted_steps += s.accepted_steps as u64;
+                stats.rejected_steps += s.rejected_steps as u64;
+                solver
+                    .y_out()
+                    .iter()
+                    .map(|x| x.as_slice().to_vec())
+                    .collect()
+            }
+        };
         // The dense output on the grid t0 + k h; the segment's end once.
         let skip_first = usize::from(segment > 0);
-        let dense = solver.y_out();
         for (k, x) in dense.iter().enumerate().take(samples).skip(skip_first) {
             recording_times.push(if k + 1 == samples {
                 t1
             } else {
                 t0 + k as f64 * h
             });
-            recording_states.push(x.as_slice().to_vec());
+            recording_states.push(x.clone());
         }
         // The FMUs at the segment's end (the solver left them at its last
         // stage), where the next event happens.
         if let Some(x) = dense.get(samples - 1) {
-            pair.borrow_mut().set_point(t1, x.as_slice())?;
+            pair.borrow_mut().set_point(t1, x)?;
         }
         if let Some(t) = pair.borrow_mut().event_at.take() {
             let mut p = pair.borrow_mut();

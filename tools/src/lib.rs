@@ -18,6 +18,7 @@ pub mod orbit_study;
 pub mod plot;
 pub mod progress;
 pub mod reproduce;
+pub mod rosenbrock;
 pub mod ssp;
 pub mod studies;
 pub mod tune;

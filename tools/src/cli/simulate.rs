@@ -52,6 +52,10 @@ pub struct Args {
     /// Relative tolerance of the Model Exchange solver
     #[arg(long, default_value_t = 1e-9, value_parser = positive)]
     pub tolerance: f64,
+    /// Integrator of the Model Exchange loop (auto: Dormand-Prince, and ROS2
+    /// where it finds the equations stiff, as the physics plant models are)
+    #[arg(long, value_enum, default_value_t = continuous_master::OdeSolver::Auto)]
+    pub ode_solver: continuous_master::OdeSolver,
 }
 
 pub fn run(args: Args) -> Result<()> {
@@ -98,6 +102,7 @@ pub fn run(args: Args) -> Result<()> {
         let tolerances = continuous_master::Tolerances {
             relative: args.tolerance,
             absolute: args.tolerance * 1e-2,
+            solver: args.ode_solver,
         };
         let (rec, stats) = continuous_master::run(
             &plant,
