@@ -339,24 +339,38 @@ fn journal_contact_ends_the_run_with_a_message() {
     assert!(format!("{e:#}").contains("terminate"), "{e:#}");
 }
 
-/// The two ME FMUs under `mrf-tools simulate --interface model-exchange`'s
-/// master give the continuous loop of REFERENCE.md section 1 (python-control)
-/// for every row of Table 4: tr and ts within 0.5 %, Mp within 0.05 points.
-#[test]
-fn continuous_loop_reproduces_the_reference_table4() {
-    let plant = Fmu::load(&plant_fmu()).unwrap();
-    let controller = Fmu::load(&controller_fmu()).unwrap();
+/// Both FMUs and REFERENCE.md section 1's step experiment (10 um at t = 0,
+/// 5 s, sampled every 1 ms).
+fn table4_setting() -> (Fmu, Fmu, StepExperiment) {
     let experiment = StepExperiment {
         setpoint_um: 10.0,
         step_time_s: 0.0,
         stop_time_s: 5.0,
         step_s: 1e-3,
     };
+    (
+        Fmu::load(&plant_fmu()).unwrap(),
+        Fmu::load(&controller_fmu()).unwrap(),
+        experiment,
+    )
+}
+
+/// A Table 4 row's gains as controller parameters.
+fn gains_of(row: &mrf_models::paper::Table4Row) -> Vec<(String, String)> {
+    [("Kp", row.kp), ("Ki", row.ki), ("Kd", row.kd)]
+        .iter()
+        .map(|(n, v)| (n.to_string(), v.to_string()))
+        .collect()
+}
+
+/// The two ME FMUs under `mrf-tools simulate --interface model-exchange`'s
+/// master give the continuous loop of REFERENCE.md section 1 (python-control)
+/// for every row of Table 4: tr and ts within 0.5 %, Mp within 0.05 points.
+#[test]
+fn continuous_loop_reproduces_the_reference_table4() {
+    let (plant, controller, experiment) = table4_setting();
     for row in &TABLE4 {
-        let gains: Vec<(String, String)> = [("Kp", row.kp), ("Ki", row.ki), ("Kd", row.kd)]
-            .iter()
-            .map(|(n, v)| (n.to_string(), v.to_string()))
-            .collect();
+        let gains = gains_of(row);
         let (rec, stats) = continuous_master::run(
             &plant,
             &controller,
@@ -394,19 +408,9 @@ fn continuous_loop_reproduces_the_reference_table4() {
 /// and ts within 0.5 %, Mp within 0.05 points, as above.
 #[test]
 fn ros2_reproduces_the_reference_igwo_row() {
-    let plant = Fmu::load(&plant_fmu()).unwrap();
-    let controller = Fmu::load(&controller_fmu()).unwrap();
-    let experiment = StepExperiment {
-        setpoint_um: 10.0,
-        step_time_s: 0.0,
-        stop_time_s: 5.0,
-        step_s: 1e-3,
-    };
+    let (plant, controller, experiment) = table4_setting();
     let row = &TABLE4[3];
-    let gains: Vec<(String, String)> = [("Kp", row.kp), ("Ki", row.ki), ("Kd", row.kd)]
-        .iter()
-        .map(|(n, v)| (n.to_string(), v.to_string()))
-        .collect();
+    let gains = gains_of(row);
     let ros2 = Tolerances {
         solver: OdeSolver::Ros2,
         ..Tolerances::default()
