@@ -348,19 +348,29 @@ fn table4_setting() -> (Fmu, Fmu, StepExperiment) {
         stop_time_s: 5.0,
         step_s: 1e-3,
     };
+    let (plant, controller) = both_fmus();
+    (plant, controller, experiment)
+}
+
+fn both_fmus() -> (Fmu, Fmu) {
     (
         Fmu::load(&plant_fmu()).unwrap(),
         Fmu::load(&controller_fmu()).unwrap(),
-        experiment,
     )
+}
+
+/// Parameters as the master takes them.
+fn named(pairs: &[(&str, &str)]) -> Vec<(String, String)> {
+    pairs
+        .iter()
+        .map(|(n, v)| (n.to_string(), v.to_string()))
+        .collect()
 }
 
 /// A Table 4 row's gains as controller parameters.
 fn gains_of(row: &mrf_models::paper::Table4Row) -> Vec<(String, String)> {
-    [("Kp", row.kp), ("Ki", row.ki), ("Kd", row.kd)]
-        .iter()
-        .map(|(n, v)| (n.to_string(), v.to_string()))
-        .collect()
+    let [kp, ki, kd] = [row.kp, row.ki, row.kd].map(|g| g.to_string());
+    named(&[("Kp", &kp), ("Ki", &ki), ("Kd", &kd)])
 }
 
 /// The two ME FMUs under `mrf-tools simulate --interface model-exchange`'s
@@ -442,15 +452,14 @@ fn ros2_reproduces_the_reference_igwo_row() {
 /// directly, with a response that moves.
 #[test]
 fn a_stiff_plant_falls_back_to_ros2() {
-    let plant = Fmu::load(&plant_fmu()).unwrap();
-    let controller = Fmu::load(&controller_fmu()).unwrap();
+    let (plant, controller) = both_fmus();
     let experiment = StepExperiment {
         setpoint_um: 10.0,
         step_time_s: 0.05,
         stop_time_s: 0.2,
         step_s: 1e-3,
     };
-    let linearized = [("model".to_string(), "linearized".to_string())];
+    let linearized = named(&[("model", "linearized")]);
     let run = |solver| {
         continuous_master::run(
             &plant,
@@ -474,4 +483,54 @@ fn a_stiff_plant_falls_back_to_ros2() {
     assert_eq!(y.len(), 201);
     assert_eq!(y[49], 0.0, "at rest before the step");
     assert!(y[200] > 1.0, "the rotor follows the setpoint: {}", y[200]);
+}
+
+/// The nonlinear physics plant (both films re-solved in every derivative
+/// evaluation) under the master's ROS2 agrees with its own Co-Simulation
+/// step (the plant's ROS2 with the sampled PID at 1e-4 s) to 1 % of the
+/// response, 30 ms after a setpoint step, with gains it can follow.
+#[test]
+fn the_nonlinear_plant_under_model_exchange_agrees_with_co_simulation() {
+    let (plant, controller) = both_fmus();
+    let experiment = StepExperiment {
+        setpoint_um: 10.0,
+        step_time_s: 0.02,
+        stop_time_s: 0.05,
+        step_s: 1e-4,
+    };
+    let nonlinear = named(&[
+        ("model", "nonlinear"),
+        ("grid.n_theta", "36"),
+        ("grid.n_z", "7"),
+    ]);
+    let gains = named(&[("Kp", "0.05"), ("Ki", "0.001"), ("Kd", "0")]);
+    let tolerances = Tolerances {
+        relative: 1e-6,
+        absolute: 1e-8,
+        solver: OdeSolver::Auto,
+    };
+    let (me, _) = continuous_master::run(
+        &plant,
+        &controller,
+        &experiment,
+        &nonlinear,
+        &gains,
+        tolerances,
+    )
+    .unwrap();
+    let cs = mrf_tools::master::ClosedLoop::new(&plant, &controller, false)
+        .unwrap()
+        .run(&experiment, &nonlinear, &gains)
+        .unwrap();
+    let (y_me, y_cs) = (me.column("rotor_y").unwrap(), cs.column("rotor_y").unwrap());
+    assert_eq!(y_me.len(), y_cs.len());
+    let peak = y_cs.iter().fold(0.0f64, |m, y| m.max(y.abs()));
+    assert!(peak > 0.5, "the rotor moves: {peak} um");
+    for (k, (a, b)) in y_me.iter().zip(y_cs).enumerate() {
+        assert!(
+            (a - b).abs() < 0.01 * peak,
+            "t = {} s: {a} vs {b}",
+            me.time_s[k]
+        );
+    }
 }
