@@ -421,15 +421,11 @@ impl PlantFmu {
             values.real(vr::COIL_CURRENT),
             values.real(vr::EXTERNAL_LOAD),
         );
+        let mut z = [0.0; MAX_STATES];
+        let n = p.write_me_state(&mut z);
         match form {
-            Some(f) => {
-                let z = p.me_state();
-                f.derivatives(&z, i, w, &mut dz[..z.len()])
-            }
-            None => {
-                let n = p.me_state().len();
-                p.me_derivatives(i, w, time_s, &mut dz[..n])?
-            }
+            Some(f) => f.derivatives(&z[..n], i, w, &mut dz[..n]),
+            None => p.me_derivatives(i, w, time_s, &mut dz[..n])?,
         }
         Ok(dz)
     }

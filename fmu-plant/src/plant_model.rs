@@ -76,8 +76,17 @@ pub trait PlantModel: Send {
     /// has none under Model Exchange.
     fn linear_form(&self) -> Result<LinearForm, String>;
 
-    /// Model Exchange: the state z in the coordinates of `linear_form`.
-    fn me_state(&self) -> Vec<f64>;
+    /// Model Exchange: the state z in the coordinates of `linear_form`,
+    /// into the front of `z` (MAX_STATES long); returns how many values.
+    fn write_me_state(&self, z: &mut [f64]) -> usize;
+
+    /// [`Self::write_me_state`] as a vector, where an allocation does not
+    /// matter (not per derivative evaluation).
+    fn me_state(&self) -> Vec<f64> {
+        let mut z = [0.0; crate::MAX_STATES];
+        let n = self.write_me_state(&mut z);
+        z[..n].to_vec()
+    }
 
     /// Model Exchange: puts the model into state z (as many values as
     /// `me_state` gives).

@@ -214,13 +214,15 @@ impl PlantModel for TransferFunctionPlant {
         })
     }
 
-    fn me_state(&self) -> Vec<f64> {
+    fn write_me_state(&self, z: &mut [f64]) -> usize {
         let n1 = self.g1_states();
-        let mut z = self.plant.state().to_vec();
-        for (zk, xl) in z[n1..].iter_mut().zip(&self.load.state) {
+        let state = self.plant.state();
+        let n = state.len();
+        z[..n].copy_from_slice(state);
+        for (zk, xl) in z[n1..n].iter_mut().zip(&self.load.state) {
             *zk += xl;
         }
-        z
+        n
     }
 
     fn set_me_state(&mut self, z: &[f64]) -> Result<(), String> {

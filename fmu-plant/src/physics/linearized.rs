@@ -298,8 +298,10 @@ impl PlantModel for LinearizedPlant {
         })
     }
 
-    fn me_state(&self) -> Vec<f64> {
-        self.state().to_vec()
+    fn write_me_state(&self, z: &mut [f64]) -> usize {
+        let state = self.state();
+        z[..state.len()].copy_from_slice(state);
+        state.len()
     }
 
     fn set_me_state(&mut self, z: &[f64]) -> Result<(), String> {

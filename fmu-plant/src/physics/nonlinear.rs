@@ -240,17 +240,19 @@ impl PlantModel for NonlinearPlant {
         self.films_solved_for = None;
     }
 
-    fn me_state(&self) -> Vec<f64> {
+    fn write_me_state(&self, z: &mut [f64]) -> usize {
         let s = &self.rotor.state;
-        let mut z: Vec<f64> = (0..4).map(|i| s.q[i] - self.q_eq[i]).collect();
-        z.extend(s.q_dot);
-        z.extend(
-            self.lag_state
-                .iter()
-                .zip(self.lag_eq.iter())
-                .map(|(l, l0)| l - l0),
-        );
-        z
+        for ((zk, q), q0) in z.iter_mut().zip(s.q).zip(self.q_eq) {
+            *zk = q - q0;
+        }
+        z[4..8].copy_from_slice(&s.q_dot);
+        for (zk, (l, l0)) in z[8..]
+            .iter_mut()
+            .zip(self.lag_state.iter().zip(self.lag_eq.iter()))
+        {
+            *zk = l - l0;
+        }
+        8 + self.lag_state.len()
     }
 
     fn set_me_state(&mut self, z: &[f64]) -> Result<(), String> {
