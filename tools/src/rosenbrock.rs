@@ -92,7 +92,10 @@ pub fn integrate(
     while t < t1 && out.len() < samples {
         h = h.min(t1 - t);
         if h <= 1e-14 * t.abs().max(1.0) {
-            bail!("the step size fell below {h:e} s at t = {t} s");
+            bail!(
+                "the step size fell below {h:e} s at t = {t} s: the solution changes faster than \
+                 the tolerance can follow (an unstable loop, or an input far outside its range?)"
+            );
         }
         // The method runs on the autonomous system (x, t)' = (f, 1): its
         // Jacobian has df/dt as a last column, so a time-dependent f (the
