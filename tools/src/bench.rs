@@ -2,7 +2,7 @@
 //! asserted in tests).
 
 use crate::importer::Fmu;
-use crate::master::{initialize, ClosedLoop};
+use crate::master::{initialize, ClosedLoop, ParameterList};
 use anyhow::Result;
 use mrf_models::closed_loop::{itae, StepExperiment};
 use mrf_models::{IdentifiedPlant, PidConfig};
@@ -125,17 +125,15 @@ pub fn us_per_derivative_evaluation(
     Ok(best(times).as_secs_f64() * 1e6 / n as f64)
 }
 
-/// The 5 s continuous loop of both ME FMUs (`simulate --interface
-/// model-exchange`, output every 1 ms): seconds, and the solver's work.
+/// A continuous loop of both ME FMUs as `simulate --interface
+/// model-exchange` runs it: seconds (best of `repeats`), and the solver's work.
 pub fn continuous_loop(
-    plant: &Fmu,
-    controller: &Fmu,
+    (plant, controller): (&Fmu, &Fmu),
+    experiment: &StepExperiment,
+    (plant_parameters, controller_parameters): (&ParameterList, &ParameterList),
+    tolerances: crate::continuous_master::Tolerances,
     repeats: usize,
 ) -> Result<(f64, crate::continuous_master::SolverStats)> {
-    let experiment = StepExperiment {
-        step_s: 1e-3,
-        ..StepExperiment::default()
-    };
     let mut times = Vec::new();
     let mut stats = Default::default();
     for _ in 0..repeats {
@@ -143,10 +141,10 @@ pub fn continuous_loop(
         let (_, s) = crate::continuous_master::run(
             plant,
             controller,
-            &experiment,
-            &[],
-            &[],
-            crate::continuous_master::Tolerances::default(),
+            experiment,
+            plant_parameters,
+            controller_parameters,
+            tolerances,
         )?;
         times.push(start.elapsed());
         stats = s;

@@ -53,14 +53,64 @@ pub fn run(
             "Model Exchange, controller: {:10.3} us per fmi2SetTime + fmi2SetContinuousStates + fmi2GetDerivatives",
             bench::us_per_derivative_evaluation(&controller, &[], 100_000, repeats.max(1))?
         );
-        let (s, stats) = bench::continuous_loop(&plant, &controller, repeats.max(1))?;
-        println!(
-            "continuous loop 5 s of the two ME FMUs (Dormand-Prince, rtol 1e-9): {:8.2} ms ({} accepted steps, {} rejected, {} evaluations of both FMUs)",
-            s * 1e3,
-            stats.accepted_steps,
-            stats.rejected_steps,
-            stats.derivative_evaluations
-        );
+        use mrf_tools::continuous_master::{OdeSolver, Tolerances};
+        let named = |pairs: &[(&str, &str)]| -> Vec<(String, String)> {
+            pairs
+                .iter()
+                .map(|(n, v)| (n.to_string(), v.to_string()))
+                .collect()
+        };
+        let step_at = |step_time_s: f64, stop_time_s: f64, step_s: f64| StepExperiment {
+            step_time_s,
+            stop_time_s,
+            step_s,
+            ..StepExperiment::default()
+        };
+        let stiff = Tolerances {
+            relative: 1e-7,
+            absolute: 1e-9,
+            solver: OdeSolver::Ros2,
+        };
+        // (what, experiment, plant and controller parameters, tolerances)
+        let loops = [
+            (
+                "5 s, transfer_function plant (Dormand-Prince, rtol 1e-9)",
+                step_at(0.0, 5.0, 1e-3),
+                vec![],
+                vec![],
+                Tolerances::default(),
+            ),
+            (
+                "0.2 s, linearized plant, step at 0.05 s (ROS2, rtol 1e-7)",
+                step_at(0.05, 0.2, 1e-3),
+                named(&[("model", "linearized")]),
+                vec![],
+                stiff,
+            ),
+            (
+                "50 ms, nonlinear plant 60 x 11, step at 20 ms, Kp 0.05 A/um, Ki 0.001 (ROS2, rtol 1e-7)",
+                step_at(0.02, 0.05, 1e-4),
+                named(&[("model", "nonlinear")]),
+                named(&[("Kp", "0.05"), ("Ki", "0.001"), ("Kd", "0")]),
+                stiff,
+            ),
+        ];
+        for (what, experiment, p, c, tolerances) in loops {
+            let (s, stats) = bench::continuous_loop(
+                (&plant, &controller),
+                &experiment,
+                (&p, &c),
+                tolerances,
+                repeats.max(1),
+            )?;
+            println!(
+                "continuous loop of the two ME FMUs, {what}: {:8.2} ms ({} accepted steps, {} rejected, {} evaluations of both FMUs)",
+                s * 1e3,
+                stats.accepted_steps,
+                stats.rejected_steps,
+                stats.derivative_evaluations
+            );
+        }
         return Ok(());
     }
     if bearing {
