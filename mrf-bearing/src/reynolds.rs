@@ -207,6 +207,44 @@ pub fn solve_state_on(
     mu: &dyn Fn(f64, f64) -> f64,
     initial_pressure: Option<&[f64]>,
 ) -> Result<Film, String> {
+    solve_with(
+        grid,
+        state,
+        length_over_radius,
+        options,
+        mu,
+        initial_pressure,
+        Layout::Fastest,
+    )
+}
+
+/// How the sweeps hold the pressure field: the same operations, node for
+/// node, either way, so the same bits.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Layout {
+    /// Colour-split (vectorized) where the ring allows and the solve is long:
+    /// every cold start; a warm start after [`WARM_SWEEPS_IN_PLACE`] sweeps.
+    Fastest,
+    /// In place throughout (the reference the other is tested against).
+    #[cfg(test)]
+    InPlace,
+}
+
+/// In-place sweeps a warm start gets before it changes to the colour-split
+/// layout: a time step converges within them (a sweep or two); a solve to a
+/// tight tolerance (Model Exchange: 1e-14) goes on for tens of sweeps,
+/// which then run vectorized.
+const WARM_SWEEPS_IN_PLACE: usize = 4;
+
+fn solve_with(
+    grid: &FilmGrid,
+    state: &JournalState,
+    length_over_radius: f64,
+    options: &SolverOptions,
+    mu: &dyn Fn(f64, f64) -> f64,
+    initial_pressure: Option<&[f64]>,
+    layout: Layout,
+) -> Result<Film, String> {
     if grid.n_theta != options.n_theta {
         return Err(format!(
             "the film grid has {} columns, the options {}",
@@ -285,22 +323,39 @@ pub fn solve_state_on(
     };
     // A cold start iterates for long: there the colour-split sweeps, which
     // vectorize, pay for their change of layout; a warm start (a time step)
-    // converges in a sweep or two, in place.
-    let sweeps = if nt % 2 == 0 && nt >= 16 && (initial_pressure.is_none() || !clamp) {
-        iteration.colour_split(&mut p, &coefficients)?
+    // usually converges in a sweep or two, in place.
+    let splittable = nt % 2 == 0 && nt >= 16 && layout == Layout::Fastest;
+    let sweeps = if splittable && (initial_pressure.is_none() || !clamp) {
+        iteration.colour_split(&mut p, &coefficients, 0)?
+    } else if splittable {
+        match iteration.in_place(&mut p, &coefficients, WARM_SWEEPS_IN_PLACE)? {
+            Some(sweeps) => sweeps,
+            None => iteration.colour_split(&mut p, &coefficients, WARM_SWEEPS_IN_PLACE)?,
+        }
     } else {
-        iteration.in_place(&mut p, &coefficients)?
+        let no_limit = usize::MAX;
+        let sweeps = iteration.in_place(&mut p, &coefficients, no_limit)?;
+        sweeps.expect("in_place ends by converging or with an error")
     };
     Ok(iteration.film(p, grid, sweeps))
 }
 
 impl Iteration<'_> {
     /// The sweeps on `p` in natural order: red-black on an even ring,
-    /// lexicographic on an odd one.
-    fn in_place(&self, p: &mut [f64], coefficients: &[[f64; 5]]) -> Result<usize, String> {
+    /// lexicographic on an odd one; the sweep count once converged, or None
+    /// after `limit` sweeps without.
+    fn in_place(
+        &self,
+        p: &mut [f64],
+        coefficients: &[[f64; 5]],
+        limit: usize,
+    ) -> Result<Option<usize>, String> {
         let (nt, nz) = (self.nt, self.nz);
         let mut sweeps = 0;
         loop {
+            if sweeps == limit {
+                return Ok(None);
+            }
             sweeps += 1;
             // Two lanes of running maxima, for alternate nodes (`record`).
             let mut maxima = [[0.0f64; 2]; 2];
@@ -348,7 +403,7 @@ impl Iteration<'_> {
                 }
             }
             if self.converged(reduce(&maxima), sweeps)? {
-                return Ok(sweeps);
+                return Ok(Some(sweeps));
             }
         }
     }
@@ -465,20 +520,32 @@ impl Iteration<'_> {
     /// one colour is a run of independent nodes, which the compiler
     /// vectorizes (for AVX2 where the CPU has it). The same operations on
     /// the same values as the in-place sweep, in an order that cannot change
-    /// them, so the same bits. `p` is in natural order before and after.
-    fn colour_split(&self, p: &mut [f64], coefficients: &[[f64; 5]]) -> Result<usize, String> {
+    /// them, so the same bits. `p` is in natural order before and after;
+    /// `done` sweeps were made before (they count towards the limit and the
+    /// total returned).
+    fn colour_split(
+        &self,
+        p: &mut [f64],
+        coefficients: &[[f64; 5]],
+        done: usize,
+    ) -> Result<usize, String> {
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the CPU supports AVX2, checked just above.
-            return unsafe { self.colour_split_avx2(p, coefficients) };
+            return unsafe { self.colour_split_avx2(p, coefficients, done) };
         }
-        self.colour_split_portable(p, coefficients)
+        self.colour_split_portable(p, coefficients, done)
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
-    fn colour_split_avx2(&self, p: &mut [f64], coefficients: &[[f64; 5]]) -> Result<usize, String> {
-        self.colour_split_portable(p, coefficients)
+    fn colour_split_avx2(
+        &self,
+        p: &mut [f64],
+        coefficients: &[[f64; 5]],
+        done: usize,
+    ) -> Result<usize, String> {
+        self.colour_split_portable(p, coefficients, done)
     }
 
     #[inline(always)]
@@ -486,6 +553,7 @@ impl Iteration<'_> {
         &self,
         p: &mut [f64],
         coefficients: &[[f64; 5]],
+        done: usize,
     ) -> Result<usize, String> {
         let (nt, nz) = (self.nt, self.nz);
         let m = nt / 2;
@@ -509,7 +577,7 @@ impl Iteration<'_> {
             })
         };
         let parities = [by_parity(0), by_parity(1)];
-        let mut sweeps = 0;
+        let mut sweeps = done;
         loop {
             sweeps += 1;
             let mut maxima = [[0.0f64; LANES]; 2];
@@ -675,6 +743,66 @@ mod tests {
                 "a real solve: {} sweeps",
                 cold.sweeps
             );
+        }
+    }
+
+    /// A warm start (Reynolds cavitation, the films of a time step or of
+    /// Model Exchange) changes to the colour-split layout after
+    /// WARM_SWEEPS_IN_PLACE sweeps; pressure, forces and sweep count stay
+    /// those of sweeping in place throughout, for a solve that converges
+    /// within those sweeps and for ones that go on (tight tolerances).
+    #[test]
+    fn warm_starts_give_the_in_place_bits_whatever_the_layout() {
+        let mu = |_: f64, h: f64| 1.0 + 0.3 * h;
+        for (n_theta, n_z, tolerance) in [
+            (60, 11, 1e-6),
+            (60, 11, 1e-14),
+            (58, 9, 1e-14),
+            (36, 7, 1e-12),
+        ] {
+            let options = SolverOptions {
+                n_theta,
+                n_z,
+                tolerance,
+                ..Default::default()
+            };
+            let at = |dx: f64| JournalState {
+                x: 0.3 + dx,
+                y: -0.45,
+                vx: 0.005,
+                vy: -0.01,
+            };
+            let start = solve_state(&at(0.0), 2.0, &options, &mu).unwrap();
+            let grid = FilmGrid::new(n_theta);
+            let warm = |layout| {
+                solve_with(
+                    &grid,
+                    &at(1e-4),
+                    2.0,
+                    &options,
+                    &mu,
+                    Some(&start.pressure),
+                    layout,
+                )
+                .unwrap()
+            };
+            let (fastest, in_place) = (warm(Layout::Fastest), warm(Layout::InPlace));
+            let bits = |f: &Film| {
+                let p: Vec<u64> = f.pressure.iter().map(|p| p.to_bits()).collect();
+                (p, f.force_x.to_bits(), f.force_y.to_bits(), f.sweeps)
+            };
+            assert_eq!(
+                bits(&fastest),
+                bits(&in_place),
+                "{n_theta} x {n_z}, {tolerance:e}"
+            );
+            if tolerance < 1e-10 {
+                assert!(
+                    fastest.sweeps > WARM_SWEEPS_IN_PLACE,
+                    "{n_theta} x {n_z}: {} sweeps do not reach the change of layout",
+                    fastest.sweeps
+                );
+            }
         }
     }
 
