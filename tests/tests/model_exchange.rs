@@ -410,6 +410,7 @@ fn continuous_loop_reproduces_the_reference_table4() {
             m.overshoot_percent
         );
         assert!(stats.accepted_steps > 10 && stats.derivative_evaluations > stats.accepted_steps);
+        assert_eq!(stats.solver, OdeSolver::Dopri5, "not stiff: no fallback");
     }
 }
 
@@ -476,7 +477,8 @@ fn a_stiff_plant_falls_back_to_ros2() {
     };
     let err = run(OdeSolver::Dopri5).unwrap_err().to_string();
     assert!(err.contains("stiff") && err.contains("ROS2"), "{err}");
-    let (auto, _) = run(OdeSolver::Auto).unwrap();
+    let (auto, stats) = run(OdeSolver::Auto).unwrap();
+    assert_eq!(stats.solver, OdeSolver::Ros2);
     let (ros2, _) = run(OdeSolver::Ros2).unwrap();
     assert_eq!(auto.columns, ros2.columns);
     let y = auto.column("rotor_y").unwrap();

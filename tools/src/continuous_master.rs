@@ -80,6 +80,8 @@ pub struct SolverStats {
     pub derivative_evaluations: u64,
     pub accepted_steps: u64,
     pub rejected_steps: u64,
+    /// The integrator that ran (Dopri5 or Ros2; Auto only before a run).
+    pub solver: OdeSolver,
 }
 
 struct Wiring {
@@ -317,7 +319,10 @@ fn run_with(
     let h = experiment.step_s;
     let mut recording_times = Vec::new();
     let mut recording_states: Vec<Vec<f64>> = Vec::new();
-    let mut stats = SolverStats::default();
+    let mut stats = SolverStats {
+        solver: tolerances.solver,
+        ..SolverStats::default()
+    };
     for (segment, window) in bounds.windows(2).enumerate() {
         let (t0, t1) = (window[0], window[1]);
         if segment > 0 {

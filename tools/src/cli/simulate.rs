@@ -113,8 +113,8 @@ pub fn run(args: Args) -> Result<()> {
             tolerances,
         )?;
         println!(
-            "model exchange: {} accepted steps, {} rejected, {} derivative evaluations of both FMUs",
-            stats.accepted_steps, stats.rejected_steps, stats.derivative_evaluations
+            "model exchange ({:?}): {} accepted steps, {} rejected, {} derivative evaluations of both FMUs",
+            stats.solver, stats.accepted_steps, stats.rejected_steps, stats.derivative_evaluations
         );
         return report(&rec, &experiment, &args.output);
     }
