@@ -732,7 +732,10 @@ impl Model for PlantFmu {
     }
 
     fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), String> {
-        let n = self.exchange()?.1.scales.len();
+        let (Some(p), Some(e)) = (self.plant.as_mut(), &self.exchange) else {
+            return Err("the plant is not initialized for Model Exchange".into());
+        };
+        let n = e.scales.len();
         self.unused_states = [0.0; MAX_STATES];
         self.unused_states[n..x.len()].copy_from_slice(&x[n..]);
         // The model's states as they are (a solver setting every state when
@@ -745,9 +748,6 @@ impl Model for PlantFmu {
         let set = self.states_set.get_or_insert_with(Vec::new);
         set.clear();
         set.extend_from_slice(&x[..n]);
-        let (Some(p), Some(e)) = (self.plant.as_mut(), &self.exchange) else {
-            return Err("the plant is not initialized".into());
-        };
         let mut z = [0.0; MAX_STATES];
         for ((zk, x), s) in z.iter_mut().zip(x).zip(&e.scales) {
             *zk = x * s;

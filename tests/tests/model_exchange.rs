@@ -10,6 +10,7 @@ use mrf_models::paper::TABLE4;
 use mrf_models::StepMetrics;
 use mrf_tools::continuous_master::{self, OdeSolver, Tolerances};
 use mrf_tools::importer::{Fmu, LogLevel, Slave};
+use mrf_tools::master::parameter_list as named;
 
 /// An ME instance through Initialization Mode with `parameters`, then in
 /// Continuous-Time Mode.
@@ -357,14 +358,6 @@ fn both_fmus() -> (Fmu, Fmu) {
         Fmu::load(&plant_fmu()).unwrap(),
         Fmu::load(&controller_fmu()).unwrap(),
     )
-}
-
-/// Parameters as the master takes them.
-fn named(pairs: &[(&str, &str)]) -> Vec<(String, String)> {
-    pairs
-        .iter()
-        .map(|(n, v)| (n.to_string(), v.to_string()))
-        .collect()
 }
 
 /// A Table 4 row's gains as controller parameters.

@@ -22,6 +22,14 @@ use std::path::Path;
 /// Parameters to set on an FMU by name before initialization.
 pub type ParameterList = Vec<(String, String)>;
 
+/// A [`ParameterList`] from (name, value) pairs.
+pub fn parameter_list(pairs: &[(&str, &str)]) -> ParameterList {
+    pairs
+        .iter()
+        .map(|(n, v)| (n.to_string(), v.to_string()))
+        .collect()
+}
+
 /// A recorded run: time plus every output of both FMUs, in the layout fmpy
 /// writes (a column per variable, named as in the model description).
 #[derive(Debug, Clone, PartialEq, Default)]

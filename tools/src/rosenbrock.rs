@@ -20,7 +20,7 @@
 //! eigenvalues near -5e4 1/s.
 
 use anyhow::{bail, Result};
-use nalgebra::{DMatrix, DVector};
+use nalgebra::{DMatrix, DVector, Dyn, LU};
 
 /// Steps a Jacobian is kept for at the most.
 pub const JACOBIAN_AGE: usize = 25;
@@ -124,15 +124,16 @@ pub fn integrate(
         // the error of the steps themselves (the embedded first-order
         // solution of ROS2 is not L-stable, so on the stiff components it
         // would hold the step to the explicit limit). The halves go on.
-        let whole = ros2_step(&mut eval, &mut stats, jac, (t, h), &x, &fx)?;
-        let first_half = ros2_step(&mut eval, &mut stats, jac, (t, 0.5 * h), &x, &fx)?;
+        let (whole_lu, half_lu) = (stage_matrix(jac, h), stage_matrix(jac, 0.5 * h));
+        let whole = ros2_step(&mut eval, &mut stats, &whole_lu, (t, h), &x, &fx)?;
+        let first_half = ros2_step(&mut eval, &mut stats, &half_lu, (t, 0.5 * h), &x, &fx)?;
         let (mid, halves) = match first_half {
             Some(mid) => {
                 let f_mid = eval(t + 0.5 * h, &mid, &mut stats)?;
                 let end = ros2_step(
                     &mut eval,
                     &mut stats,
-                    jac,
+                    &half_lu,
                     (t + 0.5 * h, 0.5 * h),
                     &mid,
                     &f_mid,
@@ -196,20 +197,26 @@ pub fn integrate(
     Ok((out, stats))
 }
 
+/// ROS2's gamma.
+const GAMMA: f64 = 1.0 + std::f64::consts::FRAC_1_SQRT_2;
+
+/// I - gamma h J, factorized, for the autonomous system's Jacobian `jac`.
+fn stage_matrix(jac: &DMatrix<f64>, h: f64) -> LU<f64, Dyn, Dyn> {
+    (DMatrix::identity(jac.nrows(), jac.ncols()) - jac * (GAMMA * h)).lu()
+}
+
 /// One ROS2 step from (t, x), f(t, x) = `fx`, by h, on the autonomous
-/// system (x, t)' = (f, 1) whose Jacobian is `jac` (n + 1 square); None if
+/// system (x, t)' = (f, 1); `lu` is [`stage_matrix`] for this h. None if
 /// I - gamma h J is singular.
 fn ros2_step(
     eval: &mut impl FnMut(f64, &DVector<f64>, &mut Ros2Stats) -> Result<DVector<f64>>,
     stats: &mut Ros2Stats,
-    jac: &DMatrix<f64>,
+    lu: &LU<f64, Dyn, Dyn>,
     (t, h): (f64, f64),
     x: &DVector<f64>,
     fx: &DVector<f64>,
 ) -> Result<Option<DVector<f64>>> {
-    let gamma = 1.0 + std::f64::consts::FRAC_1_SQRT_2;
     let n = x.len();
-    let lu = (DMatrix::identity(n + 1, n + 1) - jac * (gamma * h)).lu();
     let Some(k1) = lu.solve(&fx.push(1.0)) else {
         return Ok(None);
     };

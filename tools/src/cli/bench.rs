@@ -54,12 +54,7 @@ pub fn run(
             bench::us_per_derivative_evaluation(&controller, &[], 100_000, repeats.max(1))?
         );
         use mrf_tools::continuous_master::{OdeSolver, Tolerances};
-        let named = |pairs: &[(&str, &str)]| -> Vec<(String, String)> {
-            pairs
-                .iter()
-                .map(|(n, v)| (n.to_string(), v.to_string()))
-                .collect()
-        };
+        let named = mrf_tools::master::parameter_list;
         let step_at = |step_time_s: f64, stop_time_s: f64, step_s: f64| StepExperiment {
             step_time_s,
             stop_time_s,
