@@ -129,13 +129,17 @@ def initialize_pair(slaves, vrs, setpoint):
 
 
 def fmpy_closed_loop(plant_path, controller_path, kp, ki, kd, order="jacobi"):
-    """Co-simulation of the two FMUs through fmpy. `jacobi`: at each point all
-    outputs are read, then all inputs set, then both step (what FMI 2.0
-    allows). `pyfmi`: the order of Modelon's PyFMI Master with the setpoint
+    """Co-simulation of the two FMUs through fmpy, the calls at each point in
+    one of four orders. `jacobi`: all outputs read, then all inputs set, then
+    both step. `pyfmi`: the order of Modelon's PyFMI Master with the setpoint
     as an external input: after the steps the external input is set again,
     then the connections are read and set one FMU after the other (a get after
     a set on the controller, which FMI 2.0 does not allow; a robust FMU gives
-    the same loop)."""
+    the same loop). Gauss-Seidel, FMI 2.0's rules kept: `controller-first`
+    reads the plant, sets and steps the controller, sets its new output into
+    the plant and steps the plant; `plant-first` sets the controller's output
+    into the plant, steps the plant, sets its new output into the controller
+    and steps the controller."""
     slaves, vrs = open_pair(plant_path, controller_path, stop=STOP)
     (plant, controller), (pv, cv) = slaves, vrs
     controller.setReal([cv["Kp"], cv["Ki"], cv["Kd"]], [kp, ki, kd])
@@ -143,26 +147,81 @@ def fmpy_closed_loop(plant_path, controller_path, kp, ki, kd, order="jacobi"):
     t = time_grid()
     y = np.empty_like(t)
     u = np.empty_like(t)
+    step = ORDERS[order]
     for k, tk in enumerate(t):
-        if order == "jacobi":
-            y[k] = plant.getReal([pv["rotor_y"]])[0]
-            u[k] = controller.getReal([cv["coil_current"]])[0]
-            controller.setReal([cv["setpoint"], cv["measurement"]], [SETPOINT, y[k]])
-            plant.setReal([pv["coil_current"]], [u[k]])
-        else:
-            controller.setReal([cv["setpoint"]], [SETPOINT])
-            y[k] = plant.getReal([pv["rotor_y"]])[0]
-            controller.setReal([cv["measurement"]], [y[k]])
-            u[k] = controller.getReal([cv["coil_current"]])[0]
-            plant.setReal([pv["coil_current"]], [u[k]])
-        if k + 1 < len(t):
-            h = t[k + 1] - tk
-            plant.doStep(tk, h)
-            controller.doStep(tk, h)
+        y[k], u[k] = step(plant, controller, pv, cv, tk, t[k + 1] - tk if k + 1 < len(t) else None)
     for s in slaves:
         s.terminate()
         s.freeInstance()
     return t, y, u
+
+
+def jacobi(plant, controller, pv, cv, tk, h):
+    """One point t_k of the Jacobi order; returns y_k and the current the plant
+    gets over [t_k, t_k+1] (h None: the last point, no step)."""
+    y = plant.getReal([pv["rotor_y"]])[0]
+    u = controller.getReal([cv["coil_current"]])[0]
+    controller.setReal([cv["setpoint"], cv["measurement"]], [SETPOINT, y])
+    plant.setReal([pv["coil_current"]], [u])
+    if h is not None:
+        plant.doStep(tk, h)
+        controller.doStep(tk, h)
+    return y, u
+
+
+def pyfmi(plant, controller, pv, cv, tk, h):
+    """One point t_k of PyFMI's Master order (see fmpy_closed_loop)."""
+    controller.setReal([cv["setpoint"]], [SETPOINT])
+    y = plant.getReal([pv["rotor_y"]])[0]
+    controller.setReal([cv["measurement"]], [y])
+    u = controller.getReal([cv["coil_current"]])[0]
+    plant.setReal([pv["coil_current"]], [u])
+    if h is not None:
+        plant.doStep(tk, h)
+        controller.doStep(tk, h)
+    return y, u
+
+
+def gauss_seidel_controller_first(plant, controller, pv, cv, tk, h):
+    """One point t_k: y_k read, the controller set and stepped, its new output
+    u_k read (after its step) and set into the plant, the plant stepped, so
+    the plant over [t_k, t_k+1] gets u_k. Returns y_k and the current the
+    plant gets over the step (at the last point, the controller's output)."""
+    y = plant.getReal([pv["rotor_y"]])[0]
+    if h is None:
+        return y, controller.getReal([cv["coil_current"]])[0]
+    controller.setReal([cv["setpoint"], cv["measurement"]], [SETPOINT, y])
+    controller.doStep(tk, h)
+    u = controller.getReal([cv["coil_current"]])[0]
+    plant.setReal([pv["coil_current"]], [u])
+    plant.doStep(tk, h)
+    return y, u
+
+
+def gauss_seidel_plant_first(plant, controller, pv, cv, tk, h):
+    """One point t_k: the controller's output read and set into the plant, the
+    plant stepped, its new output y_k+1 set into the controller, the
+    controller stepped from t_k with it. Returns y_k (read before the step,
+    with no set on the plant since its last step) and the current the plant
+    gets over the step."""
+    y = plant.getReal([pv["rotor_y"]])[0]
+    u = controller.getReal([cv["coil_current"]])[0]
+    if h is None:
+        return y, u
+    plant.setReal([pv["coil_current"]], [u])
+    plant.doStep(tk, h)
+    y_next = plant.getReal([pv["rotor_y"]])[0]
+    controller.setReal([cv["setpoint"], cv["measurement"]], [SETPOINT, y_next])
+    controller.doStep(tk, h)
+    return y, u
+
+
+ORDERS = {
+    "jacobi": jacobi,
+    "pyfmi": pyfmi,
+    "controller-first": gauss_seidel_controller_first,
+    "plant-first": gauss_seidel_plant_first,
+}
 
 
 def plant_tf():
@@ -178,31 +237,44 @@ def continuous_oracle(t, kp, ki, kd):
     return SETPOINT * y
 
 
-def sampled_oracle(t, kp, ki, kd):
+def sampled_oracle(t, kp, ki, kd, order="jacobi"):
     """The same loop sampled at STEP as a digital controller runs it: plant
     discretised exactly (zero-order hold); the PID (forward-Euler integral,
-    backward-difference derivative on the measurement, D = 0 at the first
-    sample) samples y(t_k) and its current acts over the next step, so the
-    plant over [t_k, t_k+1] gets u_k-1; before the first step the initial
-    output Kp e(t_0)."""
+    backward-difference derivative on the measurement, D = 0 at its first
+    sample) samples y and its current is held over a step; before its first
+    sample the current is the initial output Kp e(t_0). Which current the
+    plant gets over [t_k, t_k+1] is the master's order: `jacobi` u_k-1 (the
+    PID's sample of y_k acts one step later), `controller-first` u_k (no
+    delay), `plant-first` the PID's sample of y_k too, but the PID samples
+    first at t_1, so over [t_0, t_1] the plant gets Kp e(t_0) and the PID's
+    integral and derivative start one sample later."""
     a, b, c, _ = sig.tf2ss(*plant_tf())
     ad, bd, _, _, _ = sig.cont2discrete((a, b, c, np.zeros((1, 1))), STEP, method="zoh")
     x = np.zeros(a.shape[0])
     bd = bd[:, 0]
     c = c[0]
-    integral = 0.0
-    y_prev = None
+    pid = {"integral": 0.0, "y_prev": None}
+
+    def sample(yk):
+        e = SETPOINT - yk
+        d = 0.0 if pid["y_prev"] is None else -kd * (yk - pid["y_prev"]) / STEP
+        u = kp * e + pid["integral"] + d
+        pid["integral"] += ki * e * STEP
+        pid["y_prev"] = yk
+        return u
+
     y = np.empty_like(t)
     held = kp * (SETPOINT - c @ x)
     for k in range(len(t)):
         y[k] = c @ x
-        e = SETPOINT - y[k]
-        d = 0.0 if y_prev is None else -kd * (y[k] - y_prev) / STEP
-        u = kp * e + integral + d
-        integral += ki * e * STEP
-        y_prev = y[k]
-        x = ad @ x + bd * held
-        held = u
+        if order == "jacobi":
+            u = sample(y[k])
+            x = ad @ x + bd * held
+            held = u
+        else:
+            if order == "controller-first" or k > 0:
+                held = sample(y[k])
+            x = ad @ x + bd * held
     return y
 
 

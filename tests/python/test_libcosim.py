@@ -1,6 +1,7 @@
 """libcosim (libcosimpy from PyPI), an industrial co-simulation master, loads
-the SSP package of the closed loop (`mrf-tools ssp`) and runs it; its result
-agrees with our master run with the same coupling scheme."""
+the SSP package of the closed loop (`mrf-tools ssp`) and runs it with what
+the package says alone (its step, its parameters): Table 4's IGWO row, and
+the trajectory of our master run with the same coupling scheme."""
 
 import os
 import pathlib
@@ -26,7 +27,8 @@ def libcosim_rotor_y():
     if not ssp.exists():
         pytest.fail(f"{ssp} is missing: run `cargo run -p mrf-tools -- ssp` (./test.sh does)")
     log_output_level(CosimLogLevel.ERROR)
-    execution = CosimExecution.from_ssp_file(str(ssp), step_size=int(loop.STEP * 1e9))
+    # No step given: libcosim takes the algorithm and its step from the SSD.
+    execution = CosimExecution.from_ssp_file(str(ssp))
     assert execution.num_slaves() == 2
     series = CosimObserver.create_time_series(buffer_size=60000)
     execution.add_observer(series)
@@ -46,19 +48,16 @@ def our_master(tmp_path, coupling):
 
 def test_libcosim_runs_the_ssp_and_agrees_with_our_master(tmp_path):
     t, y = libcosim_rotor_y()
-    assert len(t) >= 50000
+    # The SSD's step, 1e-4 s (libcosim's observer holds 0 ... 4.9999 s; at
+    # OMSimulator's fallback of 1e-3 s there would be 5,000 samples).
+    assert len(t) == 50000 and np.allclose(np.diff(t), loop.STEP, atol=1e-12)
     ours = our_master(tmp_path, "jacobi")
     n = len(t)
     np.testing.assert_allclose(t, ours["time"][:n], atol=1e-9)
     # libcosim's fixed-step algorithm is Jacobi: all outputs, then all inputs.
     assert np.max(np.abs(y - ours["rotor_y"][:n])) < 1e-6
-    # The sampled controller's one-step delay leaves Table 4's IGWO row in
-    # place (REFERENCE.md section 1: tr 0.3189 s, Mp 3.91 %, ts 0.879 s).
-    tr, mp, ts, _ = loop.metrics(t, y, loop.SETPOINT)
-    assert tr == pytest.approx(0.3189, rel=0.02)
-    assert mp == pytest.approx(3.91, abs=0.3)
-    assert ts == pytest.approx(0.879, rel=0.02)
-    # The controller samples at fmi2DoStep, so the order of the calls at a
-    # point does not matter: the option kept for old scripts runs the same loop.
-    gauss_seidel = our_master(tmp_path, "gauss-seidel")
-    np.testing.assert_array_equal(gauss_seidel["rotor_y"], ours["rotor_y"])
+    # Table 4's IGWO row as `reproduce` prints it (README): tr 0.3188 s,
+    # Mp 3.91 %, ts 0.878 s, ITAE 0.5674 um s^2; the setpoint of 10 um and
+    # the gains come from the SSD's parameter set.
+    tr, mp, ts, itae = loop.metrics(t, y, loop.SETPOINT)
+    assert (round(tr, 4), round(mp, 2), round(ts, 3), round(itae, 4)) == (0.3188, 3.91, 0.878, 0.5674)

@@ -6,7 +6,7 @@ use mrf_models::closed_loop::{simulate, StepExperiment};
 use mrf_models::paper::{IGWO, TABLE4};
 use mrf_models::{IdentifiedPlant, PidConfig};
 use mrf_tools::importer::Fmu;
-use mrf_tools::master::{gains, run_closed_loop, ClosedLoop};
+use mrf_tools::master::{gains, run_closed_loop, ClosedLoop, Coupling};
 use mrf_tools::reproduce;
 
 fn fmus() -> (Fmu, Fmu) {
@@ -85,6 +85,56 @@ fn master_equals_in_process_loop() {
         rec.column("coil_current").unwrap(),
         reference.coil_current_a.as_slice()
     );
+}
+
+/// The two orders of `--coupling`, each within FMI 2.0's calling rules (the
+/// FMUs refuse a get after a set without a step, and the runs succeed), give
+/// two loops of the sampled controller. Jacobi: the plant over [t_k, t_k+1]
+/// gets the current the controller computed from y_k-1 (one step of delay).
+/// Gauss-Seidel, the controller stepped first: the current computed from
+/// y_k (no delay). The ITAE of Table 4's IGWO row is 0.567437 and 0.567783
+/// um s^2; an independent master (fmpy, the same order) measured 0.567783.
+#[test]
+fn gauss_seidel_steps_the_controller_first_without_delay() {
+    let (plant, controller) = fmus();
+    let exp = StepExperiment::default();
+    let mut cl = ClosedLoop::new(&plant, &controller, false).unwrap();
+    let jacobi = cl.run(&exp, &[], &[]).unwrap();
+    cl.set_coupling(Coupling::GaussSeidel);
+    let gauss_seidel = cl.run(&exp, &[], &[]).unwrap();
+    let itae = |rec: &mrf_tools::master::Recording| {
+        mrf_models::StepMetrics::from_response(
+            &rec.time_s,
+            rec.column("rotor_y").unwrap(),
+            exp.setpoint_um,
+            exp.step_time_s,
+        )
+        .itae
+    };
+    assert_eq!(format!("{:.6}", itae(&jacobi)), "0.567437");
+    assert_eq!(format!("{:.6}", itae(&gauss_seidel)), "0.567783");
+    // The ITAE path (only the coupled outputs read) runs the same order.
+    assert_eq!(cl.itae(&exp, &[], &[]).unwrap(), itae(&gauss_seidel));
+    // Over [t_0, t_1] Jacobi's plant gets u_init = Kp e_0 = 8000 A and
+    // Gauss-Seidel's u_0, the sample of y_0, also Kp e_0: both reach the same
+    // y_1. Over [t_1, t_2] Jacobi's gets u_0 again, Gauss-Seidel's u_1, the
+    // sample of y_1: from y_2 on the loops part.
+    let (yj, yg) = (
+        jacobi.column("rotor_y").unwrap(),
+        gauss_seidel.column("rotor_y").unwrap(),
+    );
+    assert_eq!(yj[..2], yg[..2]);
+    assert_ne!(yj[2], yg[2]);
+    // The current recorded at t_k is the controller's output at t_k, its
+    // sample of y_k-1 in both orders; Jacobi's plant gets it over [t_k,
+    // t_k+1], Gauss-Seidel's had it over [t_k-1, t_k].
+    let (uj, ug) = (
+        jacobi.column("coil_current").unwrap(),
+        gauss_seidel.column("coil_current").unwrap(),
+    );
+    assert_eq!((uj[0], uj[1]), (8000.0, 8000.0));
+    assert_eq!(uj[..3], ug[..3]);
+    assert_ne!(uj[3], ug[3]);
 }
 
 #[test]

@@ -4,13 +4,20 @@
 //!
 //! Initialization Mode (where set and get may interleave): the parameters,
 //! then the controller's inputs from the setpoint at t_0 and the plant's
-//! initial output. Then at every communication point t_k: read the outputs of
-//! both FMUs, set the inputs of both (no get after a set without a step in
-//! between, FMI 2.0.3 section 4.2.4), step both. The controller samples its
-//! inputs at its fmi2DoStep and holds its output over the next step, so this
-//! is the sampled loop with one step of computational delay, the same in any
-//! master, and the loop of the in-process `mrf_models::closed_loop::simulate`
-//! to the bit.
+//! initial output. Then at every communication point t_k one of two orders
+//! ([`Coupling`]); in both no fmi2GetXXX follows an fmi2SetXXX on the same
+//! FMU without an fmi2DoStep in between (FMI 2.0.3 section 4.2.4). The
+//! controller samples its inputs at its fmi2DoStep from t_k and outputs the
+//! result from then on, so the order decides the loop:
+//!
+//! - Jacobi: read the outputs of both, set the inputs of both, step both. The
+//!   plant over [t_k, t_k+1] gets u_k-1: the sampled loop with one step of
+//!   computational delay, the loop of the in-process
+//!   `mrf_models::closed_loop::simulate` to the bit.
+//! - Gauss-Seidel, controller first: read the plant, set and step the
+//!   controller, read its new output u_k, set it into the plant, step the
+//!   plant. The plant over [t_k, t_k+1] gets u_k, computed from y_k: the
+//!   sampled loop without computational delay.
 
 use crate::importer::{Fmu, LogLevel, Slave};
 use anyhow::{Context, Result};
@@ -18,6 +25,18 @@ use mrf_models::closed_loop::StepExperiment;
 use mrf_models::metrics::Itae;
 use std::io::Write;
 use std::path::Path;
+
+/// The order of the calls at a communication point (see the module's text).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Coupling {
+    /// Every output read, then every input set, then both step: one step of
+    /// delay between the controller's sample and the plant's input.
+    #[default]
+    Jacobi,
+    /// The controller steps first and the plant steps with its new output:
+    /// no delay.
+    GaussSeidel,
+}
 
 /// Parameters to set on an FMU by name before initialization.
 pub type ParameterList = Vec<(String, String)>;
@@ -153,6 +172,7 @@ pub struct ClosedLoop<'a> {
     controller: Slave<'a>,
     wiring: Wiring,
     names: Vec<String>,
+    coupling: Coupling,
 }
 
 impl<'a> ClosedLoop<'a> {
@@ -185,7 +205,13 @@ impl<'a> ClosedLoop<'a> {
             controller: controller.instantiate_logging("controller", log)?,
             wiring,
             names,
+            coupling: Coupling::default(),
         })
+    }
+
+    /// The order of the calls at each communication point of later runs.
+    pub fn set_coupling(&mut self, coupling: Coupling) {
+        self.coupling = coupling;
     }
 
     /// One run from t = 0, recording every output of both FMUs; the
@@ -254,63 +280,130 @@ impl<'a> ClosedLoop<'a> {
         self.plant.reset()?;
         self.controller.reset()?;
         let w = &self.wiring;
-        let (plant_vrs, controller_vrs, y_index, u_index) = match read {
-            Read::Every => (
-                w.plant_outputs.as_slice(),
-                w.controller_outputs.as_slice(),
-                w.plant_output_index,
-                w.controller_output_index,
-            ),
-            Read::Coupled => (
-                std::slice::from_ref(&w.plant_outputs[w.plant_output_index]),
-                std::slice::from_ref(&w.controller_outputs[w.controller_output_index]),
-                0,
-                0,
-            ),
+        let io = match read {
+            Read::Every => Exchange {
+                plant_vrs: &w.plant_outputs,
+                controller_vrs: &w.controller_outputs,
+                y_index: w.plant_output_index,
+                u_index: w.controller_output_index,
+            },
+            Read::Coupled => Exchange {
+                plant_vrs: std::slice::from_ref(&w.plant_outputs[w.plant_output_index]),
+                controller_vrs: std::slice::from_ref(
+                    &w.controller_outputs[w.controller_output_index],
+                ),
+                y_index: 0,
+                u_index: 0,
+            },
         };
-        let t0 = experiment.time_at(0);
-        let mut plant_out = vec![0.0; plant_vrs.len()];
-        let mut controller_out = vec![0.0; controller_vrs.len()];
-        enter_initialization(&mut self.plant, experiment.stop_time_s, plant_params)?;
-        enter_initialization(
-            &mut self.controller,
-            experiment.stop_time_s,
-            controller_params,
-        )?;
+        let (plant, controller) = (&mut self.plant, &mut self.controller);
+        let mut plant_out = vec![0.0; io.plant_vrs.len()];
+        enter_initialization(plant, experiment.stop_time_s, plant_params)?;
+        enter_initialization(controller, experiment.stop_time_s, controller_params)?;
         // The plant's outputs are computed in Initialization Mode.
-        self.plant.get_real(plant_vrs, &mut plant_out)?;
-        let y0 = plant_out[y_index];
-        self.controller.set_real(
+        plant.get_real(io.plant_vrs, &mut plant_out)?;
+        controller.set_real(
             &[w.setpoint, w.measurement],
-            &[experiment.setpoint_at(t0), y0],
+            &[
+                experiment.setpoint_at(experiment.time_at(0)),
+                plant_out[io.y_index],
+            ],
         )?;
-        self.plant.exit_initialization_mode()?;
-        self.controller.exit_initialization_mode()?;
-        let n = experiment.step_count();
-        for k in 0..=n {
-            let t = experiment.time_at(k);
-            // Every output first (one read serves coupling and recording) ...
-            self.plant.get_real(plant_vrs, &mut plant_out)?;
-            self.controller
-                .get_real(controller_vrs, &mut controller_out)?;
-            let (y, u) = (plant_out[y_index], controller_out[u_index]);
-            observe(t, &plant_out, &controller_out);
-            // ... then every input, then the steps.
-            self.controller.set_real(
-                &[w.setpoint, w.measurement],
-                &[experiment.setpoint_at(t), y],
-            )?;
-            self.plant.set_real(&[w.plant_input], &[u])?;
-            if k < n {
-                let h = experiment.time_at(k + 1) - t;
-                self.plant.do_step(t, h)?;
-                self.controller.do_step(t, h)?;
+        plant.exit_initialization_mode()?;
+        controller.exit_initialization_mode()?;
+        match self.coupling {
+            Coupling::Jacobi => jacobi(plant, controller, w, &io, experiment, &mut observe)?,
+            Coupling::GaussSeidel => {
+                gauss_seidel(plant, controller, w, &io, experiment, &mut observe)?
             }
         }
-        self.plant.terminate()?;
-        self.controller.terminate()?;
-        Ok(())
+        plant.terminate()?;
+        controller.terminate()
     }
+}
+
+/// The value references a run reads, and where rotor_y and coil_current are
+/// among them.
+struct Exchange<'w> {
+    plant_vrs: &'w [u32],
+    controller_vrs: &'w [u32],
+    y_index: usize,
+    u_index: usize,
+}
+
+/// Jacobi: at each t_k every output read, then every input set, then both
+/// step; the plant over [t_k, t_k+1] gets the controller's output of its
+/// step from t_k-1.
+fn jacobi(
+    plant: &mut Slave<'_>,
+    controller: &mut Slave<'_>,
+    w: &Wiring,
+    io: &Exchange<'_>,
+    experiment: &StepExperiment,
+    observe: &mut impl FnMut(f64, &[f64], &[f64]),
+) -> Result<()> {
+    let mut plant_out = vec![0.0; io.plant_vrs.len()];
+    let mut controller_out = vec![0.0; io.controller_vrs.len()];
+    let n = experiment.step_count();
+    for k in 0..=n {
+        let t = experiment.time_at(k);
+        // Every output first (one read serves coupling and recording) ...
+        plant.get_real(io.plant_vrs, &mut plant_out)?;
+        controller.get_real(io.controller_vrs, &mut controller_out)?;
+        let (y, u) = (plant_out[io.y_index], controller_out[io.u_index]);
+        observe(t, &plant_out, &controller_out);
+        // ... then every input, then the steps.
+        controller.set_real(
+            &[w.setpoint, w.measurement],
+            &[experiment.setpoint_at(t), y],
+        )?;
+        plant.set_real(&[w.plant_input], &[u])?;
+        if k < n {
+            let h = experiment.time_at(k + 1) - t;
+            plant.do_step(t, h)?;
+            controller.do_step(t, h)?;
+        }
+    }
+    Ok(())
+}
+
+/// Gauss-Seidel, controller first: at each t_k the plant's outputs read, the
+/// controller set and stepped, its new output read (after its step, as FMI
+/// 2.0 wants) and set into the plant, the plant stepped; the plant over
+/// [t_k, t_k+1] gets the output the controller computed from y_k. The
+/// controller's outputs observed at t_k are those it has at t_k, the ones
+/// the plant had over the step before.
+fn gauss_seidel(
+    plant: &mut Slave<'_>,
+    controller: &mut Slave<'_>,
+    w: &Wiring,
+    io: &Exchange<'_>,
+    experiment: &StepExperiment,
+    observe: &mut impl FnMut(f64, &[f64], &[f64]),
+) -> Result<()> {
+    let mut plant_out = vec![0.0; io.plant_vrs.len()];
+    let mut controller_out = vec![0.0; io.controller_vrs.len()];
+    // Its output at t_0, u_init, before any set of this mode.
+    controller.get_real(io.controller_vrs, &mut controller_out)?;
+    let n = experiment.step_count();
+    for k in 0..=n {
+        let t = experiment.time_at(k);
+        plant.get_real(io.plant_vrs, &mut plant_out)?;
+        observe(t, &plant_out, &controller_out);
+        if k == n {
+            break;
+        }
+        let h = experiment.time_at(k + 1) - t;
+        controller.set_real(
+            &[w.setpoint, w.measurement],
+            &[experiment.setpoint_at(t), plant_out[io.y_index]],
+        )?;
+        controller.do_step(t, h)?;
+        controller.get_real(io.controller_vrs, &mut controller_out)?;
+        plant.set_real(&[w.plant_input], &[controller_out[io.u_index]])?;
+        plant.do_step(t, h)?;
+    }
+    Ok(())
 }
 
 /// Which outputs a run reads at each communication point.

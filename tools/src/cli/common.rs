@@ -43,10 +43,21 @@ pub enum ExcitationChoice {
 /// The order of the calls at a communication point.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum CouplingChoice {
-    /// Every output read, then every input set, then both step
+    /// Every output read, then every input set, then both step: the plant
+    /// gets the current the controller computed one step before
     Jacobi,
-    /// Accepted for old scripts: runs the jacobi loop
+    /// The controller steps first, the plant then steps with its new
+    /// current: no delay
     GaussSeidel,
+}
+
+impl From<CouplingChoice> for mrf_tools::master::Coupling {
+    fn from(choice: CouplingChoice) -> Self {
+        match choice {
+            CouplingChoice::Jacobi => Self::Jacobi,
+            CouplingChoice::GaussSeidel => Self::GaussSeidel,
+        }
+    }
 }
 
 /// Which FMI interface a master drives the FMUs through.

@@ -39,8 +39,9 @@ pub struct Args {
     #[arg(long, value_enum, num_args = 0..=1, default_missing_value = "warnings")]
     pub log: Option<LogChoice>,
     /// jacobi: every output read, then every input set, then both step (the
-    /// order FMI 2.0 allows; the controller samples at fmi2DoStep, so every
-    /// master gets this loop). gauss-seidel is accepted and means the same.
+    /// plant gets the current computed one step before: Table 4);
+    /// gauss-seidel: the controller steps first and the plant steps with its
+    /// new current (no delay). Both follow FMI 2.0's calling rules
     #[arg(long, value_enum, default_value_t = CouplingChoice::Jacobi)]
     pub coupling: CouplingChoice,
     /// co-simulation: the sampled loop (every communication step); model-exchange:
@@ -119,12 +120,7 @@ pub fn run(args: Args) -> Result<()> {
         return report(&rec, &experiment, &args.output);
     }
     let mut closed_loop = master::ClosedLoop::with_log(&plant, &controller, log)?;
-    if args.coupling == CouplingChoice::GaussSeidel {
-        eprintln!(
-            "note: --coupling gauss-seidel runs the jacobi loop: FMI 2.0 forbids reading the controller's \
-             output after setting its input without a step between, and the controller samples at fmi2DoStep"
-        );
-    }
+    closed_loop.set_coupling(args.coupling.into());
     let rec = closed_loop.run(&experiment, &args.plant_params, &controller_params)?;
     report(&rec, &experiment, &args.output)
 }
