@@ -4,8 +4,9 @@
 #     bindgen, which needs libclang and clang's builtin headers),
 #   - valgrind (the memcheck test) and binutils (objdump, the glibc-version test),
 #   - a Python virtual environment .venv with the build tools of
-#     scripts/requirements-build.txt and fmpy, pytest, numpy, scipy and
-#     libcosimpy from PyPI (tests/python/requirements.txt).
+#     scripts/requirements-build.txt and fmpy, pytest, numpy, scipy,
+#     libcosimpy and ecospy from PyPI (tests/python/requirements.txt),
+#   - libtbb12, which ecospy's library needs.
 # Safe to run again: it only installs what is missing.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -25,6 +26,8 @@ fi
 missing=()
 command -v valgrind >/dev/null || missing+=(valgrind)   # the memcheck test
 command -v objdump >/dev/null || missing+=(binutils)    # the glibc-version test
+# ecospy's libecos links oneTBB (the ecos SSP test).
+{ ldconfig -p 2>/dev/null || /sbin/ldconfig -p; } | grep 'libtbb\.so\.12 ' >/dev/null || missing+=(libtbb12)
 if [ ${#missing[@]} -gt 0 ]; then
     echo "installing ${missing[*]}"
     apt_install "${missing[@]}"

@@ -2,7 +2,9 @@
 
 import os
 import pathlib
+import subprocess
 
+import numpy as np
 import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
@@ -44,3 +46,18 @@ def plant_fmu3():
 @pytest.fixture(scope="session")
 def controller_fmu3():
     return _fmu3("IgwoPidController.fmu")
+
+
+TOOLS = pathlib.Path(os.environ.get("MRF_TOOLS_BIN", ROOT / "target" / "debug" / "mrf-tools"))
+
+
+def our_master(tmp_path, coupling):
+    """`mrf-tools simulate --coupling COUPLING` of the default experiment (the
+    IGWO row), its CSV read back with a column per name."""
+    out = tmp_path / f"{coupling}.csv"
+    subprocess.run(
+        [str(TOOLS), "simulate", "--fmu-dir", str(FMU_DIR), "--coupling", coupling, "--output", str(out)],
+        check=True,
+        capture_output=True,
+    )
+    return np.genfromtxt(out, delimiter=",", names=True)

@@ -3,17 +3,12 @@ each gives with the sampled controller (README, "Coupling the two FMUs"):
 fmpy drives the FMUs in each order, the scipy oracle computes each loop
 independently, and our master's `--coupling` runs two of them."""
 
-import os
-import pathlib
-import subprocess
-
 import numpy as np
 import pytest
 
 import loop
-from conftest import FMU_DIR, ROOT
+from conftest import our_master
 
-TOOLS = pathlib.Path(os.environ.get("MRF_TOOLS_BIN", ROOT / "target" / "debug" / "mrf-tools"))
 NAME, KP, KI, KD = loop.TABLE4[3][:4]  # IGWO-PID
 
 
@@ -50,11 +45,4 @@ def test_orders_that_give_the_same_loop_and_those_that_do_not(runs):
 
 @pytest.mark.parametrize("coupling,order", [("jacobi", "jacobi"), ("gauss-seidel", "controller-first")])
 def test_our_master_runs_the_order_it_names(runs, tmp_path, coupling, order):
-    out = tmp_path / f"{coupling}.csv"
-    subprocess.run(
-        [str(TOOLS), "simulate", "--fmu-dir", str(FMU_DIR), "--coupling", coupling, "--output", str(out)],
-        check=True,
-        capture_output=True,
-    )
-    ours = np.genfromtxt(out, delimiter=",", names=True)
-    np.testing.assert_array_equal(ours["rotor_y"], runs[order])
+    np.testing.assert_array_equal(our_master(tmp_path, coupling)["rotor_y"], runs[order])

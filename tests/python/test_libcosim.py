@@ -3,23 +3,17 @@ the SSP package of the closed loop (`mrf-tools ssp`) and runs it with what
 the package says alone (its step, its parameters): Table 4's IGWO row, and
 the trajectory of our master run with the same coupling scheme."""
 
-import os
-import pathlib
-import subprocess
-
 import numpy as np
 import pytest
 
 import loop
-from conftest import FMU_DIR, ROOT
+from conftest import FMU_DIR, our_master
 
 pytest.importorskip("libcosimpy")
 from libcosimpy.CosimEnums import CosimVariableType  # noqa: E402
 from libcosimpy.CosimExecution import CosimExecution  # noqa: E402
 from libcosimpy.CosimLogging import CosimLogLevel, log_output_level  # noqa: E402
 from libcosimpy.CosimObserver import CosimObserver  # noqa: E402
-
-TOOLS = pathlib.Path(os.environ.get("MRF_TOOLS_BIN", ROOT / "target" / "debug" / "mrf-tools"))
 
 
 def libcosim_rotor_y():
@@ -38,12 +32,6 @@ def libcosim_rotor_y():
     assert execution.simulate_until(int(loop.STOP * 1e9))
     times_ns, _steps, y = series.time_series_real_samples(plant, 1, from_step=0, sample_count=60000)
     return np.array(times_ns) * 1e-9, np.array(y)
-
-
-def our_master(tmp_path, coupling):
-    out = tmp_path / f"{coupling}.csv"
-    subprocess.run([str(TOOLS), "simulate", "--fmu-dir", str(FMU_DIR), "--coupling", coupling, "--output", str(out)], check=True, capture_output=True)
-    return np.genfromtxt(out, delimiter=",", names=True)
 
 
 def test_libcosim_runs_the_ssp_and_agrees_with_our_master(tmp_path):
