@@ -156,6 +156,13 @@ def fmpy_closed_loop(plant_path, controller_path, kp, ki, kd, order="jacobi"):
     return t, y, u
 
 
+def step_both(plant, controller, tk, h):
+    """Both FMUs stepped from t_k (none at the last point, h None)."""
+    if h is not None:
+        plant.doStep(tk, h)
+        controller.doStep(tk, h)
+
+
 def jacobi(plant, controller, pv, cv, tk, h):
     """One point t_k of the Jacobi order; returns y_k and the current the plant
     gets over [t_k, t_k+1] (h None: the last point, no step)."""
@@ -163,9 +170,7 @@ def jacobi(plant, controller, pv, cv, tk, h):
     u = controller.getReal([cv["coil_current"]])[0]
     controller.setReal([cv["setpoint"], cv["measurement"]], [SETPOINT, y])
     plant.setReal([pv["coil_current"]], [u])
-    if h is not None:
-        plant.doStep(tk, h)
-        controller.doStep(tk, h)
+    step_both(plant, controller, tk, h)
     return y, u
 
 
@@ -176,9 +181,7 @@ def pyfmi(plant, controller, pv, cv, tk, h):
     controller.setReal([cv["measurement"]], [y])
     u = controller.getReal([cv["coil_current"]])[0]
     plant.setReal([pv["coil_current"]], [u])
-    if h is not None:
-        plant.doStep(tk, h)
-        controller.doStep(tk, h)
+    step_both(plant, controller, tk, h)
     return y, u
 
 

@@ -280,130 +280,151 @@ impl<'a> ClosedLoop<'a> {
         self.plant.reset()?;
         self.controller.reset()?;
         let w = &self.wiring;
-        let io = match read {
-            Read::Every => Exchange {
-                plant_vrs: &w.plant_outputs,
-                controller_vrs: &w.controller_outputs,
-                y_index: w.plant_output_index,
-                u_index: w.controller_output_index,
-            },
-            Read::Coupled => Exchange {
-                plant_vrs: std::slice::from_ref(&w.plant_outputs[w.plant_output_index]),
-                controller_vrs: std::slice::from_ref(
-                    &w.controller_outputs[w.controller_output_index],
-                ),
-                y_index: 0,
-                u_index: 0,
-            },
+        let (plant_vrs, controller_vrs, y_index, u_index) = match read {
+            Read::Every => (
+                w.plant_outputs.as_slice(),
+                w.controller_outputs.as_slice(),
+                w.plant_output_index,
+                w.controller_output_index,
+            ),
+            Read::Coupled => (
+                std::slice::from_ref(&w.plant_outputs[w.plant_output_index]),
+                std::slice::from_ref(&w.controller_outputs[w.controller_output_index]),
+                0,
+                0,
+            ),
         };
-        let (plant, controller) = (&mut self.plant, &mut self.controller);
-        let mut plant_out = vec![0.0; io.plant_vrs.len()];
-        enter_initialization(plant, experiment.stop_time_s, plant_params)?;
-        enter_initialization(controller, experiment.stop_time_s, controller_params)?;
-        // The plant's outputs are computed in Initialization Mode.
-        plant.get_real(io.plant_vrs, &mut plant_out)?;
-        controller.set_real(
+        let mut run = Run {
+            plant: &mut self.plant,
+            controller: &mut self.controller,
+            wiring: w,
+            plant_vrs,
+            controller_vrs,
+            y_index,
+            u_index,
+            plant_out: vec![0.0; plant_vrs.len()],
+            controller_out: vec![0.0; controller_vrs.len()],
+        };
+        run.initialize(experiment, plant_params, controller_params)?;
+        match self.coupling {
+            Coupling::Jacobi => run.jacobi(experiment, &mut observe)?,
+            Coupling::GaussSeidel => run.gauss_seidel(experiment, &mut observe)?,
+        }
+        run.plant.terminate()?;
+        run.controller.terminate()
+    }
+}
+
+/// One run: the two instances, what it couples, the value references it
+/// reads (where rotor_y and coil_current are among them) and their values.
+struct Run<'s, 'a> {
+    plant: &'s mut Slave<'a>,
+    controller: &'s mut Slave<'a>,
+    wiring: &'s Wiring,
+    plant_vrs: &'s [u32],
+    controller_vrs: &'s [u32],
+    y_index: usize,
+    u_index: usize,
+    plant_out: Vec<f64>,
+    controller_out: Vec<f64>,
+}
+
+impl Run<'_, '_> {
+    /// Initialization Mode, where set and get may interleave: the parameters,
+    /// then the controller's inputs from the setpoint at t_0 and the plant's
+    /// initial output (computed in this mode).
+    fn initialize(
+        &mut self,
+        experiment: &StepExperiment,
+        plant_params: &[(String, String)],
+        controller_params: &[(String, String)],
+    ) -> Result<()> {
+        let w = self.wiring;
+        enter_initialization(self.plant, experiment.stop_time_s, plant_params)?;
+        enter_initialization(self.controller, experiment.stop_time_s, controller_params)?;
+        self.plant.get_real(self.plant_vrs, &mut self.plant_out)?;
+        self.controller.set_real(
             &[w.setpoint, w.measurement],
             &[
                 experiment.setpoint_at(experiment.time_at(0)),
-                plant_out[io.y_index],
+                self.plant_out[self.y_index],
             ],
         )?;
-        plant.exit_initialization_mode()?;
-        controller.exit_initialization_mode()?;
-        match self.coupling {
-            Coupling::Jacobi => jacobi(plant, controller, w, &io, experiment, &mut observe)?,
-            Coupling::GaussSeidel => {
-                gauss_seidel(plant, controller, w, &io, experiment, &mut observe)?
+        self.plant.exit_initialization_mode()?;
+        self.controller.exit_initialization_mode()
+    }
+
+    /// Sets the controller's inputs at t from the plant's outputs read.
+    fn set_controller_inputs(&mut self, experiment: &StepExperiment, t: f64) -> Result<()> {
+        let w = self.wiring;
+        self.controller.set_real(
+            &[w.setpoint, w.measurement],
+            &[experiment.setpoint_at(t), self.plant_out[self.y_index]],
+        )
+    }
+
+    /// Jacobi: at each t_k every output read, then every input set, then both
+    /// step; the plant over [t_k, t_k+1] gets the controller's output of its
+    /// step from t_k-1.
+    fn jacobi(
+        &mut self,
+        experiment: &StepExperiment,
+        observe: &mut impl FnMut(f64, &[f64], &[f64]),
+    ) -> Result<()> {
+        let n = experiment.step_count();
+        for k in 0..=n {
+            let t = experiment.time_at(k);
+            // Every output first (one read serves coupling and recording) ...
+            self.plant.get_real(self.plant_vrs, &mut self.plant_out)?;
+            self.controller
+                .get_real(self.controller_vrs, &mut self.controller_out)?;
+            observe(t, &self.plant_out, &self.controller_out);
+            // ... then every input, then the steps.
+            self.set_controller_inputs(experiment, t)?;
+            let u = self.controller_out[self.u_index];
+            self.plant.set_real(&[self.wiring.plant_input], &[u])?;
+            if k < n {
+                let h = experiment.time_at(k + 1) - t;
+                self.plant.do_step(t, h)?;
+                self.controller.do_step(t, h)?;
             }
         }
-        plant.terminate()?;
-        controller.terminate()
+        Ok(())
     }
-}
 
-/// The value references a run reads, and where rotor_y and coil_current are
-/// among them.
-struct Exchange<'w> {
-    plant_vrs: &'w [u32],
-    controller_vrs: &'w [u32],
-    y_index: usize,
-    u_index: usize,
-}
-
-/// Jacobi: at each t_k every output read, then every input set, then both
-/// step; the plant over [t_k, t_k+1] gets the controller's output of its
-/// step from t_k-1.
-fn jacobi(
-    plant: &mut Slave<'_>,
-    controller: &mut Slave<'_>,
-    w: &Wiring,
-    io: &Exchange<'_>,
-    experiment: &StepExperiment,
-    observe: &mut impl FnMut(f64, &[f64], &[f64]),
-) -> Result<()> {
-    let mut plant_out = vec![0.0; io.plant_vrs.len()];
-    let mut controller_out = vec![0.0; io.controller_vrs.len()];
-    let n = experiment.step_count();
-    for k in 0..=n {
-        let t = experiment.time_at(k);
-        // Every output first (one read serves coupling and recording) ...
-        plant.get_real(io.plant_vrs, &mut plant_out)?;
-        controller.get_real(io.controller_vrs, &mut controller_out)?;
-        let (y, u) = (plant_out[io.y_index], controller_out[io.u_index]);
-        observe(t, &plant_out, &controller_out);
-        // ... then every input, then the steps.
-        controller.set_real(
-            &[w.setpoint, w.measurement],
-            &[experiment.setpoint_at(t), y],
-        )?;
-        plant.set_real(&[w.plant_input], &[u])?;
-        if k < n {
+    /// Gauss-Seidel, controller first: at each t_k the plant's outputs read,
+    /// the controller set and stepped, its new output read (after its step,
+    /// as FMI 2.0 wants) and set into the plant, the plant stepped; the plant
+    /// over [t_k, t_k+1] gets the output the controller computed from y_k.
+    /// The controller's outputs observed at t_k are those it has at t_k, the
+    /// ones the plant had over the step before.
+    fn gauss_seidel(
+        &mut self,
+        experiment: &StepExperiment,
+        observe: &mut impl FnMut(f64, &[f64], &[f64]),
+    ) -> Result<()> {
+        // Its output at t_0, u_init, before any set of this mode.
+        self.controller
+            .get_real(self.controller_vrs, &mut self.controller_out)?;
+        let n = experiment.step_count();
+        for k in 0..=n {
+            let t = experiment.time_at(k);
+            self.plant.get_real(self.plant_vrs, &mut self.plant_out)?;
+            observe(t, &self.plant_out, &self.controller_out);
+            if k == n {
+                break;
+            }
             let h = experiment.time_at(k + 1) - t;
-            plant.do_step(t, h)?;
-            controller.do_step(t, h)?;
+            self.set_controller_inputs(experiment, t)?;
+            self.controller.do_step(t, h)?;
+            self.controller
+                .get_real(self.controller_vrs, &mut self.controller_out)?;
+            let u = self.controller_out[self.u_index];
+            self.plant.set_real(&[self.wiring.plant_input], &[u])?;
+            self.plant.do_step(t, h)?;
         }
+        Ok(())
     }
-    Ok(())
-}
-
-/// Gauss-Seidel, controller first: at each t_k the plant's outputs read, the
-/// controller set and stepped, its new output read (after its step, as FMI
-/// 2.0 wants) and set into the plant, the plant stepped; the plant over
-/// [t_k, t_k+1] gets the output the controller computed from y_k. The
-/// controller's outputs observed at t_k are those it has at t_k, the ones
-/// the plant had over the step before.
-fn gauss_seidel(
-    plant: &mut Slave<'_>,
-    controller: &mut Slave<'_>,
-    w: &Wiring,
-    io: &Exchange<'_>,
-    experiment: &StepExperiment,
-    observe: &mut impl FnMut(f64, &[f64], &[f64]),
-) -> Result<()> {
-    let mut plant_out = vec![0.0; io.plant_vrs.len()];
-    let mut controller_out = vec![0.0; io.controller_vrs.len()];
-    // Its output at t_0, u_init, before any set of this mode.
-    controller.get_real(io.controller_vrs, &mut controller_out)?;
-    let n = experiment.step_count();
-    for k in 0..=n {
-        let t = experiment.time_at(k);
-        plant.get_real(io.plant_vrs, &mut plant_out)?;
-        observe(t, &plant_out, &controller_out);
-        if k == n {
-            break;
-        }
-        let h = experiment.time_at(k + 1) - t;
-        controller.set_real(
-            &[w.setpoint, w.measurement],
-            &[experiment.setpoint_at(t), plant_out[io.y_index]],
-        )?;
-        controller.do_step(t, h)?;
-        controller.get_real(io.controller_vrs, &mut controller_out)?;
-        plant.set_real(&[w.plant_input], &[controller_out[io.u_index]])?;
-        plant.do_step(t, h)?;
-    }
-    Ok(())
 }
 
 /// Which outputs a run reads at each communication point.
