@@ -184,7 +184,6 @@ impl Function {
             SetDebugLogging | Reset => ANY,
             GetNumberOfVariableDependencies | GetVariableDependencies => ANY,
             GetInt64 | GetOtherType => READABLE,
-            SetInt64 | SetOtherType => WRITABLE,
             GetAdjointDerivative => READABLE,
             // No structural parameters, no clocks, no event mode in
             // Co-Simulation, no Scheduled Execution: never callable (each
@@ -200,8 +199,12 @@ impl Function {
             Terminate => STEP_COMPLETE,
             GetReal | GetInteger | GetBoolean | GetString => READABLE,
             // Which variable may be set in which state is the variable's
-            // (VarSlot::settable_in).
-            SetReal | SetInteger | SetBoolean | SetString => WRITABLE,
+            // (VarSlot::settable_in). In Continuous-Time Mode only
+            // continuous Real inputs can be set (FMI 2.0 3.2.3; FMI 3.0
+            // 3.2.1): fmi2SetInteger, fmi2SetBoolean and fmi2SetString
+            // have no cell there, since their variables are all discrete.
+            SetReal | SetOtherType => WRITABLE,
+            SetInteger | SetBoolean | SetString | SetInt64 => WRITABLE & !CONTINUOUS_TIME_MODE,
             GetDirectionalDerivative => READABLE,
             _ if me => self.model_exchange_mask(),
             SetRealInputDerivatives => WRITABLE,

@@ -53,7 +53,10 @@ impl VarSlot {
         // Between steps: an input in every running state; a tunable
         // parameter in Step Complete or Event Mode (FMI 2.0 3.2.3: not in
         // Continuous-Time Mode, where the solver is integrating).
-        let input = v.causality == Causality::Input;
+        // In Continuous-Time Mode only continuous inputs (FMI 2.0 3.2.3:
+        // discrete ones change at events only).
+        let continuous_input = v.causality == Causality::Input
+            && v.variability == model_description::Variability::Continuous;
         let settable_in = [
             (v.settable_before_initialization(), State::Instantiated),
             (
@@ -62,7 +65,7 @@ impl VarSlot {
             ),
             (v.settable_between_steps(), State::StepComplete),
             (v.settable_between_steps(), State::EventMode),
-            (input, State::ContinuousTimeMode),
+            (continuous_input, State::ContinuousTimeMode),
         ]
         .iter()
         .filter(|(ok, _)| *ok)
@@ -121,8 +124,38 @@ fn c_string(s: String) -> CString {
 /// library leaves nothing allocated behind.
 static SHARED: Mutex<Option<(TypeId, Arc<FmuStatics>)>> = Mutex::new(None);
 
+/// The addresses of the live instances of this library. Only
+/// fmi2Instantiate and fmi2FreeInstance touch it, so that a second
+/// fmi2FreeInstance of the same pointer (a master's error the standard
+/// leaves undefined, seen in masters' error paths) reads no freed memory:
+/// an address not listed here is not dereferenced. Bookkeeping only: no
+/// instance reads another's data through it.
+static LIVE: Mutex<Vec<usize>> = Mutex::new(Vec::new());
+
+/// Records `c` as a live instance (fmi2Instantiate).
+pub(crate) fn register_live(c: *mut std::ffi::c_void) {
+    LIVE.lock()
+        .unwrap_or_else(|e| e.into_inner())
+        .push(c as usize);
+}
+
+/// Removes `c` from the live instances; false if it was not one (already
+/// freed, or never ours), and then it must not be touched.
+pub(crate) fn unregister_live(c: *mut std::ffi::c_void) -> bool {
+    let mut live = LIVE.lock().unwrap_or_else(|e| e.into_inner());
+    match live.iter().position(|&a| a == c as usize) {
+        Some(i) => {
+            live.swap_remove(i);
+            true
+        }
+        None => false,
+    }
+}
+
 impl FmuStatics {
-    /// The table of model `M`, shared with the other live instances.
+    /// The table of model `M`, shared with the other live instances: built
+    /// when an instance is created while none of `M` is alive, immutable
+    /// while shared, dropped with the last instance (`release_unused`).
     pub fn shared<M: Model>() -> Arc<FmuStatics> {
         let mut cache = SHARED.lock().unwrap_or_else(|e| e.into_inner());
         match &*cache {

@@ -24,7 +24,10 @@
 //!
 //! There is no mutable global state: every instance owns its data, so several
 //! instances may run in one process on several threads. The only statics are
-//! write-once ([`FmuStatics`]: the table, its XML and GUID). Nor do instances
+//! the variable table of the live instances ([`FmuStatics`]: the table, its
+//! XML and GUID, immutable while shared, built with the first live instance
+//! and dropped with the last) and the list of live instance addresses that
+//! lets fmi2FreeInstance ignore a pointer it freed already. Nor do instances
 //! share cache lines: the FMU library's heap is [`IsolatingAllocator`].
 
 #![deny(unsafe_op_in_unsafe_fn)]

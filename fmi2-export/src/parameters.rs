@@ -71,11 +71,23 @@ pub fn real(
         variability,
         &description(doc),
     );
-    match (range, min) {
-        (Some((lo, hi)), _) => v.range(Some(lo), Some(hi)),
-        (None, Some(lo)) => v.range(Some(lo), None),
-        (None, None) => v,
+    let (lo, hi) = bounds(range, min);
+    if lo.is_none() && hi.is_none() {
+        v
+    } else {
+        v.range(lo, hi)
     }
+}
+
+/// The declared bounds: `range(lo, hi)` and `min(m)` together keep both
+/// (the lower bound is the larger of `lo` and `m`), so no declared limit is lost.
+fn bounds<T: PartialOrd + Copy>(range: Option<(T, T)>, min: Option<T>) -> (Option<T>, Option<T>) {
+    let (lo, hi) = range.map_or((None, None), |(lo, hi)| (Some(lo), Some(hi)));
+    let lo = match (lo, min) {
+        (Some(lo), Some(m)) => Some(if m > lo { m } else { lo }),
+        (lo, m) => lo.or(m),
+    };
+    (lo, hi)
 }
 
 /// The row of a Boolean parameter.
@@ -94,8 +106,8 @@ pub fn boolean(
     Variable::boolean_parameter(vr, name, start, variability, &description(doc))
 }
 
-/// The row of an Integer parameter (its range is required: an Integer
-/// without limits is rarely what a model accepts).
+/// The row of an Integer parameter, with the bounds its entry declares
+/// (`range`, `min`, both or none).
 #[allow(clippy::too_many_arguments)]
 pub fn integer(
     vr: u32,
@@ -104,7 +116,7 @@ pub fn integer(
     start: i32,
     variability: Variability,
     range: Option<(i32, i32)>,
-    _min: Option<i32>,
+    min: Option<i32>,
     _items: Option<(&'static str, &'static [EnumItem])>,
     doc: &str,
 ) -> Variable {
@@ -112,14 +124,15 @@ pub fn integer(
         vr,
         name,
         start,
-        range.unwrap_or((i32::MIN, i32::MAX)),
+        (i32::MIN, i32::MAX),
         variability,
         &description(doc),
     );
-    if range.is_none() {
-        if let Kind::Integer { min, max, .. } = &mut v.kind {
-            (*min, *max) = (None, None);
-        }
+    if let Kind::Integer {
+        min: lo, max: hi, ..
+    } = &mut v.kind
+    {
+        (*lo, *hi) = bounds(range, min);
     }
     v
 }

@@ -47,7 +47,7 @@ fn run(values: &mut Values, steps: usize, h: f64) -> PlantFmu {
     m
 }
 
-/// Issue 4 acceptance: in `linearized` at a small perturbation the plant
+/// in `linearized` at a small perturbation the plant
 /// agrees with `nonlinear` (a 0.04 A current step, 0.3 s).
 #[test]
 fn linearized_agrees_with_nonlinear_for_a_small_current_step() {

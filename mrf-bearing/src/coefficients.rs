@@ -521,7 +521,7 @@ mod tests {
         let k = coefficients(&Bearing::TABLE1, &op, &eq, &opts).unwrap();
         assert!(k.stiffness[0][0] > 0.0 && k.stiffness[1][1] > 0.0);
         assert!(k.damping[0][0] > 0.0 && k.damping[1][1] > 0.0);
-        // REFERENCE.md section 3: with Reynolds cavitation the damping matrix is symmetric.
+        // docs/REFERENCE.md section 3: with Reynolds cavitation the damping matrix is symmetric.
         let (cxy, cyx) = (k.damping[0][1], k.damping[1][0]);
         assert!(
             (cxy - cyx).abs() < 0.02 * cxy.abs().max(cyx.abs()),
@@ -565,7 +565,7 @@ mod tests {
         assert!((fast.eccentricity_ratio - base.eccentricity_ratio).abs() < 1e-7);
     }
 
-    /// Issue 4 acceptance: at B = 0 the MRF film is exactly the Newtonian
+    /// at B = 0 the MRF film is exactly the Newtonian
     /// one (same pressures, bit for bit), whatever the zero-field choice of
     /// a Newtonian default.
     #[test]
@@ -634,7 +634,7 @@ mod tests {
         .is_err());
     }
 
-    /// Issue 10: the equilibrium is found on every grid, from the coarsest to
+    /// the equilibrium is found on every grid, from the coarsest to
     /// the default, for every current and load where the film can carry the
     /// load inside the clearance (its capacity at eccentricity 0.99 is checked
     /// independently, by the attitude scan of `load_capacity`), and refused

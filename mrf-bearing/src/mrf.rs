@@ -1,7 +1,7 @@
 //! The MRF-132DG constitutive law of the paper (eqs. 8-11) and the coil
 //! field model.
 //!
-//! Units (REFERENCE.md section 2): B in tesla, H in kA/m, tau0 in Pa; any
+//! Units (docs/REFERENCE.md section 2): B in tesla, H in kA/m, tau0 in Pa; any
 //! other unit gives nonsense.
 
 /// Eq. 9: H(B) = 0.6168 B^3 + 278.718 B^2 + 14.29 B + 6.98 [kA/m], B in T.
@@ -85,7 +85,7 @@ impl CoilField {
 mod tests {
     use super::*;
 
-    /// REFERENCE.md section 2: tau0 = 0, 198, 524 Pa at 0, 25, 50 mT with the
+    /// docs/REFERENCE.md section 2: tau0 = 0, 198, 524 Pa at 0, 25, 50 mT with the
     /// zero-field offset removed; 1012 Pa at B = 0 read literally; the fit
     /// peaks at 47.6 kPa near H = 257 kA/m.
     #[test]

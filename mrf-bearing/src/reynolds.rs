@@ -806,7 +806,7 @@ mod tests {
         }
     }
 
-    /// Raimondi and Boyd, L/D = 1 (REFERENCE.md section 3): S at eccentricity
+    /// Raimondi and Boyd, L/D = 1 (docs/REFERENCE.md section 3): S at eccentricity
     /// ratio 0.1 ... 0.97, within 2 % with Reynolds cavitation.
     #[test]
     fn sommerfeld_numbers_match_raimondi_and_boyd() {
@@ -866,7 +866,7 @@ mod tests {
         let thick = solve(0.6, 2.0, &options, &|_, _| 2.0).unwrap();
         assert!(
             (thick.load() / one.load() - 2.0).abs() < 1e-6,
-            "the load scales linearly with the viscosity (REFERENCE.md section 3 acceptance)"
+            "the load scales linearly with the viscosity (docs/REFERENCE.md section 3 acceptance)"
         );
         let half = solve(
             0.6,

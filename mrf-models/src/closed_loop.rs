@@ -234,8 +234,8 @@ mod tests {
     use crate::metrics::StepMetrics;
     use crate::paper::TABLE4;
 
-    /// Table 4 through the in-process loop, against REFERENCE.md section 1
-    /// (2 % on tr and ts, 0.3 points on Mp, as issue 2 asks of the FMUs).
+    /// Table 4 through the in-process loop, against docs/REFERENCE.md section 1
+    /// (2 % on tr and ts, 0.3 points on Mp, as the FMUs are held to).
     #[test]
     fn reproduces_table4_in_process() {
         let exp = StepExperiment::default();

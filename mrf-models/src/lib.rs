@@ -8,7 +8,7 @@
 //! * [`plant`]: the identified plant G2(s) G1(s) as one discrete-time system.
 //! * [`pid`]: the PID controller sampled at the communication points.
 //! * [`metrics`]: rise time, overshoot, settling time and ITAE (eq. 32).
-//! * [`paper`]: the numbers the paper and REFERENCE.md publish.
+//! * [`paper`]: the numbers the paper and docs/REFERENCE.md publish.
 
 pub mod closed_loop;
 pub mod lti;

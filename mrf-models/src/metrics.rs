@@ -1,6 +1,6 @@
 //! Step-response figures of Table 4 and the ITAE of eq. 32.
 //!
-//! Conventions (REFERENCE.md section 1): overshoot and the settling band are
+//! Conventions (docs/REFERENCE.md section 1): overshoot and the settling band are
 //! relative to the setpoint, which is the final value because the loop has
 //! integral action; times are measured from the instant the step is applied;
 //! crossings are interpolated linearly between samples.

@@ -1,5 +1,7 @@
-//! Numbers published in the paper (`shared/paper/mrf-bearing-igwo-pid.md`)
-//! and worked out since (`shared/REFERENCE.md`), in one place so that tests,
+//! Numbers published in the paper this project reproduces (*Research on
+//! control strategy of an active magnetorheological fluid bearing based on
+//! improved gray wolf optimization approach*) and worked out since
+//! (`docs/REFERENCE.md`), in one place so that tests,
 //! defaults and reports cite the same values.
 
 /// Eq. 19, current [A] -> film force [N]: (1265 s + 43.54) / (s^2 + 1.615 s + 0.05389).
@@ -28,7 +30,7 @@ pub struct Table4Row {
     pub paper_overshoot_percent: f64,
     /// Paper's 2 % settling time [s].
     pub paper_settling_time_s: f64,
-    /// REFERENCE.md section 1 (python-control, continuous loop with the
+    /// docs/REFERENCE.md section 1 (python-control, continuous loop with the
     /// derivative on the measurement, 0-5 s): tr [s], Mp [%], ts [s] and ITAE
     /// of a unit step [s^2].
     pub reference_rise_time_s: f64,

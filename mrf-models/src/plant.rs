@@ -287,7 +287,7 @@ mod tests {
 
     #[test]
     fn step_response_settles_at_dc_gain() {
-        // REFERENCE.md section 1: G1(0) = 807.9 N/A; G1 has poles at about
+        // docs/REFERENCE.md section 1: G1(0) = 807.9 N/A; G1 has poles at about
         // -0.034 and -1.58 rad/s, so 300 s is many time constants.
         let mut p = IdentifiedPlant::paper();
         for _ in 0..300 {

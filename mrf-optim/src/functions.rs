@@ -61,7 +61,7 @@ impl Function {
         }
     }
 
-    /// Mirjalili's published GWO mean (Tables 5/6 of his paper; REFERENCE.md section 5).
+    /// Mirjalili's published GWO mean (Tables 5/6 of his paper; docs/REFERENCE.md section 5).
     pub fn mirjalili_gwo_mean(self) -> Option<f64> {
         match self {
             Function::Sphere => Some(6.59e-28),

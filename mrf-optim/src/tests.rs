@@ -22,7 +22,7 @@ fn check_run(r: &OptimizationResult, p: &dyn Problem, iterations: usize, populat
     assert_eq!(p.evaluate(&r.best_x), r.best_f);
 }
 
-/// Issue 3 asks that each optimizer find the optimum of a shifted 5-D sphere
+/// Each optimizer must find the optimum of a shifted 5-D sphere
 /// to 1e-6. GA and PSO do (30 x 1000; the GA needs more than 500
 /// generations). GWO as Mirjalili released it does not: its step is
 /// a |C X_leader - X|, which near convergence is about a |X_leader|, so it

@@ -13,7 +13,7 @@ from fmpy.fmi3 import FMU3Slave
 G1_NUM, G1_DEN = [1265.0, 43.54], [1.0, 1.615, 0.05389]
 G2_NUM, G2_DEN = [36.73, 1.815], [4.1, 3646.0, 818200.0, 5442.0, 58.55]
 
-# Table 4 of the paper, and REFERENCE.md section 1 (python-control, continuous
+# Table 4 of the paper, and docs/REFERENCE.md section 1 (python-control, continuous
 # loop with the derivative on the measurement): tr [s], Mp [%], ts [s].
 TABLE4 = [
     # name,       Kp,    Ki,    Kd,     paper tr, Mp,  ts,   reference tr, Mp,   ts

@@ -100,7 +100,7 @@ def test_fmi3_closed_loop_is_the_fmi2_loop_to_the_bit(plant_fmu, controller_fmu,
     np.testing.assert_array_equal(y3, y2)
     np.testing.assert_array_equal(u3, u2)
     tr, mp, ts, _ = loop.metrics(t3, y3, loop.SETPOINT)
-    # REFERENCE.md section 1, within the sampled loop's one step of delay.
+    # docs/REFERENCE.md section 1, within the sampled loop's one step of delay.
     assert tr == pytest.approx(ref_tr, rel=0.01) and ts == pytest.approx(ref_ts, rel=0.01)
     assert mp == pytest.approx(ref_mp, abs=0.3)
 

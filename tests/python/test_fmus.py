@@ -82,7 +82,7 @@ def test_fmpy_closed_loop_reproduces_table4(plant_fmu, controller_fmu, row):
     name, kp, ki, kd, _, _, _, ref_tr, ref_mp, ref_ts = row
     t, y, _ = loop.fmpy_closed_loop(plant_fmu, controller_fmu, kp, ki, kd)
     tr, mp, ts, itae = loop.metrics(t, y, loop.SETPOINT)
-    # Issue 2's acceptance against REFERENCE.md section 1.
+    # The acceptance figures of docs/REFERENCE.md section 1.
     assert tr == pytest.approx(ref_tr, rel=0.02)
     assert ts == pytest.approx(ref_ts, rel=0.02)
     assert mp == pytest.approx(ref_mp, abs=0.3)
@@ -191,7 +191,7 @@ def test_plant_model_enumeration_is_declared(plant_fmu):
 
 
 def test_physics_models_run_in_fmpy_and_agree_at_a_small_perturbation(plant_fmu):
-    """Issue 4 acceptance: the plant runs in fmpy in each model, and
+    """the plant runs in fmpy in each model, and
     `linearized` agrees with `nonlinear` for a small current step."""
     lin = _physics_run(plant_fmu, 2)
     nl = _physics_run(plant_fmu, 3)

@@ -53,7 +53,7 @@ def test_libcosim_runs_the_ssp_and_agrees_with_our_master(tmp_path):
     # libcosim's fixed-step algorithm is Jacobi: all outputs, then all inputs.
     assert np.max(np.abs(y - ours["rotor_y"][:n])) < 1e-6
     # The sampled controller's one-step delay leaves Table 4's IGWO row in
-    # place (REFERENCE.md section 1: tr 0.3189 s, Mp 3.91 %, ts 0.879 s).
+    # place (docs/REFERENCE.md section 1: tr 0.3189 s, Mp 3.91 %, ts 0.879 s).
     tr, mp, ts, _ = loop.metrics(t, y, loop.SETPOINT)
     assert tr == pytest.approx(0.3189, rel=0.02)
     assert mp == pytest.approx(3.91, abs=0.3)

@@ -1,4 +1,4 @@
-"""Model Exchange (issue 13): both FMUs also integrate under the importer's
+"""Model Exchange: both FMUs also integrate under the importer's
 own solver. Oracles: fmpy's CVode run against the Co-Simulation run of the
 same FMU, and the continuous loop of the paper (scipy.signal) against the
 two ME FMUs integrated by scipy's stiff solvers."""
@@ -52,7 +52,7 @@ def _without_repeated_times(result):
 def test_cvode_run_agrees_with_cosimulation_for_a_current_step(plant_fmu, model, start, stop):
     """A 1 A step of the coil current at 0.05 s: fmpy's CVode (Model Exchange)
     and the exactly integrated Co-Simulation run agree to 1e-6 of the step
-    response (issue 13, acceptance 4)."""
+    response."""
     inputs = np.array([(0.0, 0.0), (0.05, 0.0), (0.05, 1.0), (stop, 1.0)],
                       dtype=[("time", float), ("coil_current", float)])
     outputs = ["rotor_y", "film_force", "y1", "rotor_y_rate"]
@@ -98,7 +98,7 @@ def test_me_closed_loop_reproduces_the_continuous_table4(plant_fmu, controller_f
     """The two ME FMUs, integrated by a stiff variable-step solver (Radau),
     give tr, Mp and ts of the continuous loop within 0.5 % of the
     continuous oracle (scipy.signal on G1 G2 and the PID), and near the
-    python-control figures of REFERENCE.md section 1."""
+    python-control figures of docs/REFERENCE.md section 1."""
     name, kp, ki, kd, *_, ref_tr, ref_mp, ref_ts = row
     t = np.linspace(0.0, 5.0, 5001)
     loop = MeLoop(plant_fmu, controller_fmu, kp, ki, kd, SETPOINT)
@@ -113,4 +113,4 @@ def test_me_closed_loop_reproduces_the_continuous_table4(plant_fmu, controller_f
     for got, want, what in [(tr, otr, "tr"), (mp, omp, "Mp"), (ts, ots, "ts")]:
         assert abs(got - want) <= 5e-3 * abs(want), f"{name}: {what} {got} against the oracle's {want}"
     for got, want, what in [(tr, ref_tr, "tr"), (mp, ref_mp, "Mp"), (ts, ref_ts, "ts")]:
-        assert abs(got - want) <= 1e-2 * abs(want), f"{name}: {what} {got} against REFERENCE.md's {want}"
+        assert abs(got - want) <= 1e-2 * abs(want), f"{name}: {what} {got} against docs/REFERENCE.md's {want}"

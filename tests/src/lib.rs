@@ -1,7 +1,8 @@
 //! Helpers of the integration tests: where the bundled FMUs are.
 //!
 //! The tests load the `.fmu` files that `mrf-tools bundle` writes (the
-//! README's test command bundles first). `MRF_FMU_DIR` points elsewhere.
+//! README's test command bundles first), and refuse one that was built from
+//! other sources than the working tree's. `MRF_FMU_DIR` points elsewhere.
 
 use mrf_models::paper::Table4Row;
 use mrf_models::StepMetrics;
@@ -14,12 +15,21 @@ pub fn fmu_dir() -> PathBuf {
 }
 
 fn existing(name: &str) -> PathBuf {
-    let p = fmu_dir().join(name);
+    current(fmu_dir().join(name))
+}
+
+/// `p`, which must exist and be bundled from the working tree's sources
+/// (`mrf_tools::fingerprint`): a test never runs a stale FMU silently.
+pub fn current(p: PathBuf) -> PathBuf {
     assert!(
         p.exists(),
         "{} is missing: run `cargo run -p mrf-tools -- bundle` first (./test.sh does)",
         p.display()
     );
+    let workspace = mrf_tools::bundle::workspace_root();
+    if let Err(e) = mrf_tools::fingerprint::ensure_current(&workspace, &p) {
+        panic!("{e:#}");
+    }
     p
 }
 
@@ -32,13 +42,7 @@ pub fn fmu3_dir() -> PathBuf {
 
 /// `<fmu3_dir>/<name>`, which must exist.
 pub fn fmu3(name: &str) -> PathBuf {
-    let p = fmu3_dir().join(name);
-    assert!(
-        p.exists(),
-        "{} is missing: run `cargo run -p mrf-tools -- bundle` first (./test.sh does)",
-        p.display()
-    );
-    p
+    current(fmu3_dir().join(name))
 }
 
 pub fn plant_fmu() -> PathBuf {
@@ -49,7 +53,7 @@ pub fn controller_fmu() -> PathBuf {
     existing("IgwoPidController.fmu")
 }
 
-/// Issue 2's acceptance: within 2 % of REFERENCE.md section 1 on tr and ts
+/// Acceptance: within 2 % of docs/REFERENCE.md section 1 on tr and ts
 /// and within 0.3 percentage points on Mp.
 pub fn assert_matches_reference(row: &Table4Row, m: &StepMetrics) {
     let tr = m.rise_time_s.expect("rise time reached");

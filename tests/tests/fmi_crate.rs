@@ -29,8 +29,8 @@ fn model_descriptions_parse_with_fmi_schema() {
     );
     assert!(md.model_variable_by_name("G2.den.s4").is_ok());
     // rotor_y, film_force, x1, y1, x2, y2, eccentricity_ratio,
-    // min_film_thickness, flux_density (issue 4 interface), rotor_y_rate
-    // (issue 13).
+    // min_film_thickness, flux_density, rotor_y_rate
+    //.
     assert_eq!(md.model_structure.outputs.unknowns.len(), 10);
     // The outputs, and for Model Exchange the 16 states and their derivatives.
     assert_eq!(md.model_structure.derivatives.unknowns.len(), 16);

@@ -1,4 +1,4 @@
-//! A short seeded fuzzing campaign of both FMUs' C API (issue 5); the long
+//! A short seeded fuzzing campaign of both FMUs' C API; the long
 //! one is `mrf-tools fuzz --sequences 100000`.
 
 use integration_tests::{controller_fmu, plant_fmu};

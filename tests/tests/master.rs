@@ -24,7 +24,7 @@ fn master_reproduces_table4() {
     assert_eq!(results.len(), 4);
     for r in &results {
         assert_matches_reference(&r.row, &r.metrics);
-        // ITAE of a 10 um step is ten times the unit-step ITAE of REFERENCE.md section 1.
+        // ITAE of a 10 um step is ten times the unit-step ITAE of docs/REFERENCE.md section 1.
         let unit = r.metrics.itae / exp.setpoint_um;
         assert!(
             (unit / r.row.reference_itae_unit_step - 1.0).abs() < 0.01,
@@ -153,7 +153,7 @@ fn instances_on_threads_are_independent() {
         stop_time_s: 1.0,
         ..Default::default()
     };
-    // Eight instances of each FMU on eight threads (issue 5).
+    // Eight instances of each FMU on eight threads.
     let gain_sets: Vec<_> = (0..8)
         .map(|i| gains(IGWO.kp - 50.0 * i as f64, IGWO.ki, IGWO.kd))
         .collect();

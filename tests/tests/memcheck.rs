@@ -1,4 +1,4 @@
-//! valgrind memcheck over 1000 life cycles of both FMUs (issue 5): no
+//! valgrind memcheck over 1000 life cycles of both FMUs: no
 //! invalid read, write, free or use of uninitialised memory, and nothing
 //! definitely or indirectly lost (each instance owns its variable table and
 //! frees it, so unloading the library leaves nothing behind).

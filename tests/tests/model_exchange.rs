@@ -1,4 +1,4 @@
-//! Model Exchange through the C API of the shipped binaries (issue 13): the
+//! Model Exchange through the C API of the shipped binaries: the
 //! state machine of FMI 2.0 section 3.2.3, the refusals and their messages,
 //! the Jacobians against central differences, FMU states, the event that
 //! ends a run, and the continuous loop of the two FMUs.
@@ -340,7 +340,7 @@ fn journal_contact_ends_the_run_with_a_message() {
     assert!(format!("{e:#}").contains("terminate"), "{e:#}");
 }
 
-/// Both FMUs and REFERENCE.md section 1's step experiment (10 um at t = 0,
+/// Both FMUs and docs/REFERENCE.md section 1's step experiment (10 um at t = 0,
 /// 5 s, sampled every 1 ms).
 fn table4_setting() -> (Fmu, Fmu, StepExperiment) {
     let experiment = StepExperiment {
@@ -367,7 +367,7 @@ fn gains_of(row: &mrf_models::paper::Table4Row) -> Vec<(String, String)> {
 }
 
 /// The two ME FMUs under `mrf-tools simulate --interface model-exchange`'s
-/// master give the continuous loop of REFERENCE.md section 1 (python-control)
+/// master give the continuous loop of docs/REFERENCE.md section 1 (python-control)
 /// for every row of Table 4: tr and ts within 0.5 %, Mp within 0.05 points.
 #[test]
 fn continuous_loop_reproduces_the_reference_table4() {
@@ -408,7 +408,7 @@ fn continuous_loop_reproduces_the_reference_table4() {
 }
 
 /// The ROS2 integrator of the master gives the same continuous loop as
-/// Dormand-Prince where both apply: REFERENCE.md section 1's IGWO row, tr
+/// Dormand-Prince where both apply: docs/REFERENCE.md section 1's IGWO row, tr
 /// and ts within 0.5 %, Mp within 0.05 points, as above.
 #[test]
 fn ros2_reproduces_the_reference_igwo_row() {

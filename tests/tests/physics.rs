@@ -1,4 +1,4 @@
-//! The plant's physics models (issue 4) through the C API of the shipped
+//! The plant's physics models through the C API of the shipped
 //! binary: the Integer and enumeration parameters, their refusals, a journal
 //! touching its bearing, and FMU states of the nonlinear model.
 

@@ -1,4 +1,4 @@
-//! PID tuning through the FMUs and in-process (issue 3).
+//! PID tuning through the FMUs and in-process.
 
 use integration_tests::{controller_fmu, plant_fmu};
 use mrf_models::closed_loop::StepExperiment;
@@ -74,10 +74,10 @@ fn in_process_and_fmu_objectives_agree() {
     );
 }
 
-/// Issue 3: the tuner's best IGWO ITAE at the paper's budget (30 x 100) and
+/// the tuner's best IGWO ITAE at the paper's budget (30 x 100) and
 /// bounds Kp in [0.001, 800], Ki in [0.001, 10], Kd in [0.001, 200] is within
 /// 0.1 % of the best ITAE found by a grid plus local refinement, which sits
-/// where REFERENCE.md section 5 puts it (Kp = 800, Ki = 0.001, Kd = 144.89).
+/// where docs/REFERENCE.md section 5 puts it (Kp = 800, Ki = 0.001, Kd = 144.89).
 #[test]
 fn igwo_reaches_the_exhaustive_optimum() {
     let objective = ItaeObjective::new(
@@ -128,7 +128,7 @@ fn tuning_is_reproducible_across_thread_counts() {
     assert_eq!(run(1), run(2));
 }
 
-/// The tuner co-simulates the physics plant through the FMU (issue 4): with
+/// The tuner co-simulates the physics plant through the FMU: with
 /// `model = linearized` the objective is that plant's, and the optimizer
 /// improves on its starting gains.
 #[test]

@@ -14,7 +14,7 @@ use std::path::Path;
 
 /// Figure 9's bearing: D = L = 50 mm, C = 0.1 mm, 200 rpm, MRF-122-2ED with no
 /// field. Its base viscosity is not in the paper; 0.042 Pa s is the
-/// manufacturer's nominal value at 40 C (REFERENCE.md / issue 4).
+/// manufacturer's nominal value at 40 C (docs/REFERENCE.md).
 pub const FIGURE9_BEARING: Bearing = Bearing {
     diameter_m: 0.050,
     length_m: 0.050,

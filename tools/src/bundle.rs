@@ -256,6 +256,10 @@ pub fn bundle_library(library: &Path, out_dir: &Path, version: FmiVersion) -> Re
     zip.start_file("documentation/index.html", options)?;
     zip.write_all(html.as_bytes())?;
     zip.finish()?;
+    // What the binary was built from, for the tests' staleness check.
+    let workspace = workspace_root();
+    let package = crate::fingerprint::package_of_library(&workspace, library)?;
+    crate::fingerprint::record(&workspace, &path, &package)?;
     Ok(path)
 }
 

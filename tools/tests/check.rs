@@ -20,6 +20,10 @@ fn fmu(dir: &str, name: &str) -> PathBuf {
         "{} is missing: ./test.sh bundles it",
         p.display()
     );
+    let workspace = mrf_tools::bundle::workspace_root();
+    if let Err(e) = mrf_tools::fingerprint::ensure_current(&workspace, &p) {
+        panic!("{e:#} (the broken FMUs: see ./test.sh)");
+    }
     p
 }
 

@@ -145,6 +145,20 @@ pub(crate) fn jacobian_product<M: Model>(
             }
         }
     }
+    // A model says it cannot compute a partial with NaN: refuse rather than hand it out.
+    let (rows, columns) = match product {
+        Product::Forward => (unknowns, knowns),
+        Product::Adjoint => (knowns, unknowns),
+    };
+    all_finite(out, |k| {
+        let name = |vr| variable(inst, vr, ScalarType::Real).map_or("?", |v| v.name.as_str());
+        let others: Vec<&str> = columns.iter().map(|&vr| name(vr)).collect();
+        format!(
+            "the derivative of {} by {{{}}}",
+            name(rows[k]),
+            others.join(", ")
+        )
+    })?;
     inst.log_call(|| {
         format!(
             "fmi2GetDirectionalDerivative(seed [{}] -> {out:?})",
@@ -193,6 +207,10 @@ pub unsafe fn get_real_output_derivatives<M: Model>(
         for ((o, &r), &k) in out.iter_mut().zip(vrs).zip(orders) {
             *o = inst.model.output_derivative(&inst.values, r, k as u32);
         }
+        all_finite(out, |k| {
+            let name = variable(inst, vrs[k], ScalarType::Real).map_or("?", |v| v.name.as_str());
+            format!("derivative {} of {name}", orders[k])
+        })?;
         inst.log_call(|| {
             format!(
                 "fmi2GetRealOutputDerivatives({})",

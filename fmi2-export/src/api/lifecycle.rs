@@ -146,7 +146,9 @@ pub(crate) unsafe fn create<M: Model>(
             "fmi2Instantiate: instance of {} created for {interface:?}",
             statics.description.model_identifier
         ));
-        Box::into_raw(Box::new(inst)) as Fmi2Component
+        let c = Box::into_raw(Box::new(inst)) as Fmi2Component;
+        crate::instance::register_live(c);
+        c
     };
     catch_unwind(AssertUnwindSafe(build)).unwrap_or(std::ptr::null_mut())
 }
@@ -158,16 +160,17 @@ pub unsafe fn free_instance<M: Model>(c: Fmi2Component) {
         return;
     }
     let _ = catch_unwind(AssertUnwindSafe(|| {
-        let instance = c as *mut Instance<M>;
-        // SAFETY: `c` is non-NULL and, per FMI 2.0, was returned by fmi2Instantiate; the magic number catches most pointers that were not.
-        if unsafe { (*instance).magic } != MAGIC {
+        // A pointer that is not a live instance of this library (freed
+        // already, or never returned by it) is ignored without a read.
+        if !crate::instance::unregister_live(c) {
             return;
         }
-        // SAFETY: our instance (magic checked above), freed only below.
+        let instance = c as *mut Instance<M>;
+        // SAFETY: `c` is a live instance of this library (listed by fmi2Instantiate, unlisted just now, so no other fmi2FreeInstance reaches it).
         unsafe { (*instance).log_event("fmi2FreeInstance") };
-        // SAFETY: as above; clearing the magic marks the instance freed.
+        // SAFETY: as above; clearing the magic makes the other entry points refuse a stale pointer while its memory is not reused.
         unsafe { (*instance).magic = 0 };
-        // SAFETY: made by Box::into_raw in fmi2Instantiate; the cleared magic keeps a second fmi2FreeInstance off it.
+        // SAFETY: made by Box::into_raw in fmi2Instantiate and unlisted above, so freed exactly once.
         drop(unsafe { Box::from_raw(instance) });
         FmuStatics::release_unused();
     }));

@@ -13,7 +13,7 @@ use model_description::{Causality, ScalarType, Variable};
 use std::ffi::{c_char, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-use CallError::{Failed, Refused};
+use CallError::{Failed, NotFinite, Refused};
 
 mod derivatives;
 mod fmi3;
@@ -36,7 +36,42 @@ pub(crate) enum CallError {
     Refused(String),
     /// The model failed: fmi2Error and the instance enters the error state.
     Failed(String),
+    /// A value the call would return is not a finite number (a function of
+    /// the model outside its domain): nothing is handed out and nothing
+    /// changed. In Model Exchange's Event and Continuous-Time Mode this is
+    /// fmi2Discard, so a solver can retry with a smaller step (FMI 2.0 2.1.3,
+    /// FMI 3.0 2.2.3); elsewhere fmi2Error.
+    NotFinite(String),
 }
+
+/// Refuses `values` if one is not a finite number, naming it by `name_of`
+/// (its position in `values`).
+fn all_finite(values: &[f64], name_of: impl Fn(usize) -> String) -> Result<(), CallError> {
+    match values.iter().position(|v| !v.is_finite()) {
+        None => Ok(()),
+        Some(k) => Err(NotFinite(format!(
+            "{} is {}, not a finite number (nothing is returned)",
+            name_of(k),
+            values[k]
+        ))),
+    }
+}
+
+/// The values the get functions hand out; only reals can be non-finite.
+pub(crate) trait Transferred: Copy + std::fmt::Display {
+    fn is_finite_value(&self) -> bool {
+        true
+    }
+}
+
+impl Transferred for f64 {
+    fn is_finite_value(&self) -> bool {
+        self.is_finite()
+    }
+}
+impl Transferred for i32 {}
+impl Transferred for i64 {}
+impl Transferred for bool {}
 
 pub(crate) type CallResult = Result<Fmi2Status, CallError>;
 
@@ -85,6 +120,17 @@ unsafe fn call<M: Model>(
     let outcome = catch_unwind(AssertUnwindSafe(|| match result {
         Ok(Ok(status)) => status,
         Ok(Err(Refused(msg))) => {
+            inst.log_error(&format!("{function}: {msg}"));
+            FMI2_ERROR
+        }
+        Ok(Err(NotFinite(msg)))
+            if inst.interface == Interface::ModelExchange
+                && matches!(inst.state, State::EventMode | State::ContinuousTimeMode) =>
+        {
+            inst.log_discard(&format!("{function}: {msg}"));
+            FMI2_DISCARD
+        }
+        Ok(Err(NotFinite(msg))) => {
             inst.log_error(&format!("{function}: {msg}"));
             FMI2_ERROR
         }
@@ -274,6 +320,10 @@ fn not_settable<M: Model>(inst: &Instance<M>, v: &Variable) -> CallError {
         (Causality::Output, _) => "it is an output, computed by the FMU".to_owned(),
         (Causality::Parameter, State::StepComplete) => format!(
             "it is a {} parameter, which can only be set before fmi2ExitInitializationMode",
+            format!("{:?}", v.variability).to_lowercase()
+        ),
+        (Causality::Input, State::ContinuousTimeMode) => format!(
+            "it is a {} input, which can be set in Continuous-Time Mode only if continuous (enter Event Mode first)",
             format!("{:?}", v.variability).to_lowercase()
         ),
         _ => format!("it cannot be set in state {:?}", inst.state),

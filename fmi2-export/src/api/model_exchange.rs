@@ -191,11 +191,9 @@ pub unsafe fn get_derivatives<M: Model>(
         inst.model
             .derivatives(&inst.values, time, dx)
             .map_err(|e| Failed(format!("the derivatives at t = {time} s: {e}")))?;
-        if let Some((k, v)) = dx.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-            return Err(Failed(format!(
-                "the derivative of state {k} at t = {time} s is {v}"
-            )));
-        }
+        all_finite(dx, |k| {
+            format!("the derivative of state {k} at t = {time} s")
+        })?;
         inst.log_call(|| format!("fmi2GetDerivatives(t = {time} s) = {dx:?}"));
         Ok(FMI2_OK)
     };
@@ -222,6 +220,7 @@ pub unsafe fn get_event_indicators<M: Model>(
         inst.model
             .event_indicators(&inst.values, time, z)
             .map_err(|e| Failed(format!("the event indicators at t = {time} s: {e}")))?;
+        all_finite(z, |k| format!("event indicator {k} at t = {time} s"))?;
         inst.log_call(|| format!("fmi2GetEventIndicators(t = {time} s) = {z:?}"));
         Ok(FMI2_OK)
     };
@@ -244,6 +243,7 @@ pub unsafe fn get_continuous_states<M: Model>(
         let x = unsafe { slice_mut(x, nx, "x") }?;
         prepared(inst)?;
         inst.model.continuous_states(x);
+        all_finite(x, |k| format!("continuous state {k}"))?;
         inst.log_call(|| format!("fmi2GetContinuousStates() = {x:?}"));
         Ok(FMI2_OK)
     };
@@ -265,6 +265,7 @@ pub unsafe fn get_nominals_of_continuous_states<M: Model>(
         // `slice_mut` refuses NULL with a length.
         let nominal = unsafe { slice_mut(x_nominal, nx, "x_nominal") }?;
         inst.model.nominals(nominal);
+        all_finite(nominal, |k| format!("the nominal of state {k}"))?;
         inst.log_call(|| format!("fmi2GetNominalsOfContinuousStates() = {nominal:?}"));
         Ok(FMI2_OK)
     };

@@ -4,7 +4,7 @@ use super::*;
 
 /// fmi2GetReal and fmi2GetBoolean: check every value reference first, then
 /// bring the outputs up to date and copy the values out.
-pub(crate) unsafe fn get_values<M: Model, T: std::fmt::Display>(
+pub(crate) unsafe fn get_values<M: Model, T: Transferred>(
     c: Fmi2Component,
     function: Function,
     expected: Expected,
@@ -40,7 +40,14 @@ pub(crate) unsafe fn get_values<M: Model, T: std::fmt::Display>(
                 .map_err(|e| Refused(format!("the states' derivatives cannot be computed: {e}")))?;
         }
         for (o, &r) in out.iter_mut().zip(vrs) {
-            *o = read(&inst.values, r);
+            let value = read(&inst.values, r);
+            if !value.is_finite_value() {
+                let name = &variable(inst, r, expected)?.name;
+                return Err(NotFinite(format!(
+                    "{name} (value reference {r}) is {value}, not a finite number (nothing is returned)"
+                )));
+            }
+            *o = value;
         }
         inst.log_call(|| format!("{}({})", function.name(), named_values(inst, vrs, out)));
         Ok(FMI2_OK)

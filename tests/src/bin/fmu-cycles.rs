@@ -1,6 +1,7 @@
 //! Drives both bundled FMUs through N full life cycles (instantiate,
 //! initialize, step, get/set and serialize the FMU state, terminate, free),
-//! through the FMI 2.0 and the FMI 3.0 entry points, for memory checkers:
+//! through the FMI 2.0 and the FMI 3.0 entry points (and one fmi2FreeInstance
+//! too many per cycle), for memory checkers:
 //! `valgrind --leak-check=full fmu-cycles 1000`.
 
 use integration_tests::{controller_fmu, fmu3, plant_fmu};
@@ -25,6 +26,31 @@ fn life_cycle(fmu: &Fmu, parameters: &[(&str, &str)]) -> anyhow::Result<()> {
     slave.restore_serialized_state(&bytes)?;
     slave.do_step(1e-4, 1e-4)?;
     slave.terminate()
+}
+
+/// fmi2FreeInstance twice on one instance, a master's error: the second
+/// call must read no freed memory (valgrind would report it).
+fn freed_twice(fmu: &Fmu) -> anyhow::Result<()> {
+    let api = fmu.api();
+    let sink = mrf_tools::importer::LogSink::new(false);
+    let callbacks = mrf_tools::importer::callbacks(&sink);
+    let guid = std::ffi::CString::new(fmu.description.guid.clone())?;
+    // SAFETY: the FMU's entry points with valid arguments; the double free is the test.
+    unsafe {
+        let c = (api.instantiate)(
+            c"twice".as_ptr(),
+            1,
+            guid.as_ptr(),
+            std::ptr::null(),
+            &callbacks,
+            0,
+            0,
+        );
+        anyhow::ensure!(!c.is_null(), "fmi2Instantiate refused");
+        (api.free_instance)(c);
+        (api.free_instance)(c);
+    }
+    Ok(())
 }
 
 /// One Model Exchange instance: initialize, the event iteration,
@@ -178,6 +204,7 @@ fn main() -> anyhow::Result<()> {
         drop(closed_loop);
         for fmu in [&plant, &controller] {
             life_cycle(fmu, &[])?;
+            freed_twice(fmu)?;
             checksum += model_exchange_cycle(fmu, &[])?;
         }
         if k % 10 == 0 {

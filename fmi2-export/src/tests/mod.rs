@@ -32,6 +32,16 @@ crate::parameters! {
         boolean frozen: FROZEN = 5, "frozen", start false, Fixed;
         /// A count
         integer repeats: REPEATS = 6, "repeats", start 3, Fixed, range(1, 9);
+        /// A lower bound only
+        real floor_only: FLOOR_ONLY = 7, "floor_only", start 1.0, Fixed, min(0.5);
+        /// A range and a tighter lower bound: both kept
+        real clamped: CLAMPED = 8, "clamped", start 1.0, Fixed, range(0.0, 2.0), min(0.25);
+        /// An integer with a lower bound only
+        integer at_least_two: AT_LEAST_TWO = 9, "at_least_two", start 2, Fixed, min(2);
+        /// An integer with a range and a tighter lower bound
+        integer between: BETWEEN = 10, "between", start 5, Fixed, range(0, 10), min(3);
+        /// An integer without bounds
+        integer free: FREE = 11, "free", start 0, Fixed;
     }
 }
 
@@ -334,7 +344,93 @@ fn one_declaration_gives_the_xml_row_and_the_typed_field() {
             gain: 2.0,
             offset_um: 0.5,
             frozen: false,
-            repeats: 3
+            repeats: 3,
+            floor_only: 1.0,
+            clamped: 1.0,
+            at_least_two: 2,
+            between: 5,
+            free: 0,
         }
     );
 }
+
+/// Every combination of `range` and `min` a parameter entry can declare
+/// reaches the XML and the refusal of fmi2SetReal / fmi2SetInteger.
+#[test]
+fn declared_bounds_reach_the_xml_and_the_refusals() {
+    let xml = Toy::description().to_xml();
+    let row = |name: &str| {
+        let at = xml.find(&format!("name=\"{name}\"")).unwrap();
+        let end = at + xml[at..].find("</ScalarVariable>").unwrap();
+        xml[at..end].to_owned()
+    };
+    assert!(
+        row("gain").contains("min=\"0\" max=\"10\""),
+        "{}",
+        row("gain")
+    );
+    assert!(
+        row("floor_only").contains("min=\"0.5\""),
+        "{}",
+        row("floor_only")
+    );
+    assert!(!row("floor_only").contains("max="), "{}", row("floor_only"));
+    assert!(
+        row("clamped").contains("min=\"0.25\" max=\"2\""),
+        "{}",
+        row("clamped")
+    );
+    assert!(
+        row("at_least_two").contains("min=\"2\""),
+        "{}",
+        row("at_least_two")
+    );
+    assert!(
+        !row("at_least_two").contains("max="),
+        "{}",
+        row("at_least_two")
+    );
+    assert!(
+        row("between").contains("min=\"3\" max=\"10\""),
+        "{}",
+        row("between")
+    );
+    assert!(
+        !row("free").contains("min=") && !row("free").contains("max="),
+        "{}",
+        row("free")
+    );
+
+    let c = instance();
+    let set_integer = |vr: u32, v: i32| {
+        // SAFETY: the toy FMU's own entry points, called as an importer would, with valid pointers.
+        unsafe { api::set_integer::<Toy>(c, &vr, 1, &v) }
+    };
+    // Fixed parameters can be set before initialization: each bound refuses.
+    assert_eq!(set(c, toy_vr::FLOOR_ONLY, 0.4), FMI2_ERROR);
+    assert_eq!(set(c, toy_vr::FLOOR_ONLY, 1e300), FMI2_OK);
+    assert_eq!(set(c, toy_vr::CLAMPED, 0.2), FMI2_ERROR);
+    assert_eq!(set(c, toy_vr::CLAMPED, 2.1), FMI2_ERROR);
+    assert_eq!(set(c, toy_vr::CLAMPED, 0.25), FMI2_OK);
+    assert_eq!(set_integer(toy_vr::AT_LEAST_TWO, 1), FMI2_ERROR);
+    assert_eq!(set_integer(toy_vr::AT_LEAST_TWO, i32::MAX), FMI2_OK);
+    assert_eq!(set_integer(toy_vr::BETWEEN, 2), FMI2_ERROR);
+    assert_eq!(set_integer(toy_vr::BETWEEN, 11), FMI2_ERROR);
+    assert_eq!(set_integer(toy_vr::BETWEEN, 3), FMI2_OK);
+    assert_eq!(set_integer(toy_vr::FREE, i32::MIN), FMI2_OK);
+    let md = Toy::description();
+    let refusal = md
+        .variable_by_name("at_least_two")
+        .unwrap()
+        .check_integer(1)
+        .unwrap_err();
+    assert!(
+        refusal.contains("at_least_two = 1 refused: outside its range [2, unbounded]"),
+        "{refusal}"
+    );
+    // SAFETY: the toy FMU's own entry point.
+    unsafe { api::free_instance::<Toy>(c) };
+}
+mod drain;
+mod non_finite;
+mod table_cells;

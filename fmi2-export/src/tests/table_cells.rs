@@ -1,0 +1,78 @@
+//! Cells of the calling-sequence table checked against the standard's text.
+
+use super::drain::*;
+use crate::api;
+use crate::calls::{bit, Function, Interface};
+use crate::ffi::*;
+use crate::State;
+
+/// FMI 2.0 3.2.3 (the table of Model Exchange's calling sequence) and FMI
+/// 3.0 3.2.1: in Continuous-Time Mode only continuous Real inputs can be
+/// set; fmi2SetInteger, fmi2SetBoolean and fmi2SetString have no cell
+/// there (their variables are discrete and change at events only).
+#[test]
+fn discrete_setters_have_no_cell_in_continuous_time_mode() {
+    let continuous_time = bit(State::ContinuousTimeMode);
+    let event = bit(State::EventMode);
+    for f in [
+        Function::SetInteger,
+        Function::SetBoolean,
+        Function::SetString,
+        Function::SetInt64,
+    ] {
+        let mask = f.allowed(Interface::ModelExchange);
+        assert_eq!(mask & continuous_time, 0, "{f:?} in Continuous-Time Mode");
+        assert_ne!(mask & event, 0, "{f:?} in Event Mode");
+    }
+    assert_ne!(
+        Function::SetReal.allowed(Interface::ModelExchange) & continuous_time,
+        0
+    );
+}
+
+/// The same rule per variable: a discrete Real input is set in Event Mode
+/// and refused, with a message, in Continuous-Time Mode; a continuous one
+/// is set in both.
+#[test]
+fn a_discrete_real_input_is_refused_in_continuous_time_mode() {
+    let log = Log::default();
+    let c = instance(true, &log);
+    // SAFETY: the FMU's own entry points, called as an importer would, with valid pointers.
+    unsafe {
+        // Event Mode after initialization (FMI 3.0 Model Exchange).
+        assert_eq!(set(c, THRESHOLD, 0.5), FMI2_OK);
+        let mut info = std::mem::zeroed();
+        assert_eq!(
+            api::new_discrete_states::<SquareRootDrain>(c, &mut info),
+            FMI2_OK
+        );
+        assert_eq!(
+            api::enter_continuous_time_mode::<SquareRootDrain>(c),
+            FMI2_OK
+        );
+        assert_eq!(set(c, U, 2.0), FMI2_OK);
+        assert_eq!(set(c, THRESHOLD, 0.7), FMI2_ERROR);
+        let (_, message) = last_message(&log);
+        assert!(
+            message.contains("cannot set threshold (value reference 4)"),
+            "{message}"
+        );
+        assert!(
+            message.contains(
+                "discrete input, which can be set in Continuous-Time Mode only if continuous"
+            ),
+            "{message}"
+        );
+        // An Integer setter is refused by the table itself, even with no value.
+        let vr = 0u32;
+        let none = 0i32;
+        assert_eq!(
+            api::set_integer::<SquareRootDrain>(c, &vr, 0, &none),
+            FMI2_ERROR
+        );
+        assert_eq!(api::enter_event_mode::<SquareRootDrain>(c), FMI2_OK);
+        assert_eq!(set(c, THRESHOLD, 0.7), FMI2_OK);
+        assert_eq!(get(c, THRESHOLD), (FMI2_OK, 0.7));
+        api::free_instance::<SquareRootDrain>(c);
+    }
+}
