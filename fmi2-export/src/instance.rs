@@ -98,16 +98,26 @@ pub struct ExportedTexts {
     /// independent variable).
     pub xml3: CString,
     pub html: CString,
+    pub html3: CString,
     pub model_identifier: CString,
 }
 
 impl ExportedTexts {
     pub fn new<M: Model>() -> Self {
         let d = FmuStatics::new::<M>().description;
+        // A model writes its texts with FMI 2.0's names; the FMI 3.0 files
+        // say them in FMI 3.0's (the GUID does not depend on them).
+        let mut d3 = d.clone();
+        let in_fmi3 = |text: &str| fmi3_wording(text, Interface::CoSimulation);
+        d3.documentation_html = in_fmi3(&d.documentation_html);
+        for v in &mut d3.variables {
+            v.description = in_fmi3(&v.description);
+        }
         Self {
             xml: c_string(d.to_xml()),
-            xml3: c_string(d.to_xml_fmi3().unwrap_or_default()),
+            xml3: c_string(d3.to_xml_fmi3().unwrap_or_default()),
             html: c_string(d.to_html()),
+            html3: c_string(d3.to_html_fmi3()),
             model_identifier: c_string(d.model_identifier.clone()),
         }
     }
@@ -282,14 +292,20 @@ pub(crate) enum Category {
 }
 
 /// The categories on after fmi2Instantiate: the status messages (warning,
-/// discard, error, fatal: why a call did not simply succeed) always, the
-/// debug categories (logEvents, logAll) when loggingOn is true. As in the
-/// Reference-FMUs, fmi2SetDebugLogging can switch every one of them off.
+/// discard, error, fatal: why a call did not simply succeed) always, and
+/// logEvents when loggingOn is true. The call trace (logAll) only when a
+/// master names it (or all categories) in fmi2SetDebugLogging: masters that
+/// instantiate with loggingOn by default (libcosim) would otherwise print a
+/// line per call, 300,000 for a 5 s run. As in the Reference-FMUs,
+/// fmi2SetDebugLogging can switch every category off.
 fn categories_at_instantiation(logging_on: bool) -> [bool; LOG_CATEGORIES.len()] {
     let mut on = [logging_on; LOG_CATEGORIES.len()];
     for (i, (name, _)) in LOG_CATEGORIES.iter().enumerate() {
         if name.starts_with("logStatus") {
             on[i] = true;
+        }
+        if *name == "logAll" {
+            on[i] = false;
         }
     }
     on

@@ -91,6 +91,10 @@ macro_rules! export_fmu {
                 api::guarded_ptr(|| texts().html.as_ptr())
             }
             #[no_mangle]
+            pub extern "C" fn mrf_fmu_documentation_html3() -> *const c_char {
+                api::guarded_ptr(|| texts().html3.as_ptr())
+            }
+            #[no_mangle]
             pub extern "C" fn mrf_fmu_model_identifier() -> *const c_char {
                 api::guarded_ptr(|| texts().model_identifier.as_ptr())
             }

@@ -215,7 +215,7 @@ impl Model for ControllerFmu {
             // Sampled at fmi2DoStep: no dependency on the inputs between steps.
             // Co-Simulation: sampled at fmi2DoStep, no dependency on the
             // inputs between steps; Model Exchange: the continuous PID's.
-            Variable::real_output(vr::COIL_CURRENT, "coil_current", "A", "Coil current command u(t): under Co-Simulation computed at each fmi2DoStep from the inputs at its start and held until the next; under Model Exchange the continuous PID's")
+            Variable::real_output(vr::COIL_CURRENT, "coil_current", "A", "Coil current command u(t): under Co-Simulation computed at each step (fmi2DoStep) from the inputs at its start and held until the next; under Model Exchange the continuous PID's")
                 .depends_on(&[vr::SETPOINT, vr::MEASUREMENT, vr::MEASUREMENT_RATE, vr::INTEGRAL, vr::FILTER])
                 .initial_depends_on(&[vr::SETPOINT, vr::MEASUREMENT, vr::MEASUREMENT_RATE, vr::KP, vr::KD, vr::DERIVATIVE_ON_MEASUREMENT, vr::DERIVATIVE_FILTER_TIME, vr::LIMIT_CURRENT, vr::CURRENT_MIN, vr::CURRENT_MAX]),
             Variable::real_input(vr::MEASUREMENT_RATE, "measurement_rate", "um/s", 0.0, "Rate of the measurement dy/dt (Model Exchange with derivative_filter_time = 0: the derivative term is -Kd measurement_rate; connect the plant's rotor_y_rate). Not used under Co-Simulation"),

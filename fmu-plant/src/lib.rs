@@ -1,4 +1,5 @@
-//! The bearing-rotor plant as an FMI 2.0 Co-Simulation FMU, with three
+//! The bearing-rotor plant as an FMU (FMI 2.0 and 3.0, Co-Simulation and
+//! Model Exchange from one binary), with three
 //! models chosen by the fixed parameter `model`:
 //!
 //! * `transfer_function` (default): the paper's identified transfer

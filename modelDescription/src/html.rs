@@ -14,7 +14,9 @@ fn opt(v: Option<f64>) -> String {
     v.map_or_else(String::new, |v| v.to_string())
 }
 
-pub(crate) fn write(md: &ModelDescription) -> String {
+/// The page of FMI `major` (2 or 3): the standard and interfaces it names,
+/// and its type names.
+pub(crate) fn write(md: &ModelDescription, major: u8) -> String {
     let mut rows = String::new();
     for v in &md.variables {
         let (ty, unit, start, min, max) = match &v.kind {
@@ -23,9 +25,15 @@ pub(crate) fn write(md: &ModelDescription) -> String {
                 start,
                 min,
                 max,
-            } => ("Real", *unit, opt(*start), opt(*min), opt(*max)),
+            } => (
+                if major == 3 { "Float64" } else { "Real" },
+                *unit,
+                opt(*start),
+                opt(*min),
+                opt(*max),
+            ),
             Kind::Integer { start, min, max } => (
-                "Integer",
+                if major == 3 { "Int32" } else { "Integer" },
                 "",
                 start.map_or_else(String::new, |v| v.to_string()),
                 min.map_or_else(String::new, |v| v.to_string()),
@@ -70,7 +78,7 @@ pub(crate) fn write(md: &ModelDescription) -> String {
     format!(
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{name}</title>\n\
          <style>body{{font-family:sans-serif;max-width:70em;margin:auto}}td,th{{border:1px solid #ccc;padding:2px 6px}}table{{border-collapse:collapse}}</style></head><body>\n\
-         <h1>{name}</h1>\n<p>{desc}</p>\n<p>FMI 2.0 Co-Simulation, model identifier <code>{id}</code>, GUID <code>{guid}</code>.</p>\n\
+         <h1>{name}</h1>\n<p>{desc}</p>\n<p>FMI {major}.0, {interfaces}, model identifier <code>{id}</code>, GUID <code>{guid}</code>.</p>\n\
          {doc}\n<h2>Variables</h2>\n<table><tr><th>name</th><th>vr</th><th>causality</th><th>variability</th><th>type</th><th>unit</th><th>start</th><th>min</th><th>max</th><th>description</th></tr>\n{rows}</table>\n\
          <h2>Default experiment</h2><p>start {} s, stop {} s, communication step {} s.</p>\n</body></html>\n",
         md.default_experiment.start_time_s,
@@ -80,6 +88,11 @@ pub(crate) fn write(md: &ModelDescription) -> String {
         desc = escape(&md.description),
         id = escape(&md.model_identifier),
         guid = md.guid(),
+        interfaces = if md.capabilities.model_exchange {
+            "Co-Simulation and Model Exchange"
+        } else {
+            "Co-Simulation"
+        },
         doc = md.documentation_html,
     )
 }

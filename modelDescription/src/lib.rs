@@ -105,7 +105,7 @@ pub struct Capabilities {
 pub const LOG_CATEGORIES: [(&str, &str); 7] = [
     (
         "logEvents",
-        "Events: initialization, steps, reset, termination",
+        "Events: instantiation, initialization, mode changes, reset, termination (not every call: see logAll)",
     ),
     (
         "logStatusWarning",
@@ -121,7 +121,10 @@ pub const LOG_CATEGORIES: [(&str, &str); 7] = [
         "logStatusPending",
         "Messages of calls that return fmi2Pending",
     ),
-    ("logAll", "Every call into the FMU, with its arguments"),
+    (
+        "logAll",
+        "Every call into the FMU, with its arguments (not switched on by loggingOn at instantiation: name it in fmi2SetDebugLogging)",
+    ),
 ];
 
 /// Everything `modelDescription.xml` says about one FMU.
@@ -449,7 +452,12 @@ impl ModelDescription {
 
     /// `documentation/index.html`.
     pub fn to_html(&self) -> String {
-        html::write(self)
+        html::write(self, 2)
+    }
+
+    /// `documentation/index.html` of the FMI 3.0 FMU.
+    pub fn to_html_fmi3(&self) -> String {
+        html::write(self, 3)
     }
 }
 

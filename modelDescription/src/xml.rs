@@ -178,7 +178,7 @@ pub(crate) struct Category<'a> {
     #[serde(rename = "@name")]
     name: &'a str,
     #[serde(rename = "@description")]
-    description: &'a str,
+    description: String,
 }
 
 #[derive(Serialize)]
@@ -343,11 +343,16 @@ pub(crate) fn unit_definitions(md: &ModelDescription) -> UnitDefinitions<'_> {
 }
 
 /// `<LogCategories>`, the same in FMI 2.0 and 3.0.
-pub(crate) fn log_categories() -> LogCategories<'static> {
+/// `<LogCategories>` in the words of FMI `major` (2 or 3): the statuses
+/// and functions the descriptions name are that standard's.
+pub(crate) fn log_categories(major: u8) -> LogCategories<'static> {
     LogCategories {
         categories: LOG_CATEGORIES
             .iter()
-            .map(|&(name, description)| Category { name, description })
+            .map(|&(name, description)| Category {
+                name,
+                description: description.replace("fmi2", &format!("fmi{major}")),
+            })
             .collect(),
     }
 }
@@ -493,7 +498,7 @@ pub(crate) fn write(md: &ModelDescription) -> String {
         },
         unit_definitions: unit_definitions(md),
         type_definitions: type_definitions(md),
-        log_categories: log_categories(),
+        log_categories: log_categories(2),
         default_experiment: default_experiment(md),
         model_variables: ModelVariables { variables },
         model_structure: ModelStructure {

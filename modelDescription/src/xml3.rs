@@ -328,7 +328,7 @@ pub(crate) fn write(md: &ModelDescription) -> String {
         },
         unit_definitions: unit_definitions(md),
         type_definitions: type_definitions(md),
-        log_categories: log_categories(),
+        log_categories: log_categories(3),
         default_experiment: default_experiment(md),
         model_variables: ModelVariables {
             variables: md.variables.iter().map(typed_variable).collect(),

@@ -60,6 +60,13 @@ impl FmiVersion {
         }
     }
 
+    fn documentation_symbol(self) -> &'static [u8] {
+        match self {
+            FmiVersion::Two => b"mrf_fmu_documentation_html",
+            FmiVersion::Three => b"mrf_fmu_documentation_html3",
+        }
+    }
+
     /// The binaries folder of the platform (FMI 2.0 3.x "linux64", FMI 3.0 2.5.1 "x86_64-linux").
     pub fn platform_folder(self) -> &'static str {
         match self {
@@ -230,7 +237,7 @@ pub fn bundle_library(library: &Path, out_dir: &Path, version: FmiVersion) -> Re
     let (xml, html, id) = unsafe {
         (
             read_text(&lib, version.description_symbol())?,
-            read_text(&lib, b"mrf_fmu_documentation_html")?,
+            read_text(&lib, version.documentation_symbol())?,
             read_text(&lib, b"mrf_fmu_model_identifier")?,
         )
     };

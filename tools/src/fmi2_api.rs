@@ -1,4 +1,5 @@
-//! The FMI 2.0 Co-Simulation C API of a loaded binary, resolved once: the one
+//! The FMI 2.0 C API (Co-Simulation and the common functions; Model Exchange
+//! in `Fmi2ModelExchangeApi`) of a loaded binary, resolved once: the one
 //! table of function pointers the importer, the fuzzer and the checker call
 //! through. Every function of the common and co-simulation API must be
 //! exported (FMI 2.0, 2.1); a missing symbol is an error at load time.

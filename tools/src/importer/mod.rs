@@ -53,7 +53,7 @@ pub enum LogLevel {
     Off,
     /// Warnings, discards and errors: what the FMU sends with logging off.
     Warnings,
-    /// Everything: logging on at instantiation, so every call is traced.
+    /// Everything: logging on at instantiation and every category, so every call is traced.
     All,
 }
 
@@ -288,6 +288,11 @@ impl Fmu {
                 self.description.model_identifier,
                 sink.messages.lock().unwrap().join("; ")
             );
+        }
+        if level == LogLevel::All {
+            // loggingOn leaves the call trace off; all categories (nCategories
+            // = 0, FMI 2.0 2.1.5) include it.
+            unsafe { (self.functions.set_debug_logging)(c, 1, 0, std::ptr::null()) };
         }
         Ok(Slave {
             fmu: self,
