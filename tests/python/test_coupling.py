@@ -1,7 +1,7 @@
 """The calling orders a master may use within FMI 2.0's rules, and the loop
 each gives with the sampled controller (README, "Coupling the two FMUs"):
 fmpy drives the FMUs in each order, the scipy oracle computes each loop
-independently, and our master's `--coupling` runs two of them."""
+independently, and our master's `--coupling` runs three of them."""
 
 import numpy as np
 import pytest
@@ -43,6 +43,9 @@ def test_orders_that_give_the_same_loop_and_those_that_do_not(runs):
     assert round(itae(runs["controller-first"]), 6) == 0.567783
 
 
-@pytest.mark.parametrize("coupling,order", [("jacobi", "jacobi"), ("gauss-seidel", "controller-first")])
+@pytest.mark.parametrize(
+    "coupling,order",
+    [("jacobi", "jacobi"), ("gauss-seidel", "controller-first"), ("gauss-seidel-plant-first", "plant-first")],
+)
 def test_our_master_runs_the_order_it_names(runs, tmp_path, coupling, order):
     np.testing.assert_array_equal(our_master(tmp_path, coupling)["rotor_y"], runs[order])

@@ -87,7 +87,7 @@ fn master_equals_in_process_loop() {
     );
 }
 
-/// The two orders of `--coupling`, each within FMI 2.0's calling rules (the
+/// The orders of `--coupling`, each within FMI 2.0's calling rules (the
 /// FMUs refuse a get after a set without a step, and the runs succeed), give
 /// two loops of the sampled controller. Jacobi: the plant over [t_k, t_k+1]
 /// gets the current the controller computed from y_k-1 (one step of delay).
@@ -135,6 +135,14 @@ fn gauss_seidel_steps_the_controller_first_without_delay() {
     assert_eq!((uj[0], uj[1]), (8000.0, 8000.0));
     assert_eq!(uj[..3], ug[..3]);
     assert_ne!(uj[3], ug[3]);
+    // Plant first: no delay either, the controller's first sample at t_1
+    // (its integral and derivative a sample late): the same ITAE to 7
+    // digits, a different loop.
+    cl.set_coupling(Coupling::GaussSeidelPlantFirst);
+    let plant_first = cl.run(&exp, &[], &[]).unwrap();
+    let (a, b) = (itae(&plant_first), itae(&gauss_seidel));
+    assert!(a != b && ((a - b) / b).abs() < 1e-7, "{a} {b}");
+    assert_eq!(cl.itae(&exp, &[], &[]).unwrap(), a);
 }
 
 #[test]

@@ -18,6 +18,11 @@
 //!   controller, read its new output u_k, set it into the plant, step the
 //!   plant. The plant over [t_k, t_k+1] gets u_k, computed from y_k: the
 //!   sampled loop without computational delay.
+//! - Gauss-Seidel, plant first: set the controller's output into the plant,
+//!   step it, set its new y_k+1 into the controller, step the controller from
+//!   t_k. No delay either, but the controller's clock is a step behind its
+//!   measurement: it samples first at t_1, and a setpoint step meets the
+//!   measurement a step late.
 
 use crate::importer::{Fmu, LogLevel, Slave};
 use anyhow::{Context, Result};
@@ -36,6 +41,10 @@ pub enum Coupling {
     /// The controller steps first and the plant steps with its new output:
     /// no delay.
     GaussSeidel,
+    /// The plant steps first and the controller steps from t_k with the
+    /// plant's y_k+1: no delay either, but the controller samples first at
+    /// t_1 (its integral and derivative start a sample later).
+    GaussSeidelPlantFirst,
 }
 
 /// Parameters to set on an FMU by name before initialization.
@@ -309,6 +318,9 @@ impl<'a> ClosedLoop<'a> {
         match self.coupling {
             Coupling::Jacobi => run.jacobi(experiment, &mut observe)?,
             Coupling::GaussSeidel => run.gauss_seidel(experiment, &mut observe)?,
+            Coupling::GaussSeidelPlantFirst => {
+                run.gauss_seidel_plant_first(experiment, &mut observe)?
+            }
         }
         run.plant.terminate()?;
         run.controller.terminate()
@@ -415,15 +427,56 @@ impl Run<'_, '_> {
                 break;
             }
             let h = experiment.time_at(k + 1) - t;
-            self.set_controller_inputs(experiment, t)?;
-            self.controller.do_step(t, h)?;
-            self.controller
-                .get_real(self.controller_vrs, &mut self.controller_out)?;
-            let u = self.controller_out[self.u_index];
-            self.plant.set_real(&[self.wiring.plant_input], &[u])?;
-            self.plant.do_step(t, h)?;
+            self.step_controller(experiment, t, h)?;
+            self.step_plant(t, h)?;
         }
         Ok(())
+    }
+
+    /// Gauss-Seidel, plant first: at each t_k the controller's output set
+    /// into the plant, the plant stepped, its new outputs read and set into
+    /// the controller with the setpoint at t_k, the controller stepped from
+    /// t_k: its sample of y_k+1 acts over [t_k+1, t_k+2], and over [t_0, t_1]
+    /// the plant gets u_init. The outputs observed at t_k are both FMUs' at
+    /// t_k.
+    fn gauss_seidel_plant_first(
+        &mut self,
+        experiment: &StepExperiment,
+        observe: &mut impl FnMut(f64, &[f64], &[f64]),
+    ) -> Result<()> {
+        self.plant.get_real(self.plant_vrs, &mut self.plant_out)?;
+        self.controller
+            .get_real(self.controller_vrs, &mut self.controller_out)?;
+        let n = experiment.step_count();
+        for k in 0..=n {
+            let t = experiment.time_at(k);
+            observe(t, &self.plant_out, &self.controller_out);
+            if k == n {
+                break;
+            }
+            let h = experiment.time_at(k + 1) - t;
+            self.step_plant(t, h)?;
+            self.plant.get_real(self.plant_vrs, &mut self.plant_out)?;
+            self.step_controller(experiment, t, h)?;
+        }
+        Ok(())
+    }
+
+    /// Gauss-Seidel's half for the controller: its inputs from the plant's
+    /// outputs read, a step from t, its new outputs read (after the step).
+    fn step_controller(&mut self, experiment: &StepExperiment, t: f64, h: f64) -> Result<()> {
+        self.set_controller_inputs(experiment, t)?;
+        self.controller.do_step(t, h)?;
+        self.controller
+            .get_real(self.controller_vrs, &mut self.controller_out)
+    }
+
+    /// Gauss-Seidel's half for the plant: the controller's current read set
+    /// into it, a step from t.
+    fn step_plant(&mut self, t: f64, h: f64) -> Result<()> {
+        let u = self.controller_out[self.u_index];
+        self.plant.set_real(&[self.wiring.plant_input], &[u])?;
+        self.plant.do_step(t, h)
     }
 }
 

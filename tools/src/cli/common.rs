@@ -49,6 +49,9 @@ pub enum CouplingChoice {
     /// The controller steps first, the plant then steps with its new
     /// current: no delay
     GaussSeidel,
+    /// The plant steps first, the controller then steps with its new
+    /// output: no delay, the controller's first sample at t_1
+    GaussSeidelPlantFirst,
 }
 
 impl From<CouplingChoice> for mrf_tools::master::Coupling {
@@ -56,6 +59,7 @@ impl From<CouplingChoice> for mrf_tools::master::Coupling {
         match choice {
             CouplingChoice::Jacobi => Self::Jacobi,
             CouplingChoice::GaussSeidel => Self::GaussSeidel,
+            CouplingChoice::GaussSeidelPlantFirst => Self::GaussSeidelPlantFirst,
         }
     }
 }

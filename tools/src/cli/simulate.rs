@@ -41,7 +41,9 @@ pub struct Args {
     /// jacobi: every output read, then every input set, then both step (the
     /// plant gets the current computed one step before: Table 4);
     /// gauss-seidel: the controller steps first and the plant steps with its
-    /// new current (no delay). Both follow FMI 2.0's calling rules
+    /// new current (no delay); gauss-seidel-plant-first: the plant steps
+    /// first (no delay, the controller's first sample at t_1). All follow
+    /// FMI 2.0's calling rules
     #[arg(long, value_enum, default_value_t = CouplingChoice::Jacobi)]
     pub coupling: CouplingChoice,
     /// co-simulation: the sampled loop (every communication step); model-exchange:
