@@ -4,8 +4,8 @@
 //!
 //! Initialization Mode (where set and get may interleave): the parameters,
 //! then the controller's inputs from the setpoint at t_0 and the plant's
-//! initial output. Then at every communication point t_k one of two orders
-//! ([`Coupling`]); in both no fmi2GetXXX follows an fmi2SetXXX on the same
+//! initial output. Then at every communication point t_k one of three orders
+//! ([`Coupling`]); in each no fmi2GetXXX follows an fmi2SetXXX on the same
 //! FMU without an fmi2DoStep in between (FMI 2.0.3 section 4.2.4). The
 //! controller samples its inputs at its fmi2DoStep from t_k and outputs the
 //! result from then on, so the order decides the loop:
