@@ -38,12 +38,8 @@ pub struct Args {
     /// `--log all` also a trace of every call (hundreds of thousands of lines)
     #[arg(long, value_enum, num_args = 0..=1, default_missing_value = "warnings")]
     pub log: Option<LogChoice>,
-    /// jacobi: every output read, then every input set, then both step (the
-    /// plant gets the current computed one step before: Table 4);
-    /// gauss-seidel: the controller steps first and the plant steps with its
-    /// new current (no delay); gauss-seidel-plant-first: the plant steps
-    /// first (no delay, the controller's first sample at t_1). All follow
-    /// FMI 2.0's calling rules
+    /// Order of the calls at each communication point, each within FMI
+    /// 2.0's calling rules (README, "Coupling the two FMUs")
     #[arg(long, value_enum, default_value_t = CouplingChoice::Jacobi)]
     pub coupling: CouplingChoice,
     /// co-simulation: the sampled loop (every communication step); model-exchange:
