@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
-# Every test of the project: installs the test dependencies, bundles the two
-# FMUs, runs the Rust tests (unit, the fmi crate, the C API) and the Python
-# tests (fmpy validate, fmpy co-simulation, scipy oracles).
+# Every test of the project: installs the test dependencies, checks the
+# formatting and clippy's lints (warnings are errors), bundles the two FMUs,
+# runs the Rust tests (unit, the fmi crate, the C API) and the Python tests
+# (fmpy validate, fmpy co-simulation, scipy oracles).
 set -euo pipefail
 cd "$(dirname "$0")"
 scripts/install-test-deps.sh
+cargo fmt --all -- --check
+cargo clippy -q --workspace --all-targets -- -D warnings
 # bundle finds cargo-zigbuild and zig in .venv/bin: the FMUs are built for glibc 2.17.
 cargo run -q -p mrf-tools -- bundle
 cargo run -q -p mrf-tools -- ssp

@@ -156,6 +156,11 @@ pub(crate) fn unregister_live(c: *mut std::ffi::c_void) -> bool {
     match live.iter().position(|&a| a == c as usize) {
         Some(i) => {
             live.swap_remove(i);
+            if live.is_empty() {
+                // Nothing of the library's heap outlives its last instance:
+                // an unloaded library would leave the buffer behind.
+                *live = Vec::new();
+            }
             true
         }
         None => false,

@@ -2,6 +2,7 @@
 
 import os
 import pathlib
+import subprocess
 
 import pytest
 
@@ -9,11 +10,21 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 FMU_DIR = pathlib.Path(os.environ.get("MRF_FMU_DIR", ROOT / "target" / "fmu"))
 
 
-def _fmu(name):
-    path = FMU_DIR / name
+def _current(path):
+    """`path`, which must exist and be bundled from the working tree's sources
+    (the fingerprint `mrf-tools bundle` writes beside it): never a stale FMU."""
     if not path.exists():
         pytest.fail(f"{path} is missing: run `cargo run -p mrf-tools -- bundle` first (./test.sh does)")
+    check = subprocess.run(
+        ["cargo", "run", "-q", "-p", "integration-tests", "--bin", "fmu-current", "--", str(path)],
+        cwd=ROOT, capture_output=True, text=True)
+    if check.returncode != 0:
+        pytest.fail(check.stderr.strip() or f"cannot check {path}")
     return str(path)
+
+
+def _fmu(name):
+    return _current(FMU_DIR / name)
 
 
 @pytest.fixture(scope="session")
@@ -30,10 +41,7 @@ FMU3_DIR = pathlib.Path(os.environ.get("MRF_FMU3_DIR", ROOT / "target" / "fmu3")
 
 
 def _fmu3(name):
-    path = FMU3_DIR / name
-    if not path.exists():
-        pytest.fail(f"{path} is missing: run `cargo run -p mrf-tools -- bundle` first (./test.sh does)")
-    return str(path)
+    return _current(FMU3_DIR / name)
 
 
 @pytest.fixture(scope="session")

@@ -237,6 +237,10 @@ fn plant_jacobians_match_differences() {
         &inputs,
         &["rotor_y", "rotor_y_rate"],
     );
+    // Without a coil lag the field follows the current at once under Model
+    // Exchange: d flux_density / d coil_current = 25 mT/A (0, 1, 2 A -> 0,
+    // 25, 50 mT in the paper's loaded region), not the 0 of Co-Simulation.
+    jacobian_matches_differences(&fmu, (1e-3, 1.0), &physics[..3], &inputs, &["flux_density"]);
 }
 
 #[test]

@@ -36,6 +36,9 @@ pub struct NonlinearPlant {
     /// For the partial derivatives of the initial outputs: the linear rotor
     /// at the same equilibrium, built when first asked for.
     linearization: std::cell::OnceCell<Result<LinearizedPlant, String>>,
+    /// Under Model Exchange the field follows the current at once (its
+    /// direct term); under Co-Simulation the outputs hold the last step's.
+    under_model_exchange: bool,
 }
 
 impl NonlinearPlant {
@@ -65,6 +68,7 @@ impl NonlinearPlant {
             film_force0_n: f[1] + f[3],
             rotor,
             linearization: std::cell::OnceCell::new(),
+            under_model_exchange: false,
         })
     }
 
@@ -196,9 +200,17 @@ impl PlantModel for NonlinearPlant {
         }
     }
 
-    /// The outputs hold the values of the last step: no feedthrough.
-    fn direct_partial(&self, _values: &Values, _output: u32, _input: u32) -> f64 {
-        0.0
+    /// Co-Simulation: the outputs hold the values of the last step, no
+    /// feedthrough. Model Exchange: flux_density = flux_c . lags +
+    /// flux_direct * coil_current, so d flux_density / d coil_current is
+    /// the direct term (25 mT/A without a coil lag).
+    fn direct_partial(&self, _values: &Values, output: u32, input: u32) -> f64 {
+        match (output, input) {
+            (vr::FLUX_DENSITY, vr::COIL_CURRENT) if self.under_model_exchange => {
+                self.flux_direct * 1e3
+            }
+            _ => 0.0,
+        }
     }
 
     /// From the linear rotor at the same equilibrium, built when first asked for.
@@ -230,6 +242,7 @@ impl PlantModel for NonlinearPlant {
     /// mxstep at 0.1 ms); at 1e-12 the run agrees with the Co-Simulation
     /// run to 1e-5 of the step, at 1e-14 to 5e-7.
     fn prepare_for_model_exchange(&mut self) {
+        self.under_model_exchange = true;
         let tolerance = self
             .rotor
             .system()
