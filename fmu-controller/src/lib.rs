@@ -1,4 +1,5 @@
-//! The IGWO-PID controller of the paper's Figure 11 as an FMI 2.0 FMU:
+//! The IGWO-PID controller of the paper's Figure 11 as an FMU (FMI 2.0 and
+//! 3.0 from one binary):
 //! under Co-Simulation sampled at the communication points, under Model
 //! Exchange the continuous PID (`mrf_models::ContinuousPid`) whose states
 //! the importer's solver integrates.
@@ -7,9 +8,10 @@
 //! controller samples the inputs as they are at t_k and computes u_k, which
 //! is its output from then on, over the next step (one communication step of
 //! computational delay). Between steps no fmi2Set can change the output, so
-//! every master that follows FMI 2.0 (set inputs, step; get outputs after a
-//! step) sees the same sampled loop, whatever order it calls in, and whether
-//! it sets an input once or again to the same value. In Initialization Mode,
+//! a loop depends only on which current a master hands to the plant for a
+//! step, not on how often it sets an input: stepping both FMUs on the last
+//! communication point's values (Jacobi) gives one step of delay, stepping
+//! the controller first (Gauss-Seidel) none. In Initialization Mode,
 //! where set and get may interleave, the output follows the inputs at once:
 //! u_init = Kp (setpoint - measurement), clamped when limiting.
 
@@ -104,8 +106,11 @@ dependencies, so under Co-Simulation <code>coil_current</code>'s declared depend
 <p>The output is a sampled controller's: fmi2DoStep from t_k samples setpoint and measurement as they are at t_k,
 computes u_k and outputs it from then on, held over the step to t_{k+1} (one communication step of computational
 delay). Between steps setting an input does not change <code>coil_current</code> (the ModelStructure declares no
-dependency), so every master that follows FMI 2.0 sees the same loop, and setting an input again to the value it
-has changes nothing. In Initialization Mode the output follows the inputs at once (the InitialUnknowns declare it):
+dependency), and setting an input again to the value it has changes nothing. So a loop depends only on which
+current a master hands to the plant for a step: a master that steps both FMUs on the values of the last
+communication point (Jacobi: fmpy, libcosim, ours by default) gives one communication step of delay; one that
+steps the controller first and sets its new current into the plant before stepping the plant (Gauss-Seidel)
+gives none. In Initialization Mode the output follows the inputs at once (the InitialUnknowns declare it):
 u_init = Kp (setpoint - measurement), clamped when limiting; it is the output until the first fmi2DoStep has
 completed.</p>";
 
