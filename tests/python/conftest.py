@@ -3,6 +3,7 @@
 import os
 import pathlib
 import subprocess
+import zipfile
 
 import numpy as np
 import pytest
@@ -68,3 +69,18 @@ def our_master(tmp_path, coupling):
         capture_output=True,
     )
     return np.genfromtxt(out, delimiter=",", names=True)
+
+
+def current_ssp(fmu_dir):
+    """`<fmu_dir>/closed_loop.ssp`, which must exist and carry the FMUs of
+    `fmu_dir` byte for byte, themselves bundled from the working tree's
+    sources: never a stale package."""
+    ssp = fmu_dir / "closed_loop.ssp"
+    if not ssp.exists():
+        pytest.fail(f"{ssp} is missing: run `cargo run -p mrf-tools -- ssp` (./test.sh does)")
+    with zipfile.ZipFile(ssp) as archive:
+        for name in ("MrfBearingPlant.fmu", "IgwoPidController.fmu"):
+            bundled = pathlib.Path(_current(fmu_dir / name)).read_bytes()
+            if archive.read(f"resources/{name}") != bundled:
+                pytest.fail(f"{ssp} holds another {name} than {fmu_dir}: run `cargo run -p mrf-tools -- ssp` again")
+    return ssp

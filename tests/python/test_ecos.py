@@ -8,15 +8,13 @@ import pytest
 from ecospy import EcosSimulation
 
 import loop
-from conftest import FMU_DIR, our_master
+from conftest import FMU_DIR, current_ssp, our_master
 
 
 def ecos_run(parameter_set, steps):
     """rotor_y at t_0 ... t_steps and the controller's setpoint, ecos stepping
     at the SSD's 1e-4 s (ecos takes the step from its caller)."""
-    ssp = FMU_DIR / "closed_loop.ssp"
-    if not ssp.exists():
-        pytest.fail(f"{ssp} is missing: run `cargo run -p mrf-tools -- ssp` (./test.sh does)")
+    ssp = current_ssp(FMU_DIR)
     sim = EcosSimulation(step_size=loop.STEP, ssp_path=str(ssp))
     try:
         sim.init(parameter_set=parameter_set)

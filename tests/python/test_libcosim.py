@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import loop
-from conftest import FMU_DIR, our_master
+from conftest import FMU_DIR, current_ssp, our_master
 
 pytest.importorskip("libcosimpy")
 from libcosimpy.CosimEnums import CosimVariableType  # noqa: E402
@@ -17,9 +17,7 @@ from libcosimpy.CosimObserver import CosimObserver  # noqa: E402
 
 
 def libcosim_rotor_y():
-    ssp = FMU_DIR / "closed_loop.ssp"
-    if not ssp.exists():
-        pytest.fail(f"{ssp} is missing: run `cargo run -p mrf-tools -- ssp` (./test.sh does)")
+    ssp = current_ssp(FMU_DIR)
     log_output_level(CosimLogLevel.ERROR)
     # No step given: libcosim takes the algorithm and its step from the SSD.
     execution = CosimExecution.from_ssp_file(str(ssp))

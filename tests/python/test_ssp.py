@@ -12,7 +12,7 @@ import pytest
 from lxml import etree
 
 import loop
-from conftest import FMU3_DIR, FMU_DIR
+from conftest import FMU3_DIR, FMU_DIR, current_ssp
 
 SCHEMA_DIR = pathlib.Path(fmpy.ssp.__file__).parent / "schema"
 NS = {
@@ -29,10 +29,7 @@ FMU_TYPE = "application/x-fmu-sharedlibrary"
 @pytest.fixture(scope="module", params=[FMU_DIR, FMU3_DIR], ids=["fmi2", "fmi3"])
 def ssp(request):
     """closed_loop.ssp of the FMI 2.0 and of the FMI 3.0 FMUs."""
-    path = request.param / "closed_loop.ssp"
-    if not path.exists():
-        pytest.fail(f"{path} is missing: run `cargo run -p mrf-tools -- ssp` (./test.sh does)")
-    return path
+    return current_ssp(request.param)
 
 
 @pytest.fixture(scope="module")
