@@ -10,7 +10,7 @@
 //! * `unbalance`: a mass unbalance U on the disk, starting from the static
 //!   equilibrium; the orbit settles on a steady 1x ellipse.
 
-use crate::plot::{line_plot, LinePlot, Series};
+use crate::plot::{line_plot, panels_plot, LinePlot, Marker, MarkerShape, Panel, Series};
 use anyhow::{anyhow, Result};
 use mrf_bearing::rotor::{NonlinearRotor, RotorSystem};
 use std::fmt::Write as _;
@@ -26,6 +26,10 @@ pub enum Excitation {
 #[derive(Debug, Clone)]
 pub struct Orbit {
     pub current_a: f64,
+    /// Shaft speed [rpm]: an unbalance turns once per revolution.
+    pub speed_rpm: f64,
+    /// External load W on the disk [N].
+    pub external_load_n: f64,
     /// (t [s], x [um], y [um]).
     pub samples: Vec<(f64, f64, f64)>,
     /// Static equilibrium [um].
@@ -76,6 +80,45 @@ impl Orbit {
         (span(|s| s.1), span(|s| s.2))
     }
 
+    /// One revolution of the shaft [s]: the period of the unbalance force.
+    pub fn revolution_s(&self) -> f64 {
+        60.0 / self.speed_rpm
+    }
+
+    /// The last revolution of the run as a closed lap, (t [s], x [um], y [um]):
+    /// the samples of the final `revolution_s` and, to close the curve, the
+    /// first of them again, timed one revolution later. None if the run is
+    /// shorter than a revolution.
+    pub fn steady_lap(&self) -> Option<Vec<(f64, f64, f64)>> {
+        let period = self.revolution_s();
+        let (first, last) = (self.samples.first()?, self.samples.last()?);
+        // Half a sample interval of slack, so that the sample one period
+        // before the end starts the lap despite rounding.
+        let slack = 0.5 * (last.0 - first.0) / (self.samples.len().max(2) - 1) as f64;
+        if !(period > 0.0) || last.0 - first.0 < period - slack {
+            return None;
+        }
+        let start = last.0 - period - slack;
+        let mut lap: Vec<(f64, f64, f64)> =
+            self.samples.iter().filter(|s| s.0 >= start).copied().collect();
+        let first = *lap.first()?;
+        lap.push((first.0 + period, first.1, first.2));
+        Some(lap)
+    }
+
+    /// The samples from the time the journal settles within `band_um` of
+    /// its equilibrium on (see [`Orbit::settling_time_s`]); empty if it does not.
+    pub fn settled_tail(&self, band_um: f64) -> &[(f64, f64, f64)] {
+        match self
+            .samples
+            .iter()
+            .rposition(|s| self.distance_to_equilibrium(s) > band_um)
+        {
+            Some(last_out) => &self.samples[(last_out + 1).min(self.samples.len())..],
+            None => &self.samples,
+        }
+    }
+
     /// The first time after which the journal stays within `band_um` of its equilibrium.
     pub fn settling_time_s(&self, band_um: f64) -> Option<f64> {
         let last_out = self
@@ -122,6 +165,8 @@ pub fn simulate_orbit(
     }
     Ok(Orbit {
         current_a: sys.coil_current_a,
+        speed_rpm: sys.speed_rpm,
+        external_load_n: sys.external_load_n,
         samples,
         equilibrium_um: (um(eq.state.x * c), um(eq.state.y * c)),
         film_solves: rotor.film_solves,
@@ -161,52 +206,171 @@ fn orbits_csv(orbits: &[Orbit]) -> String {
     csv
 }
 
-/// Orbits from `t0` on; `relative`: each about its own equilibrium.
-fn orbits_png(path: &Path, title: &str, orbits: &[Orbit], t0: f64, relative: bool) -> Result<()> {
-    let series: Vec<Series> = orbits
-        .iter()
-        .map(|o| Series {
-            label: format!("{} A ({:.0} mT)", o.current_a, o.current_a * 25.0),
-            points: o
-                .samples
-                .iter()
-                .filter(|s| s.0 >= t0)
-                .map(|s| {
-                    if relative {
-                        (s.1 - o.equilibrium_um.0, s.2 - o.equilibrium_um.1)
-                    } else {
-                        (s.1, s.2)
-                    }
-                })
-                .collect(),
-        })
-        .collect();
+fn current_label(o: &Orbit) -> String {
+    format!("{} A ({:.0} mT)", o.current_a, o.current_a * 25.0)
+}
+
+/// The points' bounding box, padded by 5 % of each side (at least 1 nm).
+fn padded_box(points: impl Iterator<Item = (f64, f64)>) -> ((f64, f64), (f64, f64)) {
     let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
-    for &(x, y) in series.iter().flat_map(|s| s.points.iter()) {
-        x0 = x0.min(x);
-        x1 = x1.max(x);
-        y0 = y0.min(y);
-        y1 = y1.max(y);
+    for (x, y) in points {
+        (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
     }
     let pad = |a: f64, b: f64| 0.05 * (b - a).max(1e-3);
+    (
+        (x0 - pad(x0, x1), x1 + pad(x0, x1)),
+        (y0 - pad(y0, y1), y1 + pad(y0, y1)),
+    )
+}
+
+/// (x, y) of samples about the orbit's equilibrium [um].
+fn about_equilibrium(o: &Orbit, samples: &[(f64, f64, f64)]) -> Vec<(f64, f64)> {
+    samples
+        .iter()
+        .map(|s| (s.1 - o.equilibrium_um.0, s.2 - o.equilibrium_um.1))
+        .collect()
+}
+
+/// The right panel of Figure 10 shows the path within this distance of the
+/// equilibrium [um]: the table's settling band.
+const SETTLED_BAND_UM: f64 = 1.0;
+const ORBIT_TITLE_FONT_MAX: f64 = 18.0;
+const PANEL_TITLE_FONT_MAX: f64 = 16.0;
+
+/// Figure 10 of the released rotor: the whole path from the bearing centre
+/// (left) and, at a scale where it shows, the final spiral about each
+/// equilibrium (right).
+fn release_png(path: &Path, orbits: &[Orbit]) -> Result<()> {
+    let whole: Vec<Series> = orbits
+        .iter()
+        .map(|o| Series {
+            label: current_label(o),
+            points: o.samples.iter().map(|s| (s.1, s.2)).collect(),
+        })
+        .collect();
+    let mut markers: Vec<Marker> = orbits
+        .iter()
+        .enumerate()
+        .map(|(i, o)| Marker {
+            at: o.equilibrium_um,
+            shape: MarkerShape::Cross,
+            series: Some(i),
+        })
+        .collect();
+    if let Some(&(_, x, y)) = orbits.first().and_then(|o| o.samples.first()) {
+        markers.push(Marker {
+            at: (x, y),
+            shape: MarkerShape::Circle,
+            series: None,
+        });
+    }
+    let spirals: Vec<Series> = orbits
+        .iter()
+        .map(|o| Series {
+            label: current_label(o),
+            points: about_equilibrium(o, o.settled_tail(SETTLED_BAND_UM)),
+        })
+        .collect();
+    let centre = [Marker {
+        at: (0.0, 0.0),
+        shape: MarkerShape::Cross,
+        series: None,
+    }];
+    let (x_whole, y_whole) = padded_box(whole.iter().flat_map(|s| s.points.iter().copied()));
+    let band = (-1.05 * SETTLED_BAND_UM, 1.05 * SETTLED_BAND_UM);
+    let (speed, load) = orbits
+        .first()
+        .map_or((0.0, 0.0), |o| (o.speed_rpm, o.external_load_n));
+    panels_plot(
+        path,
+        (1600, 800),
+        &format!("Shaft-centre orbit at bearing 1, released at the bearing centre, {speed} rpm, W = {load} N (paper Figure 10)"),
+        ORBIT_TITLE_FONT_MAX,
+        &[
+            Panel {
+                plot: LinePlot {
+                    title: "From the bearing centre to the static equilibrium",
+                    x_label: "x1 (µm, horizontal)",
+                    y_label: "y1 (µm, up)",
+                    x_range: x_whole,
+                    y_range: y_whole,
+                    equal_aspect: true,
+                    markers: &markers,
+                    marker_legend: &[
+                        (MarkerShape::Circle, "start: bearing centre"),
+                        (MarkerShape::Cross, "static equilibrium"),
+                    ],
+                    title_font_max: PANEL_TITLE_FONT_MAX,
+                    ..Default::default()
+                },
+                series: &whole,
+            },
+            Panel {
+                plot: LinePlot {
+                    title: "Within 1 µm of each equilibrium, to the end of the run",
+                    x_label: "x1 - x1 at equilibrium (µm)",
+                    y_label: "y1 - y1 at equilibrium (µm)",
+                    x_range: band,
+                    y_range: band,
+                    equal_aspect: true,
+                    markers: &centre,
+                    marker_legend: &[(MarkerShape::Cross, "static equilibrium")],
+                    title_font_max: PANEL_TITLE_FONT_MAX,
+                    ..Default::default()
+                },
+                series: &spirals,
+            },
+        ],
+    )
+}
+
+/// The steady unbalance orbits: the last revolution of each, closed, about
+/// its equilibrium, with an arrowhead in the direction of the whirl.
+fn unbalance_png(path: &Path, orbits: &[Orbit]) -> Result<()> {
+    let mut series = Vec::new();
+    let mut markers = Vec::new();
+    for (i, o) in orbits.iter().enumerate() {
+        // A run shorter than a revolution is drawn whole.
+        let lap = o.steady_lap().unwrap_or_else(|| o.samples.clone());
+        let points = about_equilibrium(o, &lap);
+        // The arrowhead, along the motion, at the lap's extreme point in a
+        // direction of its own for each orbit (so that arrowheads of nearly
+        // equal orbits do not cover each other): up, lower left, lower right.
+        let angle = std::f64::consts::FRAC_PI_2 + i as f64 * std::f64::consts::TAU / 3.0;
+        let reach = |p: &(f64, f64)| p.0 * angle.cos() + p.1 * angle.sin();
+        let at = (0..points.len().saturating_sub(1))
+            .max_by(|&a, &b| reach(&points[a]).total_cmp(&reach(&points[b])))
+            .unwrap_or(0);
+        let (here, next) = (points[at], points[(at + 1).min(points.len() - 1)]);
+        markers.push(Marker {
+            at: here,
+            shape: MarkerShape::Arrow {
+                direction: (next.0 - here.0, next.1 - here.1),
+            },
+            series: Some(i),
+        });
+        series.push(Series {
+            label: current_label(o),
+            points,
+        });
+    }
+    let (x_range, y_range) = padded_box(series.iter().flat_map(|s| s.points.iter().copied()));
+    let (speed, load) = orbits
+        .first()
+        .map_or((0.0, 0.0), |o| (o.speed_rpm, o.external_load_n));
     line_plot(
         path,
         &LinePlot {
-            title,
-            x_label: if relative {
-                "x1 - x1 at equilibrium (um, horizontal)"
-            } else {
-                "x1 (um, horizontal)"
-            },
-            y_label: if relative {
-                "y1 - y1 at equilibrium (um, up)"
-            } else {
-                "y1 (um, up)"
-            },
-            x_range: (x0 - pad(x0, x1), x1 + pad(x0, x1)),
-            y_range: (y0 - pad(y0, y1), y1 + pad(y0, y1)),
+            title: &format!("Unbalance orbit at bearing 1: the last revolution ({speed} rpm, W = {load} N)"),
+            x_label: "x1 - x1 at equilibrium (µm, horizontal)",
+            y_label: "y1 - y1 at equilibrium (µm, up)",
+            x_range,
+            y_range,
             equal_aspect: true,
             size: (900, 820),
+            markers: &markers,
+            marker_legend: &[(MarkerShape::Arrow { direction: (1.0, 0.0) }, "direction of the whirl")],
+            title_font_max: ORBIT_TITLE_FONT_MAX,
             ..Default::default()
         },
         &series,
@@ -231,7 +395,7 @@ pub fn orbit_table(orbits: &[Orbit], excitation: Excitation, duration_s: f64) ->
                     o.equilibrium_um.1,
                     o.max_excursion_um(),
                     o.spiral_overshoot_um(),
-                    o.settling_time_s(1.0)
+                    o.settling_time_s(SETTLED_BAND_UM)
                         .map_or("not in the run".into(), |t| format!("{t:.3}")),
                 );
             }
@@ -269,25 +433,11 @@ pub fn write_orbits(
 ) -> Result<String> {
     std::fs::create_dir_all(out_dir)?;
     std::fs::write(out_dir.join(format!("{stem}.csv")), orbits_csv(orbits))?;
-    let (title, t0, relative) = match excitation {
-        Excitation::Release => (
-            "Shaft-centre orbit at bearing 1, released at the centre, 200 rpm, W = 1000 N (paper Figure 10)",
-            0.0,
-            false,
-        ),
-        Excitation::Unbalance { .. } => (
-            "Steady unbalance orbit at bearing 1 about each equilibrium, 200 rpm, W = 1000 N",
-            0.5 * duration_s,
-            true,
-        ),
-    };
-    orbits_png(
-        &out_dir.join(format!("{stem}.png")),
-        title,
-        orbits,
-        t0,
-        relative,
-    )?;
+    let png = out_dir.join(format!("{stem}.png"));
+    match excitation {
+        Excitation::Release => release_png(&png, orbits)?,
+        Excitation::Unbalance { .. } => unbalance_png(&png, orbits)?,
+    }
     Ok(orbit_table(orbits, excitation, duration_s))
 }
 

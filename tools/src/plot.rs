@@ -22,21 +22,56 @@ pub struct Series {
     pub points: Vec<(f64, f64)>,
 }
 
+/// A shaded band about series `series` (in its colour): (x, lower, upper).
+pub struct Band {
+    pub series: usize,
+    pub points: Vec<(f64, f64, f64)>,
+}
+
+/// The shape of a [`Marker`]; sizes are in pixels.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum MarkerShape {
+    /// A hollow circle.
+    Circle,
+    /// A diagonal cross.
+    Cross,
+    /// A filled arrowhead whose tip is at the marker, pointing along
+    /// `direction` (in data units: only its direction counts).
+    Arrow { direction: (f64, f64) },
+}
+
+/// A point drawn on top of the curves, in the colour of series `series`
+/// (black if None).
+pub struct Marker {
+    pub at: (f64, f64),
+    pub shape: MarkerShape,
+    pub series: Option<usize>,
+}
+
 pub struct LinePlot<'a> {
     pub title: &'a str,
     pub x_label: &'a str,
     pub y_label: &'a str,
     pub x_range: (f64, f64),
     pub y_range: (f64, f64),
-    /// A horizontal reference line (e.g. the setpoint), dashed in grey.
+    /// A horizontal reference line (e.g. the setpoint), dashed in dark grey
+    /// on top of the curves (a curve that settles on it does not hide it).
     pub reference: Option<(f64, &'a str)>,
     /// The x axis counts (iterations): integer ticks, printed without decimals.
     pub x_integer: bool,
     /// One micrometre is as long on both axes (orbits): the shorter range is
     /// widened about its centre to fill the plot.
     pub equal_aspect: bool,
-    /// Image size in pixels.
+    /// Image size in pixels (of the whole image; ignored in [`panels_plot`]).
     pub size: (u32, u32),
+    /// Shaded bands, drawn under the curves.
+    pub bands: &'a [Band],
+    /// Markers, drawn over the curves.
+    pub markers: &'a [Marker],
+    /// Legend entries (in black) that explain marker shapes.
+    pub marker_legend: &'a [(MarkerShape, &'a str)],
+    /// The title's largest font size [px].
+    pub title_font_max: f64,
 }
 
 impl Default for LinePlot<'_> {
@@ -51,6 +86,10 @@ impl Default for LinePlot<'_> {
             x_integer: false,
             equal_aspect: false,
             size: (1000, 640),
+            bands: &[],
+            markers: &[],
+            marker_legend: &[],
+            title_font_max: TITLE_FONT_MAX,
         }
     }
 }
@@ -77,9 +116,14 @@ const CHAR_WIDTH_PER_SIZE: f64 = 0.6;
 
 /// The title's font size: the largest up to 24 px at which it fits the width.
 pub fn title_font_size(title: &str, width_px: u32) -> f64 {
+    title_font_size_up_to(title, width_px, TITLE_FONT_MAX)
+}
+
+/// The largest font size up to `max_px` at which `title` fits the width.
+fn title_font_size_up_to(title: &str, width_px: u32, max_px: f64) -> f64 {
     let room = f64::from(width_px.saturating_sub(2 * MARGIN));
     let chars = title.chars().count().max(1) as f64;
-    (room / (chars * CHAR_WIDTH_PER_SIZE)).clamp(TITLE_FONT_MIN, TITLE_FONT_MAX)
+    (room / (chars * CHAR_WIDTH_PER_SIZE)).clamp(TITLE_FONT_MIN, max_px.max(TITLE_FONT_MIN))
 }
 
 /// Decimals that tell apart ticks spaced about a tenth of `range` (plotters
@@ -175,17 +219,106 @@ pub fn legend_position(
     corners[best].0.clone()
 }
 
+type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
+
+/// One chart of a figure: its axes and its curves.
+pub struct Panel<'a> {
+    pub plot: LinePlot<'a>,
+    pub series: &'a [Series],
+}
+
+/// A line plot, one chart filling a `plot.size` PNG.
 pub fn line_plot(path: &Path, plot: &LinePlot<'_>, series: &[Series]) -> Result<()> {
+    let root = open_png(path, plot.size)?;
+    draw_chart(&root, plot, series).map_err(|e| anyhow!("plotting {}: {e}", path.display()))?;
+    root.present()
+        .map_err(|e| anyhow!("plotting {}: {e}", path.display()))
+}
+
+/// Charts side by side in one `size` PNG under a common `title` (whose
+/// font is at most `title_font_max` px).
+pub fn panels_plot(
+    path: &Path,
+    size: (u32, u32),
+    title: &str,
+    title_font_max: f64,
+    panels: &[Panel<'_>],
+) -> Result<()> {
+    let err = |e: &dyn std::fmt::Display| anyhow!("plotting {}: {e}", path.display());
+    let root = open_png(path, size)?;
+    let title_size = title_font_size_up_to(title, size.0, title_font_max);
+    let body = root
+        .titled(title, ("sans-serif", title_size))
+        .map_err(|e| err(&e))?;
+    for (area, panel) in body.split_evenly((1, panels.len().max(1))).iter().zip(panels) {
+        draw_chart(area, &panel.plot, panel.series).map_err(|e| err(&e))?;
+    }
+    root.present().map_err(|e| err(&e))
+}
+
+fn open_png(path: &Path, size: (u32, u32)) -> Result<Area<'_>> {
     register_font();
     if let Some(dir) = path.parent() {
         std::fs::create_dir_all(dir)?;
     }
-    let err = |e: &dyn std::fmt::Display| anyhow!("plotting {}: {e}", path.display());
-    let root = BitMapBackend::new(path, plot.size).into_drawing_area();
-    let title_size = title_font_size(plot.title, plot.size.0);
+    let root = BitMapBackend::new(path, size).into_drawing_area();
+    root.fill(&WHITE)
+        .map_err(|e| anyhow!("plotting {}: {e}", path.display()))?;
+    Ok(root)
+}
+
+fn colour_of(series: Option<usize>) -> RGBColor {
+    series.map_or(BLACK, |i| COLOURS[i % COLOURS.len()])
+}
+
+/// Drops the points that fall within `MIN_SEGMENT_PX` of the last one kept
+/// (the last point is always kept): plotters draws a wide line as one
+/// polygon, whose sides fold into 1 px fragments where consecutive points
+/// share a pixel.
+fn thin_to_pixels(points: &[(f64, f64)], to_px: impl Fn(&(f64, f64)) -> (i32, i32)) -> Vec<(f64, f64)> {
+    const MIN_SEGMENT_PX: i32 = 2;
+    let mut kept: Vec<(f64, f64)> = Vec::with_capacity(points.len());
+    let mut last_px: Option<(i32, i32)> = None;
+    for (k, p) in points.iter().enumerate() {
+        let px = to_px(p);
+        let far = last_px.is_none_or(|q| {
+            (px.0 - q.0).pow(2) + (px.1 - q.1).pow(2) >= MIN_SEGMENT_PX.pow(2)
+        });
+        if far {
+            kept.push(*p);
+            last_px = Some(px);
+        } else if k + 1 == points.len() {
+            // The end is where the curve ends: it replaces the last kept point.
+            if kept.len() > 1 {
+                kept.pop();
+            }
+            kept.push(*p);
+        }
+    }
+    kept
+}
+
+/// The three vertices of an arrowhead with its tip at pixel `tip`, pointing
+/// along the pixel direction `dir`.
+fn arrowhead_px(tip: (f64, f64), dir: (f64, f64)) -> [(f64, f64); 3] {
+    const LENGTH_PX: f64 = 16.0;
+    const HALF_WIDTH_PX: f64 = 7.0;
+    let norm = dir.0.hypot(dir.1).max(1e-12);
+    let (ux, uy) = (dir.0 / norm, dir.1 / norm);
+    let base = (tip.0 - LENGTH_PX * ux, tip.1 - LENGTH_PX * uy);
+    [
+        tip,
+        (base.0 - HALF_WIDTH_PX * uy, base.1 + HALF_WIDTH_PX * ux),
+        (base.0 + HALF_WIDTH_PX * uy, base.1 - HALF_WIDTH_PX * ux),
+    ]
+}
+
+fn draw_chart(area: &Area<'_>, plot: &LinePlot<'_>, series: &[Series]) -> Result<(), String> {
+    let err = |e: &dyn std::fmt::Display| e.to_string();
+    let width = area.dim_in_pixel().0;
+    let title_size = title_font_size_up_to(plot.title, width, plot.title_font_max);
     let build = |x_range: (f64, f64), y_range: (f64, f64)| {
-        root.fill(&WHITE)?;
-        ChartBuilder::on(&root)
+        ChartBuilder::on(area)
             .caption(plot.title, ("sans-serif", title_size))
             .margin(MARGIN)
             .margin_right(RIGHT_MARGIN)
@@ -200,6 +333,64 @@ pub fn line_plot(path: &Path, plot: &LinePlot<'_>, series: &[Series]) -> Result<
         (x_range, y_range) = equal_aspect_ranges(x_range, y_range, plot_px);
         chart = build(x_range, y_range).map_err(|e| err(&e))?;
     }
+    draw_mesh(&mut chart, plot, x_range, y_range).map_err(|e| err(&e))?;
+    let clamp_y = |y: f64| y.clamp(y_range.0, y_range.1);
+    for band in plot.bands {
+        let colour = colour_of(Some(band.series));
+        let upper = band.points.iter().map(|&(x, _, hi)| (x, clamp_y(hi)));
+        let lower = band.points.iter().rev().map(|&(x, lo, _)| (x, clamp_y(lo)));
+        chart
+            .draw_series(std::iter::once(Polygon::new(
+                upper.chain(lower).collect::<Vec<_>>(),
+                colour.mix(0.18).filled(),
+            )))
+            .map_err(|e| err(&e))?;
+    }
+    let mut labels: Vec<&str> = series.iter().map(|s| s.label.as_str()).collect();
+    for (i, s) in series.iter().enumerate() {
+        let colour = colour_of(Some(i));
+        let points = thin_to_pixels(&s.points, |p| chart.backend_coord(p));
+        chart
+            .draw_series(LineSeries::new(points, colour.stroke_width(2)))
+            .map_err(|e| err(&e))?
+            .label(s.label.as_str())
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+            });
+    }
+    if let Some((level, label)) = plot.reference {
+        labels.push(label);
+        let grey = RGBColor(60, 60, 60);
+        chart
+            .draw_series(DashedLineSeries::new(
+                vec![(x_range.0, level), (x_range.1, level)],
+                10,
+                6,
+                grey.stroke_width(2),
+            ))
+            .map_err(|e| err(&e))?
+            .label(label)
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 8, y)], grey.stroke_width(2))
+            });
+    }
+    draw_markers(&mut chart, plot, x_range, y_range).map_err(|e| err(&e))?;
+    labels.extend(plot.marker_legend.iter().map(|(_, l)| *l));
+    draw_legend(&mut chart, plot, series, &labels, x_range, y_range).map_err(|e| err(&e))
+}
+
+type Chart<'a> = ChartContext<
+    'a,
+    BitMapBackend<'a>,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+fn draw_mesh(
+    chart: &mut Chart<'_>,
+    plot: &LinePlot<'_>,
+    x_range: (f64, f64),
+    y_range: (f64, f64),
+) -> Result<(), String> {
     let (x_decimals, y_decimals) = (
         if plot.x_integer {
             0
@@ -225,35 +416,71 @@ pub fn line_plot(path: &Path, plot: &LinePlot<'_>, series: &[Series]) -> Result<
         .y_label_formatter(&y_format)
         .label_style(("sans-serif", LABEL_FONT))
         .draw()
-        .map_err(|e| err(&e))?;
-    let mut labels: Vec<&str> = series.iter().map(|s| s.label.as_str()).collect();
-    if let Some((level, label)) = plot.reference {
-        labels.push(label);
-        let grey = RGBColor(120, 120, 120);
-        chart
-            .draw_series(DashedLineSeries::new(
-                vec![(x_range.0, level), (x_range.1, level)],
-                8,
-                6,
-                grey.stroke_width(1),
-            ))
-            .map_err(|e| err(&e))?
-            .label(label)
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], grey));
+        .map_err(|e| e.to_string())
+}
+
+fn draw_markers(
+    chart: &mut Chart<'_>,
+    plot: &LinePlot<'_>,
+    x_range: (f64, f64),
+    y_range: (f64, f64),
+) -> Result<(), String> {
+    let plot_px = chart.plotting_area().dim_in_pixel();
+    // Data units per pixel; pixel rows run downwards.
+    let per_px = (
+        (x_range.1 - x_range.0) / f64::from(plot_px.0.max(1)),
+        -(y_range.1 - y_range.0) / f64::from(plot_px.1.max(1)),
+    );
+    for m in plot.markers {
+        let colour = colour_of(m.series);
+        let drawn = match m.shape {
+            MarkerShape::Circle => {
+                chart.draw_series(std::iter::once(Circle::new(m.at, 6, colour.stroke_width(2))))
+            }
+            MarkerShape::Cross => {
+                chart.draw_series(std::iter::once(Cross::new(m.at, 7, colour.stroke_width(2))))
+            }
+            MarkerShape::Arrow { direction } => {
+                let dir_px = (direction.0 / per_px.0, direction.1 / per_px.1);
+                let vertices = arrowhead_px((0.0, 0.0), dir_px)
+                    .map(|(u, v)| (m.at.0 + u * per_px.0, m.at.1 + v * per_px.1));
+                chart.draw_series(std::iter::once(Polygon::new(
+                    vertices.to_vec(),
+                    colour.filled(),
+                )))
+            }
+        };
+        drawn.map_err(|e| e.to_string())?;
     }
-    for (i, s) in series.iter().enumerate() {
-        let colour = COLOURS[i % COLOURS.len()];
+    for &(shape, label) in plot.marker_legend {
         chart
-            .draw_series(LineSeries::new(
-                s.points.iter().copied(),
-                colour.stroke_width(2),
-            ))
-            .map_err(|e| err(&e))?
-            .label(s.label.as_str())
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+            .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
+            .map_err(|e| e.to_string())?
+            .label(label)
+            .legend(move |(x, y)| -> DynElement<'static, BitMapBackend, (i32, i32)> {
+                let c = (x + 10, y);
+                match shape {
+                    MarkerShape::Circle => Circle::new(c, 6, BLACK.stroke_width(2)).into_dyn(),
+                    MarkerShape::Cross => Cross::new(c, 7, BLACK.stroke_width(2)).into_dyn(),
+                    MarkerShape::Arrow { .. } => {
+                        let v = arrowhead_px((x as f64 + 18.0, y as f64), (1.0, 0.0))
+                            .map(|(u, v)| (u.round() as i32, v.round() as i32));
+                        Polygon::new(v.to_vec(), BLACK.filled()).into_dyn()
+                    }
+                }
             });
     }
+    Ok(())
+}
+
+fn draw_legend(
+    chart: &mut Chart<'_>,
+    plot: &LinePlot<'_>,
+    series: &[Series],
+    labels: &[&str],
+    x_range: (f64, f64),
+    y_range: (f64, f64),
+) -> Result<(), String> {
     let plot_px = chart.plotting_area().dim_in_pixel();
     let longest = labels.iter().map(|l| l.chars().count()).max().unwrap_or(0) as f64;
     let legend_px = (
@@ -267,8 +494,21 @@ pub fn line_plot(path: &Path, plot: &LinePlot<'_>, series: &[Series]) -> Result<
     let reference_line: Vec<(f64, f64)> = plot.reference.map_or_else(Vec::new, |(level, _)| {
         vec![(x_range.0, level), (x_range.1, level)]
     });
+    let band_edges: Vec<Vec<(f64, f64)>> = plot
+        .bands
+        .iter()
+        .flat_map(|b| {
+            [
+                b.points.iter().map(|p| (p.0, p.1)).collect(),
+                b.points.iter().map(|p| (p.0, p.2)).collect(),
+            ]
+        })
+        .collect();
+    let marker_points: Vec<[(f64, f64); 1]> = plot.markers.iter().map(|m| [m.at]).collect();
     let mut curves: Vec<&[(f64, f64)]> = series.iter().map(|s| s.points.as_slice()).collect();
     curves.push(&reference_line);
+    curves.extend(band_edges.iter().map(Vec::as_slice));
+    curves.extend(marker_points.iter().map(|p| p.as_slice()));
     let position = legend_position(&curves, x_range, y_range, legend_share);
     chart
         .configure_series_labels()
@@ -277,9 +517,7 @@ pub fn line_plot(path: &Path, plot: &LinePlot<'_>, series: &[Series]) -> Result<
         .label_font(("sans-serif", LABEL_FONT))
         .position(position)
         .draw()
-        .map_err(|e| err(&e))?;
-    root.present().map_err(|e| err(&e))?;
-    Ok(())
+        .map_err(|e| e.to_string())
 }
 
 /// Keeps at most `max_points` evenly spaced samples, for a lighter plot.

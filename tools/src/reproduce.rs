@@ -131,15 +131,18 @@ pub fn plot_figure12(
         .iter()
         .flat_map(|s| s.points.iter().map(|p| p.1))
         .fold(experiment.setpoint_um, f64::max);
+    // The whole run over which Table 4's metrics are taken: its tail shows
+    // that every loop holds the setpoint.
+    let setpoint_label = format!("setpoint ({} µm)", experiment.setpoint_um);
     line_plot(
         path,
         &LinePlot {
             title: "Step response of the rotor Y displacement (paper Figure 12)",
             x_label: "time (s)",
-            y_label: "rotor_y (um)",
-            x_range: (0.0, experiment.stop_time_s.min(3.0)),
+            y_label: "rotor_y (µm)",
+            x_range: (0.0, experiment.stop_time_s),
             y_range: (0.0, peak * 1.1),
-            reference: Some((experiment.setpoint_um, "setpoint")),
+            reference: Some((experiment.setpoint_um, &setpoint_label)),
             ..Default::default()
         },
         &series,

@@ -1,7 +1,7 @@
 //! The paper's optimizer studies: Table 3 and Figure 7 (benchmark functions),
 //! Table 4 by tuning (every optimizer, several seeds, rank-sum tests).
 
-use crate::plot::{line_plot, LinePlot, Series};
+use crate::plot::{line_plot, Band, LinePlot, Series};
 use crate::progress::Progress;
 use crate::tune::ItaeObjective;
 use anyhow::{bail, Result};
@@ -39,10 +39,43 @@ pub fn runs(
         .collect()
 }
 
-fn mean_history(runs: &[OptimizationResult]) -> Vec<f64> {
-    let n = runs[0].history.len();
+/// The lower quartile, median and upper quartile of a sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Quartiles {
+    pub q25: f64,
+    pub median: f64,
+    pub q75: f64,
+}
+
+/// The `p` quantile (0 <= p <= 1) of sorted values, linearly interpolated
+/// between order statistics at rank p (n - 1) (Hyndman and Fan's type 7,
+/// numpy's and R's default); the median of an even count is the mean of the
+/// middle two, as in [`summary`].
+fn quantile_of_sorted(sorted: &[f64], p: f64) -> f64 {
+    let rank = p * (sorted.len() - 1) as f64;
+    let (below, frac) = (rank.floor() as usize, rank.fract());
+    match sorted.get(below + 1) {
+        Some(next) if frac > 0.0 => sorted[below] + frac * (next - sorted[below]),
+        _ => sorted[below],
+    }
+}
+
+/// The quartiles of a non-empty sample.
+pub fn quartiles(values: &[f64]) -> Quartiles {
+    let mut sorted = values.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    Quartiles {
+        q25: quantile_of_sorted(&sorted, 0.25),
+        median: quantile_of_sorted(&sorted, 0.5),
+        q75: quantile_of_sorted(&sorted, 0.75),
+    }
+}
+
+/// The quartiles over the runs of the best value so far, at each iteration.
+pub fn history_quartiles(runs: &[OptimizationResult]) -> Vec<Quartiles> {
+    let n = runs.first().map_or(0, |r| r.history.len());
     (0..n)
-        .map(|k| runs.iter().map(|r| r.history[k]).sum::<f64>() / runs.len() as f64)
+        .map(|k| quartiles(&runs.iter().map(|r| r.history[k]).collect::<Vec<_>>()))
         .collect()
 }
 
@@ -54,7 +87,8 @@ pub struct FunctionResult {
     pub optimizer: String,
     pub summary: Summary,
     pub finals: Vec<f64>,
-    pub mean_history: Vec<f64>,
+    /// The quartiles over the seeds of the best value so far, per iteration.
+    pub history: Vec<Quartiles>,
 }
 
 /// The four functions of Table 3, plain and shifted, 30 dimensions.
@@ -90,7 +124,7 @@ pub fn table3(
                 shifted: p.shift.is_some(),
                 optimizer: opt.name(),
                 summary: summary(&finals),
-                mean_history: mean_history(&rs),
+                history: history_quartiles(&rs),
                 finals,
             });
         }
@@ -176,7 +210,52 @@ pub fn table3_csv(results: &[FunctionResult]) -> String {
     s
 }
 
-/// Figure 7: mean best-so-far (log10) against iteration, one PNG per problem.
+/// log10 of a positive value; None for 0 (the Step function reaches it), which
+/// a log axis cannot show.
+fn log10_positive(v: f64) -> Option<f64> {
+    (v > 0.0).then(|| v.log10())
+}
+
+/// One optimizer's Figure 7 curve: log10 of the median against iteration, as
+/// far as the median is positive, and the label (which says where it reaches 0).
+fn median_curve(r: &FunctionResult) -> Series {
+    let points: Vec<(f64, f64)> = r
+        .history
+        .iter()
+        .enumerate()
+        .map_while(|(k, q)| log10_positive(q.median).map(|y| ((k + 1) as f64, y)))
+        .collect();
+    let label = if points.len() < r.history.len() {
+        format!("{} (median 0 from iteration {})", r.optimizer, points.len() + 1)
+    } else {
+        r.optimizer.clone()
+    };
+    Series { label, points }
+}
+
+/// The interquartile band of series `index` in log10, from `floor` up (a
+/// lower quartile of 0 is drawn down to the floor).
+fn quartile_band(index: usize, r: &FunctionResult, floor: f64) -> Band {
+    let points = r
+        .history
+        .iter()
+        .enumerate()
+        .filter_map(|(k, q)| {
+            let upper = log10_positive(q.q75)?;
+            let lower = log10_positive(q.q25).map_or(floor, |v| v.max(floor));
+            Some(((k + 1) as f64, lower, upper))
+        })
+        .collect();
+    Band {
+        series: index,
+        points,
+    }
+}
+
+/// Figure 7: the median over the seeds of the best value so far (log10)
+/// against iteration, shaded between the quartiles, one PNG per problem.
+/// (The mean is not shown: one seed stuck in a local minimum moves it by
+/// orders of magnitude.)
 pub fn plot_figure7(results: &[FunctionResult], out_dir: &Path) -> Result<Vec<std::path::PathBuf>> {
     let mut written = Vec::new();
     let mut problems: Vec<&str> = Vec::new();
@@ -186,24 +265,29 @@ pub fn plot_figure7(results: &[FunctionResult], out_dir: &Path) -> Result<Vec<st
         }
     }
     for p in problems {
-        let series: Vec<Series> = results
+        let rows: Vec<&FunctionResult> = results.iter().filter(|r| r.problem == p).collect();
+        let series: Vec<Series> = rows.iter().map(|r| median_curve(r)).collect();
+        let logs = rows
             .iter()
-            .filter(|r| r.problem == p)
-            .map(|r| Series {
-                label: r.optimizer.clone(),
-                points: r
-                    .mean_history
-                    .iter()
-                    .enumerate()
-                    .map(|(k, v)| ((k + 1) as f64, v.max(1e-300).log10()))
-                    .collect(),
-            })
-            .collect();
-        let ys = series.iter().flat_map(|s| s.points.iter().map(|p| p.1));
-        let (lo, hi) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            .flat_map(|r| r.history.iter())
+            .flat_map(|q| [q.q25, q.median, q.q75])
+            .filter_map(log10_positive);
+        let (lo, hi) = logs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
             (a.min(v), b.max(v))
         });
-        let n = series[0].points.len() as f64;
+        let y_range = (lo - 1.0, hi + 1.0);
+        let bands: Vec<Band> = rows
+            .iter()
+            .enumerate()
+            .map(|(i, r)| quartile_band(i, r, y_range.0))
+            .collect();
+        let n = rows[0].history.len() as f64;
+        let seeds = rows[0].finals.len();
+        let source = if rows[0].shifted {
+            "not in the paper"
+        } else {
+            "paper Figure 7"
+        };
         let path = out_dir.join(format!(
             "figure7_{}.png",
             p.to_lowercase().replace([' ', '(', ')'], "_")
@@ -211,12 +295,15 @@ pub fn plot_figure7(results: &[FunctionResult], out_dir: &Path) -> Result<Vec<st
         line_plot(
             &path,
             &LinePlot {
-                title: &format!("Convergence on {p} (mean over seeds, paper Figure 7)"),
+                title: &format!(
+                    "Convergence on {p}: median of {seeds} seeds, shaded 25-75 % ({source})"
+                ),
                 x_label: "iteration",
-                y_label: "log10 best value",
+                y_label: "log10 best value so far",
                 x_range: (1.0, n),
-                y_range: (lo - 1.0, hi + 1.0),
+                y_range,
                 x_integer: true,
+                bands: &bands,
                 ..Default::default()
             },
             &series,
@@ -414,7 +501,7 @@ mod tests {
         );
         assert!(results
             .iter()
-            .all(|r| r.finals.len() == 3 && r.mean_history.len() == 20));
+            .all(|r| r.finals.len() == 3 && r.history.len() == 20));
     }
 
     #[test]
