@@ -2,10 +2,10 @@
 //! eccentricity) and a table of equilibrium, stiffness and damping against
 //! coil current for the Table 1 bearing.
 
-use crate::plot::{line_plot, LinePlot, Series};
+use crate::plot::{panels_plot, LinePlot, Panel, Series};
 use anyhow::{anyhow, Result};
 use mrf_bearing::coefficients::{
-    coefficients, equilibrium, Bearing, Coefficients, Equilibrium, OperatingPoint,
+    coefficients, equilibrium, load_capacity, Bearing, Coefficients, Equilibrium, OperatingPoint,
 };
 use mrf_bearing::mrf::{CoilField, ZeroField};
 use mrf_bearing::reynolds::{solve, SolverOptions};
@@ -49,11 +49,67 @@ pub fn load_curve(
         .collect()
 }
 
+/// Coil currents of Figure 9's family [A]: 0, 25 and 50 mT in the loaded
+/// half, as in the paper's Figure 10 and `bearing_vs_current.md`.
+pub const FAMILY_CURRENTS_A: [f64; 3] = [0.0, 1.0, 2.0];
+
+/// The load the Table 1 bearing carries at `speed_rpm` at each eccentricity
+/// ratio of the load curve, one column per current of [`FAMILY_CURRENTS_A`]:
+/// rows (eccentricity ratio, loads [N]). With a field the film is not
+/// symmetric (the field is in the lower half), so the load is the vertical
+/// force at the attitude where the horizontal one vanishes
+/// ([`load_capacity`]).
+pub fn current_family(speed_rpm: f64, options: &SolverOptions) -> Result<Vec<(f64, Vec<f64>)>> {
+    use rayon::prelude::*;
+    let coil = CoilField::default();
+    (0..=LOAD_CURVE_INTERVALS)
+        .into_par_iter()
+        .map(|k| {
+            let eps = (10 + 2 * k) as f64 / 100.0;
+            let loads = FAMILY_CURRENTS_A
+                .iter()
+                .map(|&i| {
+                    let op = OperatingPoint {
+                        speed_rpm,
+                        load_n: 0.0,
+                        flux_density_t: coil.flux_density_t(i),
+                        zero_field: ZeroField::Newtonian,
+                    };
+                    load_capacity(&Bearing::TABLE1, &op, options, eps).map_err(|e| anyhow!(e))
+                })
+                .collect::<Result<Vec<f64>>>()?;
+            Ok((eps, loads))
+        })
+        .collect()
+}
+
+fn family_csv(family: &[(f64, Vec<f64>)]) -> String {
+    let mut csv = String::from("eccentricity_ratio");
+    for i in FAMILY_CURRENTS_A {
+        let _ = write!(csv, ",load_{i}a_n");
+    }
+    csv.push('\n');
+    for (eps, loads) in family {
+        let _ = write!(csv, "{eps}");
+        for w in loads {
+            let _ = write!(csv, ",{w}");
+        }
+        csv.push('\n');
+    }
+    csv
+}
+
 pub fn write_figure9(out_dir: &Path, options: &SolverOptions) -> Result<String> {
     write_load_curve(out_dir, &FIGURE9_BEARING, 200.0, options)
 }
 
-/// The load curve of any bearing as figure9.csv and figure9.png; returns the CSV.
+/// The load the film of bearing_vs_current.md carries [N]: a reference line.
+const TABLE_LOAD_N: f64 = 1000.0;
+
+/// Figure 9: the load curves of the Table 1 bearing for each coil current
+/// (figure9_currents.csv, the left panel) and the no-field load curve of
+/// `bearing` (figure9.csv, the right panel; the paper's validation case on
+/// the defaults); returns figure9.csv.
 pub fn write_load_curve(
     out_dir: &Path,
     bearing: &Bearing,
@@ -61,33 +117,80 @@ pub fn write_load_curve(
     options: &SolverOptions,
 ) -> Result<String> {
     let curve = load_curve(bearing, speed_rpm, options)?;
+    let family = current_family(speed_rpm, options)?;
     std::fs::create_dir_all(out_dir)?;
     let mut csv = String::from("eccentricity_ratio,load_n,attitude_angle_deg\n");
     for (e, w, a) in &curve {
         let _ = writeln!(csv, "{e},{w},{a}");
     }
     std::fs::write(out_dir.join("figure9.csv"), &csv)?;
-    let peak = curve.iter().map(|c| c.1).fold(0.0, f64::max);
-    line_plot(
+    std::fs::write(out_dir.join("figure9_currents.csv"), family_csv(&family))?;
+    let coil = CoilField::default();
+    let family_series: Vec<Series> = FAMILY_CURRENTS_A
+        .iter()
+        .enumerate()
+        .map(|(k, &i)| Series {
+            label: format!("{i} A ({:.0} mT)", coil.flux_density_t(i) * 1e3),
+            points: family.iter().map(|(e, w)| (*e, w[k])).collect(),
+        })
+        .collect();
+    let peak_family = family
+        .iter()
+        .flat_map(|(_, w)| w.iter().copied())
+        .fold(TABLE_LOAD_N, f64::max);
+    let anchor = [Series {
+        label: "no field".into(),
+        points: curve.iter().map(|c| (c.0, c.1)).collect(),
+    }];
+    let peak_anchor = curve.iter().map(|c| c.1).fold(0.0, f64::max);
+    let describe = |b: &Bearing| {
+        format!(
+            "D = {} mm, L = {} mm, C = {} mm, η0 = {} Pa s",
+            b.diameter_m * 1e3,
+            b.length_m * 1e3,
+            b.radial_clearance_m * 1e3,
+            b.viscosity_pa_s
+        )
+    };
+    let anchor_title = if *bearing == FIGURE9_BEARING {
+        format!("Validation case (MRF-122-2ED): {}", describe(bearing))
+    } else {
+        format!("The bearing given: {}", describe(bearing))
+    };
+    let family_title = format!("The paper's bearing (Table 1): {}", describe(&Bearing::TABLE1));
+    let reference_label = format!("{TABLE_LOAD_N} N (bearing_vs_current.md)");
+    panels_plot(
         &out_dir.join("figure9.png"),
-        &LinePlot {
-            title: "Load capacity against eccentricity, no field (paper Figure 9)",
-            x_label: "eccentricity ratio",
-            y_label: "load capacity (N)",
-            x_range: (0.0, 1.0),
-            y_range: (0.0, peak * 1.1),
-            ..Default::default()
-        },
-        &[Series {
-            label: format!(
-                "D = {} mm, L = {} mm, C = {} mm, {speed_rpm} rpm, {} Pa s; finite-length Reynolds, Swift-Stieber",
-                bearing.diameter_m * 1e3,
-                bearing.length_m * 1e3,
-                bearing.radial_clearance_m * 1e3,
-                bearing.viscosity_pa_s
-            ),
-            points: curve.iter().map(|c| (c.0, c.1)).collect(),
-        }],
+        (1600, 700),
+        &format!("Load capacity against eccentricity, {speed_rpm} rpm, finite-length Reynolds equation, Swift-Stieber cavitation (paper Figure 9)"),
+        20.0,
+        &[
+            Panel {
+                plot: LinePlot {
+                    title: &family_title,
+                    x_label: "eccentricity ratio",
+                    y_label: "load capacity (N)",
+                    x_range: (0.0, 1.0),
+                    y_range: (0.0, peak_family * 1.1),
+                    reference: Some((TABLE_LOAD_N, &reference_label)),
+                    title_font_max: 16.0,
+                    ..Default::default()
+                },
+                series: &family_series,
+            },
+            Panel {
+                plot: LinePlot {
+                    title: &anchor_title,
+                    x_label: "eccentricity ratio",
+                    y_label: "load capacity (N)",
+                    x_range: (0.0, 1.0),
+                    y_range: (0.0, peak_anchor * 1.1),
+                    title_font_max: 16.0,
+                    ..Default::default()
+                },
+                series: &anchor,
+            },
+        ],
     )?;
     Ok(csv)
 }

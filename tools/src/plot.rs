@@ -371,7 +371,12 @@ fn draw_chart(area: &Area<'_>, plot: &LinePlot<'_>, series: &[Series]) -> Result
             .map_err(|e| err(&e))?
             .label(label)
             .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 8, y)], grey.stroke_width(2))
+                plotters::element::DashedPathElement::new(
+                    vec![(x, y), (x + 20, y)],
+                    6,
+                    4,
+                    grey.stroke_width(2),
+                )
             });
     }
     draw_markers(&mut chart, plot, x_range, y_range).map_err(|e| err(&e))?;

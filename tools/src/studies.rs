@@ -275,7 +275,9 @@ pub fn plot_figure7(results: &[FunctionResult], out_dir: &Path) -> Result<Vec<st
         let (lo, hi) = logs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
             (a.min(v), b.max(v))
         });
-        let y_range = (lo - 1.0, hi + 1.0);
+        // A decade, or 4 % of the span (Sphere spans 180 decades), each side.
+        let pad = (0.04 * (hi - lo)).max(1.0);
+        let y_range = (lo - pad, hi + pad);
         let bands: Vec<Band> = rows
             .iter()
             .enumerate()
