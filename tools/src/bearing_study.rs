@@ -157,7 +157,10 @@ pub fn write_load_curve(
     } else {
         format!("The bearing given: {}", describe(bearing))
     };
-    let family_title = format!("The paper's bearing (Table 1): {}", describe(&Bearing::TABLE1));
+    let family_title = format!(
+        "The paper's bearing (Table 1): {}",
+        describe(&Bearing::TABLE1)
+    );
     let reference_label = format!("{TABLE_LOAD_N} N (bearing_vs_current.md)");
     panels_plot(
         &out_dir.join("figure9.png"),
@@ -385,5 +388,38 @@ mod tests {
             .all(|w| w[1].1.min_film_thickness_m > w[0].1.min_film_thickness_m));
         let md = current_table_markdown(&rows);
         assert_eq!(md.matches("\n| ").count(), 4, "header and three rows: {md}");
+        // Figure 9's family: without field the load curve of the Table 1
+        // bearing; more current, more load at every eccentricity; and each
+        // curve crosses 1000 N where the table's equilibrium is.
+        let family = current_family(200.0, &options).unwrap();
+        let plain = load_curve(&Bearing::TABLE1, 200.0, &options).unwrap();
+        assert_eq!(family.len(), plain.len());
+        for ((eps, loads), (e, w, _)) in family.iter().zip(&plain) {
+            assert_eq!(eps, e);
+            // The same film turned on the grid (its nodes sit elsewhere on
+            // it): 0.12 % apart at most on this grid.
+            assert!(
+                (loads[0] - w).abs() < 2e-3 * w,
+                "{eps}: {} vs {w}",
+                loads[0]
+            );
+            assert!(
+                loads[0] < loads[1] && loads[1] < loads[2],
+                "{eps}: {loads:?}"
+            );
+        }
+        for (k, (_, eq, _)) in rows.iter().enumerate() {
+            let above = family.iter().position(|(_, w)| w[k] > 1000.0).unwrap();
+            let ((e0, w0), (e1, w1)) = (
+                (family[above - 1].0, family[above - 1].1[k]),
+                (family[above].0, family[above].1[k]),
+            );
+            let crossing = e0 + (1000.0 - w0) / (w1 - w0) * (e1 - e0);
+            assert!(
+                (crossing - eq.eccentricity_ratio).abs() < 0.005,
+                "{k} A: {crossing} vs {}",
+                eq.eccentricity_ratio
+            );
+        }
     }
 }

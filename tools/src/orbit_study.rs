@@ -95,12 +95,17 @@ impl Orbit {
         // Half a sample interval of slack, so that the sample one period
         // before the end starts the lap despite rounding.
         let slack = 0.5 * (last.0 - first.0) / (self.samples.len().max(2) - 1) as f64;
-        if !(period > 0.0) || last.0 - first.0 < period - slack {
+        let long_enough = period > 0.0 && last.0 - first.0 >= period - slack;
+        if !long_enough {
             return None;
         }
         let start = last.0 - period - slack;
-        let mut lap: Vec<(f64, f64, f64)> =
-            self.samples.iter().filter(|s| s.0 >= start).copied().collect();
+        let mut lap: Vec<(f64, f64, f64)> = self
+            .samples
+            .iter()
+            .filter(|s| s.0 >= start)
+            .copied()
+            .collect();
         let first = *lap.first()?;
         lap.push((first.0 + period, first.1, first.2));
         Some(lap)
@@ -361,7 +366,9 @@ fn unbalance_png(path: &Path, orbits: &[Orbit]) -> Result<()> {
     line_plot(
         path,
         &LinePlot {
-            title: &format!("Unbalance orbit at bearing 1: the last revolution ({speed} rpm, W = {load} N)"),
+            title: &format!(
+                "Unbalance orbit at bearing 1: the last revolution ({speed} rpm, W = {load} N)"
+            ),
             x_label: "x1 - x1 at equilibrium (µm, horizontal)",
             y_label: "y1 - y1 at equilibrium (µm, up)",
             x_range,
@@ -369,7 +376,12 @@ fn unbalance_png(path: &Path, orbits: &[Orbit]) -> Result<()> {
             equal_aspect: true,
             size: (900, 820),
             markers: &markers,
-            marker_legend: &[(MarkerShape::Arrow { direction: (1.0, 0.0) }, "direction of the whirl")],
+            marker_legend: &[(
+                MarkerShape::Arrow {
+                    direction: (1.0, 0.0),
+                },
+                "direction of the whirl",
+            )],
             title_font_max: ORBIT_TITLE_FONT_MAX,
             ..Default::default()
         },
@@ -480,6 +492,70 @@ mod tests {
         assert_eq!(md.lines().count(), 4, "{md}");
     }
 
+    /// An ellipse traced at 200 rpm, sampled every millisecond for `duration_s`.
+    fn ellipse(duration_s: f64) -> Orbit {
+        let omega = 200.0 * std::f64::consts::PI / 30.0;
+        let n = (duration_s / 1e-3).round() as usize;
+        Orbit {
+            current_a: 0.0,
+            speed_rpm: 200.0,
+            external_load_n: 1000.0,
+            samples: (0..=n)
+                .map(|k| {
+                    let t = k as f64 * 1e-3;
+                    (t, 3.0 * (omega * t).cos(), (omega * t).sin())
+                })
+                .collect(),
+            equilibrium_um: (0.0, 0.0),
+            film_solves: 0,
+            film_sweeps: 0,
+            wall_time_s: 0.0,
+        }
+    }
+
+    /// The signed area of a closed polyline (positive: counter-clockwise).
+    fn signed_area(lap: &[(f64, f64, f64)]) -> f64 {
+        0.5 * lap
+            .windows(2)
+            .map(|w| w[0].1 * w[1].2 - w[1].1 * w[0].2)
+            .sum::<f64>()
+    }
+
+    #[test]
+    fn the_steady_lap_is_the_last_revolution_closed() {
+        let orbit = ellipse(1.0);
+        let lap = orbit.steady_lap().unwrap();
+        let (first, last) = (lap[0], *lap.last().unwrap());
+        assert_eq!((first.1, first.2), (last.1, last.2), "closed");
+        // One revolution at 200 rpm is 0.3 s: 300 samples from 0.7 s, and the
+        // first again at 1.0 s.
+        assert!(
+            (first.0 - 0.7).abs() < 1e-9 && (last.0 - 1.0).abs() < 1e-9,
+            "{first:?} {last:?}"
+        );
+        assert_eq!(lap.len(), 301 + 1);
+        assert!((last.0 - first.0 - orbit.revolution_s()).abs() < 1e-12);
+        // The whole ellipse, once: pi a b.
+        assert!((signed_area(&lap) - std::f64::consts::PI * 3.0).abs() < 2e-3);
+        assert!(
+            ellipse(0.25).steady_lap().is_none(),
+            "shorter than a revolution"
+        );
+    }
+
+    #[test]
+    fn the_settled_tail_stays_within_the_band() {
+        let orbits =
+            orbits_for_currents(&coarse(), &[0.0], Excitation::Release, 0.6, 2e-4).unwrap();
+        let o = &orbits[0];
+        let tail = o.settled_tail(1.0);
+        assert!(!tail.is_empty() && tail.len() < o.samples.len());
+        assert!(tail.iter().all(|s| o.distance_to_equilibrium(s) <= 1.0));
+        let before = o.samples[o.samples.len() - tail.len() - 1];
+        assert!(o.distance_to_equilibrium(&before) > 1.0);
+        assert_eq!(Some(tail[0].0), o.settling_time_s(1.0));
+    }
+
     /// With an unbalance the orbit is a steady ellipse that does not shrink
     /// to a point, but it is smaller with current (the film is stiffer).
     #[test]
@@ -494,5 +570,22 @@ mod tests {
         );
         assert!(p0.0 > 0.1 && p0.1 > 0.1, "a steady orbit remains: {p0:?}");
         assert!(p2.0 < p0.0, "x: 2 A {p2:?} vs 0 A {p0:?}");
+        // figure10_unbalance.png's lap: one revolution (0.3 s at 200 rpm),
+        // closed, whirling forward (counter-clockwise, with the shaft).
+        for o in &orbits {
+            let lap = o.steady_lap().unwrap();
+            let (first, last) = (lap[0], *lap.last().unwrap());
+            assert_eq!((first.1, first.2), (last.1, last.2));
+            // From the sample 0.3 s before the end (every 2 ms) to the end.
+            let end = o.samples.last().unwrap().0;
+            assert!((first.0 - (end - 0.3)).abs() < 1e-9, "{first:?}, end {end}");
+            assert_eq!(lap[lap.len() - 2].0, end);
+            assert!((last.0 - first.0 - o.revolution_s()).abs() < 1e-12);
+            assert!(
+                signed_area(&lap) > 0.0,
+                "{} A whirls backwards",
+                o.current_a
+            );
+        }
     }
 }

@@ -250,7 +250,11 @@ pub fn panels_plot(
     let body = root
         .titled(title, ("sans-serif", title_size))
         .map_err(|e| err(&e))?;
-    for (area, panel) in body.split_evenly((1, panels.len().max(1))).iter().zip(panels) {
+    for (area, panel) in body
+        .split_evenly((1, panels.len().max(1)))
+        .iter()
+        .zip(panels)
+    {
         draw_chart(area, &panel.plot, panel.series).map_err(|e| err(&e))?;
     }
     root.present().map_err(|e| err(&e))
@@ -275,15 +279,17 @@ fn colour_of(series: Option<usize>) -> RGBColor {
 /// (the last point is always kept): plotters draws a wide line as one
 /// polygon, whose sides fold into 1 px fragments where consecutive points
 /// share a pixel.
-fn thin_to_pixels(points: &[(f64, f64)], to_px: impl Fn(&(f64, f64)) -> (i32, i32)) -> Vec<(f64, f64)> {
+fn thin_to_pixels(
+    points: &[(f64, f64)],
+    to_px: impl Fn(&(f64, f64)) -> (i32, i32),
+) -> Vec<(f64, f64)> {
     const MIN_SEGMENT_PX: i32 = 2;
     let mut kept: Vec<(f64, f64)> = Vec::with_capacity(points.len());
     let mut last_px: Option<(i32, i32)> = None;
     for (k, p) in points.iter().enumerate() {
         let px = to_px(p);
-        let far = last_px.is_none_or(|q| {
-            (px.0 - q.0).pow(2) + (px.1 - q.1).pow(2) >= MIN_SEGMENT_PX.pow(2)
-        });
+        let far = last_px
+            .is_none_or(|q| (px.0 - q.0).pow(2) + (px.1 - q.1).pow(2) >= MIN_SEGMENT_PX.pow(2));
         if far {
             kept.push(*p);
             last_px = Some(px);
@@ -439,9 +445,11 @@ fn draw_markers(
     for m in plot.markers {
         let colour = colour_of(m.series);
         let drawn = match m.shape {
-            MarkerShape::Circle => {
-                chart.draw_series(std::iter::once(Circle::new(m.at, 6, colour.stroke_width(2))))
-            }
+            MarkerShape::Circle => chart.draw_series(std::iter::once(Circle::new(
+                m.at,
+                6,
+                colour.stroke_width(2),
+            ))),
             MarkerShape::Cross => {
                 chart.draw_series(std::iter::once(Cross::new(m.at, 7, colour.stroke_width(2))))
             }
@@ -462,18 +470,20 @@ fn draw_markers(
             .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
             .map_err(|e| e.to_string())?
             .label(label)
-            .legend(move |(x, y)| -> DynElement<'static, BitMapBackend, (i32, i32)> {
-                let c = (x + 10, y);
-                match shape {
-                    MarkerShape::Circle => Circle::new(c, 6, BLACK.stroke_width(2)).into_dyn(),
-                    MarkerShape::Cross => Cross::new(c, 7, BLACK.stroke_width(2)).into_dyn(),
-                    MarkerShape::Arrow { .. } => {
-                        let v = arrowhead_px((x as f64 + 18.0, y as f64), (1.0, 0.0))
-                            .map(|(u, v)| (u.round() as i32, v.round() as i32));
-                        Polygon::new(v.to_vec(), BLACK.filled()).into_dyn()
+            .legend(
+                move |(x, y)| -> DynElement<'static, BitMapBackend, (i32, i32)> {
+                    let c = (x + 10, y);
+                    match shape {
+                        MarkerShape::Circle => Circle::new(c, 6, BLACK.stroke_width(2)).into_dyn(),
+                        MarkerShape::Cross => Cross::new(c, 7, BLACK.stroke_width(2)).into_dyn(),
+                        MarkerShape::Arrow { .. } => {
+                            let v = arrowhead_px((x as f64 + 18.0, y as f64), (1.0, 0.0))
+                                .map(|(u, v)| (u.round() as i32, v.round() as i32));
+                            Polygon::new(v.to_vec(), BLACK.filled()).into_dyn()
+                        }
                     }
-                }
-            });
+                },
+            );
     }
     Ok(())
 }
@@ -566,6 +576,32 @@ mod tests {
         assert!((sx - sy).abs() < 1e-12);
         // Nothing is cut off: both ranges contain the data's.
         assert!(x.0 <= 0.0 && x.1 >= 50.0 && y.0 <= -47.0 && y.1 >= 0.0);
+    }
+
+    #[test]
+    fn wide_lines_step_at_least_two_pixels() {
+        // One data unit per pixel along x: 0, 0.5, 1, ... 10.
+        let points: Vec<(f64, f64)> = (0..=20).map(|k| (0.5 * k as f64, 0.0)).collect();
+        let to_px = |p: &(f64, f64)| (p.0.round() as i32, p.1.round() as i32);
+        let kept = thin_to_pixels(&points, to_px);
+        assert_eq!(kept.first(), points.first());
+        assert_eq!(kept.last(), points.last(), "the curve ends where it ends");
+        for w in kept.windows(2) {
+            let (a, b) = (to_px(&w[0]), to_px(&w[1]));
+            assert!((b.0 - a.0).pow(2) + (b.1 - a.1).pow(2) >= 4, "{w:?}");
+        }
+        // A closed lap stays closed.
+        let lap = [(0.0, 0.0), (5.0, 0.0), (5.0, 5.0), (0.2, 0.1), (0.0, 0.0)];
+        assert_eq!(thin_to_pixels(&lap, to_px).last(), Some(&(0.0, 0.0)));
+    }
+
+    #[test]
+    fn the_arrowhead_points_along_its_direction() {
+        let [tip, left, right] = arrowhead_px((100.0, 50.0), (0.0, -3.0));
+        assert_eq!(tip, (100.0, 50.0));
+        // Pointing up the image (pixel y down): the base is below the tip.
+        assert!(left.1 > tip.1 && right.1 > tip.1);
+        assert!((left.1 - right.1).abs() < 1e-9 && (left.0 + right.0 - 200.0).abs() < 1e-9);
     }
 
     #[test]

@@ -226,7 +226,11 @@ fn median_curve(r: &FunctionResult) -> Series {
         .map_while(|(k, q)| log10_positive(q.median).map(|y| ((k + 1) as f64, y)))
         .collect();
     let label = if points.len() < r.history.len() {
-        format!("{} (median 0 from iteration {})", r.optimizer, points.len() + 1)
+        format!(
+            "{} (median 0 from iteration {})",
+            r.optimizer,
+            points.len() + 1
+        )
     } else {
         r.optimizer.clone()
     };
@@ -504,6 +508,96 @@ mod tests {
         assert!(results
             .iter()
             .all(|r| r.finals.len() == 3 && r.history.len() == 20));
+        // Figure 7's band holds the median at every iteration, and the median
+        // of the last is Table 3's.
+        for r in &results {
+            assert!(r
+                .history
+                .iter()
+                .all(|q| q.q25 <= q.median && q.median <= q.q75));
+            assert_eq!(r.history.last().unwrap().median, r.summary.median);
+        }
+    }
+
+    #[test]
+    fn quartiles_interpolate_between_order_statistics() {
+        // By hand (type 7, as numpy.percentile): ranks 0.75, 1.5, 2.25 of 1, 2, 3, 4.
+        let even = quartiles(&[4.0, 1.0, 3.0, 2.0]);
+        assert_eq!(
+            even,
+            Quartiles {
+                q25: 1.75,
+                median: 2.5,
+                q75: 3.25
+            }
+        );
+        // Ranks 0.5, 1, 1.5 of 1, 3, 5.
+        let odd = quartiles(&[5.0, 1.0, 3.0]);
+        assert_eq!((odd.q25, odd.median, odd.q75), (2.0, 3.0, 4.0));
+        assert_eq!(quartiles(&[7.0]).q25, 7.0);
+        // Ranks 2.25, 4.5, 6.75 of 0, 0, 0, 1, 10, 100, 1000, 1e4, 1e5, 1e6.
+        let skewed = [1e6, 0.0, 10.0, 0.0, 1e3, 1.0, 1e5, 0.0, 100.0, 1e4];
+        let q = quartiles(&skewed);
+        assert_eq!((q.q25, q.median, q.q75), (0.25, 55.0, 7750.0));
+        // The median is Table 3's.
+        assert_eq!(q.median, summary(&skewed).median);
+    }
+
+    fn run_with_history(history: &[f64]) -> OptimizationResult {
+        OptimizationResult {
+            best_x: vec![0.0],
+            best_f: *history.last().unwrap(),
+            history: history.to_vec(),
+            evaluations: 0,
+        }
+    }
+
+    #[test]
+    fn figure7_draws_the_median_between_the_quartiles_and_stops_at_zero() {
+        // Four seeds, three iterations; by hand: iteration 1 has 8, 9, 10, 1000
+        // (quartiles 8.75, 9.5, 257.5: the mean, 256.75, would sit near the top).
+        let runs: Vec<OptimizationResult> = [
+            [8.0, 4.0, 0.0],
+            [9.0, 2.0, 0.0],
+            [10.0, 1.0, 0.0],
+            [1000.0, 1000.0, 3.0],
+        ]
+        .iter()
+        .map(|h| run_with_history(h))
+        .collect();
+        let history = history_quartiles(&runs);
+        assert_eq!(history.len(), 3);
+        assert_eq!(
+            history[0],
+            Quartiles {
+                q25: 8.75,
+                median: 9.5,
+                q75: 257.5
+            }
+        );
+        assert_eq!((history[2].median, history[2].q75), (0.0, 0.75));
+        let r = FunctionResult {
+            problem: "Step".into(),
+            function: Function::Step,
+            shifted: false,
+            optimizer: "X".into(),
+            summary: summary(&[0.0, 0.0, 0.0, 3.0]),
+            finals: vec![0.0, 0.0, 0.0, 3.0],
+            history,
+        };
+        let curve = median_curve(&r);
+        assert_eq!(curve.points.len(), 2, "a log axis cannot show the median 0");
+        assert_eq!(curve.label, "X (median 0 from iteration 3)");
+        let band = quartile_band(0, &r, -5.0);
+        // The third iteration: q25 = 0 is drawn down to the floor.
+        assert_eq!(band.points[2], (3.0, -5.0, 0.75f64.log10()));
+        for (&(x, lower, upper), &(cx, median)) in band.points.iter().zip(&curve.points) {
+            assert_eq!(x, cx);
+            assert!(
+                lower <= median && median <= upper,
+                "{lower} {median} {upper}"
+            );
+        }
     }
 
     #[test]
