@@ -161,6 +161,15 @@ pub fn write_load_curve(
         "The paper's bearing (Table 1): {}",
         describe(&Bearing::TABLE1)
     );
+    let load_axes = |title, peak_n: f64| LinePlot {
+        title,
+        x_label: "eccentricity ratio",
+        y_label: "load capacity (N)",
+        x_range: (0.0, 1.0),
+        y_range: (0.0, peak_n * 1.1),
+        title_font_max: 16.0,
+        ..Default::default()
+    };
     let reference_label = format!("{TABLE_LOAD_N} N (bearing_vs_current.md)");
     panels_plot(
         &out_dir.join("figure9.png"),
@@ -170,27 +179,13 @@ pub fn write_load_curve(
         &[
             Panel {
                 plot: LinePlot {
-                    title: &family_title,
-                    x_label: "eccentricity ratio",
-                    y_label: "load capacity (N)",
-                    x_range: (0.0, 1.0),
-                    y_range: (0.0, peak_family * 1.1),
                     reference: Some((TABLE_LOAD_N, &reference_label)),
-                    title_font_max: 16.0,
-                    ..Default::default()
+                    ..load_axes(&family_title, peak_family)
                 },
                 series: &family_series,
             },
             Panel {
-                plot: LinePlot {
-                    title: &anchor_title,
-                    x_label: "eccentricity ratio",
-                    y_label: "load capacity (N)",
-                    x_range: (0.0, 1.0),
-                    y_range: (0.0, peak_anchor * 1.1),
-                    title_font_max: 16.0,
-                    ..Default::default()
-                },
+                plot: load_axes(&anchor_title, peak_anchor),
                 series: &anchor,
             },
         ],
@@ -364,6 +359,34 @@ mod tests {
         ] {
             assert!(one.contains(&format!("\"{key}\": ")), "{key} in {one}");
         }
+    }
+
+    /// Width and height from a PNG's IHDR chunk.
+    fn png_size(bytes: &[u8]) -> (u32, u32) {
+        let be = |at: usize| u32::from_be_bytes(bytes[at..at + 4].try_into().unwrap());
+        assert_eq!(&bytes[1..4], b"PNG");
+        (be(16), be(20))
+    }
+
+    #[test]
+    fn figure9_writes_both_panels_and_both_csvs() {
+        let dir = tempfile::tempdir().unwrap();
+        let options = SolverOptions {
+            n_theta: 36,
+            n_z: 7,
+            ..Default::default()
+        };
+        let csv = write_figure9(dir.path(), &options).unwrap();
+        assert_eq!(
+            std::fs::read_to_string(dir.path().join("figure9.csv")).unwrap(),
+            csv
+        );
+        assert!(csv.starts_with("eccentricity_ratio,load_n,attitude_angle_deg\n"));
+        let family = std::fs::read_to_string(dir.path().join("figure9_currents.csv")).unwrap();
+        assert!(family.starts_with("eccentricity_ratio,load_0a_n,load_1a_n,load_2a_n\n0.1,"));
+        assert_eq!(family.lines().count(), 1 + LOAD_CURVE_INTERVALS + 1);
+        let png = std::fs::read(dir.path().join("figure9.png")).unwrap();
+        assert_eq!(png_size(&png), (1600, 700), "two panels side by side");
     }
 
     #[test]

@@ -6,6 +6,7 @@ pub mod bench;
 pub mod bundle;
 pub mod check;
 pub mod continuous_master;
+pub mod figure7;
 #[macro_use]
 pub mod fmi2_api;
 pub mod fmi3_api;
