@@ -6,6 +6,7 @@ pub mod bench;
 pub mod bundle;
 pub mod check;
 pub mod continuous_master;
+pub mod figure7;
 pub mod fingerprint;
 #[macro_use]
 pub mod fmi2_api;
