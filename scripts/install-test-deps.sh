@@ -3,6 +3,9 @@
 #   - libclang-dev (the `fmi` crate used by the Rust integration tests runs
 #     bindgen, which needs libclang and clang's builtin headers),
 #   - valgrind (the memcheck test) and binutils (objdump, the glibc-version test),
+#   - wine64, qemu-user and libc6-arm64-cross: the win64 and aarch64-linux
+#     binaries run under wine and qemu-aarch64 (tests/tests/platforms.rs),
+#   - what scripts/install-build-deps.sh installs (the FMUs for every platform),
 #   - a Python virtual environment .venv with the build tools of
 #     scripts/requirements-build.txt and fmpy, pytest, numpy, scipy and
 #     libcosimpy from PyPI (tests/python/requirements.txt).
@@ -30,5 +33,11 @@ if [ ${#missing[@]} -gt 0 ]; then
     apt_install "${missing[@]}"
 fi
 
-venv_with scripts/requirements-build.txt
+mapfile -t missing < <(missing_packages wine64 qemu-user libc6-arm64-cross)
+if [ ${#missing[@]} -gt 0 ]; then
+    echo "installing ${missing[*]} (running the win64 and aarch64-linux FMU binaries)"
+    apt_install --no-install-recommends "${missing[@]}"
+fi
+
+scripts/install-build-deps.sh
 venv_with tests/python/requirements.txt

@@ -10,6 +10,14 @@ apt_install() {
     as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "$@" >/dev/null
 }
 
+# The Debian packages of those given that are not installed (prints them).
+missing_packages() {
+    local p
+    for p in "$@"; do
+        dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || echo "$p"
+    done
+}
+
 # .venv with the packages of the requirement files given, installed again only
 # when one of those files changed.
 venv_with() {

@@ -1,13 +1,18 @@
 //! Builds the FMU cdylibs and packs each into `<modelIdentifier>.fmu`:
 //! `modelDescription.xml`, `binaries/linux64/<modelIdentifier>.so` (FMI 2.0)
 //! or `binaries/x86_64-linux/<modelIdentifier>.so` (FMI 3.0),
-//! `documentation/index.html`. One binary serves both standards; only the
+//! `documentation/index.html`, and the binaries of the other platforms
+//! asked for (`crate::platforms`: `win64`/`x86_64-windows` DLLs,
+//! `aarch64-linux`). One binary serves both standards; only the
 //! description and the folder differ.
 //!
 //! The XML and the HTML come out of the very binary being packed (the
 //! `mrf_fmu_*` symbols of the export layer), so the description, the
-//! dispatch table and the GUID cannot disagree.
+//! dispatch table and the GUID cannot disagree. The other platforms'
+//! binaries, which this machine cannot load, are built from the same source
+//! and ship under that same description.
 
+use crate::platforms::{self, Platform};
 use anyhow::{bail, Context, Result};
 use std::ffi::{c_char, CStr};
 use std::io::Write;
@@ -148,7 +153,7 @@ pub fn build_and_bundle_packages(
 /// `scripts/install-build-deps.sh` (and the test setup) puts it with zig. The
 /// second matters because `cargo run -- reproduce` does not see that folder
 /// on PATH, and would otherwise build FMUs other than the tests'.
-fn zigbuild_dir(workspace: &Path) -> Option<Option<PathBuf>> {
+pub fn zigbuild_dir(workspace: &Path) -> Option<Option<PathBuf>> {
     let works = |program: &Path| {
         Command::new(program)
             .arg("--version")
@@ -225,8 +230,21 @@ unsafe fn read_text(lib: &libloading::Library, symbol: &[u8]) -> Result<String> 
 
 /// Packs one built library into `<out_dir>/<modelIdentifier>.fmu` of FMI `version`.
 pub fn bundle_library(library: &Path, out_dir: &Path, version: FmiVersion) -> Result<PathBuf> {
-    let lib = unsafe { libloading::Library::new(library) }
-        .with_context(|| format!("cannot load {}", library.display()))?;
+    bundle_platforms(library, &[], out_dir, version)
+}
+
+/// Packs `host_library` (this machine's build, whose description and
+/// documentation the FMU gets) and the same FMU built for other platforms,
+/// `(platform, library)`, into `<out_dir>/<modelIdentifier>.fmu` of FMI
+/// `version`; a platform FMI 2.0 names no folder for is left out of FMI 2.0.
+pub fn bundle_platforms(
+    host_library: &Path,
+    others: &[(Platform, PathBuf)],
+    out_dir: &Path,
+    version: FmiVersion,
+) -> Result<PathBuf> {
+    let lib = unsafe { libloading::Library::new(host_library) }
+        .with_context(|| format!("cannot load {}", host_library.display()))?;
     let (xml, html, id) = unsafe {
         (
             read_text(&lib, version.description_symbol())?,
@@ -239,6 +257,20 @@ pub fn bundle_library(library: &Path, out_dir: &Path, version: FmiVersion) -> Re
             "{id} has no FMI 3.0 description: its variable table declares no independent variable"
         );
     }
+    let mut binaries = vec![(
+        format!("binaries/{}/{id}.so", version.platform_folder()),
+        host_library.to_owned(),
+    )];
+    for (platform, library) in others {
+        let folder = match version {
+            FmiVersion::Two => platform.fmi2_folder(),
+            FmiVersion::Three => Some(platform.name()),
+        };
+        if let Some(folder) = folder {
+            let file = format!("{id}.{}", platform.library_extension());
+            binaries.push((format!("binaries/{folder}/{file}"), library.clone()));
+        }
+    }
     std::fs::create_dir_all(out_dir)?;
     let path = out_dir.join(format!("{id}.fmu"));
     let file =
@@ -248,11 +280,13 @@ pub fn bundle_library(library: &Path, out_dir: &Path, version: FmiVersion) -> Re
         .compression_method(zip::CompressionMethod::Deflated);
     zip.start_file("modelDescription.xml", options)?;
     zip.write_all(xml.as_bytes())?;
-    zip.start_file(
-        format!("binaries/{}/{id}.so", version.platform_folder()),
-        options.unix_permissions(0o755),
-    )?;
-    zip.write_all(&std::fs::read(library)?)?;
+    for (name, library) in binaries {
+        zip.start_file(name, options.unix_permissions(0o755))?;
+        zip.write_all(
+            &std::fs::read(&library)
+                .with_context(|| format!("cannot read {}", library.display()))?,
+        )?;
+    }
     zip.start_file("documentation/index.html", options)?;
     zip.write_all(html.as_bytes())?;
     zip.finish()?;
@@ -270,12 +304,47 @@ pub fn build_and_bundle_versions(
     targets: &[(FmiVersion, &Path)],
     native: bool,
 ) -> Result<(Vec<PathBuf>, BuildKind)> {
-    let (dir, kind) = build_release(&workspace_root(), !native)?;
+    build_and_bundle_platforms(targets, native, &[])
+}
+
+/// Builds both FMU crates for this machine and for each of `others` (see
+/// [`crate::platforms`]), and bundles each FMU, all platforms in one file, as
+/// every (version, folder) of `targets`.
+pub fn build_and_bundle_platforms(
+    targets: &[(FmiVersion, &Path)],
+    native: bool,
+    others: &[Platform],
+) -> Result<(Vec<PathBuf>, BuildKind)> {
+    let workspace = workspace_root();
+    let (dir, kind) = build_release(&workspace, !native)?;
+    let zig_dir = zigbuild_dir(&workspace).flatten();
+    let mut cross_dirs = Vec::new();
+    for &platform in others.iter().filter(|&&p| p != Platform::X86_64Linux) {
+        let (cross_dir, seconds) = platforms::build_cross(
+            &workspace,
+            &target_dir(&workspace),
+            platform,
+            zig_dir.as_ref(),
+            FMU_PROFILE,
+            FMU_CRATES.iter().map(|(p, _)| *p),
+        )?;
+        println!(
+            "built {} ({}) in {seconds:.0} s",
+            platform.name(),
+            platform.rust_target()
+        );
+        cross_dirs.push((platform, cross_dir));
+    }
     let mut fmus = Vec::new();
     for &(version, out_dir) in targets {
         for (_, lib) in FMU_CRATES {
-            fmus.push(bundle_library(
+            let others: Vec<_> = cross_dirs
+                .iter()
+                .map(|(p, d)| (*p, d.join(p.cargo_library_file(lib))))
+                .collect();
+            fmus.push(bundle_platforms(
                 &dir.join(format!("lib{lib}.so")),
+                &others,
                 out_dir,
                 version,
             )?);

@@ -15,6 +15,7 @@ pub mod importer;
 pub mod importer3;
 pub mod master;
 pub mod orbit_study;
+pub mod platforms;
 pub mod plot;
 pub mod progress;
 pub mod reproduce;

@@ -1,6 +1,7 @@
 //! `mrf-tools bundle`.
 
 use super::prelude::*;
+use mrf_tools::platforms::{self, Platform};
 
 /// Build the plant and controller cdylibs (release) and pack them into
 /// <modelIdentifier>.fmu files: FMI 2.0 into target/fmu, FMI 3.0 into
@@ -23,6 +24,12 @@ pub struct Args {
     /// machine's glibc), e.g. the broken FMUs of the checker's tests
     #[arg(long = "package")]
     pub packages: Vec<String>,
+    /// Platforms the FMUs carry binaries for, comma-separated: x86_64-linux
+    /// (linux64; always, the description comes from it), x86_64-windows
+    /// (win64), aarch64-linux (FMI 3.0 only); `all`: every one this machine
+    /// can build, saying why not the others
+    #[arg(long, default_value = "all", value_delimiter = ',')]
+    pub platforms: Vec<String>,
 }
 
 pub fn run(
@@ -32,6 +39,7 @@ pub fn run(
         fmi_version,
         native,
         packages,
+        platforms,
     }: Args,
 ) -> Result<()> {
     let out = out.unwrap_or_else(bundle::default_fmu_dir);
@@ -44,7 +52,10 @@ pub fn run(
         _ => vec![two, three],
     };
     if packages.is_empty() {
-        print_bundle(bundle::build_and_bundle_versions(&targets, native)?);
+        let platforms = chosen_platforms(&platforms)?;
+        print_bundle(bundle::build_and_bundle_platforms(
+            &targets, native, &platforms,
+        )?);
     } else {
         print_bundle((
             bundle::build_and_bundle_packages(&packages, &targets)?,
@@ -52,4 +63,32 @@ pub fn run(
         ));
     }
     Ok(())
+}
+
+/// The platforms of `--platforms`: `all` is those this machine can build
+/// (printing why not the others); a platform named that cannot be built is
+/// an error saying why.
+fn chosen_platforms(names: &[String]) -> Result<Vec<Platform>> {
+    let zig_dir = bundle::zigbuild_dir(&bundle::workspace_root());
+    let all = names.iter().any(|n| n == "all");
+    let asked: Vec<Platform> = if all {
+        Platform::ALL.to_vec()
+    } else {
+        names
+            .iter()
+            .map(|n| Platform::parse(n).map_err(anyhow::Error::msg))
+            .collect::<Result<_>>()?
+    };
+    let mut chosen = vec![Platform::X86_64Linux];
+    for platform in asked {
+        match platforms::missing_for(platform, zig_dir.as_ref()) {
+            None if !chosen.contains(&platform) => chosen.push(platform),
+            None => {}
+            Some(why) if all => println!("not building {}: {why}", platform.name()),
+            Some(why) => bail!("cannot build {}: {why}", platform.name()),
+        }
+    }
+    let names: Vec<_> = chosen.iter().map(|p| p.name()).collect();
+    println!("platforms: {}", names.join(", "));
+    Ok(chosen)
 }

@@ -1,0 +1,206 @@
+//! The platforms the FMUs ship binaries for, and how the other ones than
+//! this machine's are cross-built on it.
+//!
+//! rustup cannot fetch a standard library for another target here, so the
+//! cross builds use Debian's Rust (`rustc-web`, `cargo-web`, and the standard
+//! library's source, `rust-web-src`): cargo's `-Zbuild-std` (unstable, hence
+//! `RUSTC_BOOTSTRAP=1`) compiles `std` with `panic_unwind` for the target
+//! once per target directory, beside the FMU crates. The FMUs catch panics
+//! at every entry point, so the cross `std` must unwind as the host's does.
+//!
+//! - `x86_64-windows` (FMI 2.0 `win64`): target `x86_64-win7-windows-gnu`,
+//!   linked by MinGW-w64's gcc (`gcc-mingw-w64-x86-64`). It runs on Windows 7
+//!   to 11 and under wine 8, which lacks the `bcryptprimitives.dll` that
+//!   `x86_64-pc-windows-gnu` imports;
+//! - `aarch64-linux` (FMI 3.0 only: FMI 2.0 names no ARM platform): target
+//!   `aarch64-unknown-linux-gnu`, linked by zig for glibc 2.17 (cargo-zigbuild),
+//!   like the x86_64 Linux binary.
+
+use anyhow::{bail, Context, Result};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::Instant;
+
+/// A platform an FMU carries a binary for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Platform {
+    /// This machine's: always built, and the one the description comes from.
+    X86_64Linux,
+    X86_64Windows,
+    Aarch64Linux,
+}
+
+impl Platform {
+    pub const ALL: [Platform; 3] = [
+        Platform::X86_64Linux,
+        Platform::X86_64Windows,
+        Platform::Aarch64Linux,
+    ];
+
+    /// The FMI 3.0 platform tuple (FMI 3.0 2.5.1.4), also the name `--platforms` takes.
+    pub fn name(self) -> &'static str {
+        match self {
+            Platform::X86_64Linux => "x86_64-linux",
+            Platform::X86_64Windows => "x86_64-windows",
+            Platform::Aarch64Linux => "aarch64-linux",
+        }
+    }
+
+    /// The FMI 2.0 platform folder (FMI 2.0 2.3), if FMI 2.0 has one.
+    pub fn fmi2_folder(self) -> Option<&'static str> {
+        match self {
+            Platform::X86_64Linux => Some("linux64"),
+            Platform::X86_64Windows => Some("win64"),
+            Platform::Aarch64Linux => None,
+        }
+    }
+
+    /// The Rust target the binary is built for.
+    pub fn rust_target(self) -> &'static str {
+        match self {
+            Platform::X86_64Linux => "x86_64-unknown-linux-gnu",
+            Platform::X86_64Windows => "x86_64-win7-windows-gnu",
+            Platform::Aarch64Linux => "aarch64-unknown-linux-gnu",
+        }
+    }
+
+    /// The extension of a shared library of the platform.
+    pub fn library_extension(self) -> &'static str {
+        match self {
+            Platform::X86_64Windows => "dll",
+            _ => "so",
+        }
+    }
+
+    /// The file cargo writes for the cdylib `lib_name`.
+    pub fn cargo_library_file(self, lib_name: &str) -> String {
+        match self {
+            Platform::X86_64Windows => format!("{lib_name}.dll"),
+            _ => format!("lib{lib_name}.so"),
+        }
+    }
+
+    /// Parses one name of `--platforms`: the FMI 3.0 tuple or the FMI 2.0 folder.
+    pub fn parse(name: &str) -> Result<Self, String> {
+        Platform::ALL
+            .into_iter()
+            .find(|p| p.name() == name || p.fmi2_folder() == Some(name))
+            .ok_or_else(|| {
+                let names: Vec<_> = Platform::ALL.iter().map(|p| p.name()).collect();
+                format!(
+                    "unknown platform {name:?}: one of {} (or linux64, win64), or all",
+                    names.join(", ")
+                )
+            })
+    }
+}
+
+/// Debian's Rust toolchain (rustc-web, cargo-web), with the standard
+/// library's source (rust-web-src), for `-Zbuild-std`.
+pub const CROSS_RUSTC: &str = "/usr/bin/rustc";
+pub const CROSS_CARGO: &str = "/usr/bin/cargo";
+
+/// The linker of the Windows DLLs.
+pub const MINGW_GCC: &str = "x86_64-w64-mingw32-gcc";
+
+fn runs(program: &Path, arg: &str) -> bool {
+    Command::new(program)
+        .arg(arg)
+        .output()
+        .is_ok_and(|o| o.status.success())
+}
+
+/// Why this machine cannot build `platform`, or None if it can.
+/// `zig_dir`: where cargo-zigbuild is (see `bundle::zigbuild_dir`).
+pub fn missing_for(platform: Platform, zig_dir: Option<&Option<PathBuf>>) -> Option<String> {
+    const INSTALL: &str = "scripts/install-build-deps.sh installs it";
+    if platform == Platform::X86_64Linux {
+        return None;
+    }
+    let sysroot = Command::new(CROSS_RUSTC)
+        .args(["--print", "sysroot"])
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .map(|o| PathBuf::from(String::from_utf8_lossy(&o.stdout).trim()));
+    let Some(sysroot) = sysroot else {
+        return Some(format!(
+            "needs Debian's Rust (rustc-web, cargo-web) at {CROSS_RUSTC} to build a standard library for {}: {INSTALL}",
+            platform.rust_target()
+        ));
+    };
+    let library = sysroot.join("lib/rustlib/src/rust/library/Cargo.lock");
+    if !library.is_file() || !runs(Path::new(CROSS_CARGO), "--version") {
+        return Some(format!(
+            "needs cargo-web and the standard library's source (rust-web-src, {}): {INSTALL}",
+            library.display()
+        ));
+    }
+    match platform {
+        Platform::X86_64Windows if !runs(Path::new(MINGW_GCC), "--version") => Some(format!(
+            "needs the MinGW-w64 linker {MINGW_GCC} (gcc-mingw-w64-x86-64): {INSTALL}"
+        )),
+        Platform::Aarch64Linux if zig_dir.is_none() => Some(format!(
+            "needs cargo-zigbuild and zig (linking for glibc 2.17): {INSTALL}"
+        )),
+        _ => None,
+    }
+}
+
+/// Builds `packages` with `profile` for `platform` (not this machine's) with
+/// Debian's Rust and a standard library built from source; returns the
+/// folder of the libraries and the seconds it took.
+pub fn build_cross<'a>(
+    workspace: &Path,
+    target_dir: &Path,
+    platform: Platform,
+    zig_dir: Option<&PathBuf>,
+    profile: &str,
+    packages: impl IntoIterator<Item = &'a str>,
+) -> Result<(PathBuf, f64)> {
+    let started = Instant::now();
+    let target = platform.rust_target();
+    let mut cmd = Command::new(CROSS_CARGO);
+    cmd.current_dir(workspace)
+        .env("RUSTC", CROSS_RUSTC)
+        .env("RUSTC_BOOTSTRAP", "1")
+        // rustup's variables, inherited from `cargo run`, mean nothing to
+        // Debian's cargo, but a rustup-managed rustdoc or rustfmt would read them.
+        .env_remove("RUSTUP_TOOLCHAIN");
+    match platform {
+        Platform::Aarch64Linux => {
+            // Debian's cargo runs cargo-zigbuild as its subcommand, which
+            // runs that same cargo (and zig, beside it in .venv/bin).
+            if let Some(dir) = zig_dir {
+                let path = std::env::var_os("PATH").unwrap_or_default();
+                let mut dirs = vec![dir.clone()];
+                dirs.extend(std::env::split_paths(&path));
+                cmd.env("PATH", std::env::join_paths(dirs)?);
+            }
+            cmd.args(["zigbuild", "--target", &format!("{target}.2.17")]);
+        }
+        _ => {
+            let linker = format!(
+                "CARGO_TARGET_{}_LINKER",
+                target.to_uppercase().replace('-', "_")
+            );
+            cmd.env(linker, MINGW_GCC)
+                .args(["build", "--target", target]);
+        }
+    }
+    cmd.args(["-Zbuild-std=std,panic_unwind", "--profile", profile]);
+    for package in packages {
+        cmd.args(["-p", package]);
+    }
+    let status = cmd
+        .status()
+        .with_context(|| format!("cannot run {CROSS_CARGO}"))?;
+    if !status.success() {
+        bail!(
+            "cargo build for {} ({target}) failed ({status})",
+            platform.name()
+        );
+    }
+    let dir = target_dir.join(target).join(profile);
+    Ok((dir, started.elapsed().as_secs_f64()))
+}
