@@ -6,6 +6,8 @@ set -euo pipefail
 cd "$(dirname "$0")"
 scripts/install-test-deps.sh
 # bundle finds cargo-zigbuild and zig in .venv/bin: the FMUs are built for glibc 2.17.
+# Its default --platforms all also builds win64 and aarch64-linux (Debian's Rust,
+# MinGW-w64, zig), which tests/tests/platforms.rs runs under wine and qemu-aarch64.
 cargo run -q -p mrf-tools -- bundle
 cargo run -q -p mrf-tools -- ssp
 cargo run -q -p mrf-tools -- ssp --fmu-dir target/fmu3

@@ -53,7 +53,12 @@ fn objdump(program: &str, args: &[&str], file: &Path) -> String {
         .arg(file)
         .output()
         .unwrap_or_else(|e| panic!("cannot run {program}: {e}"));
-    assert!(out.status.success(), "{program} {args:?} {}: {}", file.display(), String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{program} {args:?} {}: {}",
+        file.display(),
+        String::from_utf8_lossy(&out.stderr)
+    );
     String::from_utf8_lossy(&out.stdout).into_owned()
 }
 
@@ -67,7 +72,12 @@ fn fmi_exports(folder: &str, file: &Path) -> BTreeSet<String> {
         // The export name table: lines "[   3] fmi2DoStep".
         let text = objdump("x86_64-w64-mingw32-objdump", &["-p"], file);
         text.lines()
-            .filter_map(|l| l.trim().strip_prefix('[').and_then(|r| r.split_once(']')).map(|(_, n)| n.trim().to_owned()))
+            .filter_map(|l| {
+                l.trim()
+                    .strip_prefix('[')
+                    .and_then(|r| r.split_once(']'))
+                    .map(|(_, n)| n.trim().to_owned())
+            })
             .collect()
     } else {
         // Defined dynamic symbols of .text: "... g DF .text ... fmi2DoStep".
@@ -77,18 +87,33 @@ fn fmi_exports(folder: &str, file: &Path) -> BTreeSet<String> {
             .filter_map(|l| l.split_whitespace().last().map(String::from))
             .collect()
     };
-    words.into_iter().filter(|w| w.starts_with("fmi2") || w.starts_with("fmi3")).collect()
+    words
+        .into_iter()
+        .filter(|w| w.starts_with("fmi2") || w.starts_with("fmi3"))
+        .collect()
 }
 
 #[test]
 fn bundled_fmus_carry_every_platform() {
     for (fmu, folders) in fmus() {
         let dir = tempfile::tempdir().unwrap();
-        let found: Vec<String> = binaries(&fmu, dir.path()).into_iter().map(|(f, path)| {
-            println!("{} {f}: {} bytes", fmu.display(), std::fs::metadata(&path).unwrap().len());
-            f
-        }).collect();
-        assert_eq!(found, *folders, "{}: bundle with --platforms all", fmu.display());
+        let found: Vec<String> = binaries(&fmu, dir.path())
+            .into_iter()
+            .map(|(f, path)| {
+                println!(
+                    "{} {f}: {} bytes",
+                    fmu.display(),
+                    std::fs::metadata(&path).unwrap().len()
+                );
+                f
+            })
+            .collect();
+        assert_eq!(
+            found,
+            *folders,
+            "{}: bundle with --platforms all",
+            fmu.display()
+        );
     }
 }
 
@@ -97,18 +122,37 @@ fn every_binary_exports_the_fmi_functions_of_the_linux64_one() {
     for (fmu, _) in fmus() {
         let dir = tempfile::tempdir().unwrap();
         let all = binaries(&fmu, dir.path());
-        let host = all.iter().find(|(f, _)| f == "linux64" || f == "x86_64-linux").unwrap();
+        let host = all
+            .iter()
+            .find(|(f, _)| f == "linux64" || f == "x86_64-linux")
+            .unwrap();
         let want = fmi_exports(&host.0, &host.1);
-        assert!(want.contains("fmi2DoStep") && want.contains("fmi3DoStep"), "{want:?}");
+        assert!(
+            want.contains("fmi2DoStep") && want.contains("fmi3DoStep"),
+            "{want:?}"
+        );
         for (folder, file) in &all {
-            assert_eq!(fmi_exports(folder, file), want, "{} {folder}", fmu.display());
+            assert_eq!(
+                fmi_exports(folder, file),
+                want,
+                "{} {folder}",
+                fmu.display()
+            );
         }
     }
 }
 
 /// DLLs every Windows 7 to 11 has (api-ms-win-* are its API sets).
 fn is_system_dll(name: &str) -> bool {
-    const SYSTEM: [&str; 7] = ["kernel32.dll", "ntdll.dll", "msvcrt.dll", "advapi32.dll", "ws2_32.dll", "userenv.dll", "bcrypt.dll"];
+    const SYSTEM: [&str; 7] = [
+        "kernel32.dll",
+        "ntdll.dll",
+        "msvcrt.dll",
+        "advapi32.dll",
+        "ws2_32.dll",
+        "userenv.dll",
+        "bcrypt.dll",
+    ];
     let lower = name.to_ascii_lowercase();
     SYSTEM.contains(&lower.as_str()) || lower.starts_with("api-ms-win-")
 }
@@ -117,12 +161,27 @@ fn is_system_dll(name: &str) -> bool {
 fn windows_dlls_import_only_system_dlls() {
     for (fmu, _) in fmus() {
         let dir = tempfile::tempdir().unwrap();
-        for (folder, file) in binaries(&fmu, dir.path()).into_iter().filter(|(f, _)| is_windows(f)) {
+        for (folder, file) in binaries(&fmu, dir.path())
+            .into_iter()
+            .filter(|(f, _)| is_windows(f))
+        {
             let text = objdump("x86_64-w64-mingw32-objdump", &["-p"], &file);
-            let imports: Vec<&str> = text.lines().filter_map(|l| l.trim().strip_prefix("DLL Name: ")).collect();
-            assert!(imports.iter().any(|d| d.eq_ignore_ascii_case("kernel32.dll")), "{folder}: {imports:?}");
+            let imports: Vec<&str> = text
+                .lines()
+                .filter_map(|l| l.trim().strip_prefix("DLL Name: "))
+                .collect();
+            assert!(
+                imports
+                    .iter()
+                    .any(|d| d.eq_ignore_ascii_case("kernel32.dll")),
+                "{folder}: {imports:?}"
+            );
             let foreign: Vec<_> = imports.iter().filter(|d| !is_system_dll(d)).collect();
-            assert!(foreign.is_empty(), "{} {folder} imports {foreign:?}", fmu.display());
+            assert!(
+                foreign.is_empty(),
+                "{} {folder} imports {foreign:?}",
+                fmu.display()
+            );
         }
     }
 }
@@ -131,13 +190,19 @@ fn windows_dlls_import_only_system_dlls() {
 fn linux_binaries_need_glibc_2_17_at_most_and_no_gcc_runtime() {
     for (fmu, _) in fmus() {
         let dir = tempfile::tempdir().unwrap();
-        for (folder, file) in binaries(&fmu, dir.path()).into_iter().filter(|(f, _)| !is_windows(f)) {
+        for (folder, file) in binaries(&fmu, dir.path())
+            .into_iter()
+            .filter(|(f, _)| !is_windows(f))
+        {
             let symbols = objdump("objdump", &["-T"], &file);
             let versions: BTreeSet<(u32, u32)> = symbols
                 .split("GLIBC_")
                 .skip(1)
                 .filter_map(|rest| {
-                    let v: String = rest.chars().take_while(|c| c.is_ascii_digit() || *c == '.').collect();
+                    let v: String = rest
+                        .chars()
+                        .take_while(|c| c.is_ascii_digit() || *c == '.')
+                        .collect();
                     let mut parts = v.split('.').map(|p| p.parse::<u32>());
                     match (parts.next(), parts.next()) {
                         (Some(Ok(major)), Some(Ok(minor))) => Some((major, minor)),
@@ -146,11 +211,25 @@ fn linux_binaries_need_glibc_2_17_at_most_and_no_gcc_runtime() {
                 })
                 .collect();
             let newest = versions.iter().max().copied();
-            assert!(newest.is_some_and(|v| v <= (2, 17)), "{} {folder} needs GLIBC {newest:?}", fmu.display());
+            assert!(
+                newest.is_some_and(|v| v <= (2, 17)),
+                "{} {folder} needs GLIBC {newest:?}",
+                fmu.display()
+            );
             let headers = objdump("objdump", &["-p"], &file);
-            let needed: Vec<&str> = headers.lines().filter_map(|l| l.trim().strip_prefix("NEEDED")).map(str::trim).collect();
+            let needed: Vec<&str> = headers
+                .lines()
+                .filter_map(|l| l.trim().strip_prefix("NEEDED"))
+                .map(str::trim)
+                .collect();
             assert!(needed.contains(&"libc.so.6"), "{folder}: {needed:?}");
-            assert!(!needed.iter().any(|n| n.starts_with("libgcc_s") || n.starts_with("libstdc++")), "{} {folder}: {needed:?}", fmu.display());
+            assert!(
+                !needed
+                    .iter()
+                    .any(|n| n.starts_with("libgcc_s") || n.starts_with("libstdc++")),
+                "{} {folder}: {needed:?}",
+                fmu.display()
+            );
         }
     }
 }

@@ -27,10 +27,15 @@ const TIME_LIMIT_S: &str = "600";
 const CROSS: [Platform; 2] = [Platform::X86_64Windows, Platform::Aarch64Linux];
 
 fn scratch() -> PathBuf {
-    let dir = mrf_tools::bundle::target_dir(&mrf_tools::bundle::workspace_root()).join("platform-tests");
+    let dir =
+        mrf_tools::bundle::target_dir(&mrf_tools::bundle::workspace_root()).join("platform-tests");
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
+
+/// The FMUs' profile: the cross standard library that `bundle` built for it
+/// serves the master too (another profile would build it again).
+const PROFILE: &str = "fmu-release";
 
 /// platform-master built for `platform`, once per test process (and, cargo
 /// caching it, once per target directory).
@@ -44,18 +49,30 @@ fn master(platform: Platform) -> &'static Path {
             let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
             let status = Command::new(cargo)
                 .current_dir(&workspace)
-                .args(["build", "-q", "--release", "-p", "platform-master"])
+                .args(["build", "-q", "--profile", PROFILE, "-p", "platform-master"])
                 .status()
                 .unwrap();
             assert!(status.success(), "cargo build -p platform-master failed");
-            return target.join("release/platform-master");
+            return target.join(PROFILE).join("platform-master");
         }
         let zig = mrf_tools::bundle::zigbuild_dir(&workspace);
         if let Some(why) = platforms::missing_for(platform, zig.as_ref()) {
             panic!("cannot build for {}: {why}", platform.name());
         }
-        let (dir, _) = platforms::build_cross(&workspace, &target, platform, zig.flatten().as_ref(), "release", ["platform-master"]).unwrap();
-        let exe = dir.join(if platform == Platform::X86_64Windows { "platform-master.exe" } else { "platform-master" });
+        let (dir, _) = platforms::build_cross(
+            &workspace,
+            &target,
+            platform,
+            zig.flatten().as_ref(),
+            PROFILE,
+            ["platform-master"],
+        )
+        .unwrap();
+        let exe = dir.join(if platform == Platform::X86_64Windows {
+            "platform-master.exe"
+        } else {
+            "platform-master"
+        });
         if platform == Platform::X86_64Windows {
             // The first run makes the wine prefix: once, before tests share it.
             std::fs::create_dir_all(wine_prefix()).unwrap();
@@ -114,7 +131,12 @@ fn extract(fmu: &Path, folder: &str, dir: &Path) -> PathBuf {
     let name = zip
         .file_names()
         .find(|n| n.starts_with(&prefix) && n.len() > prefix.len())
-        .unwrap_or_else(|| panic!("{} has no {prefix}: bundle with --platforms all", fmu.display()))
+        .unwrap_or_else(|| {
+            panic!(
+                "{} has no {prefix}: bundle with --platforms all",
+                fmu.display()
+            )
+        })
         .to_owned();
     let mut bytes = Vec::new();
     zip.by_name(&name).unwrap().read_to_end(&mut bytes).unwrap();
@@ -135,22 +157,53 @@ struct Pair {
 
 impl Pair {
     fn fmi2() -> Self {
-        let (p, c) = (Fmu::load(&plant_fmu()).unwrap(), Fmu::load(&controller_fmu()).unwrap());
-        let vrs = [p.vr("coil_current"), p.vr("rotor_y"), c.vr("setpoint"), c.vr("measurement"), c.vr("coil_current")];
-        Self::new("2", [plant_fmu(), controller_fmu()], [p.description.guid.clone(), c.description.guid.clone()], vrs.map(Result::unwrap))
+        let (p, c) = (
+            Fmu::load(&plant_fmu()).unwrap(),
+            Fmu::load(&controller_fmu()).unwrap(),
+        );
+        let vrs = [
+            p.vr("coil_current"),
+            p.vr("rotor_y"),
+            c.vr("setpoint"),
+            c.vr("measurement"),
+            c.vr("coil_current"),
+        ];
+        Self::new(
+            "2",
+            [plant_fmu(), controller_fmu()],
+            [p.description.guid.clone(), c.description.guid.clone()],
+            vrs.map(Result::unwrap),
+        )
     }
 
     fn fmi3() -> Self {
         let paths = [fmu3("MrfBearingPlant.fmu"), fmu3("IgwoPidController.fmu")];
-        let (p, c) = (Fmu3::load(&paths[0]).unwrap(), Fmu3::load(&paths[1]).unwrap());
-        let vrs = [p.vr("coil_current"), p.vr("rotor_y"), c.vr("setpoint"), c.vr("measurement"), c.vr("coil_current")];
-        let tokens = [p.description.instantiation_token.clone(), c.description.instantiation_token.clone()];
+        let (p, c) = (
+            Fmu3::load(&paths[0]).unwrap(),
+            Fmu3::load(&paths[1]).unwrap(),
+        );
+        let vrs = [
+            p.vr("coil_current"),
+            p.vr("rotor_y"),
+            c.vr("setpoint"),
+            c.vr("measurement"),
+            c.vr("coil_current"),
+        ];
+        let tokens = [
+            p.description.instantiation_token.clone(),
+            c.description.instantiation_token.clone(),
+        ];
         Self::new("3", paths, tokens, vrs.map(Result::unwrap))
     }
 
     fn new(fmi: &'static str, fmus: [PathBuf; 2], tokens: [String; 2], vrs: [u32; 5]) -> Self {
         let vrs = vrs.map(|v| v.to_string()).join(",");
-        Self { fmi, fmus, tokens, vrs }
+        Self {
+            fmi,
+            fmus,
+            tokens,
+            vrs,
+        }
     }
 
     fn for_platform(platform: Platform) -> Vec<(Self, &'static str)> {
@@ -166,17 +219,38 @@ impl Pair {
     /// communication point, `k t y u` as f64 bits.
     fn run_loop(&self, platform: Platform, folder: &str, extra: &[String]) -> Vec<String> {
         let dir = tempfile::tempdir_in(scratch()).unwrap();
-        let libs = self.fmus.clone().map(|f| native_path(platform, &extract(&f, folder, dir.path())));
+        let libs = self
+            .fmus
+            .clone()
+            .map(|f| native_path(platform, &extract(&f, folder, dir.path())));
         let out = dir.path().join("loop.txt");
-        let mut args: Vec<String> = ["loop", "--fmi", self.fmi, "--plant", &libs[0], &self.tokens[0]]
-            .into_iter()
-            .chain(["--controller", &libs[1], &self.tokens[1], "--vrs", &self.vrs, "--out"])
-            .map(String::from)
-            .collect();
+        let mut args: Vec<String> = [
+            "loop",
+            "--fmi",
+            self.fmi,
+            "--plant",
+            &libs[0],
+            &self.tokens[0],
+        ]
+        .into_iter()
+        .chain([
+            "--controller",
+            &libs[1],
+            &self.tokens[1],
+            "--vrs",
+            &self.vrs,
+            "--out",
+        ])
+        .map(String::from)
+        .collect();
         args.push(native_path(platform, &out));
         args.extend(extra.iter().map(|a| translate(platform, a)));
         run(platform, &args);
-        std::fs::read_to_string(out).unwrap().lines().map(String::from).collect()
+        std::fs::read_to_string(out)
+            .unwrap()
+            .lines()
+            .map(String::from)
+            .collect()
     }
 }
 
@@ -185,6 +259,15 @@ fn translate(platform: Platform, arg: &str) -> String {
     match arg.strip_prefix('@') {
         Some(path) => native_path(platform, Path::new(path)),
         None => arg.to_owned(),
+    }
+}
+
+/// This machine's folder in the FMUs of FMI version `fmi`.
+fn host_folder(fmi: &str) -> &'static str {
+    if fmi == "2" {
+        "linux64"
+    } else {
+        "x86_64-linux"
     }
 }
 
@@ -201,9 +284,18 @@ fn response(lines: &[String]) -> (Vec<f64>, Vec<f64>) {
 }
 
 fn assert_same_lines(got: &[String], want: &[String], what: &str) {
-    assert_eq!(got.len(), want.len(), "{what}: {} communication points, not {}", got.len(), want.len());
+    assert_eq!(
+        got.len(),
+        want.len(),
+        "{what}: {} communication points, not {}",
+        got.len(),
+        want.len()
+    );
     if let Some(k) = (0..got.len()).find(|&k| got[k] != want[k]) {
-        panic!("{what}: first difference at line {k}: {:?} vs {:?}", got[k], want[k]);
+        panic!(
+            "{what}: first difference at line {k}: {:?} vs {:?}",
+            got[k], want[k]
+        );
     }
 }
 
@@ -219,8 +311,18 @@ fn igwo_metrics(lines: &[String]) -> StepMetrics {
 fn platform_master_on_linux64_gives_the_bits_of_the_tools_master() {
     let pair = Pair::fmi2();
     let lines = pair.run_loop(Platform::X86_64Linux, "linux64", &[]);
-    let (plant, controller) = (Fmu::load(&plant_fmu()).unwrap(), Fmu::load(&controller_fmu()).unwrap());
-    let rec = mrf_tools::master::run_closed_loop(&plant, &controller, &StepExperiment::default(), &[], &[]).unwrap();
+    let (plant, controller) = (
+        Fmu::load(&plant_fmu()).unwrap(),
+        Fmu::load(&controller_fmu()).unwrap(),
+    );
+    let rec = mrf_tools::master::run_closed_loop(
+        &plant,
+        &controller,
+        &StepExperiment::default(),
+        &[],
+        &[],
+    )
+    .unwrap();
     let (t, y) = response(&lines);
     let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
     assert_eq!(bits(&t), bits(&rec.time_s));
@@ -234,31 +336,40 @@ fn platform_master_on_linux64_gives_the_bits_of_the_tools_master() {
 #[test]
 fn cross_platform_binaries_close_the_table4_loop_bit_for_bit_with_linux64() {
     for pair in [Pair::fmi2(), Pair::fmi3()] {
-        let host_folder = if pair.fmi == "2" { "linux64" } else { "x86_64-linux" };
+        let host_folder = host_folder(pair.fmi);
         let host = pair.run_loop(Platform::X86_64Linux, host_folder, &[]);
         for platform in CROSS {
-            for (p, folder) in Pair::for_platform(platform).into_iter().filter(|(p, _)| p.fmi == pair.fmi) {
+            for (p, folder) in Pair::for_platform(platform)
+                .into_iter()
+                .filter(|(p, _)| p.fmi == pair.fmi)
+            {
                 let lines = p.run_loop(platform, folder, &[]);
                 let m = igwo_metrics(&lines);
                 println!(
                     "FMI {} {folder}: tr {:?} s, Mp {} %, ts {:?} s, ITAE {}",
                     p.fmi, m.rise_time_s, m.overshoot_percent, m.settling_time_s, m.itae
                 );
-                assert_same_lines(&lines, &host, &format!("FMI {} {folder} vs {host_folder}", p.fmi));
+                assert_same_lines(
+                    &lines,
+                    &host,
+                    &format!("FMI {} {folder} vs {host_folder}", p.fmi),
+                );
             }
         }
     }
 }
 
 /// An FMU state serialized on linux64 goes on on the other platform, and
-/// back: the run continues as the uninterrupted one.
+/// back: the run continues as the uninterrupted one. A 1 s run, the state
+/// taken at 0.5 s, in the transient (5 s runs would add minutes under qemu).
 #[test]
 fn fmu_states_move_between_linux64_and_the_other_platforms() {
-    const K: usize = 25_000;
+    const K: usize = 5_000;
+    let one_second = || vec!["--stop-time".to_owned(), "1".to_owned()];
     for platform in CROSS {
         for (pair, folder) in Pair::for_platform(platform) {
-            let host_folder = if pair.fmi == "2" { "linux64" } else { "x86_64-linux" };
-            let whole = pair.run_loop(Platform::X86_64Linux, host_folder, &[]);
+            let host_folder = host_folder(pair.fmi);
+            let whole = pair.run_loop(Platform::X86_64Linux, host_folder, &one_second());
             let states = tempfile::tempdir_in(scratch()).unwrap();
             for (from, from_folder, to, to_folder) in [
                 (Platform::X86_64Linux, host_folder, platform, folder),
@@ -266,9 +377,32 @@ fn fmu_states_move_between_linux64_and_the_other_platforms() {
             ] {
                 let prefix = states.path().join(format!("{}-{}", from.name(), pair.fmi));
                 let saved = format!("@{}", prefix.display());
-                pair.run_loop(from, from_folder, &["--save-at".into(), K.to_string(), saved.clone()]);
-                let resumed = pair.run_loop(to, to_folder, &["--restore-at".into(), K.to_string(), saved]);
-                assert_same_lines(&resumed, &whole[K..], &format!("FMI {} state of {from_folder} restored on {to_folder}", pair.fmi));
+                pair.run_loop(
+                    from,
+                    from_folder,
+                    &[
+                        one_second(),
+                        vec!["--save-at".into(), K.to_string(), saved.clone()],
+                    ]
+                    .concat(),
+                );
+                let resumed = pair.run_loop(
+                    to,
+                    to_folder,
+                    &[
+                        one_second(),
+                        vec!["--restore-at".into(), K.to_string(), saved],
+                    ]
+                    .concat(),
+                );
+                assert_same_lines(
+                    &resumed,
+                    &whole[K..],
+                    &format!(
+                        "FMI {} state of {from_folder} restored on {to_folder}",
+                        pair.fmi
+                    ),
+                );
             }
         }
     }
@@ -279,14 +413,27 @@ fn fmu_states_move_between_linux64_and_the_other_platforms() {
 fn refused_calls_are_refused_alike_on_every_platform() {
     for platform in CROSS {
         for (pair, folder) in Pair::for_platform(platform) {
-            let host_folder = if pair.fmi == "2" { "linux64" } else { "x86_64-linux" };
+            let host_folder = host_folder(pair.fmi);
             let dir = tempfile::tempdir_in(scratch()).unwrap();
             for (fmu, token) in pair.fmus.iter().zip(&pair.tokens) {
                 let probe = |on: Platform, folder: &str| {
                     let lib = native_path(on, &extract(fmu, folder, dir.path()));
-                    run(on, &["probe".into(), "--fmi".into(), pair.fmi.into(), "--fmu".into(), lib, token.clone()])
+                    run(
+                        on,
+                        &[
+                            "probe".into(),
+                            "--fmi".into(),
+                            pair.fmi.into(),
+                            "--fmu".into(),
+                            lib,
+                            token.clone(),
+                        ],
+                    )
                 };
-                let (host, there) = (probe(Platform::X86_64Linux, host_folder), probe(platform, folder));
+                let (host, there) = (
+                    probe(Platform::X86_64Linux, host_folder),
+                    probe(platform, folder),
+                );
                 assert_eq!(host.lines().count(), 5, "{host}");
                 assert!(host.lines().all(|l| l.contains(": refused: ")), "{host}");
                 assert_eq!(there, host, "FMI {} {folder}", pair.fmi);
@@ -300,6 +447,11 @@ fn refused_calls_are_refused_alike_on_every_platform() {
 #[test]
 fn cross_standard_library_unwinds() {
     for platform in Platform::ALL {
-        assert_eq!(run(platform, &["unwind".into()]).trim(), "unwind: panic caught", "{}", platform.name());
+        assert_eq!(
+            run(platform, &["unwind".into()]).trim(),
+            "unwind: panic caught",
+            "{}",
+            platform.name()
+        );
     }
 }

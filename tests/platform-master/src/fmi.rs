@@ -22,8 +22,6 @@ pub trait Instance {
     fn save_state(&mut self) -> Result<Vec<u8>, String>;
     /// Deserializes `bytes` and sets the instance to that state.
     fn restore_state(&mut self, bytes: &[u8]) -> Result<(), String>;
-    /// The messages the FMU logged so far.
-    fn messages(&self) -> Vec<String>;
 }
 
 /// Messages of one instance: the logger's environment points at it.
@@ -314,10 +312,6 @@ impl Instance for Fmi2 {
             status("fmi2SetFMUstate", s, &self.log)
         }
     }
-
-    fn messages(&self) -> Vec<String> {
-        self.log.lock().map(|m| m.clone()).unwrap_or_default()
-    }
 }
 
 /// An FMI 3.0 Co-Simulation instance.
@@ -519,9 +513,5 @@ impl Instance for Fmi3 {
             free(self.instance, &mut state);
             status("fmi3SetFMUState", s, &self.log)
         }
-    }
-
-    fn messages(&self) -> Vec<String> {
-        self.log.lock().map(|m| m.clone()).unwrap_or_default()
     }
 }

@@ -204,9 +204,10 @@ fn run_loop(args: &[String]) -> Result<(), String> {
 fn probe(args: &[String]) -> Result<(), String> {
     let version = &required(args, "--fmi", 1)?[0];
     let fmu = required(args, "--fmu", 2)?;
-    let report = |name: &str, outcome: Result<(), String>, messages: Vec<String>| match outcome {
+    // A refusal's error holds the FMU's last log message.
+    let report = |name: &str, outcome: Result<(), String>| match outcome {
         Ok(()) => println!("probe {name}: ACCEPTED"),
-        Err(e) => println!("probe {name}: refused: {e} [{}]", messages.join(" | ")),
+        Err(e) => println!("probe {name}: refused: {e}"),
     };
     match instantiate(version, &fmu[0], "{not-this-fmu}", "wrong-token") {
         Ok(_) => println!("probe wrong-token: ACCEPTED"),
@@ -214,15 +215,15 @@ fn probe(args: &[String]) -> Result<(), String> {
     }
     let mut instance = instantiate(version, &fmu[0], &fmu[1], "probe")?;
     let outcome = instance.do_step(0.0, 1e-4);
-    report("step-before-initialization", outcome, instance.messages());
+    report("step-before-initialization", outcome);
     instance.enter_initialization(1.0)?;
     let outcome = instance.get(&[u32::MAX], &mut [0.0]);
-    report("unknown-value-reference", outcome, instance.messages());
+    report("unknown-value-reference", outcome);
     instance.exit_initialization()?;
     let outcome = instance.do_step(0.0, -1.0);
-    report("negative-step", outcome, instance.messages());
+    report("negative-step", outcome);
     let outcome = instance.restore_state(b"not a serialized FMU state");
-    report("foreign-state-bytes", outcome, instance.messages());
+    report("foreign-state-bytes", outcome);
     Ok(())
 }
 
