@@ -155,24 +155,33 @@ struct Pair {
     vrs: String,
 }
 
+/// The value references `--vrs` takes, looked up by name in the plant's and the controller's description.
+fn loop_vrs<E: std::fmt::Debug>(
+    plant: impl Fn(&str) -> Result<u32, E>,
+    controller: impl Fn(&str) -> Result<u32, E>,
+) -> [u32; 5] {
+    [
+        plant("coil_current"),
+        plant("rotor_y"),
+        controller("setpoint"),
+        controller("measurement"),
+        controller("coil_current"),
+    ]
+    .map(Result::unwrap)
+}
+
 impl Pair {
     fn fmi2() -> Self {
         let (p, c) = (
             Fmu::load(&plant_fmu()).unwrap(),
             Fmu::load(&controller_fmu()).unwrap(),
         );
-        let vrs = [
-            p.vr("coil_current"),
-            p.vr("rotor_y"),
-            c.vr("setpoint"),
-            c.vr("measurement"),
-            c.vr("coil_current"),
-        ];
+        let vrs = loop_vrs(|n| p.vr(n), |n| c.vr(n));
         Self::new(
             "2",
             [plant_fmu(), controller_fmu()],
             [p.description.guid.clone(), c.description.guid.clone()],
-            vrs.map(Result::unwrap),
+            vrs,
         )
     }
 
@@ -182,18 +191,12 @@ impl Pair {
             Fmu3::load(&paths[0]).unwrap(),
             Fmu3::load(&paths[1]).unwrap(),
         );
-        let vrs = [
-            p.vr("coil_current"),
-            p.vr("rotor_y"),
-            c.vr("setpoint"),
-            c.vr("measurement"),
-            c.vr("coil_current"),
-        ];
+        let vrs = loop_vrs(|n| p.vr(n), |n| c.vr(n));
         let tokens = [
             p.description.instantiation_token.clone(),
             c.description.instantiation_token.clone(),
         ];
-        Self::new("3", paths, tokens, vrs.map(Result::unwrap))
+        Self::new("3", paths, tokens, vrs)
     }
 
     fn new(fmi: &'static str, fmus: [PathBuf; 2], tokens: [String; 2], vrs: [u32; 5]) -> Self {
