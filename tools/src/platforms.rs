@@ -204,3 +204,42 @@ pub fn build_cross<'a>(
     let dir = target_dir.join(target).join(profile);
     Ok((dir, started.elapsed().as_secs_f64()))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn platform_names_are_fmi3_tuples_and_fmi2_folders() {
+        // FMI 3.0 section 2.5.1.4 and FMI 2.0 section 2.3 name the folders.
+        assert_eq!(Platform::parse("win64"), Ok(Platform::X86_64Windows));
+        assert_eq!(
+            Platform::parse("x86_64-windows"),
+            Ok(Platform::X86_64Windows)
+        );
+        assert_eq!(Platform::parse("linux64"), Ok(Platform::X86_64Linux));
+        assert_eq!(Platform::parse("aarch64-linux"), Ok(Platform::Aarch64Linux));
+        assert_eq!(Platform::Aarch64Linux.fmi2_folder(), None);
+        let err = Platform::parse("darwin64").unwrap_err();
+        assert!(err.contains("unknown platform \"darwin64\""), "{err}");
+    }
+
+    #[test]
+    fn cargo_names_windows_and_linux_libraries_differently() {
+        assert_eq!(
+            Platform::X86_64Windows.cargo_library_file("fmu_plant"),
+            "fmu_plant.dll"
+        );
+        assert_eq!(
+            Platform::Aarch64Linux.cargo_library_file("fmu_plant"),
+            "libfmu_plant.so"
+        );
+    }
+
+    #[test]
+    fn this_machines_platform_needs_nothing_more() {
+        assert_eq!(missing_for(Platform::X86_64Linux, None), None);
+        // Without cargo-zigbuild, aarch64-linux has a reason not to build, whatever else is there.
+        assert!(missing_for(Platform::Aarch64Linux, None).is_some());
+    }
+}
