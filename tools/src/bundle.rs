@@ -65,6 +65,13 @@ impl FmiVersion {
         }
     }
 
+    fn documentation_symbol(self) -> &'static [u8] {
+        match self {
+            FmiVersion::Two => b"mrf_fmu_documentation_html",
+            FmiVersion::Three => b"mrf_fmu_documentation_html3",
+        }
+    }
+
     /// The binaries folder of the platform (FMI 2.0 3.x "linux64", FMI 3.0 2.5.1 "x86_64-linux").
     pub fn platform_folder(self) -> &'static str {
         match self {
@@ -248,7 +255,7 @@ pub fn bundle_platforms(
     let (xml, html, id) = unsafe {
         (
             read_text(&lib, version.description_symbol())?,
-            read_text(&lib, b"mrf_fmu_documentation_html")?,
+            read_text(&lib, version.documentation_symbol())?,
             read_text(&lib, b"mrf_fmu_model_identifier")?,
         )
     };
@@ -290,6 +297,10 @@ pub fn bundle_platforms(
     zip.start_file("documentation/index.html", options)?;
     zip.write_all(html.as_bytes())?;
     zip.finish()?;
+    // What the binary was built from, for the tests' staleness check.
+    let workspace = workspace_root();
+    let package = crate::fingerprint::package_of_library(&workspace, library)?;
+    crate::fingerprint::record(&workspace, &path, &package)?;
     Ok(path)
 }
 
