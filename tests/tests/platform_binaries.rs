@@ -1,4 +1,4 @@
-//! Issue 23: objdump-level checks of every binary the bundled FMUs carry.
+//! objdump-level checks of every binary the bundled FMUs carry.
 //! Each exports the FMI functions the linux64 one does; a Windows DLL
 //! imports only DLLs every Windows has (no libgcc_s_seh, libstdc++ or
 //! libwinpthread DLL a user would lack); a Linux binary needs glibc 2.17 at

@@ -1,4 +1,4 @@
-//! Issue 23: the FMUs' binaries for Windows (`win64` / `x86_64-windows`) and
+//! The FMUs' binaries for Windows (`win64` / `x86_64-windows`) and
 //! ARM Linux (`aarch64-linux`, FMI 3.0) run where they are meant to, here:
 //! a small master (tests/platform-master), cross-built like the FMUs, runs
 //! the Table 4 IGWO loop from them under wine (Debian's wine64) and under
@@ -330,7 +330,7 @@ fn platform_master_on_linux64_gives_the_bits_of_the_tools_master() {
     let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
     assert_eq!(bits(&t), bits(&rec.time_s));
     assert_eq!(bits(&y), bits(rec.column("rotor_y").unwrap()));
-    // Table 4's IGWO row (REFERENCE.md section 1), as `reproduce` checks it.
+    // Table 4's IGWO row (docs/REFERENCE.md section 1), as `reproduce` checks it.
     assert_matches_reference(&mrf_models::paper::IGWO, &igwo_metrics(&lines));
 }
 

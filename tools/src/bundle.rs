@@ -299,7 +299,7 @@ pub fn bundle_platforms(
     zip.finish()?;
     // What the binary was built from, for the tests' staleness check.
     let workspace = workspace_root();
-    let package = crate::fingerprint::package_of_library(&workspace, library)?;
+    let package = crate::fingerprint::package_of_library(&workspace, host_library)?;
     crate::fingerprint::record(&workspace, &path, &package)?;
     Ok(path)
 }
