@@ -9,6 +9,8 @@ scripts/install-test-deps.sh
 cargo fmt --all -- --check
 cargo clippy -q --workspace --all-targets -- -D warnings
 # bundle finds cargo-zigbuild and zig in .venv/bin: the FMUs are built for glibc 2.17.
+# Its default --platforms all also builds win64 and aarch64-linux (Debian's Rust,
+# MinGW-w64, zig), which tests/tests/platforms.rs runs under wine and qemu-aarch64.
 cargo run -q -p mrf-tools -- bundle
 cargo run -q -p mrf-tools -- ssp
 cargo run -q -p mrf-tools -- ssp --fmu-dir target/fmu3

@@ -17,6 +17,7 @@ pub mod importer;
 pub mod importer3;
 pub mod master;
 pub mod orbit_study;
+pub mod platforms;
 pub mod plot;
 pub mod progress;
 pub mod reproduce;
