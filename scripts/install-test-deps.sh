@@ -39,5 +39,5 @@ if [ ${#missing[@]} -gt 0 ]; then
     apt_install --no-install-recommends "${missing[@]}"
 fi
 
-scripts/install-build-deps.sh
+scripts/install-build-deps.sh --cross
 venv_with tests/python/requirements.txt
