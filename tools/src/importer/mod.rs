@@ -84,6 +84,11 @@ pub struct LogSink {
 }
 
 impl LogSink {
+    /// Whether everything is echoed (LogLevel::All): the call trace too.
+    pub fn echo_all(&self) -> bool {
+        self.echo && self.echo_min_status == OK
+    }
+
     pub fn new(echo: bool) -> Box<Self> {
         Self::with_level(LogLevel::from(echo))
     }
@@ -289,17 +294,17 @@ impl Fmu {
                 sink.messages.lock().unwrap().join("; ")
             );
         }
-        if level == LogLevel::All {
-            // loggingOn leaves the call trace off; all categories (nCategories
-            // = 0, FMI 2.0 2.1.5) include it.
-            unsafe { (self.functions.set_debug_logging)(c, 1, 0, std::ptr::null()) };
-        }
-        Ok(Slave {
+        let slave = Slave {
             fmu: self,
             component: c,
             sink,
             _callbacks: callbacks,
-        })
+        };
+        if level == LogLevel::All {
+            // loggingOn leaves the call trace off.
+            slave.trace_every_call();
+        }
+        Ok(slave)
     }
 }
 
@@ -403,7 +408,19 @@ impl Slave<'_> {
 
     pub fn reset(&mut self) -> Result<()> {
         let s = unsafe { (self.fmu.functions.reset)(self.component) };
-        self.check("fmi2Reset", s)
+        self.check("fmi2Reset", s)?;
+        if self.sink.echo_all() {
+            // fmi2Reset returns to the categories of instantiation, which
+            // leave the call trace off.
+            self.trace_every_call();
+        }
+        Ok(())
+    }
+
+    /// Every log category on (nCategories = 0, FMI 2.0 2.1.5), the call
+    /// trace (logAll) included.
+    fn trace_every_call(&self) {
+        unsafe { (self.fmu.functions.set_debug_logging)(self.component, 1, 0, std::ptr::null()) };
     }
 
     pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<()> {
