@@ -51,13 +51,24 @@ pub struct Description3 {
 }
 
 impl Description3 {
+    /// Reads `xml`; an error says where in it (line and column).
     pub fn parse(xml: &str) -> Result<Self> {
         let mut reader = quick_xml::Reader::from_str(xml);
+        let d = Self::read_elements(&mut reader)
+            .map_err(|e| crate::importer::xml_error(xml, &reader, format!("{e:#}")))?;
+        if d.fmi_version != "3.0" {
+            bail!("fmiVersion {:?} is not 3.0", d.fmi_version);
+        }
+        Ok(d)
+    }
+
+    fn read_elements(reader: &mut quick_xml::Reader<&[u8]>) -> Result<Self> {
         let mut d = Description3::default();
         let mut in_structure = false;
         let mut enumeration: Option<String> = None;
         loop {
-            let event = reader.read_event().context("modelDescription.xml")?;
+            // As text: the error repeats its cause as its source.
+            let event = reader.read_event().map_err(|e| anyhow::anyhow!("{e}"))?;
             let (e, _empty) = match &event {
                 Event::Start(e) => (e, false),
                 Event::Empty(e) => (e, true),
@@ -134,9 +145,6 @@ impl Description3 {
                 _ => {}
             }
         }
-        if d.fmi_version != "3.0" {
-            bail!("fmiVersion {:?} is not 3.0", d.fmi_version);
-        }
         Ok(d)
     }
 
@@ -207,21 +215,27 @@ pub unsafe extern "C" fn log_message(
 impl Fmu3 {
     /// Unpacks `path` into a temporary folder and loads its binary.
     pub fn load(path: &Path) -> Result<Self> {
+        let xml = crate::importer::read_model_description(path)?;
+        let description =
+            Description3::parse(&xml).with_context(|| format!("{}", path.display()))?;
+        let dir = crate::importer::extraction_folder()?;
         let file =
             std::fs::File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
-        let mut archive = zip::ZipArchive::new(file)?;
-        let dir = tempfile::tempdir()?;
-        archive.extract(dir.path())?;
-        let xml = std::fs::read_to_string(dir.path().join("modelDescription.xml"))
-            .context("no modelDescription.xml in the FMU")?;
-        let description = Description3::parse(&xml)?;
+        zip::ZipArchive::new(file)
+            .and_then(|mut archive| archive.extract(dir.path()))
+            .map_err(|e| anyhow::anyhow!("cannot unpack {}: {e}", path.display()))?;
         let so = dir
             .path()
             .join("binaries/x86_64-linux")
             .join(format!("{}.so", description.model_identifier));
         // SAFETY: loading the FMU's binary runs no code of ours but its initialisers.
-        let library = unsafe { Library::new(&so) }
-            .with_context(|| format!("cannot load {}", so.display()))?;
+        let library = unsafe { Library::new(&so) }.map_err(|e| {
+            anyhow::anyhow!(
+                "{}: cannot load binaries/x86_64-linux/{}.so: {e}",
+                path.display(),
+                description.model_identifier
+            )
+        })?;
         // SAFETY: an FMI 3.0 binary: its symbols have the types of fmi3FunctionTypes.h.
         let api = unsafe { Fmi3Api::load(&library)? };
         Ok(Self {

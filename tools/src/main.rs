@@ -129,12 +129,37 @@ fn main() -> std::process::ExitCode {
             return std::process::ExitCode::from(2);
         }
     };
-    match run(cli) {
+    remove_extracted_fmus_on_signals();
+    let result = run(cli);
+    mrf_tools::importer::remove_extraction_folders();
+    match result {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e:#}");
-            std::process::ExitCode::FAILURE
+            if cli::validate::is_usage_error(&e) {
+                std::process::ExitCode::from(2)
+            } else {
+                std::process::ExitCode::FAILURE
+            }
         }
+    }
+}
+
+/// Ctrl-C (SIGINT), SIGTERM and SIGHUP end the process without running
+/// `Drop`, which would have removed the FMUs unpacked into temporary
+/// folders (2 MB each time): every one goes into one folder of this
+/// process, removed on those signals as at the end.
+fn remove_extracted_fmus_on_signals() {
+    if mrf_tools::importer::gather_extraction_folders().is_err() {
+        return; // No temporary folder at all: the first FMU load will say so.
+    }
+    let handler = ctrlc::set_handler(|| {
+        mrf_tools::importer::remove_extraction_folders();
+        eprintln!("interrupted: removed the unpacked FMUs");
+        std::process::exit(130);
+    });
+    if let Err(e) = handler {
+        eprintln!("note: no signal handler ({e}): an interrupted run leaves its unpacked FMUs in the temporary folder");
     }
 }
 

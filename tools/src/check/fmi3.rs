@@ -20,9 +20,7 @@ pub const PROBES3: [&str; 7] = [
 
 /// Whether `path` is an FMI 3.0 FMU (its modelDescription.xml says so).
 pub fn is_fmi3(path: &std::path::Path) -> Result<bool> {
-    let mut archive = zip::ZipArchive::new(std::fs::File::open(path)?)?;
-    let mut xml = String::new();
-    std::io::Read::read_to_string(&mut archive.by_name("modelDescription.xml")?, &mut xml)?;
+    let xml = crate::importer::read_model_description(path)?;
     Ok(xml.contains("fmiVersion=\"3.0\""))
 }
 

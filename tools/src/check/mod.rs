@@ -162,14 +162,13 @@ impl Report {
 /// program), and collects the findings.
 pub fn check(exe: &Path, fmu_path: &Path, options: &CheckOptions) -> Result<Report> {
     // Fail early, in this process, on what is not an FMU at all.
-    let fmi3 =
-        is_fmi3(fmu_path).with_context(|| format!("{} is not an FMU", fmu_path.display()))?;
+    // (The importers' errors name the file.)
+    let fmi3 = is_fmi3(fmu_path)?;
     let probes: &[&str] = if fmi3 {
-        crate::importer3::Fmu3::load(fmu_path)
-            .with_context(|| format!("{} cannot be loaded", fmu_path.display()))?;
+        crate::importer3::Fmu3::load(fmu_path)?;
         &PROBES3
     } else {
-        Fmu::load(fmu_path).with_context(|| format!("{} cannot be loaded", fmu_path.display()))?;
+        Fmu::load(fmu_path)?;
         &PROBES
     };
     let mut findings = Vec::new();
@@ -177,11 +176,17 @@ pub fn check(exe: &Path, fmu_path: &Path, options: &CheckOptions) -> Result<Repo
         if probe.ends_with("fuzz") && options.fuzz_sequences == 0 {
             continue;
         }
-        let out = Command::new(exe)
+        let mut child = Command::new(exe);
+        child
             .arg("__check-probe")
             .arg(probe)
             .arg(fmu_path)
-            .arg(serde_json::to_string(options)?)
+            .arg(serde_json::to_string(options)?);
+        if let Some(root) = crate::importer::extraction_root() {
+            // What a crashed child leaves is then removed with ours.
+            child.env("TMPDIR", root);
+        }
+        let out = child
             .output()
             .with_context(|| format!("cannot run {}", exe.display()))?;
         let stdout = String::from_utf8_lossy(&out.stdout);
@@ -192,45 +197,7 @@ pub fn check(exe: &Path, fmu_path: &Path, options: &CheckOptions) -> Result<Repo
         }
         if !out.status.success() {
             let stderr = String::from_utf8_lossy(&out.stderr);
-            let last_call = stderr
-                .lines()
-                .rev()
-                .find_map(|l| l.strip_prefix("call "))
-                .unwrap_or("(before the first call)");
-            let error = stderr
-                .lines()
-                .rev()
-                .find(|l| l.starts_with("error"))
-                .unwrap_or("");
-            let crashed = out.status.code().is_none();
-            findings.push(Finding {
-                // The fuzz probe breaks the calling rules on purpose.
-                severity: if probe.ends_with("fuzz") {
-                    Severity::Warning
-                } else {
-                    Severity::Violation
-                },
-                probe: probe.into(),
-                rule: if crashed { "crash" } else { "probe-failed" }.into(),
-                clause: if fmi3 {
-                    "FMI 3.0 2.2.3: functions return a status"
-                } else {
-                    "FMI 2.0 2.1: functions return a status"
-                }
-                .into(),
-                message: if crashed {
-                    format!(
-                        "the FMU crashed the process ({}) in {last_call}",
-                        out.status
-                    )
-                } else {
-                    format!(
-                        "the probe could not run ({}): {error}; last call {last_call}",
-                        out.status
-                    )
-                },
-                lenient_sequence: false,
-            });
+            findings.push(failed_probe(probe, fmi3, &out.status, &stderr));
         }
     }
     Ok(Report {
@@ -239,6 +206,91 @@ pub fn check(exe: &Path, fmu_path: &Path, options: &CheckOptions) -> Result<Repo
         findings,
         probes: probes.len(),
     })
+}
+
+/// The finding of a probe whose child process failed or crashed: where (the
+/// last `call` it traced) and why (its error line, or its last words).
+fn failed_probe(
+    probe: &str,
+    fmi3: bool,
+    status: &std::process::ExitStatus,
+    stderr: &str,
+) -> Finding {
+    let last_call = stderr.lines().rev().find_map(|l| l.strip_prefix("call "));
+    let crashed = status.code().is_none();
+    let message = if crashed {
+        format!(
+            "the FMU crashed the process ({}) {}; its last words: {}",
+            crash_signal(status),
+            last_call.map_or_else(|| "before the first call".into(), |c| format!("in {c}")),
+            stderr_tail(stderr)
+        )
+    } else {
+        let error = stderr
+            .lines()
+            .rev()
+            .find(|l| l.starts_with("error"))
+            .unwrap_or("");
+        format!(
+            "the probe could not run ({status}): {error}; {}",
+            last_call.map_or_else(
+                || "before the first call".into(),
+                |c| format!("last call {c}")
+            )
+        )
+    };
+    Finding {
+        // The fuzz probe breaks the calling rules on purpose.
+        severity: if probe.ends_with("fuzz") {
+            Severity::Warning
+        } else {
+            Severity::Violation
+        },
+        probe: probe.into(),
+        rule: if crashed { "crash" } else { "probe-failed" }.into(),
+        clause: if fmi3 {
+            "FMI 3.0 2.2.3: functions return a status"
+        } else {
+            "FMI 2.0 2.1: functions return a status"
+        }
+        .into(),
+        message,
+        lenient_sequence: false,
+    }
+}
+
+/// "signal 6, SIGABRT" (the status of a child that a signal ended).
+fn crash_signal(status: &std::process::ExitStatus) -> String {
+    use std::os::unix::process::ExitStatusExt;
+    let Some(signal) = status.signal() else {
+        return status.to_string();
+    };
+    let name = match signal {
+        4 => "SIGILL",
+        6 => "SIGABRT",
+        7 => "SIGBUS",
+        8 => "SIGFPE",
+        9 => "SIGKILL",
+        11 => "SIGSEGV",
+        _ => return format!("signal {signal}"),
+    };
+    format!("signal {signal}, {name}")
+}
+
+/// The last lines a crashed child wrote on stderr, besides the probes'
+/// `call` trace (a panic message, glibc's complaint), at most 3 of them.
+fn stderr_tail(stderr: &str) -> String {
+    let lines: Vec<&str> = stderr
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty() && !l.starts_with("call ") && !l.starts_with("note: run with"))
+        .collect();
+    let tail = &lines[lines.len().saturating_sub(3)..];
+    if tail.is_empty() {
+        "(nothing on stderr)".into()
+    } else {
+        tail.join(" | ")
+    }
 }
 
 /// The child side: runs one probe and prints its findings as `FINDING {json}`
@@ -330,5 +382,37 @@ mod tests {
             Some(TypedValue::Integer(2))
         );
         assert!(close(1.0, 1.0 + 1e-13, 1e-12, 0.0) && !close(1.0, 1.001, 1e-6, 0.0));
+    }
+
+    /// A child that aborts (as a panicking FMU built with panic = "abort"
+    /// does) after tracing a call: the finding names the signal, the call
+    /// and what the child said last (it read "(signal: 6 (SIGABRT)) in
+    /// (before the first call)", without the child's stderr).
+    #[test]
+    fn a_crash_names_the_signal_the_call_and_the_last_words() {
+        let script =
+            "echo 'call fmi2DoStep' >&2; echo \"thread 'main' panicked at src/lib.rs:7:5:\" >&2; \
+                      echo 'index out of bounds' >&2; kill -ABRT $$";
+        let out = Command::new("sh").args(["-c", script]).output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        let f = failed_probe("fmu-state", false, &out.status, &stderr);
+        assert_eq!(f.rule, "crash");
+        assert_eq!(f.severity, Severity::Violation);
+        assert_eq!(
+            f.message,
+            "the FMU crashed the process (signal 6, SIGABRT) in fmi2DoStep; its last words: \
+             thread 'main' panicked at src/lib.rs:7:5: | index out of bounds"
+        );
+        let out = Command::new("sh")
+            .args(["-c", "kill -SEGV $$"])
+            .output()
+            .unwrap();
+        let f = failed_probe("fmi3-fuzz", true, &out.status, "");
+        assert_eq!(f.severity, Severity::Warning);
+        assert_eq!(
+            f.message,
+            "the FMU crashed the process (signal 11, SIGSEGV) before the first call; \
+             its last words: (nothing on stderr)"
+        );
     }
 }

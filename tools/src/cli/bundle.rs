@@ -10,7 +10,8 @@ pub struct Args {
     /// Output folder of the FMI 2.0 FMUs [default: target/fmu]
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Output folder of the FMI 3.0 FMUs [default: target/fmu3]
+    /// Output folder of the FMI 3.0 FMUs [default: <out>3 beside --out, so
+    /// target/fmu3, or DIR3 for --out DIR]
     #[arg(long)]
     pub out3: Option<PathBuf>,
     /// Which FMI versions to bundle: 2, 3 or both
@@ -35,7 +36,7 @@ pub fn run(
     }: Args,
 ) -> Result<()> {
     let out = out.unwrap_or_else(bundle::default_fmu_dir);
-    let out3 = out3.unwrap_or_else(bundle::default_fmu3_dir);
+    let out3 = out3.map_or_else(|| fmi3_folder_beside("--out", &out), Ok)?;
     let two = (bundle::FmiVersion::Two, out.as_path());
     let three = (bundle::FmiVersion::Three, out3.as_path());
     let targets = match fmi_version.as_str() {
@@ -43,6 +44,14 @@ pub fn run(
         "3" => vec![three],
         _ => vec![two, three],
     };
+    for (version, dir) in &targets {
+        let option = if *version == bundle::FmiVersion::Two {
+            "--out"
+        } else {
+            "--out3"
+        };
+        writable_folder(option, dir)?;
+    }
     if packages.is_empty() {
         print_bundle(bundle::build_and_bundle_versions(&targets, native)?);
     } else {

@@ -1,21 +1,25 @@
 //! `mrf-tools check`.
 
 use super::prelude::*;
+use mrf_tools::importer::{ImportedDescription, ImportedVariable};
 
-/// Check that FMI 2.0 Co-Simulation FMUs (ours or anyone's) do what their
-/// model descriptions declare, by driving the binaries: dependencies,
-/// outputs in Initialization Mode, directional and output derivatives,
-/// FMU states, instances, the call table of 4.2.4, a short fuzz. One line
-/// per finding; exit status 1 on a violation (warnings too with --strict).
+/// Check that FMUs (ours or anyone's; FMI 2.0 and FMI 3.0, Co-Simulation
+/// and Model Exchange) do what their model descriptions declare, by driving
+/// the binaries: dependencies, outputs in Initialization Mode, directional
+/// and output derivatives, FMU states, instances, the call tables, Model
+/// Exchange, a short fuzz. One line per finding; exit status 1 on a
+/// violation (warnings too with --strict).
 #[derive(Args)]
 pub struct Args {
     /// The FMUs
     #[arg(required = true)]
     pub fmus: Vec<PathBuf>,
-    /// A start value set in Initialization Mode, NAME=VALUE (repeatable)
+    /// A start value set in Initialization Mode, NAME=VALUE (repeatable), in
+    /// each FMU that has the variable; a name that none has is refused
     #[arg(long = "start", value_parser = parse_assignment)]
     pub starts: Vec<(String, String)>,
-    /// Run once per item of this enumeration parameter (e.g. model)
+    /// Run once per item of this enumeration parameter (e.g. model) in each
+    /// FMU that has it, once in the others
     #[arg(long)]
     pub each: Option<String>,
     /// Print the reports as JSON instead of lines
@@ -27,6 +31,7 @@ pub struct Args {
     /// Random call sequences of the fuzz probe (0 skips it)
     #[arg(long, default_value_t = 200)]
     pub fuzz: usize,
+    /// Seed of the fuzz probe's random call sequences
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
 }
@@ -43,63 +48,33 @@ pub fn run(
     }: Args,
 ) -> Result<()> {
     let exe = std::env::current_exe()?;
+    let declared: Vec<ImportedDescription> =
+        fmus.iter().map(|p| declared(p)).collect::<Result<_>>()?;
+    let runs = plan_runs(&declared, &starts, each.as_deref())?;
     let mut reports = Vec::new();
-    for path in &fmus {
-        let items_of = |name: &str| -> Result<Vec<String>> {
-            Ok(if mrf_tools::check::is_fmi3(path)? {
-                let d = mrf_tools::importer3::Fmu3::load(path)?.description;
-                d.variable(name)
-                    .ok()
-                    .and_then(|v| v.declared_type.as_ref())
-                    .and_then(|t| d.enumerations.get(t))
-                    .map(|items| items.iter().map(|(n, _)| n.clone()).collect())
-                    .unwrap_or_default()
-            } else {
-                Fmu::load(path)?
-                    .description
-                    .variable(name)
-                    .map(|v| v.items.iter().map(|(n, _)| n.clone()).collect())
-                    .unwrap_or_default()
-            })
+    for (path, run_starts) in fmus
+        .iter()
+        .zip(runs)
+        .flat_map(|(p, r)| r.into_iter().map(move |s| (p, s)))
+    {
+        announce(&format!(
+            "checking {}{}",
+            path.display(),
+            run_starts
+                .iter()
+                .map(|(n, v)| format!(" {n}={v}"))
+                .collect::<String>()
+        ));
+        let options = mrf_tools::check::CheckOptions {
+            starts: run_starts,
+            fuzz_sequences: fuzz,
+            seed,
         };
-        let runs: Vec<Vec<(String, String)>> = match each.as_deref() {
-            Some(name) => {
-                let items = items_of(name)?;
-                if items.is_empty() {
-                    vec![starts.clone()]
-                } else {
-                    items
-                        .iter()
-                        .map(|item| {
-                            let mut s = vec![(name.to_owned(), item.clone())];
-                            s.extend(starts.iter().filter(|(n, _)| n != name).cloned());
-                            s
-                        })
-                        .collect()
-                }
-            }
-            None => vec![starts.clone()],
-        };
-        for run_starts in runs {
-            announce(&format!(
-                "checking {}{}",
-                path.display(),
-                run_starts
-                    .iter()
-                    .map(|(n, v)| format!(" {n}={v}"))
-                    .collect::<String>()
-            ));
-            let options = mrf_tools::check::CheckOptions {
-                starts: run_starts,
-                fuzz_sequences: fuzz,
-                seed,
-            };
-            let report = mrf_tools::check::check(&exe, path, &options)?;
-            if !json {
-                print!("{}", report.text());
-            }
-            reports.push(report);
+        let report = mrf_tools::check::check(&exe, path, &options)?;
+        if !json {
+            print!("{}", report.text());
         }
+        reports.push(report);
     }
     if json {
         println!("{}", serde_json::to_string_pretty(&reports)?);
@@ -110,4 +85,155 @@ pub fn run(
         bail!("{violations} violations and {warnings} warnings");
     }
     Ok(())
+}
+
+/// An FMU's variables as the FMI 2.0 importer describes them (FMI 3.0's
+/// types mapped onto its Real, Integer, Boolean, Enumeration), to check
+/// `--start` and `--each` against before any probe runs.
+fn declared(path: &Path) -> Result<ImportedDescription> {
+    let xml = mrf_tools::importer::read_model_description(path)?;
+    let named = |e: anyhow::Error| e.context(path.display().to_string());
+    if !mrf_tools::check::is_fmi3(path)? {
+        return ImportedDescription::parse(&xml).map_err(named);
+    }
+    let d = mrf_tools::importer3::Description3::parse(&xml).map_err(named)?;
+    let variables = d.variables.iter().map(|v| {
+        let items = v.declared_type.as_ref().and_then(|t| d.enumerations.get(t));
+        ImportedVariable {
+            name: v.name.clone(),
+            value_reference: v.value_reference,
+            causality: v.causality.clone(),
+            variability: v.variability.clone(),
+            type_name: match v.type_name.as_str() {
+                "Float32" | "Float64" => "Real".into(),
+                t if t.starts_with("Int") || t.starts_with("UInt") => "Integer".into(),
+                t => t.into(),
+            },
+            start: v.start.clone(),
+            items: items.map_or_else(Vec::new, |items| {
+                items.iter().map(|(n, x)| (n.clone(), *x as i32)).collect()
+            }),
+            description: None,
+            unit: None,
+            min: v.min.map(|x| x.to_string()),
+            max: v.max.map(|x| x.to_string()),
+            initial: None,
+            derivative: None,
+        }
+    });
+    Ok(ImportedDescription {
+        fmi_version: d.fmi_version.clone(),
+        model_identifier: d.model_identifier.clone(),
+        variables: variables.collect(),
+        ..Default::default()
+    })
+}
+
+/// The start values of each run of each FMU: a `--start` goes to the FMUs
+/// that have its variable, `--each NAME` makes one run per item in those
+/// that have NAME. A name no FMU has, a value a variable cannot take, and an
+/// `--each` that is no enumeration are refused.
+fn plan_runs(
+    declared: &[ImportedDescription],
+    starts: &[(String, String)],
+    each: Option<&str>,
+) -> Result<Vec<Vec<Vec<(String, String)>>>> {
+    let has = |d: &ImportedDescription, name: &str| d.variables.iter().any(|v| v.name == name);
+    for (name, value) in starts {
+        if !declared.iter().any(|d| has(d, name)) {
+            return Err(no_fmu_has(
+                "--start",
+                &format!("{name}={value}"),
+                name,
+                declared,
+            ));
+        }
+        for d in declared.iter().filter(|d| has(d, name)) {
+            check_assignment(("--start", d), name, value)?;
+        }
+    }
+    if let Some(name) = each {
+        if !declared.iter().any(|d| has(d, name)) {
+            return Err(no_fmu_has("--each", name, name, declared));
+        }
+        for d in declared.iter().filter(|d| has(d, name)) {
+            let v = d.variable(name)?;
+            if v.items.is_empty()
+                || !matches!(v.causality.as_str(), "parameter" | "structuralParameter")
+            {
+                let enumerations: Vec<&str> = declared
+                    .iter()
+                    .flat_map(|d| &d.variables)
+                    .filter(|v| !v.items.is_empty() && v.causality != "output")
+                    .map(|v| v.name.as_str())
+                    .collect();
+                return Err(usage(format!(
+                    "--each {name}: {name} of {} is a {} {}, not an enumeration parameter; --each runs once per \
+                     item of one ({})",
+                    d.model_identifier,
+                    v.type_name,
+                    v.causality,
+                    if enumerations.is_empty() { "the FMUs given have none".to_owned() } else { format!("here: {}", enumerations.join(", ")) }
+                )));
+            }
+        }
+    }
+    Ok(declared
+        .iter()
+        .map(|d| {
+            let own: Vec<(String, String)> = starts
+                .iter()
+                .filter(|(n, _)| has(d, n) && Some(n.as_str()) != each)
+                .cloned()
+                .collect();
+            match each.and_then(|name| d.variable(name).ok()) {
+                Some(v) => v
+                    .items
+                    .iter()
+                    .map(|(item, _)| {
+                        let mut s = vec![(v.name.clone(), item.clone())];
+                        s.extend(own.iter().cloned());
+                        s
+                    })
+                    .collect(),
+                None => vec![own],
+            }
+        })
+        .collect())
+}
+
+/// "{option} {given}: no FMU given has a variable NAME; did you mean ...?"
+fn no_fmu_has(
+    option: &str,
+    given: &str,
+    name: &str,
+    declared: &[ImportedDescription],
+) -> anyhow::Error {
+    let close: Vec<String> = declared
+        .iter()
+        .flat_map(|d| {
+            d.closest_names(name).into_iter().map(move |n| {
+                if declared.len() > 1 {
+                    format!("`{n}` of {}", d.model_identifier)
+                } else {
+                    format!("`{n}`")
+                }
+            })
+        })
+        .collect();
+    let owners: Vec<&str> = declared
+        .iter()
+        .map(|d| d.model_identifier.as_str())
+        .collect();
+    let hint = if close.is_empty() {
+        String::new()
+    } else {
+        format!("; did you mean {}?", close.join(" or "))
+    };
+    let who = match owners.as_slice() {
+        [one] => format!("{one} has no"),
+        [a, b] => format!("neither {a} nor {b} has a"),
+        many => format!("none of {} has a", many.join(", ")),
+    };
+    usage(format!("{option} {given}: {who} variable {name:?}{hint}"))
 }

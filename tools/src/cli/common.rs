@@ -197,6 +197,21 @@ pub fn wants_help(parameters: &[(String, String)]) -> bool {
     parameters.iter().any(|(name, _)| name == "help")
 }
 
+/// The folder of the FMI 3.0 FMUs that go with the FMI 2.0 folder `dir`
+/// (given by `option`): `<dir>3` beside it, as target/fmu3 is beside
+/// target/fmu.
+pub fn fmi3_folder_beside(option: &str, dir: &Path) -> Result<PathBuf> {
+    let Some(name) = dir.file_name() else {
+        return Err(usage(format!(
+            "{option} {}: names no folder to put the FMI 3.0 FMUs beside (as <folder>3); give --out3 too",
+            dir.display()
+        )));
+    };
+    let mut name = name.to_owned();
+    name.push("3");
+    Ok(dir.with_file_name(name))
+}
+
 pub fn fmt_opt(v: Option<f64>) -> String {
     v.map_or_else(|| "not reached".into(), |v| format!("{v:.4} s"))
 }

@@ -6,7 +6,8 @@ use super::prelude::*;
 /// optimizer; writes table3.md, table3.csv and the Figure 7 curves.
 #[derive(Args)]
 pub struct Args {
-    #[arg(long, default_value_t = 30)]
+    /// Seeds per function and optimizer (at least 1)
+    #[arg(long, default_value_t = 30, value_parser = at_least_one)]
     pub seeds: usize,
     #[arg(long, default_value_t = 30)]
     pub population: usize,
@@ -24,11 +25,12 @@ pub fn run(
         out,
     }: Args,
 ) -> Result<()> {
-    functions_study(seeds.max(1), budget(population, iterations)?, &out)?;
+    functions_study(seeds, budget(population, iterations)?, &out)?;
     Ok(())
 }
 
 pub fn functions_study(seeds: usize, budget: Budget, out: &Path) -> Result<()> {
+    writable_folder("--out", out)?;
     let optimizers: Vec<Box<dyn Optimizer>> = paper_optimizers();
     let problems = studies::table3_problems();
     let progress = Progress::start(
@@ -45,9 +47,8 @@ pub fn functions_study(seeds: usize, budget: Budget, out: &Path) -> Result<()> {
     let results = studies::table3(&optimizers, budget, seeds, &progress);
     progress.finish();
     let md = studies::table3_markdown(&results, budget, seeds);
-    std::fs::create_dir_all(out)?;
-    std::fs::write(out.join("table3.md"), &md)?;
-    std::fs::write(out.join("table3.csv"), studies::table3_csv(&results))?;
+    write_file(&out.join("table3.md"), &md)?;
+    write_file(&out.join("table3.csv"), studies::table3_csv(&results))?;
     let figures = studies::plot_figure7(&results, out)?;
     println!("{md}");
     println!(

@@ -18,11 +18,13 @@ pub mod simulate;
 pub mod ssp;
 pub mod tune;
 pub mod tune_study;
+pub mod validate;
 
 /// What the command files use.
 mod prelude {
     pub use super::common::*;
     pub use super::objective::*;
+    pub use super::validate::*;
     pub use anyhow::{bail, Context, Result};
     pub use clap::{Args, ValueEnum};
     pub use mrf_models::closed_loop::StepExperiment;

@@ -41,39 +41,35 @@ pub struct ObjectiveArgs {
 }
 
 impl ObjectiveArgs {
+    /// The closed loop to tune on; every mistake is a [`UsageError`].
     pub fn scenario(&self) -> Result<Scenario> {
-        if !(self.step > 0.0 && self.stop_time > self.step) {
-            bail!("--step must be positive and below --stop-time");
-        }
+        let experiment = StepExperiment {
+            stop_time_s: self.stop_time,
+            step_s: self.step,
+            setpoint_um: self.setpoint,
+            ..Default::default()
+        };
+        check_experiment(&experiment)?;
         let variants = match self.robust {
             Some(s) if !(0.0..1.0).contains(&s) => {
-                bail!("--robust {s}: the spread must be in [0, 1)")
+                return Err(usage(format!("--robust {s}: the spread must be in [0, 1)")))
             }
             Some(s) => PlantVariant::robust_set(s),
             None => vec![PlantVariant::NOMINAL],
         };
         if let Some(l) = self.limit_current {
             if !(l > 0.0 && l.is_finite()) {
-                bail!("--limit-current {l}: must be a positive number of A");
+                return Err(usage(format!(
+                    "--limit-current {l}: must be a positive number of A"
+                )));
             }
         }
-        if !(self.setpoint.is_finite() && self.setpoint != 0.0) {
-            bail!(
-                "--setpoint {}: must be a non-zero number of um",
-                self.setpoint
-            );
-        }
         if !self.plant_params.is_empty() && self.backend != BackendChoice::Fmu {
-            bail!("--plant-param needs --backend fmu: the in-process plant is the identified transfer-function model");
+            return Err(usage("--plant-param needs --backend fmu: the in-process plant is the identified transfer-function model"));
         }
         Ok(Scenario {
             plant_parameters: self.plant_params.clone(),
-            experiment: StepExperiment {
-                stop_time_s: self.stop_time,
-                step_s: self.step,
-                setpoint_um: self.setpoint,
-                ..Default::default()
-            },
+            experiment,
             current_limit_a: self.limit_current,
             variants,
         })
@@ -82,7 +78,9 @@ impl ObjectiveArgs {
     pub fn bounds(&self) -> Result<GainBounds> {
         let pair = |v: &[f64], name: &str| -> Result<(f64, f64)> {
             if v.len() != 2 || v[0] >= v[1] || !v.iter().all(|x| x.is_finite()) {
-                bail!("--{name}-bounds {v:?}: give two finite numbers, low below high");
+                return Err(usage(format!(
+                    "--{name}-bounds {v:?}: give two finite numbers, low below high"
+                )));
             }
             Ok((v[0], v[1]))
         };
@@ -115,13 +113,22 @@ pub fn plant_help_asked(args: &ObjectiveArgs) -> Result<bool> {
     Ok(true)
 }
 
-/// Loads the FMUs when the FMU backend is asked for.
+/// Loads the FMUs when the FMU backend is asked for, and checks the
+/// arguments against them: every mistake before any work.
 pub fn load_for(args: &ObjectiveArgs) -> Result<Option<(Fmu, Fmu)>> {
-    if args.backend == BackendChoice::Fmu {
-        Ok(Some(args.fmus.load()?))
-    } else {
-        Ok(None)
+    args.scenario()?;
+    args.bounds()?;
+    if args.backend != BackendChoice::Fmu {
+        return Ok(None);
     }
+    let (plant, controller) = args.fmus.load()?;
+    check_parameters(
+        &plant.description,
+        &controller.description,
+        &args.plant_params,
+        None,
+    )?;
+    Ok(Some((plant, controller)))
 }
 
 pub fn objective<'a>(
@@ -140,8 +147,13 @@ pub fn objective<'a>(
 }
 
 pub fn budget(population: usize, iterations: usize) -> Result<Budget> {
-    if population < 4 || iterations < 1 {
-        bail!("--population must be at least 4 and --iterations at least 1");
+    if population < 4 {
+        return Err(usage(format!(
+            "--population {population}: must be at least 4"
+        )));
+    }
+    if iterations < 1 {
+        return Err(usage("--iterations 0: must be at least 1"));
     }
     Ok(Budget {
         population,

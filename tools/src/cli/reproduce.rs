@@ -32,15 +32,29 @@ pub fn run(
         function_seeds,
     }: Args,
 ) -> Result<()> {
+    writable_folder("--out", &out)?;
+    // FMI 2.0 into --fmu-dir, FMI 3.0 beside it (target/fmu3), as `bundle` does.
+    let bundle_into = if no_bundle {
+        None
+    } else {
+        let dirs = (fmus.dir(), fmi3_folder_beside("--fmu-dir", &fmus.dir())?);
+        writable_folder("--fmu-dir", &dirs.0)?;
+        writable_folder("--fmu-dir", &dirs.1)?;
+        Some(dirs)
+    };
     let phases = 4 + usize::from(function_seeds > 0) + usize::from(tuning_seeds > 0);
     let mut phase = 0;
     let mut next_phase = |what: &str| {
         phase += 1;
         announce(&format!("\n[{phase}/{phases}] {what}"));
     };
-    next_phase("building and bundling the two FMUs (cargo, release)");
-    if !no_bundle {
-        print_bundle(bundle::build_and_bundle(&fmus.dir(), false)?);
+    next_phase("building the two FMUs (cargo) and bundling each as FMI 2.0 and FMI 3.0");
+    if let Some((dir2, dir3)) = &bundle_into {
+        let targets = [
+            (bundle::FmiVersion::Two, dir2.as_path()),
+            (bundle::FmiVersion::Three, dir3.as_path()),
+        ];
+        print_bundle(bundle::build_and_bundle_versions(&targets, false)?);
     } else {
         announce("  --no-bundle: using the FMUs already there");
     }
@@ -68,7 +82,7 @@ pub fn run(
     let table = mrf_tools::bearing_study::current_table_markdown(
         &mrf_tools::bearing_study::current_table(&options)?,
     );
-    std::fs::write(out.join("bearing_vs_current.md"), &table)?;
+    write_file(&out.join("bearing_vs_current.md"), &table)?;
     println!(
         "{table}\nwrote {}/figure9.csv, figure9.png, bearing_vs_current.md",
         out.display()
@@ -119,7 +133,7 @@ pub fn figure10(out: &Path) -> Result<()> {
         md.push_str(&write_orbits(out, stem, &orbits, excitation, duration)?);
         md.push('\n');
     }
-    std::fs::write(out.join("figure10.md"), &md)?;
+    write_file(&out.join("figure10.md"), &md)?;
     println!(
         "{md}wrote {0}/figure10.csv, figure10.png, figure10_unbalance.csv, figure10_unbalance.png, figure10.md",
         out.display()

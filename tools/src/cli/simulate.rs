@@ -59,17 +59,13 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> Result<()> {
-    if !(args.step > 0.0
-        && args.stop_time > 0.0
-        && args.step.is_finite()
-        && args.stop_time.is_finite())
-    {
-        bail!(
-            "--step and --stop-time must be positive (got {} and {})",
-            args.step,
-            args.stop_time
-        );
-    }
+    let experiment = StepExperiment {
+        setpoint_um: args.setpoint,
+        step_time_s: args.step_time,
+        stop_time_s: args.stop_time,
+        step_s: args.step,
+    };
+    check_experiment(&experiment)?;
     let (plant, controller) = args.fmus.load()?;
     if wants_help(&args.plant_params) || wants_help(&args.controller_params) {
         if wants_help(&args.plant_params) {
@@ -80,12 +76,6 @@ pub fn run(args: Args) -> Result<()> {
         }
         return Ok(());
     }
-    let experiment = StepExperiment {
-        setpoint_um: args.setpoint,
-        step_time_s: args.step_time,
-        stop_time_s: args.stop_time,
-        step_s: args.step,
-    };
     let mut controller_params = Vec::new();
     for (name, v) in [("Kp", args.kp), ("Ki", args.ki), ("Kd", args.kd)] {
         if let Some(v) = v {
@@ -93,6 +83,13 @@ pub fn run(args: Args) -> Result<()> {
         }
     }
     controller_params.extend(args.controller_params);
+    check_parameters(
+        &plant.description,
+        &controller.description,
+        &args.plant_params,
+        Some(&controller_params),
+    )?;
+    writable_file("--output", &args.output)?;
     let log = match args.log {
         None => LogLevel::Off,
         Some(LogChoice::All) => LogLevel::All,

@@ -27,6 +27,7 @@ pub fn run(args: Args) -> Result<()> {
     let budget = budget(args.population, args.iterations)?;
     let fmus = load_for(&args.objective)?;
     let mut objective = objective(&args.objective, &fmus)?;
+    writable_folder("--out", &args.out)?;
     let progress = Progress::start(
         &format!("tuning with {}, seed {}", optimizer.name(), args.seed),
         (budget.population * budget.iterations) as u64,
@@ -56,12 +57,11 @@ pub fn run(args: Args) -> Result<()> {
         m.overshoot_percent,
         fmt_opt(m.settling_time_s)
     );
-    std::fs::create_dir_all(&args.out)?;
     let mut csv = String::from("iteration,best_itae_um_s2\n");
     for (k, v) in result.history.iter().enumerate() {
         csv += &format!("{},{v}\n", k + 1);
     }
-    std::fs::write(args.out.join("convergence.csv"), csv)?;
+    write_file(&args.out.join("convergence.csv"), csv)?;
     // One run's result as one record, for sweeps that gather many runs.
     let result_json = serde_json::json!({
         "optimizer": optimizer.name(),
@@ -77,8 +77,8 @@ pub fn run(args: Args) -> Result<()> {
         "overshoot_percent": m.overshoot_percent,
         "settling_time_s": m.settling_time_s,
     });
-    std::fs::write(
-        args.out.join("result.json"),
+    write_file(
+        &args.out.join("result.json"),
         serde_json::to_string_pretty(&result_json)?,
     )?;
     let exp = objective.scenario.experiment;

@@ -8,8 +8,8 @@ use super::prelude::*;
 pub struct Args {
     #[command(flatten)]
     pub objective: ObjectiveArgs,
-    /// Seeds per optimizer
-    #[arg(long, default_value_t = 10)]
+    /// Seeds per optimizer (at least 1)
+    #[arg(long, default_value_t = 10, value_parser = at_least_one)]
     seeds: usize,
     #[arg(long, default_value_t = 30)]
     pub population: usize,
@@ -42,7 +42,7 @@ pub fn run(
     };
     tune_study(
         &objective,
-        seeds.max(1),
+        seeds,
         budget(population, iterations)?,
         &out,
         name,
@@ -59,6 +59,7 @@ pub fn tune_study(
 ) -> Result<String> {
     let fmus = load_for(objective_args)?;
     let mut objective = objective(objective_args, &fmus)?;
+    writable_folder("--out", out)?;
     let optimizers = paper_optimizers();
     let evaluations_per_run = budget.population * budget.iterations;
     let progress = Progress::start(
@@ -80,10 +81,9 @@ pub fn tune_study(
     progress.finish();
     objective.on_evaluation = None;
     let md = studies::tuning_markdown(&objective, &results, budget, seeds, &objective_args.title());
-    std::fs::create_dir_all(out)?;
-    std::fs::write(out.join(format!("{name}.md")), &md)?;
-    std::fs::write(
-        out.join(format!("{name}_history.csv")),
+    write_file(&out.join(format!("{name}.md")), &md)?;
+    write_file(
+        &out.join(format!("{name}_history.csv")),
         studies::tuning_history_csv(&results),
     )?;
     println!("{md}");

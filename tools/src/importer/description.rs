@@ -131,8 +131,18 @@ fn attribute(e: &quick_xml::events::BytesStart<'_>, name: &str) -> Result<Option
 }
 
 impl ImportedDescription {
+    /// Reads `xml`; an error says where in it (line and column).
     pub fn parse(xml: &str) -> Result<Self> {
         let mut reader = quick_xml::Reader::from_str(xml);
+        let md = Self::read_elements(&mut reader)
+            .map_err(|e| super::xml_error(xml, &reader, format!("{e:#}")))?;
+        if md.fmi_version != "2.0" {
+            bail!("fmiVersion {:?} is not 2.0", md.fmi_version);
+        }
+        Ok(md)
+    }
+
+    fn read_elements(reader: &mut quick_xml::Reader<&[u8]>) -> Result<Self> {
         let mut md = ImportedDescription::default();
         let mut current: Option<ImportedVariable> = None;
         // TypeDefinitions come before ModelVariables (FMI 2.0 schema).
@@ -140,7 +150,8 @@ impl ImportedDescription {
         let mut current_type: Option<String> = None;
         let mut structure_section: Option<Vec<u8>> = None;
         loop {
-            let (e, is_empty) = match reader.read_event()? {
+            // As text: the error repeats its cause as its source.
+            let (e, is_empty) = match reader.read_event().map_err(|e| anyhow!("{e}"))? {
                 Event::Start(e) => (e, false),
                 Event::Empty(e) => (e, true),
                 Event::End(e) => {
@@ -265,9 +276,6 @@ impl ImportedDescription {
                 }
                 _ => {}
             }
-        }
-        if md.fmi_version != "2.0" {
-            bail!("fmiVersion {:?} is not 2.0", md.fmi_version);
         }
         Ok(md)
     }

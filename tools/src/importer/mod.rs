@@ -2,9 +2,14 @@
 //! the master and the benchmarks use, so they exercise exactly the shipped
 //! binaries and never link the model crates.
 
+mod archive;
 mod description;
 mod model_exchange;
 
+pub use archive::{
+    extraction_folder, extraction_root, gather_extraction_folders, read_model_description,
+    remove_extraction_folders, xml_error,
+};
 pub use description::{ImportedDescription, ImportedUnknown, ImportedVariable, TypedValue};
 pub use model_exchange::DiscreteStates;
 
@@ -175,21 +180,26 @@ impl Fmu {
     /// Unpacks `path` (a .fmu) into a temporary folder and loads
     /// `binaries/linux64/<modelIdentifier>.so`.
     pub fn load(path: &Path) -> Result<Self> {
+        let xml = read_model_description(path)?;
+        let description =
+            ImportedDescription::parse(&xml).with_context(|| format!("{}", path.display()))?;
+        let dir = extraction_folder()?;
         let file =
             std::fs::File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
-        let mut archive = zip::ZipArchive::new(file)
-            .with_context(|| format!("{} is not a zip archive", path.display()))?;
-        let dir = tempfile::tempdir()?;
-        archive.extract(dir.path())?;
-        let xml = std::fs::read_to_string(dir.path().join("modelDescription.xml"))
-            .context("no modelDescription.xml in the FMU")?;
-        let description = ImportedDescription::parse(&xml)?;
+        zip::ZipArchive::new(file)
+            .and_then(|mut archive| archive.extract(dir.path()))
+            .map_err(|e| anyhow::anyhow!("cannot unpack {}: {e}", path.display()))?;
         let so = dir
             .path()
             .join("binaries/linux64")
             .join(format!("{}.so", description.model_identifier));
-        let library = unsafe { Library::new(&so) }
-            .with_context(|| format!("cannot load {}", so.display()))?;
+        let library = unsafe { Library::new(&so) }.map_err(|e| {
+            anyhow::anyhow!(
+                "{}: cannot load binaries/linux64/{}.so: {e}",
+                path.display(),
+                description.model_identifier
+            )
+        })?;
         let functions = unsafe { Fmi2Api::load(&library)? };
         let model_exchange = match description.model_exchange {
             Some(_) => Some(unsafe { Fmi2ModelExchangeApi::load(&library)? }),

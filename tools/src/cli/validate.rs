@@ -1,0 +1,221 @@
+//! The checks of a command line that clap cannot make, done before any
+//! work: a mistake found here is a [`UsageError`], which `main` prints as one
+//! line with exit status 2 (as clap's own), and nothing has been written.
+
+use super::prelude::*;
+use mrf_tools::importer::ImportedDescription;
+
+/// A mistake on the command line found after parsing it.
+#[derive(Debug)]
+pub struct UsageError(pub String);
+
+impl std::fmt::Display for UsageError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for UsageError {}
+
+/// A [`UsageError`] as an `anyhow::Error`.
+pub fn usage(message: impl Into<String>) -> anyhow::Error {
+    UsageError(message.into()).into()
+}
+
+/// Whether `error` (or what it wraps) is the user's mistake on the command line.
+pub fn is_usage_error(error: &anyhow::Error) -> bool {
+    error.chain().any(|e| e.is::<UsageError>())
+}
+
+/// A count of runs that must be at least 1 (`--seeds`): 0 would run nothing
+/// and write empty tables over real ones. Only `reproduce` gives 0 a meaning.
+pub fn at_least_one(s: &str) -> Result<usize, String> {
+    match s.parse::<usize>() {
+        Ok(0) => Err(
+            "must be at least 1 (0 would run nothing; to skip a study of \
+                       `reproduce`, give it --tuning-seeds 0 or --function-seeds 0)"
+                .into(),
+        ),
+        Ok(n) => Ok(n),
+        Err(_) => Err(format!("{s:?} is not a whole number")),
+    }
+}
+
+/// Fewer communication steps than this from the setpoint step to the stop
+/// time cannot resolve tr, Mp and ts (`--step 10` at 5 s gave Mp 13627 %).
+pub const MIN_STEPS_AFTER_SETPOINT: f64 = 10.0;
+
+/// A step experiment a closed loop can be measured on: the setpoint step at
+/// or after 0 s and before the stop time, and at least
+/// [`MIN_STEPS_AFTER_SETPOINT`] communication steps after it.
+pub fn check_experiment(experiment: &StepExperiment) -> Result<()> {
+    let StepExperiment {
+        step_time_s,
+        stop_time_s,
+        step_s,
+        setpoint_um,
+    } = *experiment;
+    if !(0.0..stop_time_s).contains(&step_time_s) {
+        return Err(usage(format!(
+            "--step-time {step_time_s}: the setpoint step must come at 0 s or later and before \
+             --stop-time {stop_time_s} s"
+        )));
+    }
+    let span_s = stop_time_s - step_time_s;
+    // A relative margin so that 0.001 s at 1e-4 s counts as 10 steps.
+    if span_s / step_s < MIN_STEPS_AFTER_SETPOINT * (1.0 - 1e-9) {
+        return Err(usage(format!(
+            "--step {step_s}: longer than a tenth of the {span_s} s from the setpoint step (--step-time \
+             {step_time_s}) to --stop-time {stop_time_s}; tr, Mp and ts need at least \
+             {MIN_STEPS_AFTER_SETPOINT} communication steps there: use --step {} or less",
+            span_s / MIN_STEPS_AFTER_SETPOINT
+        )));
+    }
+    if !(setpoint_um.is_finite() && setpoint_um != 0.0) {
+        return Err(usage(format!(
+            "--setpoint {setpoint_um}: must be a non-zero number of um"
+        )));
+    }
+    Ok(())
+}
+
+/// An output folder that can be written, made now so that a read-only or
+/// file-valued `--out` is refused before the work and not after it.
+pub fn writable_folder(option: &str, dir: &Path) -> Result<()> {
+    let refuse = |e: std::io::Error| {
+        usage(format!(
+            "{option} {}: cannot write into this folder: {e}",
+            dir.display()
+        ))
+    };
+    std::fs::create_dir_all(dir).map_err(refuse)?;
+    // Creating a file is the only sure test (permissions, read-only mounts, root).
+    tempfile::Builder::new()
+        .prefix(".mrf-tools-write-test")
+        .tempfile_in(dir)
+        .map_err(refuse)?;
+    Ok(())
+}
+
+/// An output file whose folder can be written and which is not a folder.
+pub fn writable_file(option: &str, file: &Path) -> Result<()> {
+    if file.is_dir() {
+        return Err(usage(format!(
+            "{option} {}: is a folder; give a file name",
+            file.display()
+        )));
+    }
+    let parent = file
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    writable_folder(option, parent)
+}
+
+/// Writes `contents` to `path`, the path in the error.
+pub fn write_file(path: &Path, contents: impl AsRef<[u8]>) -> Result<()> {
+    std::fs::write(path, contents).with_context(|| format!("cannot write {}", path.display()))
+}
+
+/// Checks `NAME=VALUE` of `--plant-param` and `--controller-param` against
+/// both descriptions: a name of the other FMU is told where it belongs.
+/// `controller_params` is `None` for a command without `--controller-param`.
+pub fn check_parameters(
+    plant: &ImportedDescription,
+    controller: &ImportedDescription,
+    plant_params: &[(String, String)],
+    controller_params: Option<&[(String, String)]>,
+) -> Result<()> {
+    let controller_option = if controller_params.is_some() {
+        "--controller-param"
+    } else {
+        ""
+    };
+    let (plant, controller) = (("--plant-param", plant), (controller_option, controller));
+    let controller_params = controller_params.unwrap_or_default();
+    for (own, other, params) in [
+        (plant, controller, plant_params),
+        (controller, plant, controller_params),
+    ] {
+        for (name, value) in params {
+            if !own.1.variables.iter().any(|v| &v.name == name) {
+                return Err(unknown_variable(own, &[other], name, value));
+            }
+            check_assignment(own, name, value)?;
+        }
+    }
+    Ok(())
+}
+
+/// `{option} NAME=VALUE: X has no variable "NAME"; did you mean ...?`, with
+/// close names of `own` and of the `others` (each with its option, if the
+/// command has one: "" for none).
+pub fn unknown_variable(
+    (option, own): (&str, &ImportedDescription),
+    others: &[(&str, &ImportedDescription)],
+    name: &str,
+    value: &str,
+) -> anyhow::Error {
+    let mut hints: Vec<String> = own
+        .closest_names(name)
+        .iter()
+        .map(|n| format!("`{n}`"))
+        .collect();
+    for (other_option, other) in others {
+        hints.extend(other.closest_names(name).iter().map(|n| {
+            let how = if other_option.is_empty() {
+                String::new()
+            } else {
+                format!(" ({other_option} {n}={value})")
+            };
+            format!("`{n}` of {}{how}", other.model_identifier)
+        }));
+    }
+    let hint = if hints.is_empty() {
+        String::new()
+    } else {
+        format!("; did you mean {}?", hints.join(" or "))
+    };
+    usage(format!(
+        "{option} {name}={value}: {} has no variable {name:?}{hint}",
+        own.model_identifier
+    ))
+}
+
+/// One `NAME=VALUE` for the FMU `own` (given by `option`), whose variable
+/// NAME exists: settable, a value of its type, inside its range.
+pub fn check_assignment(
+    (option, own): (&str, &ImportedDescription),
+    name: &str,
+    value: &str,
+) -> Result<()> {
+    let given = format!("{option} {name}={value}");
+    let v = own.variable(name)?;
+    if !matches!(
+        v.causality.as_str(),
+        "parameter" | "structuralParameter" | "input"
+    ) {
+        return Err(usage(format!(
+            "{given}: {name} is {} {}, not a parameter or an input",
+            if v.causality == "output" { "an" } else { "a" },
+            v.causality
+        )));
+    }
+    let typed = v
+        .parse_value(value)
+        .map_err(|e| usage(format!("{option} {e}")))?;
+    if let mrf_tools::importer::TypedValue::Real(x) = typed {
+        let bound = |b: &Option<String>| b.as_deref().and_then(|b| b.parse::<f64>().ok());
+        let (min, max) = (bound(&v.min), bound(&v.max));
+        if min.is_some_and(|m| x < m) || max.is_some_and(|m| x > m) {
+            return Err(usage(format!(
+                "{given}: {} refuses {name} = {value}, outside its range [{}, {}]{}",
+                own.model_identifier,
+                v.min.as_deref().unwrap_or("-inf"),
+                v.max.as_deref().unwrap_or("inf"),
+                v.unit.as_deref().map_or(String::new(), |u| format!(" {u}"))
+            )));
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,121 @@
+//! What both importers do with an FMU's archive: read its model
+//! description with errors that name the file, tell where in the XML a
+//! parser error is, and unpack into folders that an interrupted program
+//! can still remove.
+
+use anyhow::{anyhow, bail, Result};
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+/// The text of `modelDescription.xml` at the top of the FMU at `path`.
+pub fn read_model_description(path: &Path) -> Result<String> {
+    let shown = path.display();
+    let file = std::fs::File::open(path).map_err(|e| anyhow!("cannot open {shown}: {e}"))?;
+    let mut archive = zip::ZipArchive::new(file)
+        .map_err(|e| anyhow!("{shown} is not an FMU (not a zip archive: {e})"))?;
+    let mut entry = match archive.by_name("modelDescription.xml") {
+        Ok(entry) => entry,
+        Err(zip::result::ZipError::FileNotFound) => {
+            bail!("{shown} has no modelDescription.xml at the top of its archive")
+        }
+        Err(e) => bail!("{shown}: cannot read modelDescription.xml: {e}"),
+    };
+    let mut xml = String::new();
+    std::io::Read::read_to_string(&mut entry, &mut xml)
+        .map_err(|e| anyhow!("{shown}: cannot read modelDescription.xml: {e}"))?;
+    Ok(xml)
+}
+
+/// `error` of reading the description `xml` with `reader`, as
+/// "modelDescription.xml line L, column C: error": where the parser failed,
+/// or else the end of the element being read. The parser's message is taken
+/// as text: quick-xml's errors repeat their cause as their source, so a chain
+/// would print it twice.
+pub fn xml_error(
+    xml: &str,
+    reader: &quick_xml::Reader<&[u8]>,
+    error: impl std::fmt::Display,
+) -> anyhow::Error {
+    let position = match reader.error_position() {
+        0 => reader.buffer_position(),
+        p => p,
+    };
+    at_position(xml, position, error)
+}
+
+fn at_position(xml: &str, position: u64, error: impl std::fmt::Display) -> anyhow::Error {
+    let end = usize::try_from(position).map_or(xml.len(), |p| p.min(xml.len()));
+    let before = &xml.as_bytes()[..end];
+    let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
+    let line_start = before
+        .iter()
+        .rposition(|&b| b == b'\n')
+        .map_or(0, |i| i + 1);
+    let column = String::from_utf8_lossy(&before[line_start..])
+        .chars()
+        .count()
+        + 1;
+    anyhow!("modelDescription.xml line {line}, column {column}: {error}")
+}
+
+/// The folder that holds every extraction folder of this process once
+/// [`gather_extraction_folders`] was called.
+static EXTRACTION_ROOT: OnceLock<PathBuf> = OnceLock::new();
+
+/// From now on, FMUs of this process are unpacked inside one folder (in the
+/// temporary folder, named after the process), which
+/// [`remove_extraction_folders`] removes at once: what a program calls at its
+/// start so that a signal handler can clean up what `Drop` no longer will.
+/// Returns that folder (child processes given it as TMPDIR nest theirs in it).
+pub fn gather_extraction_folders() -> Result<&'static Path> {
+    if let Some(root) = EXTRACTION_ROOT.get() {
+        return Ok(root);
+    }
+    let root = tempfile::Builder::new()
+        .prefix(&format!("mrf-tools-{}-", std::process::id()))
+        .tempdir()
+        .map_err(|e| anyhow!("cannot make a temporary folder: {e}"))?
+        .keep();
+    Ok(EXTRACTION_ROOT.get_or_init(|| root))
+}
+
+/// The folder of [`gather_extraction_folders`], if it was called.
+pub fn extraction_root() -> Option<&'static Path> {
+    EXTRACTION_ROOT.get().map(PathBuf::as_path)
+}
+
+/// Removes every extraction folder of this process (and of its children
+/// that nest theirs in it), if [`gather_extraction_folders`] was called.
+pub fn remove_extraction_folders() {
+    if let Some(root) = EXTRACTION_ROOT.get() {
+        let _ = std::fs::remove_dir_all(root);
+    }
+}
+
+/// A new temporary folder to unpack one FMU into.
+pub fn extraction_folder() -> Result<tempfile::TempDir> {
+    let builder = tempfile::Builder::new().prefix("fmu-").to_owned();
+    match EXTRACTION_ROOT.get() {
+        Some(root) => builder.tempdir_in(root),
+        None => builder.tempdir(),
+    }
+    .map_err(|e| anyhow!("cannot make a temporary folder to unpack the FMU into: {e}"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_xml_error_is_placed_by_line_and_column() {
+        let xml = "<a>\n  <b x=\"1\">\n</a>";
+        let position = xml.find("</a>").unwrap() as u64;
+        let message = at_position(xml, position, "ill-formed document").to_string();
+        assert_eq!(
+            message,
+            "modelDescription.xml line 3, column 1: ill-formed document"
+        );
+        let message = at_position(xml, 6, "x").to_string();
+        assert!(message.contains("line 2, column 3"), "{message}");
+    }
+}
