@@ -7,7 +7,7 @@ use anyhow::Result;
 use clap::{Parser, Subcommand};
 
 /// Tools of the active MRF journal bearing with IGWO-PID control: build the
-/// FMI 2.0 FMUs, co-simulate them, reproduce the paper.
+/// FMI 2.0 and FMI 3.0 FMUs, co-simulate them, check them, reproduce the paper.
 #[derive(Parser)]
 #[command(version, about)]
 struct Cli {
@@ -17,15 +17,18 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Build the plant and controller cdylibs (release) and pack them into
-    /// <modelIdentifier>.fmu files.
+    /// Build the plant and controller libraries (optimised, for glibc 2.17
+    /// with cargo-zigbuild when installed) and pack each into an FMI 2.0 and
+    /// an FMI 3.0 <modelIdentifier>.fmu (target/fmu, target/fmu3).
     Bundle(cli::bundle::Args),
     /// Co-simulate the closed loop of the two FMUs through their C API and
     /// print tr, Mp, ts and ITAE.
     Simulate(cli::simulate::Args),
-    /// Bundle the FMUs, then reproduce the paper: Table 4 and Figure 12 by
-    /// co-simulation, Table 3 and Figure 7 (benchmark functions), and Table 4
-    /// again by tuning with GA, PSO, GWO and IGWO.
+    /// Bundle the FMUs (FMI 2.0 and 3.0), then reproduce the paper into
+    /// --out: Table 4 and Figure 12 by co-simulation, Figure 9 and the
+    /// bearing against current (Reynolds equation), Figure 10 (rotor orbits),
+    /// Table 3 and Figure 7 (benchmark functions), and Table 4 again by
+    /// tuning with GA, PSO, GWO and IGWO.
     Reproduce(cli::reproduce::Args),
     /// Tune the controller's gains by minimising the ITAE of the closed loop.
     Tune(cli::tune::Args),
@@ -69,16 +72,20 @@ enum Command {
     /// Fuzz the C API of both FMUs with random call sequences; exits non-zero
     /// on any caught panic or refusal without a log message (a crash ends the process).
     Fuzz(cli::fuzz::Args),
-    /// Check that FMI 2.0 Co-Simulation FMUs (ours or anyone's) do what their
-    /// model descriptions declare, by driving the binaries: dependencies,
-    /// outputs in Initialization Mode, directional and output derivatives,
-    /// FMU states, instances, the call table of 4.2.4, a short fuzz. One line
-    /// per finding; exit status 1 on a violation (warnings too with --strict).
+    /// Check that FMUs (ours or anyone's; FMI 2.0 and FMI 3.0, Co-Simulation
+    /// and Model Exchange) do what their model descriptions declare, by
+    /// driving the binaries: dependencies, outputs in Initialization Mode,
+    /// directional and output derivatives, FMU states, instances, the call
+    /// tables, Model Exchange, a short fuzz. One line per finding; exit status
+    /// 1 on a violation (warnings too with --strict).
     Check(cli::check::Args),
     /// One probe of `check`, in a child process (internal).
     #[command(name = "__check-probe", hide = true)]
     CheckProbe(cli::check_probe::Args),
-    /// Time fmi2DoStep of each FMU and the 5 s closed loop through the C API.
+    /// Time the FMUs through their C API: instantiation, get and set, fmi2DoStep
+    /// of each, the 5 s closed loop (C API and in-process), steps on two
+    /// threads. --bearing times the film physics and --model-exchange the
+    /// Model Exchange loop instead; --tuning adds the tuner.
     Bench(cli::bench::Args),
 }
 
@@ -181,5 +188,35 @@ fn run(cli: Cli) -> Result<()> {
         Command::Check(args) => cli::check::run(args),
         Command::CheckProbe(args) => cli::check_probe::run(args),
         Command::Bench(args) => cli::bench::run(args),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    /// Every option and argument of every command says what it is for in
+    /// `--help` (`--population`, `--seed`, `tune-study --out` and others had
+    /// only their default).
+    #[test]
+    fn every_argument_of_every_command_has_a_description() {
+        fn undocumented(command: &clap::Command, path: &str, missing: &mut Vec<String>) {
+            for arg in command.get_arguments() {
+                let builtin = matches!(arg.get_id().as_str(), "help" | "version");
+                if !builtin && arg.get_help().is_none() && arg.get_long_help().is_none() {
+                    missing.push(format!("{path} {}", arg.get_id()));
+                }
+            }
+            for sub in command.get_subcommands().filter(|c| !c.is_hide_set()) {
+                if sub.get_about().is_none() {
+                    missing.push(format!("{path} {} (no about)", sub.get_name()));
+                }
+                undocumented(sub, &format!("{path} {}", sub.get_name()), missing);
+            }
+        }
+        let mut missing = Vec::new();
+        undocumented(&Cli::command(), "mrf-tools", &mut missing);
+        assert!(missing.is_empty(), "without a description: {missing:#?}");
     }
 }

@@ -77,7 +77,7 @@ fn a_negative_step_says_it_must_be_positive() {
 fn an_unknown_variable_suggests_the_closest_names() {
     let line = assert_one_line_error(
         &["simulate", "--controller-param", "kp=3"],
-        1,
+        2,
         &["\"kp\"", "did you mean `Kp`?"],
     );
     assert!(
@@ -86,7 +86,7 @@ fn an_unknown_variable_suggests_the_closest_names() {
     );
     assert_one_line_error(
         &["simulate", "--plant-param", "bearing.lenght=0.05"],
-        1,
+        2,
         &["did you mean `bearing.length`"],
     );
 }
@@ -104,12 +104,12 @@ fn an_out_of_range_parameter_names_variable_value_and_range() {
 fn a_value_that_is_not_a_number_says_so_once() {
     assert_one_line_error(
         &["simulate", "--controller-param", "Kp=abc"],
-        1,
+        2,
         &["Kp", "\"abc\" is not a number"],
     );
     assert_one_line_error(
         &["simulate", "--plant-param", "model=foo"],
-        1,
+        2,
         &["model", "transfer_function", "nonlinear"],
     );
     assert_one_line_error(

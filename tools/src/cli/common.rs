@@ -132,13 +132,16 @@ pub struct BearingArgs {
     /// MRF viscosity without field [Pa s] [default: 0.11, load-curve 0.042]
     #[arg(long)]
     pub viscosity: Option<f64>,
+    /// Journal speed [rpm]
     #[arg(long, default_value_t = 200.0)]
     pub speed_rpm: f64,
+    /// Cavitation model of the film
     #[arg(long, value_enum, default_value_t = Cavitation::Reynolds)]
     pub cavitation: Cavitation,
-    /// Grid nodes around and along the film
+    /// Film grid nodes around the journal
     #[arg(long, default_value_t = 120)]
     pub n_theta: usize,
+    /// Film grid nodes along the journal
     #[arg(long, default_value_t = 21)]
     pub n_z: usize,
 }
@@ -226,5 +229,23 @@ pub fn print_bundle((fmus, kind): (Vec<PathBuf>, bundle::BuildKind)) {
     };
     for p in fmus {
         println!("wrote {} ({built})", p.display());
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_fmi3_folder_is_the_fmi2_folder_with_a_3_beside_it() {
+        let beside = |d: &str| fmi3_folder_beside("--out", Path::new(d)).map_err(|e| e.to_string());
+        assert_eq!(beside("target/fmu"), Ok(PathBuf::from("target/fmu3")));
+        assert_eq!(beside("out/fmus/"), Ok(PathBuf::from("out/fmus3")));
+        assert_eq!(beside("/tmp/x"), Ok(PathBuf::from("/tmp/x3")));
+        let refused = beside("..").unwrap_err();
+        assert!(
+            refused.contains("--out ..") && refused.contains("--out3"),
+            "{refused}"
+        );
     }
 }

@@ -9,10 +9,14 @@ pub struct Args {
     /// Seeds per function and optimizer (at least 1)
     #[arg(long, default_value_t = 30, value_parser = at_least_one)]
     pub seeds: usize,
+    /// Candidates per iteration of each run, at least 4
     #[arg(long, default_value_t = 30)]
     pub population: usize,
+    /// Iterations of each run
     #[arg(long, default_value_t = 500)]
     pub iterations: usize,
+    /// Output folder: table3.md, table3.csv and figure7_*.png (the files of
+    /// `reproduce` of the same name are overwritten)
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
 }

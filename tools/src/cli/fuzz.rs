@@ -9,8 +9,10 @@ use mrf_tools::importer3::Fmu3;
 pub struct Args {
     #[command(flatten)]
     pub fmus: FmuArgs,
+    /// Random call sequences
     #[arg(long, default_value_t = 100_000)]
     pub sequences: usize,
+    /// Seed of the random call sequences
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// A parameter set on every new or reset instance that has it,

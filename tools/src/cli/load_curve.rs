@@ -10,11 +10,13 @@ use super::prelude::*;
 pub struct Args {
     #[command(flatten)]
     pub bearing: BearingArgs,
+    /// Output folder (figure9.csv, figure9.png)
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
 }
 
 pub fn run(Args { bearing, out }: Args) -> Result<()> {
+    writable_folder("--out", &out)?;
     let b = bearing.bearing(mrf_tools::bearing_study::FIGURE9_BEARING);
     let csv = mrf_tools::bearing_study::write_load_curve(
         &out,

@@ -11,6 +11,7 @@ pub struct Args {
     /// Coil currents [A]
     #[arg(long, value_delimiter = ',', default_value = "0,1,2")]
     pub currents: Vec<f64>,
+    /// What sets the orbit going
     #[arg(long, value_enum, default_value_t = ExcitationChoice::Release)]
     pub excitation: ExcitationChoice,
     /// Disk unbalance [kg m] for --excitation unbalance (default: ISO G2.5 at 200 rpm)
@@ -19,6 +20,7 @@ pub struct Args {
     /// External load W on the disk [N]
     #[arg(long, default_value_t = 1000.0)]
     pub load: f64,
+    /// Journal speed [rpm]
     #[arg(long, default_value_t = 200.0)]
     pub speed_rpm: f64,
     /// Simulated time [s]
@@ -27,11 +29,14 @@ pub struct Args {
     /// Integration step [s]
     #[arg(long, default_value_t = 1e-4, value_parser = positive)]
     pub step: f64,
-    /// Grid nodes around and along the film
+    /// Film grid nodes around the journal
     #[arg(long, default_value_t = 60)]
     pub n_theta: usize,
+    /// Film grid nodes along the journal
     #[arg(long, default_value_t = 11)]
     pub n_z: usize,
+    /// Output folder (figure10.csv and .png, or figure10_unbalance.* for
+    /// --excitation unbalance)
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
 }
@@ -51,6 +56,7 @@ pub fn run(
     }: Args,
 ) -> Result<()> {
     use mrf_tools::orbit_study::{orbits_for_currents, write_orbits, Excitation};
+    writable_folder("--out", &out)?;
     let mut system = mrf_bearing::rotor::RotorSystem::paper();
     system.external_load_n = load;
     system.speed_rpm = speed_rpm;

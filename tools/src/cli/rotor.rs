@@ -16,13 +16,16 @@ pub struct Args {
     /// Coil current [A] (25 mT/A in the loaded half)
     #[arg(long, default_value_t = 0.0)]
     pub current: f64,
+    /// Journal speed [rpm]
     #[arg(long, default_value_t = 200.0)]
     pub speed_rpm: f64,
     /// Distance between the bearing centres [m]
     #[arg(long, default_value_t = 0.84)]
     pub bearing_span: f64,
+    /// Film grid nodes around the journal
     #[arg(long, default_value_t = 60)]
     pub n_theta: usize,
+    /// Film grid nodes along the journal
     #[arg(long, default_value_t = 11)]
     pub n_z: usize,
 }

@@ -9,20 +9,22 @@ pub struct Args {
     /// Setpoint step height [um]
     #[arg(long, default_value_t = 10.0)]
     pub setpoint: f64,
-    /// Time of the setpoint step [s]
+    /// Time of the setpoint step [s], from 0 to before --stop-time
     #[arg(long, default_value_t = 0.0)]
     pub step_time: f64,
     /// Stop time [s]
     #[arg(long, default_value_t = 5.0, value_parser = positive)]
     pub stop_time: f64,
-    /// Communication step [s]
+    /// Communication step [s]; at least 10 of them after the setpoint step
     #[arg(long, default_value_t = 1e-4, value_parser = positive)]
     pub step: f64,
-    /// Controller gains (default: the FMU's, the paper's IGWO row)
+    /// Proportional gain Kp [A/um] (default: the FMU's, the paper's IGWO row)
     #[arg(long)]
     pub kp: Option<f64>,
+    /// Integral gain Ki [A/(um s)] (default: the FMU's)
     #[arg(long)]
     pub ki: Option<f64>,
+    /// Derivative gain Kd [A s/um] (default: the FMU's)
     #[arg(long)]
     pub kd: Option<f64>,
     /// Any other controller parameter, NAME=VALUE (repeatable)

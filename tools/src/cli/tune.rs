@@ -6,15 +6,20 @@ use super::prelude::*;
 pub struct Args {
     #[command(flatten)]
     pub objective: ObjectiveArgs,
+    /// The optimizer that tunes the gains
     #[arg(long, value_enum, default_value_t = OptimizerChoice::Igwo)]
     pub optimizer: OptimizerChoice,
+    /// Candidates per iteration (wolves, particles, individuals), at least 4
     #[arg(long, default_value_t = 30)]
     pub population: usize,
+    /// Iterations: population x iterations ITAE evaluations
     #[arg(long, default_value_t = 100)]
     pub iterations: usize,
+    /// Seed of the optimizer's random numbers (the same seed, the same gains)
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Output folder (convergence.csv, step_response.csv, step_response.png)
+    /// Output folder (result.json, convergence.csv, step_response.csv,
+    /// step_response.png), checked to be writable before the tuning
     #[arg(long, default_value = "out/tune")]
     pub out: PathBuf,
 }

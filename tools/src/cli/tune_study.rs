@@ -11,10 +11,14 @@ pub struct Args {
     /// Seeds per optimizer (at least 1)
     #[arg(long, default_value_t = 10, value_parser = at_least_one)]
     seeds: usize,
+    /// Candidates per iteration of each run, at least 4
     #[arg(long, default_value_t = 30)]
     pub population: usize,
+    /// Iterations of each run
     #[arg(long, default_value_t = 100)]
     pub iterations: usize,
+    /// Output folder: tuning.md and tuning_history.csv (tuning_limited*,
+    /// tuning_robust*, tuning_limited_robust* with --limit-current, --robust)
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
 }

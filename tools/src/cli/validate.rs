@@ -65,10 +65,11 @@ pub fn check_experiment(experiment: &StepExperiment) -> Result<()> {
     // A relative margin so that 0.001 s at 1e-4 s counts as 10 steps.
     if span_s / step_s < MIN_STEPS_AFTER_SETPOINT * (1.0 - 1e-9) {
         return Err(usage(format!(
-            "--step {step_s}: longer than a tenth of the {span_s} s from the setpoint step (--step-time \
+            "--step {step_s}: longer than a tenth of the {} s from the setpoint step (--step-time \
              {step_time_s}) to --stop-time {stop_time_s}; tr, Mp and ts need at least \
              {MIN_STEPS_AFTER_SETPOINT} communication steps there: use --step {} or less",
-            span_s / MIN_STEPS_AFTER_SETPOINT
+            shown(span_s),
+            shown(span_s / MIN_STEPS_AFTER_SETPOINT)
         )));
     }
     if !(setpoint_um.is_finite() && setpoint_um != 0.0) {
@@ -77,6 +78,12 @@ pub fn check_experiment(experiment: &StepExperiment) -> Result<()> {
         )));
     }
     Ok(())
+}
+
+/// `x` to 6 significant digits, without trailing zeros (0.01, not
+/// 0.009999999999999787).
+fn shown(x: f64) -> String {
+    format!("{x:.5e}").parse::<f64>().unwrap_or(x).to_string()
 }
 
 /// An output folder that can be written, made now so that a read-only or
@@ -183,7 +190,7 @@ pub fn unknown_variable(
 }
 
 /// One `NAME=VALUE` for the FMU `own` (given by `option`), whose variable
-/// NAME exists: settable, a value of its type, inside its range.
+/// NAME exists: settable, and a value of its type.
 pub fn check_assignment(
     (option, own): (&str, &ImportedDescription),
     name: &str,
@@ -201,21 +208,8 @@ pub fn check_assignment(
             v.causality
         )));
     }
-    let typed = v
-        .parse_value(value)
+    // The range is the FMU's to check: it refuses with the range in its message.
+    v.parse_value(value)
         .map_err(|e| usage(format!("{option} {e}")))?;
-    if let mrf_tools::importer::TypedValue::Real(x) = typed {
-        let bound = |b: &Option<String>| b.as_deref().and_then(|b| b.parse::<f64>().ok());
-        let (min, max) = (bound(&v.min), bound(&v.max));
-        if min.is_some_and(|m| x < m) || max.is_some_and(|m| x > m) {
-            return Err(usage(format!(
-                "{given}: {} refuses {name} = {value}, outside its range [{}, {}]{}",
-                own.model_identifier,
-                v.min.as_deref().unwrap_or("-inf"),
-                v.max.as_deref().unwrap_or("inf"),
-                v.unit.as_deref().map_or(String::new(), |u| format!(" {u}"))
-            )));
-        }
-    }
     Ok(())
 }
