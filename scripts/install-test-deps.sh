@@ -31,4 +31,5 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 venv_with scripts/requirements-build.txt
+venv_with scripts/requirements-examples.txt
 venv_with tests/python/requirements.txt

@@ -4,23 +4,14 @@
 //! (./test.sh bundles both).
 
 use mrf_tools::check::{check, CheckOptions, Report, Severity};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
+
+mod common;
+use common::fmu;
 
 fn exe() -> &'static Path {
     Path::new(env!("CARGO_BIN_EXE_mrf-tools"))
-}
-
-fn fmu(dir: &str, name: &str) -> PathBuf {
-    let p = mrf_tools::bundle::target_dir(&mrf_tools::bundle::workspace_root())
-        .join(dir)
-        .join(name);
-    assert!(
-        p.exists(),
-        "{} is missing: ./test.sh bundles it",
-        p.display()
-    );
-    p
 }
 
 fn run(path: &Path, starts: &[(&str, &str)], fuzz: usize) -> Report {

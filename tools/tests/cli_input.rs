@@ -42,16 +42,11 @@ fn usage_error(args: &[&str], needles: &[&str]) -> String {
     refused(args, 2, needles)
 }
 
+mod common;
+
+/// A bundled FMU's path as an argument.
 fn fmu(dir: &str, name: &str) -> String {
-    let p = mrf_tools::bundle::target_dir(&mrf_tools::bundle::workspace_root())
-        .join(dir)
-        .join(name);
-    assert!(
-        p.exists(),
-        "{} is missing: ./test.sh bundles it",
-        p.display()
-    );
-    p.display().to_string()
+    common::fmu(dir, name).display().to_string()
 }
 
 fn s(p: &Path) -> &str {

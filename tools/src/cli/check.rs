@@ -129,6 +129,9 @@ fn declared(path: &Path) -> Result<ImportedDescription> {
     })
 }
 
+/// The start values of one run, NAME=VALUE.
+type Starts = Vec<(String, String)>;
+
 /// The start values of each run of each FMU: a `--start` goes to the FMUs
 /// that have its variable, `--each NAME` makes one run per item in those
 /// that have NAME. A name no FMU has, a value a variable cannot take, and an
@@ -137,7 +140,7 @@ fn plan_runs(
     declared: &[ImportedDescription],
     starts: &[(String, String)],
     each: Option<&str>,
-) -> Result<Vec<Vec<Vec<(String, String)>>>> {
+) -> Result<Vec<Vec<Starts>>> {
     let has = |d: &ImportedDescription, name: &str| d.variables.iter().any(|v| v.name == name);
     for (name, value) in starts {
         if !declared.iter().any(|d| has(d, name)) {
