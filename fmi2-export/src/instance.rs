@@ -53,7 +53,10 @@ impl VarSlot {
         // Between steps: an input in every running state; a tunable
         // parameter in Step Complete or Event Mode (FMI 2.0 3.2.3: not in
         // Continuous-Time Mode, where the solver is integrating).
-        let input = v.causality == Causality::Input;
+        // In Continuous-Time Mode only continuous inputs (FMI 2.0 3.2.3:
+        // discrete ones change at events only).
+        let continuous_input = v.causality == Causality::Input
+            && v.variability == model_description::Variability::Continuous;
         let settable_in = [
             (v.settable_before_initialization(), State::Instantiated),
             (
@@ -62,7 +65,7 @@ impl VarSlot {
             ),
             (v.settable_between_steps(), State::StepComplete),
             (v.settable_between_steps(), State::EventMode),
-            (input, State::ContinuousTimeMode),
+            (continuous_input, State::ContinuousTimeMode),
         ]
         .iter()
         .filter(|(ok, _)| *ok)
@@ -95,16 +98,26 @@ pub struct ExportedTexts {
     /// independent variable).
     pub xml3: CString,
     pub html: CString,
+    pub html3: CString,
     pub model_identifier: CString,
 }
 
 impl ExportedTexts {
     pub fn new<M: Model>() -> Self {
         let d = FmuStatics::new::<M>().description;
+        // A model writes its texts with FMI 2.0's names; the FMI 3.0 files
+        // say them in FMI 3.0's (the GUID does not depend on them).
+        let mut d3 = d.clone();
+        let in_fmi3 = |text: &str| fmi3_wording(text, Interface::CoSimulation);
+        d3.documentation_html = in_fmi3(&d.documentation_html);
+        for v in &mut d3.variables {
+            v.description = in_fmi3(&v.description);
+        }
         Self {
             xml: c_string(d.to_xml()),
-            xml3: c_string(d.to_xml_fmi3().unwrap_or_default()),
+            xml3: c_string(d3.to_xml_fmi3().unwrap_or_default()),
             html: c_string(d.to_html()),
+            html3: c_string(d3.to_html_fmi3()),
             model_identifier: c_string(d.model_identifier.clone()),
         }
     }
@@ -121,8 +134,38 @@ fn c_string(s: String) -> CString {
 /// library leaves nothing allocated behind.
 static SHARED: Mutex<Option<(TypeId, Arc<FmuStatics>)>> = Mutex::new(None);
 
+/// The addresses of the live instances of this library. Only
+/// fmi2Instantiate and fmi2FreeInstance touch it, so that a second
+/// fmi2FreeInstance of the same pointer (a master's error the standard
+/// leaves undefined, seen in masters' error paths) reads no freed memory:
+/// an address not listed here is not dereferenced. Bookkeeping only: no
+/// instance reads another's data through it.
+static LIVE: Mutex<Vec<usize>> = Mutex::new(Vec::new());
+
+/// Records `c` as a live instance (fmi2Instantiate).
+pub(crate) fn register_live(c: *mut std::ffi::c_void) {
+    LIVE.lock()
+        .unwrap_or_else(|e| e.into_inner())
+        .push(c as usize);
+}
+
+/// Removes `c` from the live instances; false if it was not one (already
+/// freed, or never ours), and then it must not be touched.
+pub(crate) fn unregister_live(c: *mut std::ffi::c_void) -> bool {
+    let mut live = LIVE.lock().unwrap_or_else(|e| e.into_inner());
+    match live.iter().position(|&a| a == c as usize) {
+        Some(i) => {
+            live.swap_remove(i);
+            true
+        }
+        None => false,
+    }
+}
+
 impl FmuStatics {
-    /// The table of model `M`, shared with the other live instances.
+    /// The table of model `M`, shared with the other live instances: built
+    /// when an instance is created while none of `M` is alive, immutable
+    /// while shared, dropped with the last instance (`release_unused`).
     pub fn shared<M: Model>() -> Arc<FmuStatics> {
         let mut cache = SHARED.lock().unwrap_or_else(|e| e.into_inner());
         match &*cache {
@@ -249,14 +292,20 @@ pub(crate) enum Category {
 }
 
 /// The categories on after fmi2Instantiate: the status messages (warning,
-/// discard, error, fatal: why a call did not simply succeed) always, the
-/// debug categories (logEvents, logAll) when loggingOn is true. As in the
-/// Reference-FMUs, fmi2SetDebugLogging can switch every one of them off.
+/// discard, error, fatal: why a call did not simply succeed) always, and
+/// logEvents when loggingOn is true. The call trace (logAll) only when a
+/// master names it (or all categories) in fmi2SetDebugLogging: masters that
+/// instantiate with loggingOn by default (libcosim) would otherwise print a
+/// line per call, 300,000 for a 5 s run. As in the Reference-FMUs,
+/// fmi2SetDebugLogging can switch every category off.
 fn categories_at_instantiation(logging_on: bool) -> [bool; LOG_CATEGORIES.len()] {
     let mut on = [logging_on; LOG_CATEGORIES.len()];
     for (i, (name, _)) in LOG_CATEGORIES.iter().enumerate() {
         if name.starts_with("logStatus") {
             on[i] = true;
+        }
+        if *name == "logAll" {
+            on[i] = false;
         }
     }
     on

@@ -2,7 +2,8 @@
 
 use std::path::PathBuf;
 
-/// `target/<dir>/<name>`, a bundled FMU that must be there.
+/// `target/<dir>/<name>`, a bundled FMU that must be there, bundled from
+/// this source (its fingerprint).
 pub fn fmu(dir: &str, name: &str) -> PathBuf {
     let p = mrf_tools::bundle::target_dir(&mrf_tools::bundle::workspace_root())
         .join(dir)
@@ -12,5 +13,9 @@ pub fn fmu(dir: &str, name: &str) -> PathBuf {
         "{} is missing: ./test.sh bundles it",
         p.display()
     );
+    let workspace = mrf_tools::bundle::workspace_root();
+    if let Err(e) = mrf_tools::fingerprint::ensure_current(&workspace, &p) {
+        panic!("{e:#} (./test.sh bundles the FMUs of the tests)");
+    }
     p
 }
