@@ -1,4 +1,4 @@
-//! Bad input of issue 22, each through the built binary: refused with one
+//! Bad input, each through the built binary: refused with one
 //! line on stderr and exit status 2 before any work, the line saying what is
 //! wrong and whose it is, and nothing written or overwritten. The FMU cases
 //! need `target/fmu` and `target/fmu3` (./test.sh bundles both).
