@@ -12,11 +12,13 @@
 #     cargo -Zbuild-std compiles for the other targets; rustup cannot fetch
 #     them here) and gcc-mingw-w64-x86-64 (links the Windows DLLs). Without
 #     them `bundle` builds linux64 only and says why.
+#   - fmpy, which the README's Python examples use (.venv/bin/python).
 # Safe to run again.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/lib.sh
 venv_with scripts/requirements-build.txt
+venv_with scripts/requirements-examples.txt
 [ "${1:-}" = "--cross" ] || exit 0
 mapfile -t missing < <(missing_packages rustc-web cargo-web rust-web-src gcc-mingw-w64-x86-64)
 if [ ${#missing[@]} -gt 0 ]; then

@@ -9,20 +9,22 @@ pub struct Args {
     /// Setpoint step height [um]
     #[arg(long, default_value_t = 10.0)]
     pub setpoint: f64,
-    /// Time of the setpoint step [s]
+    /// Time of the setpoint step [s], from 0 to before --stop-time
     #[arg(long, default_value_t = 0.0)]
     pub step_time: f64,
     /// Stop time [s]
     #[arg(long, default_value_t = 5.0, value_parser = positive)]
     pub stop_time: f64,
-    /// Communication step [s]
+    /// Communication step [s]; at least 10 of them after the setpoint step
     #[arg(long, default_value_t = 1e-4, value_parser = positive)]
     pub step: f64,
-    /// Controller gains (default: the FMU's, the paper's IGWO row)
+    /// Proportional gain Kp [A/um] (default: the FMU's, the paper's IGWO row)
     #[arg(long)]
     pub kp: Option<f64>,
+    /// Integral gain Ki [A/(um s)] (default: the FMU's)
     #[arg(long)]
     pub ki: Option<f64>,
+    /// Derivative gain Kd [A s/um] (default: the FMU's)
     #[arg(long)]
     pub kd: Option<f64>,
     /// Any other controller parameter, NAME=VALUE (repeatable)
@@ -59,17 +61,13 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> Result<()> {
-    if !(args.step > 0.0
-        && args.stop_time > 0.0
-        && args.step.is_finite()
-        && args.stop_time.is_finite())
-    {
-        bail!(
-            "--step and --stop-time must be positive (got {} and {})",
-            args.step,
-            args.stop_time
-        );
-    }
+    let experiment = StepExperiment {
+        setpoint_um: args.setpoint,
+        step_time_s: args.step_time,
+        stop_time_s: args.stop_time,
+        step_s: args.step,
+    };
+    check_experiment(&experiment)?;
     let (plant, controller) = args.fmus.load()?;
     if wants_help(&args.plant_params) || wants_help(&args.controller_params) {
         if wants_help(&args.plant_params) {
@@ -80,12 +78,6 @@ pub fn run(args: Args) -> Result<()> {
         }
         return Ok(());
     }
-    let experiment = StepExperiment {
-        setpoint_um: args.setpoint,
-        step_time_s: args.step_time,
-        stop_time_s: args.stop_time,
-        step_s: args.step,
-    };
     let mut controller_params = Vec::new();
     for (name, v) in [("Kp", args.kp), ("Ki", args.ki), ("Kd", args.kd)] {
         if let Some(v) = v {
@@ -93,6 +85,13 @@ pub fn run(args: Args) -> Result<()> {
         }
     }
     controller_params.extend(args.controller_params);
+    check_parameters(
+        &plant.description,
+        &controller.description,
+        &args.plant_params,
+        Some(&controller_params),
+    )?;
+    writable_file("--output", &args.output)?;
     let log = match args.log {
         None => LogLevel::Off,
         Some(LogChoice::All) => LogLevel::All,
