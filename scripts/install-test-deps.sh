@@ -3,6 +3,9 @@
 #   - libclang-dev (the `fmi` crate used by the Rust integration tests runs
 #     bindgen, which needs libclang and clang's builtin headers),
 #   - valgrind (the memcheck test) and binutils (objdump, the glibc-version test),
+#   - wine64, qemu-user and libc6-arm64-cross: the win64 and aarch64-linux
+#     binaries run under wine and qemu-aarch64 (tests/tests/platforms.rs),
+#   - what scripts/install-build-deps.sh installs (the FMUs for every platform),
 #   - a Python virtual environment .venv with the build tools of
 #     scripts/requirements-build.txt and fmpy, pytest, numpy, scipy,
 #     libcosimpy and ecospy from PyPI (tests/python/requirements.txt),
@@ -27,11 +30,17 @@ missing=()
 command -v valgrind >/dev/null || missing+=(valgrind)   # the memcheck test
 command -v objdump >/dev/null || missing+=(binutils)    # the glibc-version test
 # ecospy's libecos links oneTBB (the ecos SSP test).
-{ ldconfig -p 2>/dev/null || /sbin/ldconfig -p; } | grep 'libtbb\.so\.12 ' >/dev/null || missing+=(libtbb12)
+missing+=($(missing_packages libtbb12))
 if [ ${#missing[@]} -gt 0 ]; then
     echo "installing ${missing[*]}"
     apt_install "${missing[@]}"
 fi
 
-venv_with scripts/requirements-build.txt
+mapfile -t missing < <(missing_packages wine64 qemu-user libc6-arm64-cross)
+if [ ${#missing[@]} -gt 0 ]; then
+    echo "installing ${missing[*]} (running the win64 and aarch64-linux FMU binaries)"
+    apt_install --no-install-recommends "${missing[@]}"
+fi
+
+scripts/install-build-deps.sh --cross
 venv_with tests/python/requirements.txt

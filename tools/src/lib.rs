@@ -6,6 +6,7 @@ pub mod bench;
 pub mod bundle;
 pub mod check;
 pub mod continuous_master;
+pub mod figure7;
 pub mod fingerprint;
 #[macro_use]
 pub mod fmi2_api;
@@ -16,6 +17,7 @@ pub mod importer;
 pub mod importer3;
 pub mod master;
 pub mod orbit_study;
+pub mod platforms;
 pub mod plot;
 pub mod progress;
 pub mod reproduce;

@@ -1,7 +1,7 @@
 //! The paper's optimizer studies: Table 3 and Figure 7 (benchmark functions),
 //! Table 4 by tuning (every optimizer, several seeds, rank-sum tests).
 
-use crate::plot::{line_plot, LinePlot, Series};
+pub use crate::figure7::{history_quartiles, plot_figure7, quartiles, Quartiles};
 use crate::progress::Progress;
 use crate::tune::ItaeObjective;
 use anyhow::{bail, Result};
@@ -12,7 +12,6 @@ use mrf_optim::stats::{rank_sum, summary, Summary};
 use mrf_optim::{Budget, Ga, Gwo, Igwo, OptimizationResult, Optimizer, Problem, Pso};
 use rayon::prelude::*;
 use std::fmt::Write as _;
-use std::path::Path;
 
 /// Optimizers by command-line name.
 pub fn optimizer_by_name(name: &str) -> Result<Box<dyn Optimizer>> {
@@ -39,13 +38,6 @@ pub fn runs(
         .collect()
 }
 
-fn mean_history(runs: &[OptimizationResult]) -> Vec<f64> {
-    let n = runs[0].history.len();
-    (0..n)
-        .map(|k| runs.iter().map(|r| r.history[k]).sum::<f64>() / runs.len() as f64)
-        .collect()
-}
-
 /// One cell group of Table 3.
 pub struct FunctionResult {
     pub problem: String,
@@ -54,7 +46,8 @@ pub struct FunctionResult {
     pub optimizer: String,
     pub summary: Summary,
     pub finals: Vec<f64>,
-    pub mean_history: Vec<f64>,
+    /// The quartiles over the seeds of the best value so far, per iteration.
+    pub history: Vec<Quartiles>,
 }
 
 /// The four functions of Table 3, plain and shifted, 30 dimensions.
@@ -90,7 +83,7 @@ pub fn table3(
                 shifted: p.shift.is_some(),
                 optimizer: opt.name(),
                 summary: summary(&finals),
-                mean_history: mean_history(&rs),
+                history: history_quartiles(&rs),
                 finals,
             });
         }
@@ -174,56 +167,6 @@ pub fn table3_csv(results: &[FunctionResult]) -> String {
         );
     }
     s
-}
-
-/// Figure 7: mean best-so-far (log10) against iteration, one PNG per problem.
-pub fn plot_figure7(results: &[FunctionResult], out_dir: &Path) -> Result<Vec<std::path::PathBuf>> {
-    let mut written = Vec::new();
-    let mut problems: Vec<&str> = Vec::new();
-    for r in results {
-        if !problems.contains(&r.problem.as_str()) {
-            problems.push(&r.problem);
-        }
-    }
-    for p in problems {
-        let series: Vec<Series> = results
-            .iter()
-            .filter(|r| r.problem == p)
-            .map(|r| Series {
-                label: r.optimizer.clone(),
-                points: r
-                    .mean_history
-                    .iter()
-                    .enumerate()
-                    .map(|(k, v)| ((k + 1) as f64, v.max(1e-300).log10()))
-                    .collect(),
-            })
-            .collect();
-        let ys = series.iter().flat_map(|s| s.points.iter().map(|p| p.1));
-        let (lo, hi) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-            (a.min(v), b.max(v))
-        });
-        let n = series[0].points.len() as f64;
-        let path = out_dir.join(format!(
-            "figure7_{}.png",
-            p.to_lowercase().replace([' ', '(', ')'], "_")
-        ));
-        line_plot(
-            &path,
-            &LinePlot {
-                title: &format!("Convergence on {p} (mean over seeds, paper Figure 7)"),
-                x_label: "iteration",
-                y_label: "log10 best value",
-                x_range: (1.0, n),
-                y_range: (lo - 1.0, hi + 1.0),
-                x_integer: true,
-                ..Default::default()
-            },
-            &series,
-        )?;
-        written.push(path);
-    }
-    Ok(written)
 }
 
 /// One optimizer's tuning runs.
@@ -414,7 +357,16 @@ mod tests {
         );
         assert!(results
             .iter()
-            .all(|r| r.finals.len() == 3 && r.mean_history.len() == 20));
+            .all(|r| r.finals.len() == 3 && r.history.len() == 20));
+        // Figure 7's band holds the median at every iteration, and the median
+        // of the last is Table 3's.
+        for r in &results {
+            assert!(r
+                .history
+                .iter()
+                .all(|q| q.q25 <= q.median && q.median <= q.q75));
+            assert_eq!(r.history.last().unwrap().median, r.summary.median);
+        }
     }
 
     #[test]

@@ -147,13 +147,16 @@ pub struct BearingArgs {
     /// MRF viscosity without field [Pa s] [default: 0.11, load-curve 0.042]
     #[arg(long)]
     pub viscosity: Option<f64>,
+    /// Journal speed [rpm]
     #[arg(long, default_value_t = 200.0)]
     pub speed_rpm: f64,
+    /// Cavitation model of the film
     #[arg(long, value_enum, default_value_t = Cavitation::Reynolds)]
     pub cavitation: Cavitation,
-    /// Grid nodes around and along the film
+    /// Film grid nodes around the journal
     #[arg(long, default_value_t = 120)]
     pub n_theta: usize,
+    /// Film grid nodes along the journal
     #[arg(long, default_value_t = 21)]
     pub n_z: usize,
 }
@@ -212,6 +215,21 @@ pub fn wants_help(parameters: &[(String, String)]) -> bool {
     parameters.iter().any(|(name, _)| name == "help")
 }
 
+/// The folder of the FMI 3.0 FMUs that go with the FMI 2.0 folder `dir`
+/// (given by `option`): `<dir>3` beside it, as target/fmu3 is beside
+/// target/fmu.
+pub fn fmi3_folder_beside(option: &str, dir: &Path) -> Result<PathBuf> {
+    let Some(name) = dir.file_name() else {
+        return Err(usage(format!(
+            "{option} {}: names no folder to put the FMI 3.0 FMUs beside (as <folder>3); give --out3 too",
+            dir.display()
+        )));
+    };
+    let mut name = name.to_owned();
+    name.push("3");
+    Ok(dir.with_file_name(name))
+}
+
 pub fn fmt_opt(v: Option<f64>) -> String {
     v.map_or_else(|| "not reached".into(), |v| format!("{v:.4} s"))
 }
@@ -226,5 +244,23 @@ pub fn print_bundle((fmus, kind): (Vec<PathBuf>, bundle::BuildKind)) {
     };
     for p in fmus {
         println!("wrote {} ({built})", p.display());
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_fmi3_folder_is_the_fmi2_folder_with_a_3_beside_it() {
+        let beside = |d: &str| fmi3_folder_beside("--out", Path::new(d)).map_err(|e| e.to_string());
+        assert_eq!(beside("target/fmu"), Ok(PathBuf::from("target/fmu3")));
+        assert_eq!(beside("out/fmus/"), Ok(PathBuf::from("out/fmus3")));
+        assert_eq!(beside("/tmp/x"), Ok(PathBuf::from("/tmp/x3")));
+        let refused = beside("..").unwrap_err();
+        assert!(
+            refused.contains("--out ..") && refused.contains("--out3"),
+            "{refused}"
+        );
     }
 }

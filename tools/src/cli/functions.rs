@@ -6,12 +6,17 @@ use super::prelude::*;
 /// optimizer; writes table3.md, table3.csv and the Figure 7 curves.
 #[derive(Args)]
 pub struct Args {
-    #[arg(long, default_value_t = 30)]
+    /// Seeds per function and optimizer (at least 1)
+    #[arg(long, default_value_t = 30, value_parser = at_least_one)]
     pub seeds: usize,
+    /// Candidates per iteration of each run, at least 4
     #[arg(long, default_value_t = 30)]
     pub population: usize,
+    /// Iterations of each run
     #[arg(long, default_value_t = 500)]
     pub iterations: usize,
+    /// Output folder: table3.md, table3.csv and figure7_*.png (the files of
+    /// `reproduce` of the same name are overwritten)
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
 }
@@ -24,11 +29,12 @@ pub fn run(
         out,
     }: Args,
 ) -> Result<()> {
-    functions_study(seeds.max(1), budget(population, iterations)?, &out)?;
+    functions_study(seeds, budget(population, iterations)?, &out)?;
     Ok(())
 }
 
 pub fn functions_study(seeds: usize, budget: Budget, out: &Path) -> Result<()> {
+    writable_folder("--out", out)?;
     let optimizers: Vec<Box<dyn Optimizer>> = paper_optimizers();
     let problems = studies::table3_problems();
     let progress = Progress::start(
@@ -45,9 +51,8 @@ pub fn functions_study(seeds: usize, budget: Budget, out: &Path) -> Result<()> {
     let results = studies::table3(&optimizers, budget, seeds, &progress);
     progress.finish();
     let md = studies::table3_markdown(&results, budget, seeds);
-    std::fs::create_dir_all(out)?;
-    std::fs::write(out.join("table3.md"), &md)?;
-    std::fs::write(out.join("table3.csv"), studies::table3_csv(&results))?;
+    write_file(&out.join("table3.md"), &md)?;
+    write_file(&out.join("table3.csv"), studies::table3_csv(&results))?;
     let figures = studies::plot_figure7(&results, out)?;
     println!("{md}");
     println!(

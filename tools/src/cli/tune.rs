@@ -6,15 +6,20 @@ use super::prelude::*;
 pub struct Args {
     #[command(flatten)]
     pub objective: ObjectiveArgs,
+    /// The optimizer that tunes the gains
     #[arg(long, value_enum, default_value_t = OptimizerChoice::Igwo)]
     pub optimizer: OptimizerChoice,
+    /// Candidates per iteration (wolves, particles, individuals), at least 4
     #[arg(long, default_value_t = 30)]
     pub population: usize,
+    /// Iterations: population x iterations ITAE evaluations
     #[arg(long, default_value_t = 100)]
     pub iterations: usize,
+    /// Seed of the optimizer's random numbers (the same seed, the same gains)
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Output folder (convergence.csv, step_response.csv, step_response.png)
+    /// Output folder (result.json, convergence.csv, step_response.csv,
+    /// step_response.png), checked to be writable before the tuning
     #[arg(long, default_value = "out/tune")]
     pub out: PathBuf,
 }
@@ -27,6 +32,7 @@ pub fn run(args: Args) -> Result<()> {
     let budget = budget(args.population, args.iterations)?;
     let fmus = load_for(&args.objective)?;
     let mut objective = objective(&args.objective, &fmus)?;
+    writable_folder("--out", &args.out)?;
     let progress = Progress::start(
         &format!("tuning with {}, seed {}", optimizer.name(), args.seed),
         (budget.population * budget.iterations) as u64,
@@ -56,12 +62,11 @@ pub fn run(args: Args) -> Result<()> {
         m.overshoot_percent,
         fmt_opt(m.settling_time_s)
     );
-    std::fs::create_dir_all(&args.out)?;
     let mut csv = String::from("iteration,best_itae_um_s2\n");
     for (k, v) in result.history.iter().enumerate() {
         csv += &format!("{},{v}\n", k + 1);
     }
-    std::fs::write(args.out.join("convergence.csv"), csv)?;
+    write_file(&args.out.join("convergence.csv"), csv)?;
     // One run's result as one record, for sweeps that gather many runs.
     let result_json = serde_json::json!({
         "optimizer": optimizer.name(),
@@ -77,8 +82,8 @@ pub fn run(args: Args) -> Result<()> {
         "overshoot_percent": m.overshoot_percent,
         "settling_time_s": m.settling_time_s,
     });
-    std::fs::write(
-        args.out.join("result.json"),
+    write_file(
+        &args.out.join("result.json"),
         serde_json::to_string_pretty(&result_json)?,
     )?;
     let exp = objective.scenario.experiment;

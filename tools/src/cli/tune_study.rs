@@ -8,13 +8,17 @@ use super::prelude::*;
 pub struct Args {
     #[command(flatten)]
     pub objective: ObjectiveArgs,
-    /// Seeds per optimizer
-    #[arg(long, default_value_t = 10)]
+    /// Seeds per optimizer (at least 1)
+    #[arg(long, default_value_t = 10, value_parser = at_least_one)]
     seeds: usize,
+    /// Candidates per iteration of each run, at least 4
     #[arg(long, default_value_t = 30)]
     pub population: usize,
+    /// Iterations of each run
     #[arg(long, default_value_t = 100)]
     pub iterations: usize,
+    /// Output folder: tuning.md and tuning_history.csv (tuning_limited*,
+    /// tuning_robust*, tuning_limited_robust* with --limit-current, --robust)
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
 }
@@ -42,7 +46,7 @@ pub fn run(
     };
     tune_study(
         &objective,
-        seeds.max(1),
+        seeds,
         budget(population, iterations)?,
         &out,
         name,
@@ -59,6 +63,7 @@ pub fn tune_study(
 ) -> Result<String> {
     let fmus = load_for(objective_args)?;
     let mut objective = objective(objective_args, &fmus)?;
+    writable_folder("--out", out)?;
     let optimizers = paper_optimizers();
     let evaluations_per_run = budget.population * budget.iterations;
     let progress = Progress::start(
@@ -80,10 +85,9 @@ pub fn tune_study(
     progress.finish();
     objective.on_evaluation = None;
     let md = studies::tuning_markdown(&objective, &results, budget, seeds, &objective_args.title());
-    std::fs::create_dir_all(out)?;
-    std::fs::write(out.join(format!("{name}.md")), &md)?;
-    std::fs::write(
-        out.join(format!("{name}_history.csv")),
+    write_file(&out.join(format!("{name}.md")), &md)?;
+    write_file(
+        &out.join(format!("{name}_history.csv")),
         studies::tuning_history_csv(&results),
     )?;
     println!("{md}");

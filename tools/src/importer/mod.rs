@@ -2,9 +2,14 @@
 //! the master and the benchmarks use, so they exercise exactly the shipped
 //! binaries and never link the model crates.
 
+mod archive;
 mod description;
 mod model_exchange;
 
+pub use archive::{
+    extraction_folder, extraction_root, gather_extraction_folders, read_model_description,
+    remove_extraction_folders, xml_error,
+};
 pub use description::{ImportedDescription, ImportedUnknown, ImportedVariable, TypedValue};
 pub use model_exchange::DiscreteStates;
 
@@ -84,6 +89,11 @@ pub struct LogSink {
 }
 
 impl LogSink {
+    /// Whether everything is echoed (LogLevel::All): the call trace too.
+    pub fn echo_all(&self) -> bool {
+        self.echo && self.echo_min_status == OK
+    }
+
     pub fn new(echo: bool) -> Box<Self> {
         Self::with_level(LogLevel::from(echo))
     }
@@ -175,21 +185,26 @@ impl Fmu {
     /// Unpacks `path` (a .fmu) into a temporary folder and loads
     /// `binaries/linux64/<modelIdentifier>.so`.
     pub fn load(path: &Path) -> Result<Self> {
+        let xml = read_model_description(path)?;
+        let description =
+            ImportedDescription::parse(&xml).with_context(|| format!("{}", path.display()))?;
+        let dir = extraction_folder()?;
         let file =
             std::fs::File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
-        let mut archive = zip::ZipArchive::new(file)
-            .with_context(|| format!("{} is not a zip archive", path.display()))?;
-        let dir = tempfile::tempdir()?;
-        archive.extract(dir.path())?;
-        let xml = std::fs::read_to_string(dir.path().join("modelDescription.xml"))
-            .context("no modelDescription.xml in the FMU")?;
-        let description = ImportedDescription::parse(&xml)?;
+        zip::ZipArchive::new(file)
+            .and_then(|mut archive| archive.extract(dir.path()))
+            .map_err(|e| anyhow::anyhow!("cannot unpack {}: {e}", path.display()))?;
         let so = dir
             .path()
             .join("binaries/linux64")
             .join(format!("{}.so", description.model_identifier));
-        let library = unsafe { Library::new(&so) }
-            .with_context(|| format!("cannot load {}", so.display()))?;
+        let library = unsafe { Library::new(&so) }.map_err(|e| {
+            anyhow::anyhow!(
+                "{}: cannot load binaries/linux64/{}.so: {e}",
+                path.display(),
+                description.model_identifier
+            )
+        })?;
         let functions = unsafe { Fmi2Api::load(&library)? };
         let model_exchange = match description.model_exchange {
             Some(_) => Some(unsafe { Fmi2ModelExchangeApi::load(&library)? }),
@@ -289,17 +304,17 @@ impl Fmu {
                 sink.messages.lock().unwrap().join("; ")
             );
         }
-        if level == LogLevel::All {
-            // loggingOn leaves the call trace off; all categories (nCategories
-            // = 0, FMI 2.0 2.1.5) include it.
-            unsafe { (self.functions.set_debug_logging)(c, 1, 0, std::ptr::null()) };
-        }
-        Ok(Slave {
+        let slave = Slave {
             fmu: self,
             component: c,
             sink,
             _callbacks: callbacks,
-        })
+        };
+        if level == LogLevel::All {
+            // loggingOn leaves the call trace off.
+            slave.trace_every_call();
+        }
+        Ok(slave)
     }
 }
 
@@ -403,7 +418,19 @@ impl Slave<'_> {
 
     pub fn reset(&mut self) -> Result<()> {
         let s = unsafe { (self.fmu.functions.reset)(self.component) };
-        self.check("fmi2Reset", s)
+        self.check("fmi2Reset", s)?;
+        if self.sink.echo_all() {
+            // fmi2Reset returns to the categories of instantiation, which
+            // leave the call trace off.
+            self.trace_every_call();
+        }
+        Ok(())
+    }
+
+    /// Every log category on (nCategories = 0, FMI 2.0 2.1.5), the call
+    /// trace (logAll) included.
+    fn trace_every_call(&self) {
+        unsafe { (self.fmu.functions.set_debug_logging)(self.component, 1, 0, std::ptr::null()) };
     }
 
     pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<()> {
