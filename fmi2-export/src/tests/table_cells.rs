@@ -76,3 +76,37 @@ fn a_discrete_real_input_is_refused_in_continuous_time_mode() {
         api::free_instance::<SquareRootDrain>(c);
     }
 }
+
+/// loggingOn at instantiation switches on the events (logEvents) but not
+/// the trace of every call (logAll), which a master names in
+/// fmi2SetDebugLogging (masters that log by default would print a line per
+/// call); nCategories = 0 switches on every category, the trace included.
+#[test]
+fn logging_on_logs_events_and_the_trace_only_when_asked() {
+    let log = Log::default();
+    let c = instance(false, &log);
+    let traced = |log: &Log| {
+        log.lock()
+            .unwrap()
+            .iter()
+            .any(|(_, m)| m.contains("fmi3GetFloat64(y = "))
+    };
+    assert!(
+        log.lock().unwrap().iter().any(|(_, m)| m.contains("EnterInitializationMode")),
+        "the events are logged: {:?}",
+        log.lock().unwrap()
+    );
+    assert_eq!(get(c, Y).0, FMI2_OK);
+    assert!(!traced(&log), "no call trace without logAll");
+    // SAFETY: the FMU's own entry points, called as an importer would, with valid pointers.
+    unsafe {
+        assert_eq!(
+            api::set_debug_logging::<SquareRootDrain>(c, FMI2_TRUE, 0, std::ptr::null()),
+            FMI2_OK
+        );
+    }
+    assert_eq!(get(c, Y).0, FMI2_OK);
+    assert!(traced(&log), "every category on: the call trace too");
+    // SAFETY: the FMU's own entry point.
+    unsafe { api::free_instance::<SquareRootDrain>(c) };
+}
