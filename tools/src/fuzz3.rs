@@ -5,7 +5,7 @@
 //! The same contract and report as the FMI 2.0 fuzzer (`fuzz.rs`): nothing
 //! crashes, no panic is caught, every refusal is explained.
 
-use crate::fmi3_api::{FmuState, Instance};
+use crate::fmi3_api::{Fmi3Api, FmuState, Instance};
 use crate::fuzz::{mut_or_null, ptr_or_null, real, FuzzReport, Rng};
 use crate::importer3::Fmu3;
 use anyhow::Result;
@@ -73,9 +73,6 @@ unsafe fn call(fmu: &Fmu3, c: Instance, states: &mut Vec<FmuState>, rng: &mut Rn
     let real_vrs = vrs(fmu, "Float64", rng);
     let n = real_vrs.len();
     let mut reals: Vec<f64> = (0..n.max(16) + 1).map(|_| real(rng)).collect();
-    let mut flags = [false; 6];
-    let [a, b, cc, d, e, _] = &mut flags;
-    let mut t = 0.0;
     // SAFETY: every buffer is as long as the length passed with it (nValues
     // may exceed the references by one: the buffers have room), or NULL.
     unsafe {
@@ -89,18 +86,65 @@ unsafe fn call(fmu: &Fmu3, c: Instance, states: &mut Vec<FmuState>, rng: &mut Rn
                 real(rng),
             ),
             1 => (f.exit_initialization_mode)(c),
+            k @ 2..=8 => values(fmu, c, k, &real_vrs, &mut reals, rng),
+            9 => do_step(f, c, rng),
+            k @ 10..=13 => derivatives(f, c, k, &real_vrs, &mut reals, rng),
+            14 => {
+                let mut s = null_mut();
+                let st = (f.get_fmu_state)(c, &mut s);
+                if st == 0 {
+                    states.push(s);
+                }
+                st
+            }
+            15 if !states.is_empty() => {
+                (f.set_fmu_state)(c, states[rng.random_range(0..states.len())])
+            }
+            16 if !states.is_empty() => serialize_round_trip(f, c, states, rng),
+            k @ 17..=23 => model_exchange(f, c, k, &mut reals, rng),
+            24 => (f.enter_event_mode)(c),
+            25 => (f.enter_continuous_time_mode)(c),
+            26 => match rng.random_range(0..7) {
+                0..=2 => (f.enter_step_mode)(c),
+                3 => (f.enter_configuration_mode)(c),
+                4 => (f.evaluate_discrete_states)(c),
+                5 => (f.get_shift_decimal)(c, real_vrs.as_ptr(), n, reals.as_mut_ptr()),
+                _ => (f.activate_model_partition)(c, 0, real(rng)),
+            },
+            27 => (f.terminate)(c),
+            28 => (f.reset)(c),
+            _ => set_debug_logging(f, c, rng),
+        }
+    }
+}
+
+/// Calls 2 to 8 of [`call`]: fmi3Get/fmi3Set of Float64, Int64
+/// (enumerations), Int32 and Boolean, fmi3GetFloat32 and fmi3GetClock.
+unsafe fn values(
+    fmu: &Fmu3,
+    c: Instance,
+    which: i32,
+    real_vrs: &[u32],
+    reals: &mut [f64],
+    rng: &mut Rng,
+) -> i32 {
+    let f = &fmu.api;
+    let n = real_vrs.len();
+    // SAFETY: as in `call`.
+    unsafe {
+        match which {
             2 => (f.get_float64)(
                 c,
-                ptr_or_null(&real_vrs, rng),
+                ptr_or_null(real_vrs, rng),
                 n,
-                mut_or_null(&mut reals, rng),
+                mut_or_null(reals, rng),
                 n_values(n, rng),
             ),
             3 => (f.set_float64)(
                 c,
-                ptr_or_null(&real_vrs, rng),
+                ptr_or_null(real_vrs, rng),
                 n,
-                ptr_or_null(&reals, rng),
+                ptr_or_null(reals, rng),
                 n_values(n, rng),
             ),
             4 => {
@@ -124,24 +168,52 @@ unsafe fn call(fmu: &Fmu3, c: Instance, states: &mut Vec<FmuState>, rng: &mut Rn
                 let mut x = vec![0f32; n + 1];
                 (f.get_float32)(c, real_vrs.as_ptr(), n, x.as_mut_ptr(), n)
             }
-            8 => {
+            _ => {
                 let mut x = vec![false; n + 1];
                 (f.get_clock)(c, real_vrs.as_ptr(), n, x.as_mut_ptr())
             }
-            9 => (f.do_step)(
-                c,
-                t,
-                real(rng).abs() * 1e-3,
-                rng.random(),
-                a,
-                b,
-                cc,
-                if rng.random_range(0..10) == 0 {
-                    null_mut()
-                } else {
-                    &mut t
-                },
-            ),
+        }
+    }
+}
+
+/// fmi3DoStep from 0 with its output arguments (the last sometimes NULL).
+unsafe fn do_step(f: &Fmi3Api, c: Instance, rng: &mut Rng) -> i32 {
+    let mut flags = [false; 3];
+    let [a, b, cc] = &mut flags;
+    let mut t = 0.0;
+    // SAFETY: the outputs are locals, or NULL.
+    unsafe {
+        (f.do_step)(
+            c,
+            t,
+            real(rng).abs() * 1e-3,
+            rng.random(),
+            a,
+            b,
+            cc,
+            if rng.random_range(0..10) == 0 {
+                null_mut()
+            } else {
+                &mut t
+            },
+        )
+    }
+}
+
+/// Calls 10 to 13 of [`call`]: output, directional and adjoint
+/// derivatives, and the variable dependencies.
+unsafe fn derivatives(
+    f: &Fmi3Api,
+    c: Instance,
+    which: i32,
+    real_vrs: &[u32],
+    reals: &mut [f64],
+    rng: &mut Rng,
+) -> i32 {
+    let n = real_vrs.len();
+    // SAFETY: as in `call`.
+    unsafe {
+        match which {
             10 => (f.get_output_derivatives)(
                 c,
                 real_vrs.as_ptr(),
@@ -175,68 +247,92 @@ unsafe fn call(fmu: &Fmu3, c: Instance, states: &mut Vec<FmuState>, rng: &mut Rn
                 reals.as_mut_ptr(),
                 n_values(n, rng),
             ),
-            13 => {
-                let vr = real_vrs.first().copied().unwrap_or(rng.random());
-                let mut count = 0;
-                let s = (f.get_number_of_variable_dependencies)(
-                    c,
-                    vr,
-                    if rng.random_range(0..8) == 0 {
-                        null_mut()
-                    } else {
-                        &mut count
-                    },
-                );
-                let m = if rng.random_range(0..4) == 0 {
-                    count + 1
-                } else {
-                    count
-                };
-                let (mut de, mut ind, mut ie, mut kinds) =
-                    (vec![0; m], vec![0; m], vec![0; m], vec![0; m]);
-                let _ = (f.get_variable_dependencies)(
-                    c,
-                    vr,
-                    de.as_mut_ptr(),
-                    ind.as_mut_ptr(),
-                    ie.as_mut_ptr(),
-                    kinds.as_mut_ptr(),
-                    m,
-                );
-                s
-            }
-            14 => {
-                let mut s = null_mut();
-                let st = (f.get_fmu_state)(c, &mut s);
-                if st == 0 {
-                    states.push(s);
-                }
-                st
-            }
-            15 if !states.is_empty() => {
-                (f.set_fmu_state)(c, states[rng.random_range(0..states.len())])
-            }
-            16 if !states.is_empty() => {
-                let s = states[rng.random_range(0..states.len())];
-                let mut size = 0;
-                let st = (f.serialized_fmu_state_size)(c, s, &mut size);
-                if st != 0 {
-                    return st;
-                }
-                let mut bytes = vec![0u8; size];
-                let _ = (f.serialize_fmu_state)(c, s, bytes.as_mut_ptr(), size);
-                // Corrupt a byte now and then: the deserializer must notice.
-                if !bytes.is_empty() && rng.random_bool(0.3) {
-                    let i = rng.random_range(0..bytes.len());
-                    bytes[i] ^= 0x5a;
-                }
-                let mut restored = null_mut();
-                let st = (f.deserialize_fmu_state)(c, bytes.as_ptr(), bytes.len(), &mut restored);
-                if st == 0 {
-                    states.push(restored);
-                }
-                st
-            }
+            _ => variable_dependencies(f, c, real_vrs, rng),
+        }
+    }
+}
+
+/// fmi3GetNumberOfVariableDependencies (the count sometimes to NULL), then
+/// fmi3GetVariableDependencies with room for that count or one more.
+unsafe fn variable_dependencies(f: &Fmi3Api, c: Instance, real_vrs: &[u32], rng: &mut Rng) -> i32 {
+    let vr = real_vrs.first().copied().unwrap_or(rng.random());
+    let mut count = 0;
+    // SAFETY: the outputs are locals as long as said, or NULL.
+    unsafe {
+        let s = (f.get_number_of_variable_dependencies)(
+            c,
+            vr,
+            if rng.random_range(0..8) == 0 {
+                null_mut()
+            } else {
+                &mut count
+            },
+        );
+        let m = if rng.random_range(0..4) == 0 {
+            count + 1
+        } else {
+            count
+        };
+        let (mut de, mut ind, mut ie, mut kinds) = (vec![0; m], vec![0; m], vec![0; m], vec![0; m]);
+        let _ = (f.get_variable_dependencies)(
+            c,
+            vr,
+            de.as_mut_ptr(),
+            ind.as_mut_ptr(),
+            ie.as_mut_ptr(),
+            kinds.as_mut_ptr(),
+            m,
+        );
+        s
+    }
+}
+
+/// One of `states` serialized, a byte corrupted now and then, and read back.
+unsafe fn serialize_round_trip(
+    f: &Fmi3Api,
+    c: Instance,
+    states: &mut Vec<FmuState>,
+    rng: &mut Rng,
+) -> i32 {
+    let s = states[rng.random_range(0..states.len())];
+    let mut size = 0;
+    // SAFETY: `s` is a live state of `c`; the buffer is `size` long.
+    unsafe {
+        let st = (f.serialized_fmu_state_size)(c, s, &mut size);
+        if st != 0 {
+            return st;
+        }
+        let mut bytes = vec![0u8; size];
+        let _ = (f.serialize_fmu_state)(c, s, bytes.as_mut_ptr(), size);
+        // Corrupt a byte now and then: the deserializer must notice.
+        if !bytes.is_empty() && rng.random_bool(0.3) {
+            let i = rng.random_range(0..bytes.len());
+            bytes[i] ^= 0x5a;
+        }
+        let mut restored = null_mut();
+        let st = (f.deserialize_fmu_state)(c, bytes.as_ptr(), bytes.len(), &mut restored);
+        if st == 0 {
+            states.push(restored);
+        }
+        st
+    }
+}
+
+/// Calls 17 to 23 of [`call`]: the Model Exchange functions, their output
+/// arguments sometimes NULL and their lengths sometimes wrong.
+unsafe fn model_exchange(
+    f: &Fmi3Api,
+    c: Instance,
+    which: i32,
+    reals: &mut [f64],
+    rng: &mut Rng,
+) -> i32 {
+    let mut flags = [false; 5];
+    let [a, b, cc, d, e] = &mut flags;
+    let mut t = 0.0;
+    // SAFETY: as in `call`.
+    unsafe {
+        match which {
             17 => (f.update_discrete_states)(
                 c,
                 a,
@@ -274,40 +370,34 @@ unsafe fn call(fmu: &Fmu3, c: Instance, states: &mut Vec<FmuState>, rng: &mut Rn
                 (f.get_continuous_state_derivatives)(c, mut_or_null(&mut reals[..k], rng), k)
             }
             22 => (f.get_event_indicators)(c, reals.as_mut_ptr(), rng.random_range(0..3)),
-            23 => {
+            _ => {
                 let mut k = 0;
                 (f.get_number_of_continuous_states)(c, &mut k)
             }
-            24 => (f.enter_event_mode)(c),
-            25 => (f.enter_continuous_time_mode)(c),
-            26 => match rng.random_range(0..7) {
-                0..=2 => (f.enter_step_mode)(c),
-                3 => (f.enter_configuration_mode)(c),
-                4 => (f.evaluate_discrete_states)(c),
-                5 => (f.get_shift_decimal)(c, real_vrs.as_ptr(), n, reals.as_mut_ptr()),
-                _ => (f.activate_model_partition)(c, 0, real(rng)),
-            },
-            27 => (f.terminate)(c),
-            28 => (f.reset)(c),
-            _ => {
-                let categories = [
-                    c"logEvents".as_ptr(),
-                    c"logAll".as_ptr(),
-                    c"logNothing".as_ptr(),
-                ];
-                let k = rng.random_range(0..3);
-                let s =
-                    (f.set_debug_logging)(c, rng.random(), k, ptr_or_null(&categories[..k], rng));
-                // The status categories on again: later refusals must explain themselves.
-                let status = [
-                    c"logStatusWarning".as_ptr(),
-                    c"logStatusDiscard".as_ptr(),
-                    c"logStatusError".as_ptr(),
-                ];
-                (f.set_debug_logging)(c, true, status.len(), status.as_ptr());
-                s
-            }
         }
+    }
+}
+
+/// fmi3SetDebugLogging with random categories, then the status categories
+/// on again.
+unsafe fn set_debug_logging(f: &Fmi3Api, c: Instance, rng: &mut Rng) -> i32 {
+    let categories = [
+        c"logEvents".as_ptr(),
+        c"logAll".as_ptr(),
+        c"logNothing".as_ptr(),
+    ];
+    let k = rng.random_range(0..3);
+    // SAFETY: the category names, alive during the calls.
+    unsafe {
+        let s = (f.set_debug_logging)(c, rng.random(), k, ptr_or_null(&categories[..k], rng));
+        // The status categories on again: later refusals must explain themselves.
+        let status = [
+            c"logStatusWarning".as_ptr(),
+            c"logStatusDiscard".as_ptr(),
+            c"logStatusError".as_ptr(),
+        ];
+        (f.set_debug_logging)(c, true, status.len(), status.as_ptr());
+        s
     }
 }
 

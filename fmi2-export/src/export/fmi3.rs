@@ -1,0 +1,386 @@
+//! The FMI 3.0 C API for a model: `export_fmi3!` and the groups of
+//! instantiation, values and FMU states (the rest in `fmi3_simulation.rs`).
+
+/// The FMI 3.0 C API for `$model` (called by `export_fmu!`): the same
+/// binary serves both standards. Functions with FMI 2.0's arguments go
+/// straight to the shared implementation; the rest through `api::fmi3`.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! export_fmi3 {
+    ($model:ty) => {
+        mod __fmi3_exports {
+            #![allow(non_snake_case, clippy::missing_safety_doc, clippy::too_many_arguments)]
+            use super::*;
+            use std::ffi::c_char;
+            use $crate::api;
+            use $crate::api::Fmi3Type;
+            use $crate::calls::Function;
+            use $crate::ffi::fmi3::*;
+
+            $crate::fmi3_lifecycle!($model);
+            $crate::fmi3_values!($model);
+            $crate::fmi3_fmu_state!($model);
+            $crate::fmi3_derivatives!($model);
+            $crate::fmi3_clocks!($model);
+            $crate::fmi3_model_exchange!($model);
+            $crate::fmi3_co_simulation!($model);
+        }
+    };
+}
+
+/// Version, logging, the three instantiations and the mode changes of
+/// FMI 3.0.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! fmi3_lifecycle {
+    ($model:ty) => {
+        #[no_mangle]
+        pub extern "C" fn fmi3GetVersion() -> *const c_char {
+            api::version3()
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3SetDebugLogging(
+            c: Fmi3Instance,
+            on: Fmi3Boolean,
+            n: usize,
+            cats: *const Fmi3String,
+        ) -> Fmi3Status {
+            api::set_debug_logging3::<$model>(c, on, n, cats)
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3InstantiateModelExchange(
+            name: Fmi3String,
+            token: Fmi3String,
+            resources: Fmi3String,
+            visible: Fmi3Boolean,
+            logging_on: Fmi3Boolean,
+            env: Fmi3InstanceEnvironment,
+            log: Option<Fmi3LogMessageCallback>,
+        ) -> Fmi3Instance {
+            api::instantiate_model_exchange::<$model>(
+                name, token, resources, visible, logging_on, env, log,
+            )
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
+            name: Fmi3String,
+            token: Fmi3String,
+            resources: Fmi3String,
+            visible: Fmi3Boolean,
+            logging_on: Fmi3Boolean,
+            event_mode_used: Fmi3Boolean,
+            early_return_allowed: Fmi3Boolean,
+            required: *const Fmi3ValueReference,
+            n_required: usize,
+            env: Fmi3InstanceEnvironment,
+            log: Option<Fmi3LogMessageCallback>,
+            intermediate: Option<Fmi3IntermediateUpdateCallback>,
+        ) -> Fmi3Instance {
+            api::instantiate_co_simulation::<$model>(
+                name,
+                token,
+                resources,
+                visible,
+                logging_on,
+                event_mode_used,
+                early_return_allowed,
+                required,
+                n_required,
+                env,
+                log,
+                intermediate,
+            )
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
+            name: Fmi3String,
+            token: Fmi3String,
+            resources: Fmi3String,
+            visible: Fmi3Boolean,
+            logging_on: Fmi3Boolean,
+            env: Fmi3InstanceEnvironment,
+            log: Option<Fmi3LogMessageCallback>,
+            clock_update: Option<Fmi3ClockUpdateCallback>,
+            lock: Option<Fmi3PreemptionCallback>,
+            unlock: Option<Fmi3PreemptionCallback>,
+        ) -> Fmi3Instance {
+            api::instantiate_scheduled_execution::<$model>(
+                name,
+                token,
+                resources,
+                visible,
+                logging_on,
+                env,
+                log,
+                clock_update,
+                lock,
+                unlock,
+            )
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3FreeInstance(c: Fmi3Instance) {
+            api::free_instance::<$model>(c)
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3EnterInitializationMode(
+            c: Fmi3Instance,
+            tolerance_defined: Fmi3Boolean,
+            tolerance: Fmi3Float64,
+            start: Fmi3Float64,
+            stop_defined: Fmi3Boolean,
+            stop: Fmi3Float64,
+        ) -> Fmi3Status {
+            api::enter_initialization_mode3::<$model>(
+                c,
+                tolerance_defined,
+                tolerance,
+                start,
+                stop_defined,
+                stop,
+            )
+        }
+        $crate::instance_entry_points! {
+            $model, Fmi3Instance, Fmi3Status;
+            fmi3ExitInitializationMode => exit_initialization_mode;
+            fmi3EnterEventMode => enter_event_mode;
+            fmi3Terminate => terminate;
+            fmi3Reset => reset;
+            fmi3EnterConfigurationMode => not_callable(Function::EnterConfigurationMode);
+            fmi3ExitConfigurationMode => not_callable(Function::ExitConfigurationMode);
+            fmi3EvaluateDiscreteStates => not_callable(Function::EvaluateDiscreteStates);
+            fmi3EnterContinuousTimeMode => enter_continuous_time_mode;
+            fmi3EnterStepMode => enter_step_mode;
+        }
+    };
+}
+
+/// fmi3Get* and fmi3Set* of every type, binaries and clocks.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! fmi3_values {
+    ($model:ty) => {
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3GetFloat64(
+            c: Fmi3Instance,
+            vr: *const Fmi3ValueReference,
+            nvr: usize,
+            v: *mut Fmi3Float64,
+            nv: usize,
+        ) -> Fmi3Status {
+            api::get_float64::<$model>(c, vr, nvr, v, nv)
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3SetFloat64(
+            c: Fmi3Instance,
+            vr: *const Fmi3ValueReference,
+            nvr: usize,
+            v: *const Fmi3Float64,
+            nv: usize,
+        ) -> Fmi3Status {
+            api::set_float64::<$model>(c, vr, nvr, v, nv)
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3GetInt32(
+            c: Fmi3Instance,
+            vr: *const Fmi3ValueReference,
+            nvr: usize,
+            v: *mut Fmi3Int32,
+            nv: usize,
+        ) -> Fmi3Status {
+            api::get_int32::<$model>(c, vr, nvr, v, nv)
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3SetInt32(
+            c: Fmi3Instance,
+            vr: *const Fmi3ValueReference,
+            nvr: usize,
+            v: *const Fmi3Int32,
+            nv: usize,
+        ) -> Fmi3Status {
+            api::set_int32::<$model>(c, vr, nvr, v, nv)
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3GetInt64(
+            c: Fmi3Instance,
+            vr: *const Fmi3ValueReference,
+            nvr: usize,
+            v: *mut Fmi3Int64,
+            nv: usize,
+        ) -> Fmi3Status {
+            api::get_int64::<$model>(c, vr, nvr, v, nv)
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3SetInt64(
+            c: Fmi3Instance,
+            vr: *const Fmi3ValueReference,
+            nvr: usize,
+            v: *const Fmi3Int64,
+            nv: usize,
+        ) -> Fmi3Status {
+            api::set_int64::<$model>(c, vr, nvr, v, nv)
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3GetBoolean(
+            c: Fmi3Instance,
+            vr: *const Fmi3ValueReference,
+            nvr: usize,
+            v: *mut Fmi3Boolean,
+            nv: usize,
+        ) -> Fmi3Status {
+            api::get_boolean3::<$model>(c, vr, nvr, v, nv)
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3SetBoolean(
+            c: Fmi3Instance,
+            vr: *const Fmi3ValueReference,
+            nvr: usize,
+            v: *const Fmi3Boolean,
+            nv: usize,
+        ) -> Fmi3Status {
+            api::set_boolean3::<$model>(c, vr, nvr, v, nv)
+        }
+        $crate::fmi3_other_type!($model, fmi3GetFloat32, fmi3SetFloat32, Fmi3Float32, Float32);
+        $crate::fmi3_other_type!($model, fmi3GetInt8, fmi3SetInt8, Fmi3Int8, Int8);
+        $crate::fmi3_other_type!($model, fmi3GetUInt8, fmi3SetUInt8, Fmi3UInt8, UInt8);
+        $crate::fmi3_other_type!($model, fmi3GetInt16, fmi3SetInt16, Fmi3Int16, Int16);
+        $crate::fmi3_other_type!($model, fmi3GetUInt16, fmi3SetUInt16, Fmi3UInt16, UInt16);
+        $crate::fmi3_other_type!($model, fmi3GetUInt32, fmi3SetUInt32, Fmi3UInt32, UInt32);
+        $crate::fmi3_other_type!($model, fmi3GetUInt64, fmi3SetUInt64, Fmi3UInt64, UInt64);
+        $crate::fmi3_other_type!($model, fmi3GetString, fmi3SetString, Fmi3String, String);
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3GetBinary(
+            c: Fmi3Instance,
+            vr: *const Fmi3ValueReference,
+            nvr: usize,
+            sizes: *mut usize,
+            v: *mut Fmi3Binary,
+            nv: usize,
+        ) -> Fmi3Status {
+            api::get_other::<$model>(
+                c,
+                Fmi3Type::Binary,
+                vr,
+                nvr,
+                v.is_null() || sizes.is_null(),
+                nv,
+            )
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3SetBinary(
+            c: Fmi3Instance,
+            vr: *const Fmi3ValueReference,
+            nvr: usize,
+            sizes: *const usize,
+            v: *const Fmi3Binary,
+            nv: usize,
+        ) -> Fmi3Status {
+            api::set_other::<$model>(
+                c,
+                Fmi3Type::Binary,
+                vr,
+                nvr,
+                v.is_null() || sizes.is_null(),
+                nv,
+            )
+        }
+        // Clocks have no nValues: one value per value reference.
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3GetClock(
+            c: Fmi3Instance,
+            vr: *const Fmi3ValueReference,
+            nvr: usize,
+            v: *mut Fmi3Clock,
+        ) -> Fmi3Status {
+            api::get_other::<$model>(c, Fmi3Type::Clock, vr, nvr, v.is_null(), nvr)
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3SetClock(
+            c: Fmi3Instance,
+            vr: *const Fmi3ValueReference,
+            nvr: usize,
+            v: *const Fmi3Clock,
+        ) -> Fmi3Status {
+            api::set_other::<$model>(c, Fmi3Type::Clock, vr, nvr, v.is_null(), nvr)
+        }
+    };
+}
+
+/// FMU states: get, set, free, serialize.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! fmi3_fmu_state {
+    ($model:ty) => {
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3GetFMUState(
+            c: Fmi3Instance,
+            s: *mut Fmi3FmuState,
+        ) -> Fmi3Status {
+            api::get_fmu_state::<$model>(c, s)
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3SetFMUState(c: Fmi3Instance, s: Fmi3FmuState) -> Fmi3Status {
+            api::set_fmu_state::<$model>(c, s)
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3FreeFMUState(
+            c: Fmi3Instance,
+            s: *mut Fmi3FmuState,
+        ) -> Fmi3Status {
+            api::free_fmu_state::<$model>(c, s)
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
+            c: Fmi3Instance,
+            s: Fmi3FmuState,
+            n: *mut usize,
+        ) -> Fmi3Status {
+            api::serialized_fmu_state_size::<$model>(c, s, n)
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3SerializeFMUState(
+            c: Fmi3Instance,
+            s: Fmi3FmuState,
+            b: *mut Fmi3Byte,
+            n: usize,
+        ) -> Fmi3Status {
+            api::serialize_fmu_state::<$model>(c, s, b as *mut std::ffi::c_char, n)
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi3DeserializeFMUState(
+            c: Fmi3Instance,
+            b: *const Fmi3Byte,
+            n: usize,
+            s: *mut Fmi3FmuState,
+        ) -> Fmi3Status {
+            api::deserialize_fmu_state::<$model>(c, b as *const std::ffi::c_char, n, s)
+        }
+    };
+}
+
+/// fmi3Get/fmi3Set of a type these FMUs have no variables of.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! fmi3_other_type {
+    ($model:ty, $get:ident, $set:ident, $t:ty, $kind:ident) => {
+        #[no_mangle]
+        pub unsafe extern "C" fn $get(
+            c: Fmi3Instance,
+            vr: *const Fmi3ValueReference,
+            nvr: usize,
+            v: *mut $t,
+            nv: usize,
+        ) -> Fmi3Status {
+            api::get_other::<$model>(c, Fmi3Type::$kind, vr, nvr, v.is_null(), nv)
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn $set(
+            c: Fmi3Instance,
+            vr: *const Fmi3ValueReference,
+            nvr: usize,
+            v: *const $t,
+            nv: usize,
+        ) -> Fmi3Status {
+            api::set_other::<$model>(c, Fmi3Type::$kind, vr, nvr, v.is_null(), nv)
+        }
+    };
+}

@@ -1,0 +1,189 @@
+use super::*;
+
+fn newtonian(_: f64, _: f64) -> f64 {
+    1.0
+}
+
+/// A cold start runs the colour-split (vectorized) sweeps, a start from
+/// a given field the in-place ones: from the same zero field they must
+/// give the same film to the bit (pressure, forces, sweep count), on
+/// rings whose runs end in every remainder of the vector lanes.
+#[test]
+fn colour_split_sweeps_give_the_in_place_bits() {
+    let mu = |theta: f64, h: f64| {
+        if theta.sin() < 0.0 {
+            1.0 + 0.4 * h
+        } else {
+            1.0
+        }
+    };
+    for (n_theta, n_z) in [(16, 5), (36, 7), (60, 11), (58, 9), (120, 21)] {
+        let options = SolverOptions {
+            n_theta,
+            n_z,
+            tolerance: 1e-8,
+            ..Default::default()
+        };
+        let state = JournalState {
+            x: 0.2,
+            y: -0.5,
+            vx: 0.01,
+            vy: -0.02,
+        };
+        let cold = solve_state(&state, 2.0, &options, &mu).unwrap();
+        let zeros = vec![0.0; n_theta * n_z];
+        let in_place = solve_state_from(&state, 2.0, &options, &mu, Some(&zeros)).unwrap();
+        let bits = |f: &Film| f.pressure.iter().map(|p| p.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&cold), bits(&in_place), "{n_theta} x {n_z}");
+        assert_eq!(
+            (cold.force_x.to_bits(), cold.force_y.to_bits(), cold.sweeps),
+            (
+                in_place.force_x.to_bits(),
+                in_place.force_y.to_bits(),
+                in_place.sweeps
+            )
+        );
+        assert!(
+            cold.sweeps > 10 && cold.load() > 0.0,
+            "a real solve: {} sweeps",
+            cold.sweeps
+        );
+    }
+}
+
+/// A warm start (Reynolds cavitation, the films of a time step or of
+/// Model Exchange) changes to the colour-split layout after
+/// WARM_SWEEPS_IN_PLACE sweeps; pressure, forces and sweep count stay
+/// those of sweeping in place throughout, for a solve that converges
+/// within those sweeps and for ones that go on (tight tolerances).
+#[test]
+fn warm_starts_give_the_in_place_bits_whatever_the_layout() {
+    let mu = |_: f64, h: f64| 1.0 + 0.3 * h;
+    for (n_theta, n_z, tolerance) in [
+        (60, 11, 1e-6),
+        (60, 11, 1e-14),
+        (58, 9, 1e-14),
+        (36, 7, 1e-12),
+    ] {
+        let options = SolverOptions {
+            n_theta,
+            n_z,
+            tolerance,
+            ..Default::default()
+        };
+        let at = |dx: f64| JournalState {
+            x: 0.3 + dx,
+            y: -0.45,
+            vx: 0.005,
+            vy: -0.01,
+        };
+        let start = solve_state(&at(0.0), 2.0, &options, &mu).unwrap();
+        let grid = FilmGrid::new(n_theta);
+        let warm = |layout| {
+            solve_with(
+                &grid,
+                &at(1e-4),
+                2.0,
+                &options,
+                &mu,
+                Some(&start.pressure),
+                layout,
+            )
+            .unwrap()
+        };
+        let (fastest, in_place) = (warm(Layout::Fastest), warm(Layout::InPlace));
+        let bits = |f: &Film| {
+            let p: Vec<u64> = f.pressure.iter().map(|p| p.to_bits()).collect();
+            (p, f.force_x.to_bits(), f.force_y.to_bits(), f.sweeps)
+        };
+        assert_eq!(
+            bits(&fastest),
+            bits(&in_place),
+            "{n_theta} x {n_z}, {tolerance:e}"
+        );
+        if tolerance < 1e-10 {
+            assert!(
+                fastest.sweeps > WARM_SWEEPS_IN_PLACE,
+                "{n_theta} x {n_z}: {} sweeps do not reach the change of layout",
+                fastest.sweeps
+            );
+        }
+    }
+}
+
+/// Raimondi and Boyd, L/D = 1 (docs/REFERENCE.md section 3): S at eccentricity
+/// ratio 0.1 ... 0.97, within 2 % with Reynolds cavitation.
+#[test]
+fn sommerfeld_numbers_match_raimondi_and_boyd() {
+    let table = [
+        (0.1, 1.33),
+        (0.2, 0.631),
+        (0.4, 0.264),
+        (0.6, 0.121),
+        (0.8, 0.0446),
+        (0.9, 0.0188),
+        (0.97, 0.00474),
+    ];
+    for (eps, s_ref) in table {
+        let n_theta = if eps > 0.85 { 720 } else { 180 };
+        let options = SolverOptions {
+            n_theta,
+            ..Default::default()
+        };
+        let film = solve(eps, 2.0, &options, &newtonian).unwrap();
+        let s = film.sommerfeld_number();
+        assert!(
+            (s / s_ref - 1.0).abs() < 0.02,
+            "eps {eps}: S = {s:.5} vs {s_ref} ({} sweeps)",
+            film.sweeps
+        );
+    }
+}
+
+/// Grid convergence at eps = 0.6: the error shrinks as the grid is refined
+/// (about second order) and the fine grid is within 1 % of Raimondi and Boyd.
+#[test]
+fn grid_convergence() {
+    let s = |n_theta, n_z| {
+        solve(
+            0.6,
+            2.0,
+            &SolverOptions {
+                n_theta,
+                n_z,
+                ..Default::default()
+            },
+            &newtonian,
+        )
+        .unwrap()
+        .sommerfeld_number()
+    };
+    let (coarse, mid, fine) = (s(45, 11), s(90, 21), s(180, 41));
+    let (d1, d2) = ((coarse - mid).abs(), (mid - fine).abs());
+    assert!(d2 < 0.5 * d1, "changes {d1:e} then {d2:e}");
+    assert!((fine / 0.121 - 1.0).abs() < 0.01, "{fine}");
+}
+
+#[test]
+fn load_scales_with_viscosity_and_cavitation_matters() {
+    let options = SolverOptions::default();
+    let one = solve(0.6, 2.0, &options, &newtonian).unwrap();
+    let thick = solve(0.6, 2.0, &options, &|_, _| 2.0).unwrap();
+    assert!(
+        (thick.load() / one.load() - 2.0).abs() < 1e-6,
+        "the load scales linearly with the viscosity (docs/REFERENCE.md section 3 acceptance)"
+    );
+    let half = solve(
+        0.6,
+        2.0,
+        &SolverOptions {
+            cavitation: Cavitation::HalfSommerfeld,
+            ..options
+        },
+        &newtonian,
+    )
+    .unwrap();
+    assert!((half.load() / one.load() - 1.0).abs() > 0.01);
+    assert!(one.pressure.iter().all(|&p| p >= 0.0));
+    assert!(solve(1.0, 2.0, &options, &newtonian).is_err());
+}

@@ -1,0 +1,273 @@
+//! The probes of the declared dependencies and derivatives: initial and
+//! output dependencies, directional derivatives, output derivatives.
+
+use super::*;
+
+impl Probe<'_> {
+    /// Each known of Initialization Mode perturbed (where set and get may
+    /// interleave): an initial unknown that moves must declare the known.
+    pub(in crate::check) fn initial_dependencies(&self) -> Result<Vec<Finding>> {
+        let md = self.description();
+        let mut s = self.in_initialization("check")?;
+        let unknowns: Vec<&ImportedVariable> = md
+            .initial_unknowns
+            .iter()
+            .map(|u| self.variable(u.variable))
+            .collect();
+        let read_all = |p: &Self, s: &mut Slave<'_>| -> Option<Vec<TypedValue>> {
+            unknowns.iter().map(|v| p.get(s, v).ok()).collect()
+        };
+        let Some(base) = read_all(self, &mut s) else {
+            // The initialization probe reports unreadable outputs.
+            return Ok(Vec::new());
+        };
+        let mut findings = Vec::new();
+        for known in md
+            .variables
+            .iter()
+            .filter(|v| v.is_initial_known() && v.type_name != "String")
+        {
+            let Ok(original) = self.get(&mut s, known) else {
+                continue;
+            };
+            let Some(value) = perturbed(known, original) else {
+                continue;
+            };
+            if self.set(&mut s, known, value).is_err() {
+                continue;
+            }
+            if let Some(moved) = read_all(self, &mut s) {
+                for ((v, a), b) in unknowns.iter().zip(&base).zip(&moved) {
+                    let changed = match (a, b) {
+                        (TypedValue::Real(a), TypedValue::Real(b)) => !close(*a, *b, 1e-12, 0.0),
+                        _ => a != b,
+                    };
+                    if changed && !self.declared(&md.initial_unknowns, v, known) {
+                        findings.push(self.finding(Severity::Violation, "undeclared-initial-dependency", "FMI 2.0 3.2.3: ModelStructure/InitialUnknowns dependencies", format!("the initial value of {} changes with {} ({a:?} -> {b:?}) but does not declare it", v.name, known.name), false));
+                    }
+                }
+            }
+            self.set(&mut s, known, original)?;
+        }
+        Ok(findings)
+    }
+
+    /// After initialization: the declared Outputs dependencies against the
+    /// FMU's own directional derivatives, and a set-then-get as evidence.
+    pub(in crate::check) fn output_dependencies(&self) -> Result<Vec<Finding>> {
+        let md = self.description();
+        let provides = md.capability("providesDirectionalDerivative");
+        let mut s = self.initialized("check")?;
+        self.run(&mut s, 0.0, 0, 3)?;
+        let mut findings = Vec::new();
+        for input in self.real_inputs() {
+            let original = self.get_real(&mut s, input)?;
+            // Setting an input to the value it has must change nothing (a
+            // master that sets its inputs again each step, as PyFMI's does,
+            // would otherwise get another loop).
+            let outputs = self.real_outputs();
+            let before: Vec<Option<f64>> = outputs
+                .iter()
+                .map(|v| self.get_real(&mut s, v).ok())
+                .collect();
+            if self.set(&mut s, input, TypedValue::Real(original)).is_ok() {
+                for (v, b) in outputs.iter().zip(&before) {
+                    if let (Some(b), Ok(a)) = (b, self.get_real(&mut s, v)) {
+                        if a.to_bits() != b.to_bits() {
+                            findings.push(self.finding(Severity::Violation, "same-value-set-changes-output", "FMI 2.0 2.1.7: the outputs are functions of the inputs and the state", format!("setting {} to the value it has ({original}) changes {} from {b} to {a}", input.name, v.name), true));
+                        }
+                    }
+                }
+            }
+            let TypedValue::Real(moved_value) =
+                perturbed(input, TypedValue::Real(original)).unwrap_or(TypedValue::Real(original))
+            else {
+                continue;
+            };
+            for output in self.real_outputs() {
+                let declared = self.declared(&md.outputs, output, input);
+                let derivative = if provides {
+                    self.directional(&mut s, output.value_reference, input.value_reference)
+                } else {
+                    None
+                };
+                if let Some(d) = derivative {
+                    if d != 0.0 && !declared {
+                        findings.push(self.finding(
+                            Severity::Violation,
+                            "undeclared-output-dependency",
+                            "FMI 2.0 3.2.3: ModelStructure/Outputs dependencies",
+                            format!(
+                                "d {}/d {} = {d} but {} declares no dependency on {}",
+                                output.name, input.name, output.name, input.name
+                            ),
+                            false,
+                        ));
+                    }
+                }
+                // Evidence: set the input, read the output at the same point.
+                let Ok(before) = self.get_real(&mut s, output) else {
+                    continue;
+                };
+                if self
+                    .set(&mut s, input, TypedValue::Real(moved_value))
+                    .is_err()
+                {
+                    continue;
+                }
+                let after = self.get_real(&mut s, output);
+                self.set(&mut s, input, TypedValue::Real(original))?;
+                let Ok(after) = after else { continue };
+                if !close(before, after, 1e-12, 0.0) {
+                    if !declared {
+                        findings.push(self.finding(Severity::Violation, "undeclared-output-dependency", "FMI 2.0 3.2.3: ModelStructure/Outputs dependencies", format!("{} changes when {} is set ({before} -> {after}) but declares no dependency on it", output.name, input.name), true));
+                    } else if derivative == Some(0.0) {
+                        findings.push(self.finding(Severity::Violation, "zero-directional-derivative", "FMI 2.0 2.1.9: fmi2GetDirectionalDerivative", format!("d {}/d {} is reported 0, but setting {} moves {} ({before} -> {after})", output.name, input.name, input.name, output.name), true));
+                    }
+                }
+            }
+        }
+        Ok(findings)
+    }
+
+    /// Directional derivatives against central differences: of the initial
+    /// unknowns in Initialization Mode (a conformant sequence), and of the
+    /// outputs between steps (lenient).
+    pub(in crate::check) fn directional_derivatives(&self) -> Result<Vec<Finding>> {
+        let md = self.description();
+        if !md.capability("providesDirectionalDerivative") {
+            return Ok(Vec::new());
+        }
+        let mut findings = Vec::new();
+        for initializing in [true, false] {
+            let mut s = if initializing {
+                self.in_initialization("check")?
+            } else {
+                let mut s = self.initialized("check")?;
+                self.run(&mut s, 0.0, 0, 3)?;
+                s
+            };
+            let unknowns: Vec<&ImportedVariable> = if initializing {
+                md.initial_unknowns
+                    .iter()
+                    .map(|u| self.variable(u.variable))
+                    .filter(|v| v.type_name == "Real")
+                    .collect()
+            } else {
+                self.real_outputs()
+            };
+            for input in self.real_inputs() {
+                let x = self.get_real(&mut s, input)?;
+                let delta = (x.abs() * 1e-4).max(1e-5);
+                for u in &unknowns {
+                    let Some(d) =
+                        self.directional(&mut s, u.value_reference, input.value_reference)
+                    else {
+                        findings.push(self.finding(
+                            Severity::Violation,
+                            "directional-derivative-refused",
+                            "FMI 2.0 2.1.9: providesDirectionalDerivative",
+                            format!(
+                                "fmi2GetDirectionalDerivative of {} w.r.t. {} was refused",
+                                u.name, input.name
+                            ),
+                            false,
+                        ));
+                        continue;
+                    };
+                    let mut at = |value: f64| -> Option<f64> {
+                        self.set(&mut s, input, TypedValue::Real(value)).ok()?;
+                        self.get_real(&mut s, u).ok()
+                    };
+                    let (Some(up), Some(down)) = (at(x + delta), at(x - delta)) else {
+                        self.set(&mut s, input, TypedValue::Real(x))?;
+                        continue;
+                    };
+                    self.set(&mut s, input, TypedValue::Real(x))?;
+                    let fd = (up - down) / (2.0 * delta);
+                    let scale = self.get_real(&mut s, u)?.abs().max(1.0);
+                    if !close(d, fd, 0.05, 1e-7 * scale / delta) {
+                        findings.push(self.finding(
+                            Severity::Violation,
+                            "directional-derivative-mismatch",
+                            "FMI 2.0 2.1.9: fmi2GetDirectionalDerivative",
+                            format!(
+                                "d {}/d {} {}: the FMU says {d}, a central difference {fd}",
+                                u.name,
+                                input.name,
+                                if initializing {
+                                    "in Initialization Mode"
+                                } else {
+                                    "between steps"
+                                }
+                            ),
+                            !initializing,
+                        ));
+                    }
+                }
+            }
+        }
+        Ok(findings)
+    }
+
+    /// fmi2GetRealOutputDerivatives for every order up to the declared one
+    /// (4.2.1), a non-zero first derivative against a difference over a short
+    /// step, and a refusal above the declared order.
+    pub(in crate::check) fn output_derivatives(&self) -> Result<Vec<Finding>> {
+        let md = self.description();
+        let max = md.max_output_derivative_order();
+        let api = self.fmu.api();
+        let mut s = self.initialized("check")?;
+        self.run(&mut s, 0.0, 0, 5)?;
+        let t = 5.0 * self.step_size();
+        let mut findings = Vec::new();
+        for v in self.real_outputs() {
+            let vr = v.value_reference;
+            for order in 1..=max as c_int + 1 {
+                let mut value = f64::NAN;
+                trace("fmi2GetRealOutputDerivatives");
+                let st = unsafe {
+                    (api.get_real_output_derivatives)(s.component(), &vr, 1, &order, &mut value)
+                };
+                let accepted = st <= status::WARNING;
+                if order as u32 <= max && !accepted {
+                    findings.push(self.finding(Severity::Violation, "output-derivative-refused", "FMI 2.0 4.2.1: maxOutputDerivativeOrder", format!("order {order} of {} returned {} though maxOutputDerivativeOrder is {max}", v.name, status::name(st)), false));
+                }
+                if order as u32 > max && accepted {
+                    findings.push(self.finding(Severity::Warning, "undeclared-order-accepted", "FMI 2.0 4.2.1: maxOutputDerivativeOrder", format!("order {order} of {} was answered ({value}) though maxOutputDerivativeOrder is {max}", v.name), false));
+                }
+                if order == 1 && accepted && value != 0.0 && md.capability("canGetAndSetFMUstate") {
+                    // The first derivative against a short step, undone with an FMU state.
+                    let mut state: FmuState = std::ptr::null_mut();
+                    trace("fmi2GetFMUstate");
+                    if unsafe { (api.get_fmu_state)(s.component(), &mut state) } != status::OK {
+                        continue;
+                    }
+                    let y0 = self.get_real(&mut s, v)?;
+                    let h = self.step_size() * 1e-3;
+                    trace("fmi2DoStep");
+                    s.do_step(t, h)?;
+                    let fd = (self.get_real(&mut s, v)? - y0) / h;
+                    trace("fmi2SetFMUstate");
+                    unsafe {
+                        (api.set_fmu_state)(s.component(), state);
+                        (api.free_fmu_state)(s.component(), &mut state);
+                    }
+                    if !close(value, fd, 0.02, 1e-9 * y0.abs().max(1.0) / h) {
+                        findings.push(self.finding(
+                            Severity::Warning,
+                            "output-derivative-mismatch",
+                            "FMI 2.0 4.2.1: fmi2GetRealOutputDerivatives",
+                            format!(
+                                "d {}/dt: the FMU says {value}, a difference over {h} s {fd}",
+                                v.name
+                            ),
+                            false,
+                        ));
+                    }
+                }
+            }
+        }
+        Ok(findings)
+    }
+}
