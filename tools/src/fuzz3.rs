@@ -67,12 +67,20 @@ macro_rules! get_or_set {
     };
 }
 
+/// What every call draws first: value references of Float64 variables and
+/// a buffer of reals longer than them (at least 17).
+struct Drawn {
+    real_vrs: Vec<u32>,
+    reals: Vec<f64>,
+}
+
 /// One random FMI 3.0 call on `c`.
 unsafe fn call(fmu: &Fmu3, c: Instance, states: &mut Vec<FmuState>, rng: &mut Rng) -> i32 {
     let f = &fmu.api;
     let real_vrs = vrs(fmu, "Float64", rng);
     let n = real_vrs.len();
-    let mut reals: Vec<f64> = (0..n.max(16) + 1).map(|_| real(rng)).collect();
+    let reals: Vec<f64> = (0..n.max(16) + 1).map(|_| real(rng)).collect();
+    let mut drawn = Drawn { real_vrs, reals };
     // SAFETY: every buffer is as long as the length passed with it (nValues
     // may exceed the references by one: the buffers have room), or NULL.
     unsafe {
@@ -86,9 +94,9 @@ unsafe fn call(fmu: &Fmu3, c: Instance, states: &mut Vec<FmuState>, rng: &mut Rn
                 real(rng),
             ),
             1 => (f.exit_initialization_mode)(c),
-            k @ 2..=8 => values(fmu, c, k, &real_vrs, &mut reals, rng),
+            k @ 2..=8 => values(fmu, c, k, &mut drawn, rng),
             9 => do_step(f, c, rng),
-            k @ 10..=13 => derivatives(f, c, k, &real_vrs, &mut reals, rng),
+            k @ 10..=13 => derivatives(f, c, k, &mut drawn, rng),
             14 => {
                 let mut s = null_mut();
                 let st = (f.get_fmu_state)(c, &mut s);
@@ -101,14 +109,14 @@ unsafe fn call(fmu: &Fmu3, c: Instance, states: &mut Vec<FmuState>, rng: &mut Rn
                 (f.set_fmu_state)(c, states[rng.random_range(0..states.len())])
             }
             16 if !states.is_empty() => serialize_round_trip(f, c, states, rng),
-            k @ 17..=23 => model_exchange(f, c, k, &mut reals, rng),
+            k @ 17..=23 => model_exchange(f, c, k, &mut drawn.reals, rng),
             24 => (f.enter_event_mode)(c),
             25 => (f.enter_continuous_time_mode)(c),
             26 => match rng.random_range(0..7) {
                 0..=2 => (f.enter_step_mode)(c),
                 3 => (f.enter_configuration_mode)(c),
                 4 => (f.evaluate_discrete_states)(c),
-                5 => (f.get_shift_decimal)(c, real_vrs.as_ptr(), n, reals.as_mut_ptr()),
+                5 => (f.get_shift_decimal)(c, drawn.real_vrs.as_ptr(), n, drawn.reals.as_mut_ptr()),
                 _ => (f.activate_model_partition)(c, 0, real(rng)),
             },
             27 => (f.terminate)(c),
@@ -120,15 +128,9 @@ unsafe fn call(fmu: &Fmu3, c: Instance, states: &mut Vec<FmuState>, rng: &mut Rn
 
 /// Calls 2 to 8 of [`call`]: fmi3Get/fmi3Set of Float64, Int64
 /// (enumerations), Int32 and Boolean, fmi3GetFloat32 and fmi3GetClock.
-unsafe fn values(
-    fmu: &Fmu3,
-    c: Instance,
-    which: i32,
-    real_vrs: &[u32],
-    reals: &mut [f64],
-    rng: &mut Rng,
-) -> i32 {
+unsafe fn values(fmu: &Fmu3, c: Instance, which: i32, drawn: &mut Drawn, rng: &mut Rng) -> i32 {
     let f = &fmu.api;
+    let Drawn { real_vrs, reals } = drawn;
     let n = real_vrs.len();
     // SAFETY: as in `call`.
     unsafe {
@@ -206,10 +208,10 @@ unsafe fn derivatives(
     f: &Fmi3Api,
     c: Instance,
     which: i32,
-    real_vrs: &[u32],
-    reals: &mut [f64],
+    drawn: &mut Drawn,
     rng: &mut Rng,
 ) -> i32 {
+    let Drawn { real_vrs, reals } = drawn;
     let n = real_vrs.len();
     // SAFETY: as in `call`.
     unsafe {
