@@ -206,8 +206,58 @@ load, the model, the grid and every parameter of the bearing, fluid, coil, speed
 fmi2GetDirectionalDerivative gives these partials with respect to the inputs: between steps the direct gains above,
 in Initialization Mode the static sensitivity of the equilibrium (x = -A^-1 b of the linear rotor).</p>";
 
-/// The model description of [`PlantFmu`] (its `Model::description`).
-pub(crate) fn plant_description() -> ModelDescription {
+/// The coefficient parameters of G1 and G2, s^0 to s^MAX_DEGREE of each polynomial.
+fn coefficient_parameters() -> Vec<Variable> {
+    let mut variables = Vec::new();
+    for p in &POLYNOMIALS {
+        for k in 0..=MAX_DEGREE {
+            let start = p.defaults.get(k).copied().unwrap_or(0.0);
+            variables.push(Variable::real_parameter(
+                p.base + k as u32,
+                &format!("{}.s{k}", p.prefix),
+                "coefficient",
+                start,
+                Variability::Fixed,
+                &format!("Coefficient of s^{k} in the {}", p.what),
+            ));
+        }
+    }
+    variables
+}
+
+/// The continuous states of Model Exchange, then their derivatives.
+fn state_variables(states: &[u32]) -> Vec<Variable> {
+    let mut variables = Vec::new();
+    for k in 0..MAX_STATES as u32 {
+        variables.push(Variable::continuous_state(
+            vr::STATE + k,
+            &format!("state[{}]", k + 1),
+            "1",
+            &format!("Model Exchange state {} of the selected model, divided by its scale (see the documentation)", k + 1),
+        ));
+    }
+    for k in 0..MAX_STATES as u32 {
+        let mut inputs = states.to_vec();
+        inputs.extend([vr::COIL_CURRENT, vr::EXTERNAL_LOAD]);
+        variables.push(
+            Variable::state_derivative(
+                vr::STATE_DERIVATIVE + k,
+                &format!("der(state[{}])", k + 1),
+                "1/s",
+                vr::STATE + k,
+                &format!("Time derivative of state[{}]", k + 1),
+            )
+            .depends_on(&inputs)
+            .initial_depends_on(&initial_derivative_knowns()),
+        );
+    }
+    variables
+}
+
+/// The variables, in the order of the model description: inputs and
+/// outputs, the coefficients of G1 and G2, the parameters, the states of
+/// Model Exchange and their derivatives, time.
+fn variables() -> Vec<Variable> {
     let mut variables = vec![
         Variable::real_input(vr::COIL_CURRENT, "coil_current", "A", 0.0, "Coil current (transfer_function: deviation from the operating point)"),
         Variable::real_output(vr::ROTOR_Y, "rotor_y", "um", "Rotor Y displacement, deviation from the initial operating point (transfer_function: G2 G1 coil_current)"),
@@ -227,19 +277,7 @@ pub(crate) fn plant_description() -> ModelDescription {
         Variable::real_output(vr::MIN_FILM_THICKNESS, "min_film_thickness", "um", "Minimum film thickness of the more eccentric journal (0 in transfer_function: not modelled)")
             .initial_depends_on(EQUILIBRIUM_KNOWNS),
     ];
-    for p in &POLYNOMIALS {
-        for k in 0..=MAX_DEGREE {
-            let start = p.defaults.get(k).copied().unwrap_or(0.0);
-            variables.push(Variable::real_parameter(
-                p.base + k as u32,
-                &format!("{}.s{k}", p.prefix),
-                "coefficient",
-                start,
-                Variability::Fixed,
-                &format!("Coefficient of s^{k} in the {}", p.what),
-            ));
-        }
-    }
+    variables.extend(coefficient_parameters());
     variables.push(
         Variable::real_output(
             vr::FLUX_DENSITY,
@@ -260,29 +298,7 @@ pub(crate) fn plant_description() -> ModelDescription {
             .depends_on(&states),
     );
     variables.extend(PlantParameters::variables());
-    for k in 0..MAX_STATES as u32 {
-        variables.push(Variable::continuous_state(
-            vr::STATE + k,
-            &format!("state[{}]", k + 1),
-            "1",
-            &format!("Model Exchange state {} of the selected model, divided by its scale (see the documentation)", k + 1),
-        ));
-    }
-    for k in 0..MAX_STATES as u32 {
-        let mut inputs = states.clone();
-        inputs.extend([vr::COIL_CURRENT, vr::EXTERNAL_LOAD]);
-        variables.push(
-            Variable::state_derivative(
-                vr::STATE_DERIVATIVE + k,
-                &format!("der(state[{}])", k + 1),
-                "1/s",
-                vr::STATE + k,
-                &format!("Time derivative of state[{}]", k + 1),
-            )
-            .depends_on(&inputs)
-            .initial_depends_on(&initial_derivative_knowns()),
-        );
-    }
+    variables.extend(state_variables(&states));
     variables.push(Variable::independent_time(vr::TIME));
     // Model Exchange: the outputs are functions of the states too.
     for v in variables
@@ -291,6 +307,11 @@ pub(crate) fn plant_description() -> ModelDescription {
     {
         v.depends_on.extend(&states);
     }
+    variables
+}
+
+/// The model description of [`PlantFmu`] (its `Model::description`).
+pub(crate) fn plant_description() -> ModelDescription {
     ModelDescription {
         model_name:
             "MRF bearing plant (identified model eqs. 19-20, or the rotor on two MRF bearings)"
@@ -318,7 +339,7 @@ pub(crate) fn plant_description() -> ModelDescription {
             KG_M,
             M_PER_S2,
         ],
-        variables,
+        variables: variables(),
         default_experiment: DefaultExperiment {
             start_time_s: 0.0,
             stop_time_s: 5.0,
