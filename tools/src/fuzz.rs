@@ -9,13 +9,16 @@
 //! lengths passed with them (or NULL), and freed instances or states are
 //! never used again, since no C function can detect those.
 
-use crate::fmi2_api::Fmi2Api;
+use crate::fmi2_api::{CallbackFunctions, Component, Fmi2Api};
 use crate::importer::{Fmu, LogSink, TypedValue};
 use anyhow::Result;
 use rand::Rng as _;
 use rand::SeedableRng;
 use std::ffi::{c_char, c_int, c_void, CString};
 use std::ptr::{null, null_mut};
+
+mod sequence;
+use sequence::Sequence;
 
 /// What a campaign found.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
@@ -205,24 +208,7 @@ pub fn run_with(
     let mut rng = Rng::seed_from_u64(seed);
     let targets: Vec<Target<'_>> = fmus
         .iter()
-        .map(|fmu| {
-            let pick = |t: &str| {
-                fmu.description
-                    .variables
-                    .iter()
-                    .filter(|v| v.type_name == t)
-                    .map(|v| v.value_reference)
-                    .collect()
-            };
-            Ok(Target {
-                fmu,
-                presets: presets_for(fmu, presets)?,
-                f: fmu.api(),
-                real_vrs: pick("Real"),
-                boolean_vrs: pick("Boolean"),
-                integer_vrs: [pick("Integer"), pick("Enumeration")].concat(),
-            })
-        })
+        .map(|fmu| Target::new(fmu, presets))
         .collect::<Result<_>>()?;
     let sink = LogSink::new(false);
     let callbacks = crate::importer::callbacks(&sink);
@@ -237,357 +223,95 @@ pub fn run_with(
     for _ in 0..sequences {
         let t = &targets[rng.random_range(0..targets.len())];
         let guid = CString::new(t.fmu.description.guid.clone())?;
-        let f = &t.f;
-        // Mostly a valid instance; sometimes a refused instantiation.
-        let c = unsafe {
+        // SAFETY: the arguments, alive during the call (or NULL on purpose).
+        let c = unsafe { t.instantiate(&guid, &callbacks, &mut rng) };
+        report.calls += 1;
+        sink.take();
+        if c.is_null() {
+            continue;
+        }
+        let mut sequence = Sequence {
+            t,
+            c,
+            sink: &sink,
+            categories: &categories,
+            states: Vec::new(),
+            time: 0.0,
+        };
+        sequence.apply_presets();
+        for _ in 0..rng.random_range(1..40) {
+            // SAFETY: `c` is a live instance of the target's FMU.
+            let status = unsafe { sequence.call(&mut rng) };
+            report.record(&t.fmu.description.model_identifier, status, &sink.take());
+        }
+        // SAFETY: our states and instance, each freed once.
+        unsafe { sequence.free() };
+        report.calls += 1;
+        sink.take();
+    }
+    Ok(report)
+}
+
+impl<'a> Target<'a> {
+    /// The FMU's value references by type and its presets.
+    fn new(fmu: &'a Fmu, presets: &[(String, String)]) -> Result<Self> {
+        let pick = |t: &str| {
+            fmu.description
+                .variables
+                .iter()
+                .filter(|v| v.type_name == t)
+                .map(|v| v.value_reference)
+                .collect()
+        };
+        Ok(Target {
+            fmu,
+            presets: presets_for(fmu, presets)?,
+            f: fmu.api(),
+            real_vrs: pick("Real"),
+            boolean_vrs: pick("Boolean"),
+            integer_vrs: [pick("Integer"), pick("Enumeration")].concat(),
+        })
+    }
+
+    /// Mostly a valid instance; sometimes a refused instantiation.
+    unsafe fn instantiate(
+        &self,
+        guid: &CString,
+        callbacks: &CallbackFunctions,
+        rng: &mut Rng,
+    ) -> Component {
+        let f = self.f;
+        // SAFETY: the arguments, alive during the call (or NULL on purpose).
+        unsafe {
             match rng.random_range(0..20) {
-                0 => (f.instantiate)(null(), 1, guid.as_ptr(), null(), &callbacks, 0, 0),
-                1 => (f.instantiate)(c"x".as_ptr(), 0, guid.as_ptr(), null(), &callbacks, 0, 0),
-                2 => (f.instantiate)(
-                    c"x".as_ptr(),
-                    1,
-                    c"{bad}".as_ptr(),
-                    null(),
-                    &callbacks,
-                    0,
-                    0,
-                ),
+                0 => (f.instantiate)(null(), 1, guid.as_ptr(), null(), callbacks, 0, 0),
+                1 => (f.instantiate)(c"x".as_ptr(), 0, guid.as_ptr(), null(), callbacks, 0, 0),
+                2 => (f.instantiate)(c"x".as_ptr(), 1, c"{bad}".as_ptr(), null(), callbacks, 0, 0),
                 3 => (f.instantiate)(c"x".as_ptr(), 1, guid.as_ptr(), null(), null(), 0, 0),
                 4 => (f.instantiate)(
                     c"x".as_ptr(),
                     rng.random(),
                     guid.as_ptr(),
                     null(),
-                    &callbacks,
+                    callbacks,
                     1,
                     1,
                 ),
                 // Both interfaces where the FMU declares Model Exchange.
                 _ => (f.instantiate)(
                     c"fuzz".as_ptr(),
-                    if t.fmu.model_exchange_api().is_ok() && rng.random_bool(0.4) {
+                    if self.fmu.model_exchange_api().is_ok() && rng.random_bool(0.4) {
                         0
                     } else {
                         1
                     },
                     guid.as_ptr(),
                     null(),
-                    &callbacks,
+                    callbacks,
                     0,
                     c_int::from(rng.random_bool(0.3)),
                 ),
             }
-        };
-        report.calls += 1;
-        sink.take();
-        if c.is_null() {
-            continue;
         }
-        let apply_presets = || {
-            for p in &t.presets {
-                let vr = &p.vr;
-                let status = unsafe {
-                    match p.value {
-                        TypedValue::Real(x) => (f.set_real)(c, vr, 1, &x),
-                        TypedValue::Integer(x) => (f.set_integer)(c, vr, 1, &x),
-                        TypedValue::Boolean(b) => (f.set_boolean)(c, vr, 1, &c_int::from(b)),
-                    }
-                };
-                assert_eq!(status, 0, "preset {p:?} refused: {:?}", sink.take());
-            }
-        };
-        apply_presets();
-        let mut states: Vec<*mut c_void> = Vec::new();
-        let mut time = 0.0;
-        for _ in 0..rng.random_range(1..40) {
-            let vrs = t.vrs(&mut rng);
-            let n = vrs.len();
-            let status = unsafe {
-                match rng.random_range(0..27) {
-                    0 => (f.setup_experiment)(
-                        c,
-                        rng.random_range(0..2),
-                        real(&mut rng),
-                        if rng.random_bool(0.7) {
-                            0.0
-                        } else {
-                            real(&mut rng)
-                        },
-                        rng.random_range(0..2),
-                        real(&mut rng).abs(),
-                    ),
-                    1 | 2 => (f.enter_initialization_mode)(c),
-                    3 | 4 => (f.exit_initialization_mode)(c),
-                    5 => (f.terminate)(c),
-                    6 => {
-                        time = 0.0;
-                        let s = (f.reset)(c);
-                        if s == 0 {
-                            apply_presets();
-                        }
-                        s
-                    }
-                    7 => {
-                        let mut out = vec![0.0; n];
-                        (f.get_real)(
-                            c,
-                            ptr_or_null(&vrs, &mut rng),
-                            n,
-                            mut_or_null(&mut out, &mut rng),
-                        )
-                    }
-                    8 | 9 => {
-                        let vals: Vec<f64> = (0..n).map(|_| real(&mut rng)).collect();
-                        (f.set_real)(
-                            c,
-                            ptr_or_null(&vrs, &mut rng),
-                            n,
-                            ptr_or_null(&vals, &mut rng),
-                        )
-                    }
-                    10 => {
-                        let mut out = vec![0; n];
-                        if rng.random_bool(0.5) {
-                            (f.get_integer)(
-                                c,
-                                ptr_or_null(&vrs, &mut rng),
-                                n,
-                                mut_or_null(&mut out, &mut rng),
-                            )
-                        } else {
-                            (f.get_boolean)(
-                                c,
-                                ptr_or_null(&vrs, &mut rng),
-                                n,
-                                mut_or_null(&mut out, &mut rng),
-                            )
-                        }
-                    }
-                    11 => {
-                        let vals: Vec<c_int> = (0..n).map(|_| rng.random_range(-1..3)).collect();
-                        if rng.random_bool(0.5) {
-                            (f.set_integer)(
-                                c,
-                                ptr_or_null(&vrs, &mut rng),
-                                n,
-                                ptr_or_null(&vals, &mut rng),
-                            )
-                        } else {
-                            (f.set_boolean)(
-                                c,
-                                ptr_or_null(&vrs, &mut rng),
-                                n,
-                                ptr_or_null(&vals, &mut rng),
-                            )
-                        }
-                    }
-                    12 => {
-                        if rng.random_bool(0.5) {
-                            let mut out = vec![null(); n];
-                            (f.get_string)(
-                                c,
-                                ptr_or_null(&vrs, &mut rng),
-                                n,
-                                mut_or_null(&mut out, &mut rng),
-                            )
-                        } else {
-                            let vals = vec![c"s".as_ptr(); n];
-                            (f.set_string)(
-                                c,
-                                ptr_or_null(&vrs, &mut rng),
-                                n,
-                                ptr_or_null(&vals, &mut rng),
-                            )
-                        }
-                    }
-                    13..=16 => {
-                        let h = if rng.random_bool(0.7) {
-                            1e-3 * rng.random::<f64>() + 1e-6
-                        } else {
-                            real(&mut rng)
-                        };
-                        let at = if rng.random_bool(0.8) {
-                            time
-                        } else {
-                            real(&mut rng)
-                        };
-                        let s = (f.do_step)(c, at, h, 1);
-                        if s == 0 {
-                            time = at + h;
-                        }
-                        s
-                    }
-                    17 => match rng.random_range(0..4) {
-                        0 => (f.cancel_step)(c),
-                        1 => {
-                            let mut v = 0;
-                            (f.get_status)(
-                                c,
-                                rng.random_range(-1..5),
-                                if rng.random_bool(0.9) {
-                                    &mut v
-                                } else {
-                                    null_mut()
-                                },
-                            )
-                        }
-                        2 => {
-                            let mut v = 0.0;
-                            (f.get_real_status)(c, rng.random_range(-1..5), &mut v)
-                        }
-                        _ => {
-                            let mut v = 0;
-                            (f.get_boolean_status)(c, rng.random_range(-1..5), &mut v)
-                        }
-                    },
-                    18 => {
-                        let mut s = null_mut();
-                        let st = (f.get_fmu_state)(c, &mut s);
-                        if !s.is_null() {
-                            states.push(s);
-                        }
-                        st
-                    }
-                    19 => match states.last() {
-                        Some(&s) if rng.random_bool(0.9) => (f.set_fmu_state)(c, s),
-                        _ => (f.set_fmu_state)(c, null_mut()),
-                    },
-                    20 => match states.last().copied() {
-                        Some(s) => {
-                            let mut size = 0;
-                            let st = (f.serialized_fmu_state_size)(c, s, &mut size);
-                            if st != 0 {
-                                st
-                            } else {
-                                let mut buf = vec![0u8; size];
-                                let st = (f.serialize_fmu_state)(
-                                    c,
-                                    s,
-                                    buf.as_mut_ptr() as *mut c_char,
-                                    size,
-                                );
-                                if st == 0 && !buf.is_empty() {
-                                    // Corrupt, truncate or keep, then read back.
-                                    match rng.random_range(0..4) {
-                                        0 => {
-                                            let i = rng.random_range(0..buf.len());
-                                            buf[i] ^= 1 << rng.random_range(0..8);
-                                        }
-                                        1 => buf.truncate(rng.random_range(0..buf.len())),
-                                        _ => {}
-                                    }
-                                    let mut restored = null_mut();
-                                    let st = (f.deserialize_fmu_state)(
-                                        c,
-                                        buf.as_ptr() as *const c_char,
-                                        buf.len(),
-                                        &mut restored,
-                                    );
-                                    if !restored.is_null() {
-                                        states.push(restored);
-                                    }
-                                    st
-                                } else {
-                                    st
-                                }
-                            }
-                        }
-                        None => {
-                            let junk: Vec<u8> =
-                                (0..rng.random_range(0..64)).map(|_| rng.random()).collect();
-                            let mut restored = null_mut();
-                            let st = (f.deserialize_fmu_state)(
-                                c,
-                                ptr_or_null(&junk, &mut rng) as *const c_char,
-                                junk.len(),
-                                &mut restored,
-                            );
-                            if !restored.is_null() {
-                                states.push(restored);
-                            }
-                            st
-                        }
-                    },
-                    21 => {
-                        let known = t.vrs(&mut rng);
-                        let seeds: Vec<f64> = known.iter().map(|_| real(&mut rng)).collect();
-                        let mut out = vec![0.0; n];
-                        (f.get_directional_derivative)(
-                            c,
-                            ptr_or_null(&vrs, &mut rng),
-                            n,
-                            ptr_or_null(&known, &mut rng),
-                            known.len(),
-                            ptr_or_null(&seeds, &mut rng),
-                            mut_or_null(&mut out, &mut rng),
-                        )
-                    }
-                    22 => {
-                        let orders: Vec<c_int> = (0..n).map(|_| rng.random_range(-1..4)).collect();
-                        if rng.random_bool(0.5) {
-                            let mut out = vec![0.0; n];
-                            (f.get_real_output_derivatives)(
-                                c,
-                                ptr_or_null(&vrs, &mut rng),
-                                n,
-                                ptr_or_null(&orders, &mut rng),
-                                mut_or_null(&mut out, &mut rng),
-                            )
-                        } else {
-                            let vals: Vec<f64> = (0..n).map(|_| real(&mut rng)).collect();
-                            (f.set_real_input_derivatives)(
-                                c,
-                                ptr_or_null(&vrs, &mut rng),
-                                n,
-                                ptr_or_null(&orders, &mut rng),
-                                ptr_or_null(&vals, &mut rng),
-                            )
-                        }
-                    }
-                    23..=25 => match t.fmu.model_exchange_api() {
-                        Ok(me) => model_exchange_call(me, c, &mut rng),
-                        Err(_) => (f.enter_initialization_mode)(c),
-                    },
-                    _ => {
-                        let k = rng.random_range(0..3);
-                        let chosen: Vec<*const c_char> = (0..k)
-                            .map(|_| categories[rng.random_range(0..categories.len())].as_ptr())
-                            .collect();
-                        let status = (f.set_debug_logging)(
-                            c,
-                            rng.random_range(0..2),
-                            k,
-                            ptr_or_null(&chosen, &mut rng),
-                        );
-                        // The call may switch the status categories off; on
-                        // again, so every later refusal must still explain itself.
-                        let status_categories = [
-                            c"logStatusWarning",
-                            c"logStatusDiscard",
-                            c"logStatusError",
-                            c"logStatusFatal",
-                        ]
-                        .map(|s| s.as_ptr());
-                        (f.set_debug_logging)(
-                            c,
-                            1,
-                            status_categories.len(),
-                            status_categories.as_ptr(),
-                        );
-                        status
-                    }
-                }
-            };
-            report.record(&t.fmu.description.model_identifier, status, &sink.take());
-        }
-        unsafe {
-            for mut s in states {
-                (f.free_fmu_state)(c, &mut s);
-            }
-            (f.free_instance)(c);
-        }
-        report.calls += 1;
-        sink.take();
     }
-    Ok(report)
 }
