@@ -1,0 +1,44 @@
+"""The examples a newcomer copies (examples/): run as they are and checked against Table 4."""
+
+import pathlib
+import re
+import subprocess
+import sys
+
+import pytest
+
+import loop
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+FMPY_EXAMPLE = ROOT / "examples" / "fmpy_closed_loop.py"
+
+
+def test_fmpy_closed_loop_example_prints_table4_igwo_row(plant_fmu, controller_fmu):
+    """examples/fmpy_closed_loop.py, run as a user runs it, prints the IGWO row of Table 4, and the
+    same loop as the project's own fmpy master (tests/python/loop.py) measured at the samples."""
+    fmu_dir = pathlib.Path(plant_fmu).parent
+    assert pathlib.Path(controller_fmu).parent == fmu_dir
+    run = subprocess.run([sys.executable, str(FMPY_EXAMPLE), str(fmu_dir)], capture_output=True, text=True, timeout=600)
+    assert run.returncode == 0, run.stderr
+    printed = re.fullmatch(
+        r"tr = (\S+) s, Mp = (\S+) %, ts = (\S+) s, rotor_y\(5 s\) = (\S+) um\n", run.stdout)
+    assert printed, f"unexpected output: {run.stdout!r}"
+    tr, mp, ts, y_end = map(float, printed.groups())
+
+    # Table 4, IGWO row: the acceptance figures of docs/REFERENCE.md section 1, with the
+    # tolerances of test_fmus.py (the paper's figures are 0.32 s, 3.8 %, 0.87 s).
+    name, kp, ki, kd, _, _, _, ref_tr, ref_mp, ref_ts = loop.TABLE4[3]
+    assert name == "IGWO-PID"
+    assert tr == pytest.approx(ref_tr, rel=0.02)
+    assert ts == pytest.approx(ref_ts, rel=0.02)
+    assert mp == pytest.approx(ref_mp, abs=0.3)
+    assert y_end == pytest.approx(loop.SETPOINT, abs=0.02 * loop.SETPOINT)
+
+    # The project's master gives the same trajectory; the example measures at the samples
+    # (1e-4 s), loop.metrics interpolates between them.
+    t, y, _ = loop.fmpy_closed_loop(plant_fmu, controller_fmu, kp, ki, kd)
+    master_tr, master_mp, master_ts, _ = loop.metrics(t, y, loop.SETPOINT)
+    assert tr == pytest.approx(master_tr, abs=2 * loop.STEP)
+    assert ts == pytest.approx(master_ts, abs=2 * loop.STEP)
+    assert mp == pytest.approx(master_mp, abs=0.005)
+    assert y_end == pytest.approx(y[-1], abs=1e-4)
