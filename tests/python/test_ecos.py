@@ -1,6 +1,6 @@
 """ecos (ecospy from PyPI), another co-simulation engine, loads the SSP
 package of the closed loop (`mrf-tools ssp`). ecos applies a parameter set
-only when `init` names it (README, "The SSP package"): named, it runs our
+only when `init` names it (docs/fmi.md, "The SSP package"): named, it runs our
 master's Jacobi loop; unnamed, the setpoint stays at the FMU's start 0."""
 
 import numpy as np
