@@ -92,7 +92,10 @@ fn logging_on_logs_events_and_the_trace_only_when_asked() {
             .any(|(_, m)| m.contains("fmi3GetFloat64(y = "))
     };
     assert!(
-        log.lock().unwrap().iter().any(|(_, m)| m.contains("EnterInitializationMode")),
+        log.lock()
+            .unwrap()
+            .iter()
+            .any(|(_, m)| m.contains("EnterInitializationMode")),
         "the events are logged: {:?}",
         log.lock().unwrap()
     );
