@@ -210,3 +210,20 @@ pub(super) fn directional(c: Fmi2Component, unknown: u32, known: u32) -> (Fmi2St
     };
     (status, d)
 }
+
+/// From Event Mode (after initialization) to Continuous-Time Mode: the event
+/// iteration (one call: no discrete states), then the mode change.
+pub(super) fn to_continuous_time_mode(c: Fmi2Component) {
+    // SAFETY: the FMU's own entry points, called as an importer would, with valid pointers.
+    unsafe {
+        let mut info = std::mem::zeroed();
+        assert_eq!(
+            api::new_discrete_states::<SquareRootDrain>(c, &mut info),
+            FMI2_OK
+        );
+        assert_eq!(
+            api::enter_continuous_time_mode::<SquareRootDrain>(c),
+            FMI2_OK
+        );
+    }
+}

@@ -40,15 +40,7 @@ fn model_exchange_discards_states_outside_the_domain() {
     let c = instance(true, &log);
     // SAFETY: the FMU's own entry points, called as an importer would, with valid pointers.
     unsafe {
-        let mut info = std::mem::zeroed();
-        assert_eq!(
-            api::new_discrete_states::<SquareRootDrain>(c, &mut info),
-            FMI2_OK
-        );
-        assert_eq!(
-            api::enter_continuous_time_mode::<SquareRootDrain>(c),
-            FMI2_OK
-        );
+        to_continuous_time_mode(c);
         let mut dx = [0.0];
         assert_eq!(
             api::get_derivatives::<SquareRootDrain>(c, dx.as_mut_ptr(), 1),

@@ -41,15 +41,7 @@ fn a_discrete_real_input_is_refused_in_continuous_time_mode() {
     unsafe {
         // Event Mode after initialization (FMI 3.0 Model Exchange).
         assert_eq!(set(c, THRESHOLD, 0.5), FMI2_OK);
-        let mut info = std::mem::zeroed();
-        assert_eq!(
-            api::new_discrete_states::<SquareRootDrain>(c, &mut info),
-            FMI2_OK
-        );
-        assert_eq!(
-            api::enter_continuous_time_mode::<SquareRootDrain>(c),
-            FMI2_OK
-        );
+        to_continuous_time_mode(c);
         assert_eq!(set(c, U, 2.0), FMI2_OK);
         assert_eq!(set(c, THRESHOLD, 0.7), FMI2_ERROR);
         let (_, message) = last_message(&log);
