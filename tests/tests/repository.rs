@@ -1,6 +1,7 @@
 //! The repository stands on its own: code, tests and scripts cite only
 //! what a clone has (`docs/REFERENCE.md`, the standard's clauses), never a
-//! file outside it nor the issue tracker.
+//! file outside it nor the issue tracker; and its code comes in files a
+//! reader can hold.
 
 use std::path::Path;
 
@@ -68,4 +69,27 @@ fn the_rule_catches_what_it_should() {
     assert!(outside_reference("// Issue 4 acceptance").is_some());
     assert!(outside_reference("an issue that is open").is_none());
     assert!(outside_reference("`shared/paper/x.md`").is_some());
+}
+
+/// Library and program sources stay under 600 lines a file (integration
+/// tests under `tests/tests`, one scenario per function, are exempt).
+#[test]
+fn source_files_stay_under_600_lines() {
+    let workspace = mrf_tools::bundle::workspace_root();
+    let long: Vec<String> = tracked(&workspace, &[".rs"])
+        .into_iter()
+        .filter(|f| !f.starts_with("tests/tests/"))
+        .filter_map(|f| {
+            let lines = std::fs::read_to_string(workspace.join(&f))
+                .ok()?
+                .lines()
+                .count();
+            (lines > 600).then(|| format!("{f}: {lines} lines"))
+        })
+        .collect();
+    assert!(
+        long.is_empty(),
+        "files over 600 lines:\n{}",
+        long.join("\n")
+    );
 }
