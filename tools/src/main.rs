@@ -116,6 +116,12 @@ fn allow_negative_numbers(command: clap::Command) -> clap::Command {
 /// command line, as clap's), never a backtrace, whatever RUST_BACKTRACE says.
 fn main() -> std::process::ExitCode {
     use clap::{CommandFactory, FromArgMatches};
+    // Output piped into `head` that closes early: end quietly, as other
+    // command-line tools do, instead of panicking on the broken pipe (Rust
+    // ignores SIGPIPE by default).
+    // SAFETY: restores the default disposition of one signal at start-up,
+    // before any other thread exists.
+    unsafe { libc::signal(libc::SIGPIPE, libc::SIG_DFL) };
     let matches = allow_negative_numbers(Cli::command()).try_get_matches();
     let cli = match matches.and_then(|m| Cli::from_arg_matches(&m)) {
         Ok(cli) => cli,

@@ -217,3 +217,31 @@ fn tune_writes_a_result_record_matching_what_it_prints() {
     let kp = record["kp_a_per_um"].as_f64().unwrap();
     assert!(stdout.contains(&format!("Kp = {kp:.6} A/um")), "{stdout}");
 }
+
+/// Output piped into a reader that closes early (`mrf-tools simulate |
+/// head -1`): the command ends on SIGPIPE as other tools do, without a
+/// panic on the broken pipe.
+#[test]
+fn a_closed_pipe_ends_the_command_without_a_panic() {
+    use std::os::unix::process::ExitStatusExt;
+    use std::process::Stdio;
+    let out_dir = tempfile::tempdir().unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_mrf-tools"))
+        .args(["simulate", "--stop-time", "0.05", "--output"])
+        .arg(out_dir.path().join("s.csv"))
+        .env("RUST_BACKTRACE", "1")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // The reading end closes before the command writes its summary.
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert!(
+        out.status.success() || out.status.signal() == Some(libc::SIGPIPE),
+        "{:?}: {stderr}",
+        out.status
+    );
+}
