@@ -364,42 +364,21 @@ fn declared_bounds_reach_the_xml_and_the_refusals() {
         let end = at + xml[at..].find("</ScalarVariable>").unwrap();
         xml[at..end].to_owned()
     };
-    assert!(
-        row("gain").contains("min=\"0\" max=\"10\""),
-        "{}",
-        row("gain")
-    );
-    assert!(
-        row("floor_only").contains("min=\"0.5\""),
-        "{}",
-        row("floor_only")
-    );
-    assert!(!row("floor_only").contains("max="), "{}", row("floor_only"));
-    assert!(
-        row("clamped").contains("min=\"0.25\" max=\"2\""),
-        "{}",
-        row("clamped")
-    );
-    assert!(
-        row("at_least_two").contains("min=\"2\""),
-        "{}",
-        row("at_least_two")
-    );
-    assert!(
-        !row("at_least_two").contains("max="),
-        "{}",
-        row("at_least_two")
-    );
-    assert!(
-        row("between").contains("min=\"3\" max=\"10\""),
-        "{}",
-        row("between")
-    );
-    assert!(
-        !row("free").contains("min=") && !row("free").contains("max="),
-        "{}",
-        row("free")
-    );
+    // (parameter, the bounds its row must declare, an attribute it must not have)
+    let expected = [
+        ("gain", "min=\"0\" max=\"10\"", None),
+        ("floor_only", "min=\"0.5\"", Some("max=")),
+        ("clamped", "min=\"0.25\" max=\"2\"", None),
+        ("at_least_two", "min=\"2\"", Some("max=")),
+        ("between", "min=\"3\" max=\"10\"", None),
+        ("free", "", Some("min=")),
+        ("free", "", Some("max=")),
+    ];
+    for (name, declared, absent) in expected {
+        let row = row(name);
+        assert!(row.contains(declared), "{row}");
+        assert!(absent.is_none_or(|a| !row.contains(a)), "{row}");
+    }
 
     let c = instance();
     let set_integer = |vr: u32, v: i32| {
