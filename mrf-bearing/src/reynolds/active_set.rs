@@ -103,18 +103,25 @@ fn half(nz: usize) -> usize {
 }
 
 /// The full-film nodes' linear system in column order and its band
-/// Cholesky factor: column r of L (its diagonal and the `band` entries
-/// below it) at `factor[r * (band + 1)..]`, then `band` columns of padding
-/// (zero), so that every column's update has the same length.
+/// factorization L D L^T (no square roots: the pivots' chain, one unknown
+/// after the other, is a division, a product and a multiply-add long).
+/// A column takes part when any of its nodes is full film; then all of
+/// its nodes up to the middle are unknowns, the cavitated ones an identity
+/// row (pressure 0, coupled to nothing), so that unknown r of column slot
+/// s and row j is r = s * m + j - 1 and the band is a whole number of
+/// columns: no map from nodes to unknowns. Column r of the factor (its
+/// pivot, then the `band` entries below it) is at `factor[r * (band + 1)..]`,
+/// then `band` columns of padding (zero), so that every column's update
+/// has the same length.
 #[derive(Default)]
 struct FullFilm {
-    /// Natural index (j * nt + i) of each unknown, in elimination order.
-    order: Vec<usize>,
-    /// Position of a natural index in `order`, or NONE.
-    position: Vec<usize>,
+    /// The columns taking part, in elimination order.
+    columns: Vec<usize>,
+    /// Each column's place in `columns`, or NONE.
+    slot: Vec<usize>,
     band: usize,
     factor: Vec<f64>,
-    inverse_diagonal: Vec<f64>,
+    inverse_pivot: Vec<f64>,
     rhs: Vec<f64>,
 }
 
@@ -131,16 +138,18 @@ impl FullFilm {
         }
         self.substitute();
         p.iter_mut().for_each(|v| *v = 0.0);
-        let (nt, nz) = (it.nt, it.nz);
-        for (r, &k) in self.order.iter().enumerate() {
-            let (j, i) = (k / nt, k % nt);
-            p[k] = self.rhs[r];
-            p[(nz - 1 - j) * nt + i] = self.rhs[r];
+        let (nt, nz, m) = (it.nt, it.nz, half(it.nz));
+        for (s, &i) in self.columns.iter().enumerate() {
+            for j in 1..=m {
+                let value = self.rhs[s * m + j - 1];
+                p[j * nt + i] = value;
+                p[(nz - 1 - j) * nt + i] = value;
+            }
         }
         true
     }
 
-    /// Orders the free nodes column by column, then fills the band. A
+    /// Orders the columns with a full-film node, then fills the band. A
     /// column all cavitated cuts the ring: from there the columns in turn,
     /// and the band is one column's nodes; a ring without one is folded
     /// (0, nt - 1, 1, nt - 2, ...: the neighbours of a column at most two
@@ -148,45 +157,43 @@ impl FullFilm {
     fn assemble(&mut self, it: &Iteration, columns: &[Column], free: &[bool]) {
         let (nt, nz) = (it.nt, it.nz);
         let m = half(nz);
-        let empty = (0..nt).find(|&i| (1..=m).all(|j| !free[j * nt + i]));
-        let column_order: Vec<usize> = match empty {
-            Some(cut) => (cut + 1..nt).chain(0..cut).collect(),
-            None => (0..nt)
-                .map(|m| {
-                    if m.is_multiple_of(2) {
-                        m / 2
-                    } else {
-                        nt - 1 - m / 2
-                    }
-                })
-                .collect(),
-        };
-        self.order.clear();
-        self.position.clear();
-        self.position.resize(nt * nz, NONE);
-        for &i in &column_order {
-            for j in 1..=m {
-                let k = j * nt + i;
-                if free[k] {
-                    self.position[k] = self.order.len();
-                    self.order.push(k);
-                }
+        let has_free = |i: usize| (1..=m).any(|j| free[j * nt + i]);
+        self.columns.clear();
+        match (0..nt).find(|&i| !has_free(i)) {
+            Some(cut) => {
+                let ring = (cut + 1..nt).chain(0..cut);
+                self.columns.extend(ring.filter(|&i| has_free(i)));
+                self.band = m;
+            }
+            None => {
+                let folded = (0..nt).map(|s| if s % 2 == 0 { s / 2 } else { nt - 1 - s / 2 });
+                self.columns.extend(folded);
+                self.band = 2 * m;
             }
         }
-        // The couplings to later unknowns: (row, distance, coefficient).
-        let mut couplings = Vec::with_capacity(2 * self.order.len());
+        self.slot.clear();
+        self.slot.resize(nt, NONE);
+        for (s, &i) in self.columns.iter().enumerate() {
+            self.slot[i] = s;
+        }
+        let (n, band) = (self.columns.len() * m, self.band);
+        let stride = band + 1;
+        self.factor.clear();
+        self.factor.resize((n + band) * stride, 0.0);
         self.rhs.clear();
-        self.inverse_diagonal.clear();
-        for &i in &column_order {
+        self.rhs.resize(n + band, 0.0);
+        self.inverse_pivot.resize(n, 0.0);
+        for (s, &i) in self.columns.iter().enumerate() {
             let [e, w, north, source, diagonal] = columns[i];
             let (east, west) = (
                 if i + 1 == nt { 0 } else { i + 1 },
                 if i == 0 { nt - 1 } else { i - 1 },
             );
             for j in 1..=m {
-                let row = j * nt;
-                let r = self.position[row + i];
-                if r == NONE {
+                let (k, r) = (j * nt + i, s * m + j - 1);
+                let column = &mut self.factor[r * stride..(r + 1) * stride];
+                if !free[j * nt + i] {
+                    column[0] = 1.0;
                     continue;
                 }
                 // The middle row of an odd count is its own mirror: its
@@ -195,131 +202,118 @@ impl FullFilm {
                 // count the last row's north neighbour is its own mirror.
                 let middle = 2 * j == nz - 1;
                 let weight = if middle { 0.5 } else { 1.0 };
-                let mut diagonal = diagonal * weight;
-                let mut later = [
-                    (row + east, e * weight),
-                    (row + west, w * weight),
-                    (NONE, 0.0),
-                ];
-                if j < m {
-                    later[2] = (row + nt + i, north);
-                } else if !middle {
-                    diagonal -= north;
+                column[0] = diagonal * weight;
+                if j == m && !middle {
+                    column[0] -= north;
                 }
-                for (q, c) in later {
-                    let at = if q == NONE { NONE } else { self.position[q] };
-                    if at != NONE && at > r {
-                        couplings.push((r, at - r, c));
+                if j < m && free[k + nt] {
+                    column[1] = -north;
+                }
+                for (neighbour, c) in [(east, e * weight), (west, w * weight)] {
+                    let later = self.slot[neighbour];
+                    if later != NONE && later > s && free[j * nt + neighbour] {
+                        column[(later - s) * m] = -c;
                     }
                 }
-                self.rhs.push(-source * weight);
-                self.inverse_diagonal.push(diagonal);
+                self.rhs[r] = -source * weight;
             }
         }
-        let band = couplings.iter().map(|&(_, d, _)| d).max().unwrap_or(0);
-        self.band = band;
-        let (n, stride) = (self.order.len(), self.band + 1);
-        self.factor.clear();
-        self.factor.resize((n + self.band) * stride, 0.0);
-        for (r, d) in self.inverse_diagonal.iter().enumerate() {
-            self.factor[r * stride] = *d;
-        }
-        for (r, d, c) in couplings {
-            self.factor[r * stride + d] -= c;
-        }
-        self.rhs.resize(n + self.band, 0.0);
     }
 
     /// The factorization and the substitutions with the band a constant
-    /// (inlined into each arm: fixed loops) where it is one of the grids of
-    /// `bench --bearing` (half a column: 3, 5, 10, 15; a folded ring's 6,
-    /// 30); others run with their own.
+    /// (unrolled, in registers) where it is one of the grids of `bench
+    /// --bearing` (half a column: 3, 5, 10, 15; a folded ring's 6, 10, 20,
+    /// 30); others run with their own (`B` = 0).
     fn factorize(&mut self) -> bool {
-        let n = self.order.len();
-        let (f, d) = (&mut self.factor, &mut self.inverse_diagonal);
-        match self.band {
-            3 => factorize_band(f, d, n, 3),
-            5 => factorize_band(f, d, n, 5),
-            6 => factorize_band(f, d, n, 6),
-            10 => factorize_band(f, d, n, 10),
-            15 => factorize_band(f, d, n, 15),
-            30 => factorize_band(f, d, n, 30),
-            band => factorize_band(f, d, n, band),
+        let (f, d, band) = (&mut self.factor, &mut self.inverse_pivot, self.band);
+        match band {
+            3 => factorize_band::<3>(f, d, band),
+            5 => factorize_band::<5>(f, d, band),
+            6 => factorize_band::<6>(f, d, band),
+            10 => factorize_band::<10>(f, d, band),
+            15 => factorize_band::<15>(f, d, band),
+            20 => factorize_band::<20>(f, d, band),
+            30 => factorize_band::<30>(f, d, band),
+            _ => factorize_band::<0>(f, d, band),
         }
     }
 
     fn substitute(&mut self) {
-        let n = self.order.len();
-        let (f, d, y) = (&self.factor, &self.inverse_diagonal, &mut self.rhs);
-        match self.band {
-            3 => substitute_band(f, d, y, n, 3),
-            5 => substitute_band(f, d, y, n, 5),
-            6 => substitute_band(f, d, y, n, 6),
-            10 => substitute_band(f, d, y, n, 10),
-            15 => substitute_band(f, d, y, n, 15),
-            30 => substitute_band(f, d, y, n, 30),
-            band => substitute_band(f, d, y, n, band),
+        let (f, d, y, band) = (&self.factor, &self.inverse_pivot, &mut self.rhs, self.band);
+        match band {
+            3 => substitute_band::<3>(f, d, y, band),
+            5 => substitute_band::<5>(f, d, y, band),
+            6 => substitute_band::<6>(f, d, y, band),
+            10 => substitute_band::<10>(f, d, y, band),
+            15 => substitute_band::<15>(f, d, y, band),
+            20 => substitute_band::<20>(f, d, y, band),
+            30 => substitute_band::<30>(f, d, y, band),
+            _ => substitute_band::<0>(f, d, y, band),
         }
     }
 }
 
-/// Right-looking band Cholesky in place, column by column: scale column k
-/// by its pivot, subtract its outer product from the `band` columns after
-/// it. `inverse_diagonal` holds A's diagonal on entry (unused), 1 / L_kk
-/// on exit.
-#[inline(always)]
-fn factorize_band(factor: &mut [f64], inverse_diagonal: &mut [f64], n: usize, band: usize) -> bool {
+/// Right-looking band L D L^T in place, column by column: subtract the
+/// column's outer product over its pivot from the `band` columns after it,
+/// then keep the column divided by the pivot (L). `inverse_pivot` (one
+/// per unknown) gets 1 / D_kk. `B`, when not 0, is `band` known at compile
+/// time: each column's window then has a fixed length, its loops unroll.
+fn factorize_band<const B: usize>(
+    factor: &mut [f64],
+    inverse_pivot: &mut [f64],
+    band: usize,
+) -> bool {
+    let band = if B == 0 { band } else { B };
     let stride = band + 1;
-    for (k, inverse) in inverse_diagonal.iter_mut().enumerate().take(n) {
-        let (head, rest) = factor.split_at_mut((k + 1) * stride);
-        let column = &mut head[k * stride..];
-        let pivot = column[0];
+    for (k, inverse) in inverse_pivot.iter_mut().enumerate() {
+        // Column k and the `band` columns it updates (padding at the end).
+        let window = &mut factor[k * stride..(k + 1 + band) * stride];
+        let pivot = window[0];
         if !(pivot > 0.0 && pivot.is_finite()) {
             return false;
         }
-        column[0] = pivot.sqrt();
-        *inverse = 1.0 / column[0];
-        let scale = *inverse;
-        column[1..].iter_mut().for_each(|l| *l *= scale);
+        let scale = 1.0 / pivot;
+        *inverse = scale;
         for c in 1..=band {
-            let l_c = column[c];
-            let target = &mut rest[(c - 1) * stride..(c - 1) * stride + stride - c];
-            for (t, l) in target.iter_mut().zip(&column[c..]) {
-                *t -= l * l_c;
+            let l_c = window[c] * scale;
+            for q in c..=band {
+                window[c * stride + q - c] -= window[q] * l_c;
             }
+        }
+        for l in &mut window[1..stride] {
+            *l *= scale;
         }
     }
     true
 }
 
-/// L y = b, then L^T x = y, in `rhs` (padded with `band` zeros).
-#[inline(always)]
-fn substitute_band(
+/// L y = b, then D L^T x = y, in `rhs` (padded with `band` zeros); `B` as
+/// for [`factorize_band`].
+fn substitute_band<const B: usize>(
     factor: &[f64],
-    inverse_diagonal: &[f64],
+    inverse_pivot: &[f64],
     rhs: &mut [f64],
-    n: usize,
     band: usize,
 ) {
-    let stride = band + 1;
+    let band = if B == 0 { band } else { B };
+    let (stride, n) = (band + 1, inverse_pivot.len());
     for k in 0..n {
-        let column = &factor[k * stride + 1..(k + 1) * stride];
-        let (done, rest) = rhs.split_at_mut(k + 1);
-        let y = done[k] * inverse_diagonal[k];
-        done[k] = y;
-        for (t, l) in rest[..band].iter_mut().zip(column) {
-            *t -= l * y;
+        let column = &factor[k * stride..(k + 1) * stride];
+        let window = &mut rhs[k..k + stride];
+        let y = window[0];
+        for c in 1..=band {
+            window[c] -= column[c] * y;
         }
     }
     for k in (0..n).rev() {
-        let column = &factor[k * stride + 1..(k + 1) * stride];
-        let (done, rest) = rhs.split_at_mut(k + 1);
-        // Four partial sums: no one chain of additions per unknown.
-        let mut sums = [0.0; 4];
-        for (m, (x, l)) in rest[..band].iter().zip(column).enumerate() {
-            sums[m % 4] += x * l;
+        let column = &factor[k * stride..(k + 1) * stride];
+        let window = &mut rhs[k..k + stride];
+        // The unknowns solved longest ago first: only the last product
+        // waits for the unknown just solved.
+        let mut sum = 0.0;
+        for c in (1..=band).rev() {
+            sum += column[c] * window[c];
         }
-        let sum = (sums[0] + sums[1]) + (sums[2] + sums[3]);
-        done[k] = (done[k] - sum) * inverse_diagonal[k];
+        window[0] = window[0] * inverse_pivot[k] - sum;
     }
 }
