@@ -242,7 +242,12 @@ impl FmuStatics {
         Self {
             guid,
             slots,
-            state_count: states.len(),
+            // An FMI 3.0 array state counts with its elements.
+            state_count: states
+                .iter()
+                .filter_map(|&s| description.variable(s))
+                .map(|v| v.element_count(&description))
+                .sum(),
             event_indicator_count: description.number_of_event_indicators(),
             has_arrays: description
                 .variables

@@ -120,7 +120,8 @@ impl Context<'_> {
 
 /// A model as equations: the continuous states `x` (the variables with a
 /// derivative in the description, in the order of
-/// `ModelDescription::continuous_states`), their derivatives, event
+/// `ModelDescription::continuous_states`; an FMI 3.0 array state gives
+/// all its elements, in row-major order), their derivatives, event
 /// indicators, what happens at an event, the outputs. Every other value
 /// (parameters, inputs, outputs, discrete states) lives in [`Values`]; the
 /// layer writes `x` and the derivatives into their variables itself.
@@ -305,11 +306,21 @@ pub fn check_equations<E: Equations>() -> Result<(), String> {
     d.to_xml_fmi3().map(|_| ())
 }
 
+/// The elements of the states `state_vrs`, one state after the other.
+fn state_elements(state_vrs: &[u32], values: &Values) -> Vec<f64> {
+    state_vrs
+        .iter()
+        .flat_map(|&s| values.slice::<f64>(s).iter().copied())
+        .collect()
+}
+
 /// An [`Equations`] model as an FMU ([`Model`]): Model Exchange hands its
 /// equations to the importer, Co-Simulation integrates them.
 pub struct Ode<E: Equations> {
     eq: E,
-    /// Value references of the states and of their derivatives, in order.
+    /// Value references of the states and of their derivatives, in order;
+    /// `x` holds their elements one after the other (an FMI 3.0 array
+    /// state has several).
     state_vrs: Vec<u32>,
     derivative_vrs: Vec<u32>,
     indicator_count: usize,
@@ -348,9 +359,14 @@ impl<E: Equations> Ode<E> {
     fn write_back(&mut self, values: &mut Values) -> Result<(), ModelError> {
         let mut dx = vec![0.0; self.x.len()];
         self.eq.derivatives(values, &self.x, self.time, &mut dx)?;
-        for (k, (&s, &d)) in self.state_vrs.iter().zip(&self.derivative_vrs).enumerate() {
-            values.set_real(s, self.x[k]);
-            values.set_real(d, dx[k]);
+        let mut at = 0;
+        for (&s, &d) in self.state_vrs.iter().zip(&self.derivative_vrs) {
+            let n = values.element_count(s);
+            values
+                .slice_mut::<f64>(s)
+                .copy_from_slice(&self.x[at..at + n]);
+            values.slice_mut::<f64>(d).copy_from_slice(&dx[at..at + n]);
+            at += n;
         }
         let mut ctx = Self::context(&mut self.messages, &self.resources, self.interface);
         self.eq.outputs(values, &self.x, self.time, &mut ctx)
@@ -358,9 +374,7 @@ impl<E: Equations> Ode<E> {
 
     /// The states from their variables, then the model's initialization.
     fn start(&mut self, values: &mut Values) -> Result<(), ModelError> {
-        for (k, &s) in self.state_vrs.iter().enumerate() {
-            self.x[k] = values.real(s);
-        }
+        self.x = state_elements(&self.state_vrs, values);
         let mut ctx = Self::context(&mut self.messages, &self.resources, self.interface);
         self.eq.initialize(values, &mut self.x, &mut ctx)?;
         self.write_back(values)
@@ -389,7 +403,7 @@ impl<E: Equations> Model for Ode<E> {
         let d = E::description();
         let state_vrs = d.continuous_states();
         let derivative_vrs = d.state_derivatives().map(|v| v.value_reference).collect();
-        let x = state_vrs.iter().map(|&s| values.real(s)).collect();
+        let x = state_elements(&state_vrs, values);
         Self {
             eq: E::default(),
             state_vrs,

@@ -419,8 +419,9 @@ impl Variable {
     /// The FMI 3.0 rules the standard adds for the types and arrays of this
     /// module: start values within the limits, structural parameters of the
     /// right type, dimensions that name one, array start lists of the right
-    /// type and length; the toolkit's limits (no array state, derivative,
-    /// event indicator or enumeration).
+    /// type and length, array states and their derivatives of the same
+    /// dimensions; the toolkit's limits (no array event indicator or
+    /// enumeration).
     pub(crate) fn validate_fmi3(&self, md: &ModelDescription) -> Result<(), String> {
         let name = &self.name;
         if self.causality == Causality::StructuralParameter {
@@ -461,15 +462,20 @@ impl Variable {
             }
         }
         let array = !self.dimensions.is_empty();
-        if array
-            && (self.derivative_of.is_some()
-                || md.is_continuous_state(self.value_reference)
-                || self.event_indicator
-                || matches!(self.kind, Kind::Enumeration { .. }))
-        {
+        if array && (self.event_indicator || matches!(self.kind, Kind::Enumeration { .. })) {
             return Err(format!(
-                "{name}: an array cannot be a state, derivative, event indicator or enumeration here"
+                "{name}: an array cannot be an event indicator or enumeration here"
             ));
+        }
+        if let Some(state) = self.derivative_of.and_then(|s| md.variable(s)) {
+            // A state and its derivative have one element per element
+            // (FMI 3.0 2.4.7.4: derivative of an array state).
+            if state.dimensions != self.dimensions {
+                return Err(format!(
+                    "{name} has dimensions {:?}, its state {} {:?}",
+                    self.dimensions, state.name, state.dimensions
+                ));
+            }
         }
         let checked = match &self.start_elements {
             Some(_) if !array => {

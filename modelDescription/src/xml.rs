@@ -500,6 +500,7 @@ pub(crate) fn write(md: &ModelDescription) -> String {
         .collect();
     let derivatives: Vec<_> = md
         .state_derivatives()
+        .filter(fmi2)
         .map(|v| unknown(v, &v.depends_on))
         .collect();
     let capabilities = &md.capabilities;

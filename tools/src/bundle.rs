@@ -187,10 +187,30 @@ pub fn example_packages(workspace: &Path) -> Result<Vec<(String, PathBuf)>> {
     Ok(packages)
 }
 
+/// Whether the example crate in `folder` is packed as FMI `version`: yes,
+/// unless its Cargo.toml lists others in `[package.metadata.fmu-examples]
+/// fmi-versions = ["3.0"]` (StateSpace: FMI 2.0 has no arrays).
+fn example_has_version(folder: &Path, version: FmiVersion) -> Result<bool> {
+    let manifest = folder.join("Cargo.toml");
+    let text = std::fs::read_to_string(&manifest)
+        .with_context(|| format!("cannot read {}", manifest.display()))?;
+    let Some(list) = text
+        .lines()
+        .find_map(|l| l.trim().strip_prefix("fmi-versions = "))
+    else {
+        return Ok(true);
+    };
+    let name = match version {
+        FmiVersion::Two => "\"2.0\"",
+        FmiVersion::Three => "\"3.0\"",
+    };
+    Ok(list.contains(name))
+}
+
 /// Builds the example FMU crates (release, this machine's glibc) and packs
 /// each, with the crate's `resources/` folder if it has one, as FMI 2.0
 /// into `<out>/2.0/<Model>.fmu` and FMI 3.0 into `<out>/3.0/<Model>.fmu`
-/// (those of `versions`).
+/// (those of `versions` the crate has: [`example_has_version`]).
 pub fn build_and_bundle_examples(out: &Path, versions: &[FmiVersion]) -> Result<Vec<PathBuf>> {
     let workspace = workspace_root();
     let packages = example_packages(&workspace)?;
@@ -209,6 +229,9 @@ pub fn build_and_bundle_examples(out: &Path, versions: &[FmiVersion]) -> Result<
             FmiVersion::Three => "3.0",
         });
         for (package, folder) in &packages {
+            if !example_has_version(folder, version)? {
+                continue;
+            }
             let library = dir.join(format!("lib{}.so", package.replace('-', "_")));
             let resources = folder.join("resources");
             let resources = resources.is_dir().then_some(resources.as_path());

@@ -422,6 +422,7 @@ fn declared_bounds_reach_the_xml_and_the_refusals() {
     // SAFETY: the toy FMU's own entry point.
     unsafe { api::free_instance::<Toy>(c) };
 }
+mod array_state;
 mod drain;
 mod equations;
 mod every_type;
