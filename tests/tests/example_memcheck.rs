@@ -17,7 +17,7 @@ fn valgrind_finds_no_invalid_access_and_no_leak_in_the_examples() {
         .expect("valgrind is installed (scripts/install-test-deps.sh)");
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "{stderr}");
-    assert!(String::from_utf8_lossy(&out.stdout).contains("20 cycles of 12 example FMUs"));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("20 cycles of 13 example FMUs"));
     assert!(stderr.contains("ERROR SUMMARY: 0 errors"), "{stderr}");
     for lost in ["definitely lost: 0 bytes", "indirectly lost: 0 bytes"] {
         assert!(
