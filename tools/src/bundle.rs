@@ -210,7 +210,7 @@ fn example_has_version(folder: &Path, version: FmiVersion) -> Result<bool> {
 /// Builds the example FMU crates (release, this machine's glibc) and packs
 /// each, with the crate's `resources/` folder if it has one, as FMI 2.0
 /// into `<out>/2.0/<Model>.fmu` and FMI 3.0 into `<out>/3.0/<Model>.fmu`
-/// (those of `versions` the crate has: [`example_has_version`]).
+/// (those of `versions` the crate has: `example_has_version`).
 pub fn build_and_bundle_examples(out: &Path, versions: &[FmiVersion]) -> Result<Vec<PathBuf>> {
     let workspace = workspace_root();
     let packages = example_packages(&workspace)?;
