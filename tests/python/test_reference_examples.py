@@ -154,7 +154,9 @@ def test_feedthrough_passes_every_input_to_its_output(version, interface):
 
     def read_texts(time, recorder):
         fmu = recorder.fmu
-        texts.append((fmu.getString([30])[0], fmu.getBinary([32])[0] if version == "3.0" else None))
+        text = fmu.getString([30])[0]  # fmpy: bytes from FMI 2.0, str from FMI 3.0
+        texts.append((text.decode() if isinstance(text, bytes) else text,
+                      fmu.getBinary([32])[0] if version == "3.0" else None))
         return True
 
     r = simulate(version, "Feedthrough", interface, start_values=starts, output_interval=0.25, input=signals,
