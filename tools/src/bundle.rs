@@ -513,3 +513,23 @@ pub fn fmu_paths(dir: &Path) -> (PathBuf, PathBuf) {
         dir.join("IgwoPidController.fmu"),
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_example_is_packed_as_the_versions_its_manifest_lists() {
+        let examples = workspace_root().join(EXAMPLES_DIR);
+        let versions = |model: &str| {
+            [FmiVersion::Two, FmiVersion::Three]
+                .map(|v| example_has_version(&examples.join(model), v).unwrap())
+        };
+        // StateSpace: fmi-versions = ["3.0"] (FMI 2.0 has no arrays).
+        assert_eq!(versions("StateSpace"), [false, true]);
+        // No list: both.
+        assert_eq!(versions("Dahlquist"), [true, true]);
+        let missing = example_has_version(&examples.join("NoSuchModel"), FmiVersion::Two);
+        assert!(missing.unwrap_err().to_string().contains("cannot read"));
+    }
+}
