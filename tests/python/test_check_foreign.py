@@ -176,7 +176,16 @@ def test_a_pythonfmu3_co_simulation_fmu_with_an_array_passes(tmp_path):
     # Float64, Int32 and Boolean read and set with their own
     # fmi3Get/Set, the array of three with nValues = 3 (FMI 3.0 2.2.6.1).
     assert judged(report) == [], report
-    assert status == (0 if judged(report) == report["findings"] else 1)
+    # The one true violation, found by the call-table probe: pythonfmu3 0.3.4
+    # throws std::logic_error "function fmi3GetFloat32 not implemented" out
+    # of fmi3GetFloat32 (an FMU without Float32 variables, called for none),
+    # in Initialization and Step Mode too, where FMI 3.0 2.3.3 and 2.3.5
+    # allow the call: a function must return a status (2.2.3), and the
+    # exception aborts the importer.
+    crashes = [f for f in report["findings"] if f.get("probe") == "fmi3-call-table"]
+    assert [(f["severity"], f["rule"]) for f in crashes] == [("violation", "crash")], report
+    assert "in fmi3GetFloat32" in crashes[0]["message"], report
+    assert status == 1
 
 
 def with_dependencies(fmu, dependencies, out):
