@@ -18,6 +18,8 @@
 
 use super::*;
 
+mod band;
+
 /// Active-set steps before the solve gives up and leaves the rest to the
 /// projected SOR (a step of a time integration changes the set in one or
 /// two; a cold start from the wedge's sign in a handful).
@@ -103,26 +105,29 @@ fn half(nz: usize) -> usize {
 }
 
 /// The full-film nodes' linear system in column order and its band
-/// factorization L D L^T (no square roots: the pivots' chain, one unknown
-/// after the other, is a division, a product and a multiply-add long).
+/// factorization L D L^T (no square roots: a pivot's chain to the next is
+/// a division, a product and a multiply-add).
+///
 /// A column takes part when any of its nodes is full film; then all of
 /// its nodes up to the middle are unknowns, the cavitated ones an identity
-/// row (pressure 0, coupled to nothing), so that unknown r of column slot
-/// s and row j is r = s * m + j - 1 and the band is a whole number of
-/// columns: no map from nodes to unknowns. Column r of the factor (its
-/// pivot, then the `band` entries below it) is at `factor[r * (band + 1)..]`,
-/// then `band` columns of padding (zero), so that every column's update
-/// has the same length.
+/// row (pressure 0, coupled to nothing), so that the unknowns of a column
+/// are one block and the band a whole number of blocks: no map from nodes
+/// to unknowns.
+///
+/// A ring cut by a cavitated column is a chain of columns; its middle
+/// column separates two halves that do not couple, each eliminated towards
+/// it (the second from its far end), the two in the same loop: two
+/// independent chains of pivots the processor overlaps. The separator's
+/// block, updated by both, is eliminated last. A ring without a cut is
+/// folded into one chain (0, nt - 1, 1, nt - 2, ...: neighbours at most two
+/// columns apart, the band two blocks).
 #[derive(Default)]
 struct FullFilm {
-    /// The columns taking part, in elimination order.
-    columns: Vec<usize>,
-    /// Each column's place in `columns`, or NONE.
+    halves: [band::System; 2],
+    /// The columns in order (a chain from the cut, or folded).
+    order: Vec<usize>,
+    /// Scratch: a column's block in the half being assembled, or NONE.
     slot: Vec<usize>,
-    band: usize,
-    factor: Vec<f64>,
-    inverse_pivot: Vec<f64>,
-    rhs: Vec<f64>,
 }
 
 const NONE: usize = usize::MAX;
@@ -132,188 +137,120 @@ impl FullFilm {
     /// the factorization broke down (not positive definite: never for a
     /// film, but then the sweeps take over).
     fn solve(&mut self, it: &Iteration, columns: &[Column], free: &[bool], p: &mut [f64]) -> bool {
-        self.assemble(it, columns, free);
-        if !self.factorize() {
+        let (nt, nz, m) = (it.nt, it.nz, half(it.nz));
+        let band_blocks = self.order_columns(nt, m, free);
+        let split = band_blocks == 1 && self.order.len() >= 3;
+        let [first, second] = &mut self.halves;
+        if split {
+            let separator = self.order.len() / 2;
+            first.columns.clear();
+            first.columns.extend(&self.order[..=separator]);
+            second.columns.clear();
+            second.columns.extend(self.order[separator..].iter().rev());
+        } else {
+            first.columns.clone_from(&self.order);
+            second.columns.clear();
+        }
+        let separator = if split { m } else { 0 };
+        let band = band_blocks * m;
+        assemble(first, it, columns, free, band, true, &mut self.slot);
+        assemble(second, it, columns, free, band, false, &mut self.slot);
+        if !band::solve_halves(&mut self.halves, separator, band) {
             return false;
         }
-        self.substitute();
         p.iter_mut().for_each(|v| *v = 0.0);
-        let (nt, nz, m) = (it.nt, it.nz, half(it.nz));
-        for (s, &i) in self.columns.iter().enumerate() {
-            for j in 1..=m {
-                let value = self.rhs[s * m + j - 1];
-                p[j * nt + i] = value;
-                p[(nz - 1 - j) * nt + i] = value;
+        for h in &self.halves {
+            for (b, &i) in h.columns.iter().enumerate() {
+                for j in 1..=m {
+                    let value = h.rhs[b * m + j - 1];
+                    p[j * nt + i] = value;
+                    p[(nz - 1 - j) * nt + i] = value;
+                }
             }
         }
         true
     }
 
-    /// Orders the columns with a full-film node, then fills the band. A
-    /// column all cavitated cuts the ring: from there the columns in turn,
-    /// and the band is one column's nodes; a ring without one is folded
-    /// (0, nt - 1, 1, nt - 2, ...: the neighbours of a column at most two
-    /// columns away, the band two columns' nodes).
-    fn assemble(&mut self, it: &Iteration, columns: &[Column], free: &[bool]) {
-        let (nt, nz) = (it.nt, it.nz);
-        let m = half(nz);
+    /// The columns with a full-film node into `order`, from a cut (a column
+    /// all cavitated) around the ring, or folded where there is none; the
+    /// band in blocks.
+    fn order_columns(&mut self, nt: usize, m: usize, free: &[bool]) -> usize {
         let has_free = |i: usize| (1..=m).any(|j| free[j * nt + i]);
-        self.columns.clear();
+        self.order.clear();
         match (0..nt).find(|&i| !has_free(i)) {
             Some(cut) => {
                 let ring = (cut + 1..nt).chain(0..cut);
-                self.columns.extend(ring.filter(|&i| has_free(i)));
-                self.band = m;
+                self.order.extend(ring.filter(|&i| has_free(i)));
+                1
             }
             None => {
                 let folded = (0..nt).map(|s| if s % 2 == 0 { s / 2 } else { nt - 1 - s / 2 });
-                self.columns.extend(folded);
-                self.band = 2 * m;
+                self.order.extend(folded);
+                2
             }
-        }
-        self.slot.clear();
-        self.slot.resize(nt, NONE);
-        for (s, &i) in self.columns.iter().enumerate() {
-            self.slot[i] = s;
-        }
-        let (n, band) = (self.columns.len() * m, self.band);
-        let stride = band + 1;
-        self.factor.clear();
-        self.factor.resize((n + band) * stride, 0.0);
-        self.rhs.clear();
-        self.rhs.resize(n + band, 0.0);
-        self.inverse_pivot.resize(n, 0.0);
-        for (s, &i) in self.columns.iter().enumerate() {
-            let [e, w, north, source, diagonal] = columns[i];
-            let (east, west) = (
-                if i + 1 == nt { 0 } else { i + 1 },
-                if i == 0 { nt - 1 } else { i - 1 },
-            );
-            for j in 1..=m {
-                let (k, r) = (j * nt + i, s * m + j - 1);
-                let column = &mut self.factor[r * stride..(r + 1) * stride];
-                if !free[j * nt + i] {
-                    column[0] = 1.0;
-                    continue;
-                }
-                // The middle row of an odd count is its own mirror: its
-                // north and south neighbours are one unknown (2 north),
-                // the row halved to keep the system symmetric; with an even
-                // count the last row's north neighbour is its own mirror.
-                let middle = 2 * j == nz - 1;
-                let weight = if middle { 0.5 } else { 1.0 };
-                column[0] = diagonal * weight;
-                if j == m && !middle {
-                    column[0] -= north;
-                }
-                if j < m && free[k + nt] {
-                    column[1] = -north;
-                }
-                for (neighbour, c) in [(east, e * weight), (west, w * weight)] {
-                    let later = self.slot[neighbour];
-                    if later != NONE && later > s && free[j * nt + neighbour] {
-                        column[(later - s) * m] = -c;
-                    }
-                }
-                self.rhs[r] = -source * weight;
-            }
-        }
-    }
-
-    /// The factorization and the substitutions with the band a constant
-    /// (unrolled, in registers) where it is one of the grids of `bench
-    /// --bearing` (half a column: 3, 5, 10, 15; a folded ring's 6, 10, 20,
-    /// 30); others run with their own (`B` = 0).
-    fn factorize(&mut self) -> bool {
-        let (f, d, band) = (&mut self.factor, &mut self.inverse_pivot, self.band);
-        match band {
-            3 => factorize_band::<3>(f, d, band),
-            5 => factorize_band::<5>(f, d, band),
-            6 => factorize_band::<6>(f, d, band),
-            10 => factorize_band::<10>(f, d, band),
-            15 => factorize_band::<15>(f, d, band),
-            20 => factorize_band::<20>(f, d, band),
-            30 => factorize_band::<30>(f, d, band),
-            _ => factorize_band::<0>(f, d, band),
-        }
-    }
-
-    fn substitute(&mut self) {
-        let (f, d, y, band) = (&self.factor, &self.inverse_pivot, &mut self.rhs, self.band);
-        match band {
-            3 => substitute_band::<3>(f, d, y, band),
-            5 => substitute_band::<5>(f, d, y, band),
-            6 => substitute_band::<6>(f, d, y, band),
-            10 => substitute_band::<10>(f, d, y, band),
-            15 => substitute_band::<15>(f, d, y, band),
-            20 => substitute_band::<20>(f, d, y, band),
-            30 => substitute_band::<30>(f, d, y, band),
-            _ => substitute_band::<0>(f, d, y, band),
         }
     }
 }
 
-/// Right-looking band L D L^T in place, column by column: subtract the
-/// column's outer product over its pivot from the `band` columns after it,
-/// then keep the column divided by the pivot (L). `inverse_pivot` (one
-/// per unknown) gets 1 / D_kk. `B`, when not 0, is `band` known at compile
-/// time: each column's window then has a fixed length, its loops unroll.
-fn factorize_band<const B: usize>(
-    factor: &mut [f64],
-    inverse_pivot: &mut [f64],
+/// Fills `system` for its columns (blocks in elimination order): each
+/// node's diagonal, source and couplings to later unknowns. The last
+/// block's own equations only where `own_last` (a separator's belong to
+/// the first half; the second half only adds its updates to them).
+fn assemble(
+    system: &mut band::System,
+    it: &Iteration,
+    columns: &[Column],
+    free: &[bool],
     band: usize,
-) -> bool {
-    let band = if B == 0 { band } else { B };
-    let stride = band + 1;
-    for (k, inverse) in inverse_pivot.iter_mut().enumerate() {
-        // Column k and the `band` columns it updates (padding at the end).
-        let window = &mut factor[k * stride..(k + 1 + band) * stride];
-        let pivot = window[0];
-        if !(pivot > 0.0 && pivot.is_finite()) {
-            return false;
-        }
-        let scale = 1.0 / pivot;
-        *inverse = scale;
-        for c in 1..=band {
-            let l_c = window[c] * scale;
-            for q in c..=band {
-                window[c * stride + q - c] -= window[q] * l_c;
-            }
-        }
-        for l in &mut window[1..stride] {
-            *l *= scale;
-        }
-    }
-    true
-}
-
-/// L y = b, then D L^T x = y, in `rhs` (padded with `band` zeros); `B` as
-/// for [`factorize_band`].
-fn substitute_band<const B: usize>(
-    factor: &[f64],
-    inverse_pivot: &[f64],
-    rhs: &mut [f64],
-    band: usize,
+    own_last: bool,
+    slot: &mut Vec<usize>,
 ) {
-    let band = if B == 0 { band } else { B };
-    let (stride, n) = (band + 1, inverse_pivot.len());
-    for k in 0..n {
-        let column = &factor[k * stride..(k + 1) * stride];
-        let window = &mut rhs[k..k + stride];
-        let y = window[0];
-        for c in 1..=band {
-            window[c] -= column[c] * y;
-        }
+    let (nt, nz) = (it.nt, it.nz);
+    let m = half(nz);
+    slot.clear();
+    slot.resize(nt, NONE);
+    for (b, &i) in system.columns.iter().enumerate() {
+        slot[i] = b;
     }
-    for k in (0..n).rev() {
-        let column = &factor[k * stride..(k + 1) * stride];
-        let window = &mut rhs[k..k + stride];
-        // The unknowns solved longest ago first: only the last product
-        // waits for the unknown just solved.
-        let mut sum = 0.0;
-        for c in (1..=band).rev() {
-            sum += column[c] * window[c];
+    let blocks = system.columns.len();
+    system.reset(blocks * m, band);
+    let stride = band + 1;
+    for (b, &i) in system.columns.iter().enumerate() {
+        if b + 1 == blocks && !own_last {
+            break;
         }
-        window[0] = window[0] * inverse_pivot[k] - sum;
+        let [e, w, north, source, diagonal] = columns[i];
+        let (east, west) = (
+            if i + 1 == nt { 0 } else { i + 1 },
+            if i == 0 { nt - 1 } else { i - 1 },
+        );
+        for j in 1..=m {
+            let (k, r) = (j * nt + i, b * m + j - 1);
+            let column = &mut system.factor[r * stride..(r + 1) * stride];
+            if !free[k] {
+                column[0] = 1.0;
+                continue;
+            }
+            // The middle row of an odd count is its own mirror: its north
+            // and south neighbours are one unknown (2 north), the row
+            // halved to keep the system symmetric; with an even count the
+            // last row's north neighbour is its own mirror.
+            let middle = 2 * j == nz - 1;
+            let weight = if middle { 0.5 } else { 1.0 };
+            column[0] = diagonal * weight;
+            if j == m && !middle {
+                column[0] -= north;
+            }
+            if j < m && free[k + nt] {
+                column[1] = -north;
+            }
+            for (neighbour, c) in [(east, e * weight), (west, w * weight)] {
+                let later = slot[neighbour];
+                if later != NONE && later > b && free[j * nt + neighbour] {
+                    column[(later - b) * m] = -c;
+                }
+            }
+            system.rhs[r] = -source * weight;
+        }
     }
 }
