@@ -4,17 +4,12 @@
 pub mod bearing_study;
 pub mod bench;
 pub mod bundle;
-pub mod check;
+// The checker and the FMU importers are the fmu-check crate's; the masters,
+// the benchmarks and the tests reach them under their old paths too.
+pub use fmu_check::{check, fmi2_api, fmi3_api, fuzz, fuzz3, importer, importer3};
 pub mod continuous_master;
 pub mod figure7;
 pub mod fingerprint;
-#[macro_use]
-pub mod fmi2_api;
-pub mod fmi3_api;
-pub mod fuzz;
-pub mod fuzz3;
-pub mod importer;
-pub mod importer3;
 pub mod master;
 pub mod orbit_study;
 pub mod platforms;

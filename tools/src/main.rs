@@ -95,95 +95,20 @@ enum Command {
     Bench(cli::bench::Args),
 }
 
-/// Every option that takes a value also takes one that starts with a hyphen,
-/// so `--step -1e-4` is refused by the option's own check ("must be a positive
-/// number") instead of being read as an unknown flag `-1`. (clap's
-/// allow_negative_numbers does not know negative exponents.) Options whose value
-/// is optional (`--log`) keep reading a following flag as a flag.
-fn allow_negative_numbers(command: clap::Command) -> clap::Command {
-    let command = command.mut_args(|arg| {
-        let value_optional = arg.get_num_args().is_some_and(|n| n.min_values() == 0);
-        if arg.get_action().takes_values() && !value_optional && !arg.is_positional() {
-            arg.allow_hyphen_values(true)
-        } else {
-            arg
-        }
-    });
-    let names: Vec<String> = command
-        .get_subcommands()
-        .map(|c| c.get_name().to_owned())
-        .collect();
-    names.iter().fold(command, |c, name| {
-        c.mut_subcommand(name, allow_negative_numbers)
-    })
-}
-
 /// A user's mistake is one line on stderr and exit status 1 (2 for a wrong
-/// command line, as clap's), never a backtrace, whatever RUST_BACKTRACE says.
+/// command line, as clap's; 3 when `check` could not run a probe), never a
+/// backtrace, whatever RUST_BACKTRACE says (fmu-check's `program`, which
+/// `fmu-check` shares).
 fn main() -> std::process::ExitCode {
-    use clap::{CommandFactory, FromArgMatches};
-    // Output piped into `head` that closes early: end quietly, as other
-    // command-line tools do, instead of panicking on the broken pipe (Rust
-    // ignores SIGPIPE by default).
-    // SAFETY: restores the default disposition of one signal at start-up,
-    // before any other thread exists.
-    unsafe { libc::signal(libc::SIGPIPE, libc::SIG_DFL) };
-    let matches = allow_negative_numbers(Cli::command()).try_get_matches();
-    let cli = match matches.and_then(|m| Cli::from_arg_matches(&m)) {
+    use clap::CommandFactory;
+    use fmu_check::cli::program;
+    program::end_quietly_on_closed_pipe();
+    let cli = match program::parse::<Cli>(Cli::command(), std::env::args_os()) {
         Ok(cli) => cli,
-        Err(e) if !e.use_stderr() => {
-            // --help and --version
-            let _ = e.print();
-            return std::process::ExitCode::SUCCESS;
-        }
-        Err(e) => {
-            // clap's message and its tip, without the usage block.
-            let rendered = e.render().to_string();
-            let message: Vec<&str> = rendered
-                .lines()
-                .take_while(|l| !l.starts_with("Usage:") && !l.starts_with("For more information"))
-                .filter(|l| !l.trim().is_empty())
-                .collect();
-            eprintln!("{}", message.join("\n"));
-            return std::process::ExitCode::from(2);
-        }
+        Err(status) => return status,
     };
-    remove_extracted_fmus_on_signals();
-    let result = run(cli);
-    mrf_tools::importer::remove_extraction_folders();
-    match result {
-        Ok(()) => std::process::ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: {e:#}");
-            if cli::validate::is_usage_error(&e) {
-                std::process::ExitCode::from(2)
-            } else if mrf_tools::check::is_checker_limit(&e) {
-                // `check`: no violation, but a probe could not run
-                // (docs/check.md, exit status 3).
-                std::process::ExitCode::from(mrf_tools::check::EXIT_CHECKER_FAILURE)
-            } else {
-                std::process::ExitCode::FAILURE
-            }
-        }
-    }
-}
-
-/// Ctrl-C (SIGINT), SIGTERM and SIGHUP end the process without running
-/// `Drop`, which would have removed the FMUs unpacked into temporary
-/// folders (2 MB each time): every one goes into one folder of this
-/// process, removed on those signals as at the end.
-fn remove_extracted_fmus_on_signals() {
-    if mrf_tools::importer::gather_extraction_folders().is_err() {
-        return; // No temporary folder at all: the first FMU load will say so.
-    }
-    let handler = ctrlc::set_handler(|| {
-        mrf_tools::importer::remove_extraction_folders();
-        eprintln!("interrupted: removed the unpacked FMUs");
-        std::process::exit(130);
-    });
-    if let Err(e) = handler {
-        eprintln!("note: no signal handler ({e}): an interrupted run leaves its unpacked FMUs in the temporary folder");
-    }
+    program::remove_extracted_fmus_on_signals();
+    program::exit_status(run(cli))
 }
 
 fn run(cli: Cli) -> Result<()> {

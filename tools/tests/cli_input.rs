@@ -410,7 +410,7 @@ fn an_interrupted_run_removes_the_unpacked_fmus() {
             std::fs::read_dir(tmp.path())
                 .unwrap()
                 .filter_map(|e| e.ok())
-                .filter(|e| e.file_name().to_string_lossy().starts_with("mrf-tools-"))
+                .filter(|e| e.file_name().to_string_lossy().starts_with("fmu-check-"))
                 .flat_map(|root| std::fs::read_dir(root.path()).into_iter().flatten())
                 .count()
         };

@@ -1,23 +1,3 @@
-//! `mrf-tools check-probe`.
+//! `mrf-tools __check-probe`: fmu-check's, as `check` spawns it.
 
-use super::prelude::*;
-
-/// One probe of `check`, in a child process (internal).
-#[derive(Args)]
-pub struct Args {
-    pub probe: String,
-    pub fmu: PathBuf,
-    pub options: String,
-}
-
-pub fn run(
-    Args {
-        probe,
-        fmu,
-        options,
-    }: Args,
-) -> Result<()> {
-    let options: mrf_tools::check::CheckOptions = serde_json::from_str(&options)?;
-    mrf_tools::check::run_probe(&probe, &fmu, &options)?;
-    Ok(())
-}
+pub use fmu_check::cli::{run_probe as run, ProbeArgs as Args};

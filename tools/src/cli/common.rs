@@ -189,16 +189,7 @@ impl BearingArgs {
     }
 }
 
-/// NAME=VALUE, or `help` (lists the FMU's settable variables).
-pub fn parse_assignment(s: &str) -> Result<(String, String), String> {
-    if s.trim() == "help" {
-        return Ok(("help".into(), String::new()));
-    }
-    s.split_once('=')
-        .map(|(a, b)| (a.trim().to_owned(), b.trim().to_owned()))
-        .filter(|(a, b)| !a.is_empty() && !b.is_empty())
-        .ok_or_else(|| format!("{s:?} is not NAME=VALUE (`help` lists the variables)"))
-}
+pub use fmu_check::cli::usage::parse_assignment;
 
 /// A finite number above zero (steps, times).
 pub fn positive(s: &str) -> Result<f64, String> {

@@ -56,7 +56,7 @@ impl ObjectiveArgs {
         }
     }
 
-    /// The closed loop to tune on; every mistake is a [`UsageError`].
+    /// The closed loop to tune on; every mistake is a [`UsageError`](fmu_check::cli::usage::UsageError).
     pub fn scenario(&self) -> Result<Scenario> {
         let spec = self.spec();
         check_experiment(&spec.experiment())?;

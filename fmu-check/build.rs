@@ -4,5 +4,5 @@ fn main() {
     println!("cargo:rerun-if-changed=csrc/logger.c");
     cc::Build::new()
         .file("csrc/logger.c")
-        .compile("mrf_tools_logger");
+        .compile("fmu_check_logger");
 }

@@ -72,7 +72,7 @@ pub fn gather_extraction_folders() -> Result<&'static Path> {
         return Ok(root);
     }
     let root = tempfile::Builder::new()
-        .prefix(&format!("mrf-tools-{}-", std::process::id()))
+        .prefix(&format!("fmu-check-{}-", std::process::id()))
         .tempdir()
         .map_err(|e| anyhow!("cannot make a temporary folder: {e}"))?
         .keep();

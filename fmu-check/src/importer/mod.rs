@@ -25,7 +25,7 @@ pub use crate::fmi2_api::{CallbackFunctions, Component, Fmi2Api, Fmi2ModelExchan
 pub use crate::fmi2_api::status::{OK, WARNING};
 
 unsafe extern "C" {
-    fn mrf_tools_logger(
+    fn fmu_check_logger(
         env: *mut c_void,
         instance: *const c_char,
         status: c_int,
@@ -119,7 +119,7 @@ impl LogSink {
 /// with them.
 pub fn callbacks(sink: &LogSink) -> CallbackFunctions {
     CallbackFunctions {
-        logger: Some(mrf_tools_logger),
+        logger: Some(fmu_check_logger),
         allocate_memory: Some(allocate),
         free_memory: Some(free),
         step_finished: None,
@@ -128,7 +128,7 @@ pub fn callbacks(sink: &LogSink) -> CallbackFunctions {
 }
 
 #[unsafe(no_mangle)]
-extern "C" fn mrf_tools_log_sink(
+extern "C" fn fmu_check_log_sink(
     env: *mut c_void,
     instance: *const c_char,
     status: c_int,

@@ -1,9 +1,9 @@
-//! `mrf-tools check` against our FMUs (no finding in any plant model) and
+//! `fmu-check` (and `mrf-tools check`) against our FMUs (no finding in any plant model) and
 //! against FMUs broken on purpose with the export layer (each caught by the
 //! rule it breaks). The FMUs come from `target/fmu` and `target/fmu-broken`
 //! (./test.sh bundles both).
 
-use mrf_tools::check::{check, CheckOptions, Report, Severity};
+use fmu_check::check::{check, CheckOptions, Report, Severity};
 use std::path::Path;
 use std::process::Command;
 
@@ -11,7 +11,7 @@ mod common;
 use common::fmu;
 
 fn exe() -> &'static Path {
-    Path::new(env!("CARGO_BIN_EXE_mrf-tools"))
+    Path::new(env!("CARGO_BIN_EXE_fmu-check"))
 }
 
 fn run(path: &Path, starts: &[(&str, &str)], fuzz: usize) -> Report {
@@ -150,7 +150,7 @@ fn each_broken_fmu_is_caught_by_the_rule_it_breaks() {
 fn fmi3_probes_pass_our_fmus_and_catch_the_broken_ones() {
     for name in ["MrfBearingPlant.fmu", "IgwoPidController.fmu"] {
         let report = run(&fmu("fmu3", name), &[], 200);
-        assert_eq!(report.probes, mrf_tools::check::PROBES3.len());
+        assert_eq!(report.probes, fmu_check::check::PROBES3.len());
         assert!(report.findings.is_empty(), "{}", report.text());
     }
     for model in ["linearized", "nonlinear"] {
@@ -195,7 +195,7 @@ fn fmi3_probes_pass_our_fmus_and_catch_the_broken_ones() {
 #[test]
 fn the_command_prints_a_line_per_finding_and_fails_on_violations() {
     let out = Command::new(exe())
-        .args(["check", "--fuzz", "0"])
+        .args(["--fuzz", "0"])
         .arg(fmu("fmu-broken", "BrokenWrongDerivative.fmu"))
         .output()
         .unwrap();
@@ -214,7 +214,7 @@ fn the_command_prints_a_line_per_finding_and_fails_on_violations() {
     assert!(stdout.contains(": 2 violations, 0 warnings"), "{stdout}");
     // --json: the same findings, machine-readable; and our controller passes.
     let out = Command::new(exe())
-        .args(["check", "--json", "--fuzz", "0"])
+        .args(["--json", "--fuzz", "0"])
         .arg(fmu("fmu", "IgwoPidController.fmu"))
         .output()
         .unwrap();

@@ -2,14 +2,14 @@
 //! the FMI 3.0 one catches the FMU that refuses fmi3GetFloat64 in
 //! Initialization Mode (FMI 3.0 2.3.3 allows it) and finds nothing in ours.
 
-use mrf_tools::check::{check, CheckOptions, Severity};
+use fmu_check::check::{check, CheckOptions, Severity};
 use std::path::Path;
 
 mod common;
 use common::fmu;
 
-fn findings(path: &Path) -> Vec<mrf_tools::check::Finding> {
-    let exe = Path::new(env!("CARGO_BIN_EXE_mrf-tools"));
+fn findings(path: &Path) -> Vec<fmu_check::check::Finding> {
+    let exe = Path::new(env!("CARGO_BIN_EXE_fmu-check"));
     let report = check(exe, path, &CheckOptions::default()).unwrap();
     report
         .findings

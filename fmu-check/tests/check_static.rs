@@ -1,8 +1,8 @@
 //! The static rules on our own FMUs' model descriptions (none may fire), and
-//! the exit statuses of `mrf-tools check` that docs/check.md documents for
+//! the exit statuses of `fmu-check` (and `mrf-tools check`) that docs/check.md documents for
 //! CI pipelines: 0 clean, 1 violations, 2 usage error, 3 checker failure.
 
-use mrf_tools::check::{statics, EXIT_CHECKER_FAILURE, EXIT_CLEAN, EXIT_USAGE, EXIT_VIOLATIONS};
+use fmu_check::check::{statics, EXIT_CHECKER_FAILURE, EXIT_CLEAN, EXIT_USAGE, EXIT_VIOLATIONS};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -10,7 +10,7 @@ mod common;
 use common::fmu;
 
 fn exe() -> &'static Path {
-    Path::new(env!("CARGO_BIN_EXE_mrf-tools"))
+    Path::new(env!("CARGO_BIN_EXE_fmu-check"))
 }
 
 fn fixture(name: &str) -> PathBuf {
@@ -56,12 +56,7 @@ fn our_fmus_descriptions_break_no_static_rule() {
 }
 
 fn status(args: &[&str], paths: &[PathBuf]) -> (i32, String, String) {
-    let out = Command::new(exe())
-        .arg("check")
-        .args(args)
-        .args(paths)
-        .output()
-        .unwrap();
+    let out = Command::new(exe()).args(args).args(paths).output().unwrap();
     let text = |b: &[u8]| String::from_utf8_lossy(b).into_owned();
     (
         out.status.code().unwrap_or(-1),

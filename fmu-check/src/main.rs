@@ -1,0 +1,50 @@
+//! `fmu-check`: the checker of the `fmu-check` library as a program, with the
+//! options, output and exit statuses of `mrf-tools check` (docs/check.md).
+
+use clap::{CommandFactory, Parser};
+use fmu_check::cli::{self, program};
+
+/// Check that FMUs (FMI 2.0 and FMI 3.0, Co-Simulation and Model Exchange)
+/// do what their model descriptions declare, by driving the binaries:
+/// dependencies, outputs in Initialization Mode, directional and output
+/// derivatives, FMU states, instances, the call tables, Model Exchange, a
+/// short fuzz; and the model description's static rules (alone with
+/// --static-only). One line per finding (or --json); exit status 1 on a
+/// violation (warnings too with --strict), 3 if only the checker failed (a
+/// probe could not run), 2 on a usage error.
+#[derive(Parser)]
+#[command(name = "fmu-check", version, about)]
+struct Check {
+    #[command(flatten)]
+    args: cli::Args,
+}
+
+/// `fmu-check __check-probe PROBE FMU OPTIONS`: one probe, in the child
+/// process the checker starts for it (internal).
+#[derive(Parser)]
+#[command(name = "fmu-check __check-probe")]
+struct Probe {
+    #[command(flatten)]
+    args: cli::ProbeArgs,
+}
+
+/// The hidden first argument of a probe's child process.
+const PROBE_COMMAND: &str = "__check-probe";
+
+fn main() -> std::process::ExitCode {
+    program::end_quietly_on_closed_pipe();
+    let mut args: Vec<std::ffi::OsString> = std::env::args_os().collect();
+    if args.get(1).is_some_and(|a| a == PROBE_COMMAND) {
+        args.remove(1);
+        return match program::parse::<Probe>(Probe::command(), args) {
+            Ok(probe) => program::exit_status(cli::run_probe(probe.args)),
+            Err(status) => status,
+        };
+    }
+    let check = match program::parse::<Check>(Check::command(), args) {
+        Ok(check) => check,
+        Err(status) => return status,
+    };
+    program::remove_extracted_fmus_on_signals();
+    program::exit_status(cli::run(check.args))
+}
