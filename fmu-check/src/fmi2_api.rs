@@ -9,19 +9,29 @@ use libloading::Library;
 use std::ffi::{c_char, c_int};
 
 pub use fmu_ffi::Fmi2CallbackFunctions as CallbackFunctions;
+/// fmi2Component: an instance.
 pub type Component = fmu_ffi::Fmi2Component;
+/// fmi2FMUstate: a saved state of an instance.
 pub type FmuState = fmu_ffi::Fmi2FmuState;
+/// fmi2Status.
 pub type Status = fmu_ffi::Fmi2Status;
+/// fmi2ValueReference.
 pub type ValueReference = fmu_ffi::Fmi2ValueReference;
 
 /// fmi2Status values (fmu-ffi), by short name.
 pub mod status {
     use super::Status;
+    /// fmi2OK.
     pub const OK: Status = fmu_ffi::FMI2_OK;
+    /// fmi2Warning.
     pub const WARNING: Status = fmu_ffi::FMI2_WARNING;
+    /// fmi2Discard.
     pub const DISCARD: Status = fmu_ffi::FMI2_DISCARD;
+    /// fmi2Error.
     pub const ERROR: Status = fmu_ffi::FMI2_ERROR;
+    /// fmi2Fatal.
     pub const FATAL: Status = fmu_ffi::FMI2_FATAL;
+    /// fmi2Pending.
     pub const PENDING: Status = fmu_ffi::FMI2_PENDING;
     pub use fmu_ffi::status_name as name;
 }
@@ -36,9 +46,13 @@ pub use fmu_ffi::Fmi2EventInfo as EventInfo;
 /// fmi2StatusKind values (fmu-ffi), by short name.
 pub mod status_kind {
     use std::ffi::c_int;
+    /// fmi2DoStepStatus.
     pub const DO_STEP_STATUS: c_int = fmu_ffi::FMI2_DO_STEP_STATUS;
+    /// fmi2PendingStatus.
     pub const PENDING_STATUS: c_int = fmu_ffi::FMI2_PENDING_STATUS;
+    /// fmi2LastSuccessfulTime.
     pub const LAST_SUCCESSFUL_TIME: c_int = fmu_ffi::FMI2_LAST_SUCCESSFUL_TIME;
+    /// fmi2Terminated.
     pub const TERMINATED: c_int = fmu_ffi::FMI2_TERMINATED;
 }
 
@@ -46,7 +60,7 @@ macro_rules! api {
     ($(#[$doc:meta])* $api:ident { $($field:ident : $symbol:literal => fn($($arg:ty),*) $(-> $ret:ty)?;)* }) => {
         $(#[$doc])*
         #[allow(clippy::type_complexity)]
-        pub struct $api { $(pub $field: unsafe extern "C" fn($($arg),*) $(-> $ret)?,)* }
+        pub struct $api { $(#[doc = concat!("`", $symbol, "`.")] pub $field: unsafe extern "C" fn($($arg),*) $(-> $ret)?,)* }
         impl $api {
             /// # Safety
             /// `lib` must be an FMI 2.0 binary: its symbols have the standard's types.

@@ -9,9 +9,13 @@ use std::ffi::{c_char, c_void};
 
 pub use fmu_ffi::fmi3::{Fmi3LogMessageCallback as LogMessage, FMI3_ERROR, FMI3_OK};
 
+/// fmi3Instance.
 pub type Instance = *mut c_void;
+/// fmi3FMUState: a saved state of an instance.
 pub type FmuState = *mut c_void;
+/// fmi3Status.
 pub type Status = i32;
+/// fmi3ValueReference.
 pub type ValueReference = u32;
 type Env = *mut c_void;
 type Vrs = *const ValueReference;

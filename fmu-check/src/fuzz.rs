@@ -23,13 +23,17 @@ use sequence::Sequence;
 /// What a campaign found.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
 pub struct FuzzReport {
+    /// Random call sequences run.
     pub sequences: usize,
+    /// Calls made.
     pub calls: usize,
+    /// Calls the FMU refused (fmi2Error or fmi2Discard).
     pub refused: usize,
     /// Calls that returned fmi2Error or fmi2Discard without a log message.
     pub unexplained_refusals: usize,
     /// Log messages reporting a caught panic (a bug even though caught).
     pub panics_caught: usize,
+    /// The first problem found, with its call sequence.
     pub first_problem: Option<String>,
 }
 

@@ -22,14 +22,21 @@ pub use values::Values3;
 /// One variable of an FMI 3.0 description.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Variable3 {
+    /// The `name` attribute.
     pub name: String,
+    /// The `valueReference` attribute.
     pub value_reference: u32,
     /// The element: Float64, Int32, Boolean, Enumeration, ...
     pub type_name: String,
+    /// The `causality` attribute ("local" when absent).
     pub causality: String,
+    /// The `variability` attribute (the type's default when absent).
     pub variability: String,
+    /// The `start` attribute, as written.
     pub start: Option<String>,
+    /// The `min` attribute.
     pub min: Option<f64>,
+    /// The `max` attribute.
     pub max: Option<f64>,
     /// An Enumeration's type (its items are in `Description3::enumerations`).
     pub declared_type: Option<String>,
@@ -51,19 +58,25 @@ pub struct Variable3 {
 /// value reference of the structural parameter that gives it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Dimension {
+    /// A fixed size: the `start` attribute.
     Fixed(u64),
+    /// The value reference of the structural parameter that gives the size.
     Parameter(u32),
 }
 
 /// The three interface types of FMI 3.0 (2.4.1: an FMU offers at least one).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Interface3 {
+    /// `<ModelExchange>`.
     ModelExchange,
+    /// `<CoSimulation>`.
     CoSimulation,
+    /// `<ScheduledExecution>`.
     ScheduledExecution,
 }
 
 impl Interface3 {
+    /// The interface's element name in the model description.
     pub fn element(self) -> &'static str {
         match self {
             Interface3::ModelExchange => "ModelExchange",
@@ -76,14 +89,19 @@ impl Interface3 {
 /// What the importer reads from an FMI 3.0 modelDescription.xml.
 #[derive(Debug, Clone, Default)]
 pub struct Description3 {
+    /// The `fmiVersion` attribute.
     pub fmi_version: String,
+    /// The modelIdentifier of the first interface.
     pub model_identifier: String,
+    /// The `instantiationToken` attribute.
     pub instantiation_token: String,
+    /// Whether the FMU offers `<ModelExchange>`.
     pub model_exchange: bool,
     /// The attributes of `<CoSimulation>` (capability flags).
     pub co_simulation: HashMap<String, String>,
     /// The interfaces offered, each with its attributes, in document order.
     pub interfaces: Vec<(Interface3, HashMap<String, String>)>,
+    /// ModelVariables, in order.
     pub variables: Vec<Variable3>,
     /// ModelStructure, by element (Output, ContinuousStateDerivative,
     /// InitialUnknown, EventIndicator): (value reference, dependencies;
@@ -245,6 +263,7 @@ impl Description3 {
         Ok(d)
     }
 
+    /// The variable named `name`.
     pub fn variable(&self, name: &str) -> Result<&Variable3> {
         self.variables
             .iter()
@@ -287,6 +306,7 @@ impl Description3 {
             .is_some_and(|a| a.get(name).is_some_and(|v| v == "true"))
     }
 
+    /// The variable of value reference `vr`.
     pub fn variable_by_vr(&self, vr: u32) -> Option<&Variable3> {
         self.variables.iter().find(|v| v.value_reference == vr)
     }
@@ -328,9 +348,13 @@ extern "C" fn preemption() {}
 
 /// An FMI 3.0 FMU unpacked and its binary loaded.
 pub struct Fmu3 {
+    /// What its modelDescription.xml says.
     pub description: Description3,
+    /// The .fmu file.
     pub path: PathBuf,
+    /// The FMI 3.0 functions of its binary.
     pub api: Fmi3Api,
+    /// Where its instances' log messages go.
     pub sink: Box<LogSink>,
     token: CString,
     /// resourcePath: the unpacked `resources` folder, an absolute path with
@@ -408,6 +432,7 @@ impl Fmu3 {
         })
     }
 
+    /// The value reference of the variable `name`.
     pub fn vr(&self, name: &str) -> Result<u32> {
         Ok(self.description.variable(name)?.value_reference)
     }

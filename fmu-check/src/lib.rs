@@ -43,7 +43,7 @@
 //! process of a program that answers `__check-probe` (the `fmu-check`
 //! binary does; [`cli::run_probe`] is what it calls).
 
-#![warn(missing_docs)]
+#![deny(missing_docs)]
 
 pub mod check;
 pub mod cli;

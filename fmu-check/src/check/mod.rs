@@ -37,6 +37,7 @@ use std::ffi::c_int;
 use std::path::Path;
 use std::process::Command;
 
+/// How bad a finding is: what decides the exit status (docs/check.md).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Severity {
@@ -59,10 +60,15 @@ pub enum Severity {
 /// One finding: what rule, which clause of FMI 2.0, what was seen.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Finding {
+    /// How bad it is.
     pub severity: Severity,
+    /// The probe that found it (`initialization`, `fmi3-fuzz`, `static`, ...).
     pub probe: String,
+    /// The rule broken, a short identifier (`undeclared-dependency`, ...).
     pub rule: String,
+    /// The clause of the standard (or of the description) the rule comes from.
     pub clause: String,
+    /// What was seen, in words.
     pub message: String,
     /// Seen through a set-then-get at one communication point, a sequence
     /// FMI 2.0 does not allow after initialization: evidence, not proof.
@@ -70,6 +76,7 @@ pub struct Finding {
 }
 
 impl Finding {
+    /// A finding of `probe` with the given severity, rule, clause and message.
     pub fn new(
         probe: &str,
         severity: Severity,
@@ -96,6 +103,7 @@ pub struct CheckOptions {
     pub starts: Vec<(String, String)>,
     /// Call sequences of the fuzz probe (0 skips it).
     pub fuzz_sequences: usize,
+    /// Seed of the fuzz probe's random call sequences.
     pub seed: u64,
 }
 
@@ -116,8 +124,11 @@ pub const PROBES: [&str; 10] = [
 /// The report of one FMU (one set of start values).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Report {
+    /// The FMU's path, as given.
     pub fmu: String,
+    /// The start values of this run, NAME=VALUE.
     pub starts: Vec<(String, String)>,
+    /// What the probes and the static rules found, the static findings first.
     pub findings: Vec<Finding>,
     /// How many probes ran (FMI 2.0 and FMI 3.0 FMUs have different sets).
     #[serde(default)]
@@ -128,6 +139,7 @@ pub struct Report {
 }
 
 impl Report {
+    /// The findings of severity [`Severity::Violation`].
     pub fn violations(&self) -> usize {
         self.findings
             .iter()
@@ -135,11 +147,13 @@ impl Report {
             .count()
     }
 
+    /// The findings of severity [`Severity::Warning`].
     pub fn warnings(&self) -> usize {
         self.count(Severity::Warning)
     }
 
     // --- anyfmu: the counts of the other severities ---
+    /// The findings of `severity`.
     pub fn count(&self, severity: Severity) -> usize {
         self.findings
             .iter()

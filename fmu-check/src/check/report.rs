@@ -12,8 +12,11 @@ use super::{Report, Severity};
 
 /// The exit statuses.
 pub const EXIT_CLEAN: u8 = 0;
+/// Exit status on a violation (or a warning with `--strict`).
 pub const EXIT_VIOLATIONS: u8 = 1;
+/// Exit status on a wrong command line.
 pub const EXIT_USAGE: u8 = 2;
+/// Exit status when only the checker failed: a probe could not run.
 pub const EXIT_CHECKER_FAILURE: u8 = 3;
 
 /// An error that is the checker's limit, not the FMU's fault: a probe that

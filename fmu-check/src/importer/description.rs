@@ -7,18 +7,27 @@ use quick_xml::events::Event;
 /// Causality as written in the model description.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct ImportedVariable {
+    /// The `name` attribute.
     pub name: String,
+    /// The `valueReference` attribute.
     pub value_reference: u32,
+    /// The `causality` attribute ("local" when absent).
     pub causality: String,
+    /// The `variability` attribute ("continuous" when absent).
     pub variability: String,
     /// "Real", "Integer", "Boolean", "String" or "Enumeration".
     pub type_name: String,
+    /// The `start` attribute, as written.
     pub start: Option<String>,
     /// For enumerations: the declared type's items (name, value).
     pub items: Vec<(String, i32)>,
+    /// The `description` attribute.
     pub description: Option<String>,
+    /// The `unit` attribute (of the variable or its declared type).
     pub unit: Option<String>,
+    /// The `min` attribute, as written.
     pub min: Option<String>,
+    /// The `max` attribute, as written.
     pub max: Option<String>,
     /// The `initial` attribute, if written.
     pub initial: Option<String>,
@@ -48,7 +57,9 @@ impl ImportedVariable {
 /// missing, so it may depend on every known).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct ImportedUnknown {
+    /// The variable: its position (0-based) in `variables`.
     pub variable: usize,
+    /// The positions of what it depends on.
     pub dependencies: Option<Vec<usize>>,
     /// `dependenciesKind`, one per dependency (FMI 2.0 2.2.8: dependent,
     /// constant, fixed, tunable, discrete); None: the attribute is missing.
@@ -58,7 +69,9 @@ pub struct ImportedUnknown {
 /// A value for a variable, of the variable's type.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum TypedValue {
+    /// A Real.
     Real(f64),
+    /// A Boolean.
     Boolean(bool),
     /// Integers and enumerations.
     Integer(i32),
@@ -97,21 +110,31 @@ impl ImportedVariable {
 /// What the importer reads from modelDescription.xml.
 #[derive(Debug, Clone, Default)]
 pub struct ImportedDescription {
+    /// The `fmiVersion` attribute ("2.0").
     pub fmi_version: String,
+    /// The `guid` attribute.
     pub guid: String,
+    /// The `modelName` attribute.
     pub model_name: String,
+    /// The modelIdentifier of `<CoSimulation>` (else of `<ModelExchange>`).
     pub model_identifier: String,
+    /// ModelVariables, in order.
     pub variables: Vec<ImportedVariable>,
+    /// `<DefaultExperiment stopTime>`.
     pub default_stop_time: Option<f64>,
+    /// `<DefaultExperiment stepSize>`.
     pub default_step_size: Option<f64>,
     /// The attributes of `<CoSimulation>` (capability flags).
     pub co_simulation: std::collections::HashMap<String, String>,
     /// The attributes of `<ModelExchange>`, if the FMU declares it.
     pub model_exchange: Option<std::collections::HashMap<String, String>>,
+    /// The `numberOfEventIndicators` attribute.
     pub number_of_event_indicators: usize,
+    /// `<Outputs>`.
     pub outputs: Vec<ImportedUnknown>,
     /// `<Derivatives>`: the state derivatives, in the order of the state vector.
     pub derivatives: Vec<ImportedUnknown>,
+    /// `<InitialUnknowns>`.
     pub initial_unknowns: Vec<ImportedUnknown>,
 }
 
@@ -126,6 +149,7 @@ impl ImportedDescription {
         self.co_simulation.get(name).is_some_and(|v| v == "true")
     }
 
+    /// `<CoSimulation maxOutputDerivativeOrder>` (0 if absent).
     pub fn max_output_derivative_order(&self) -> u32 {
         self.co_simulation
             .get("maxOutputDerivativeOrder")
@@ -306,6 +330,7 @@ impl ImportedDescription {
         Ok(md)
     }
 
+    /// The variable named `name`; the error suggests close names.
     pub fn variable(&self, name: &str) -> Result<&ImportedVariable> {
         self.variables
             .iter()
@@ -400,6 +425,7 @@ impl ImportedDescription {
         s
     }
 
+    /// The variables of causality output.
     pub fn outputs(&self) -> impl Iterator<Item = &ImportedVariable> {
         self.variables.iter().filter(|v| v.causality == "output")
     }

@@ -83,8 +83,11 @@ impl LogLevel {
 /// Where one instance's log messages go: kept for error reports, and echoed
 /// to stderr when `echo` is set (with status `echo_min_status` or above).
 pub struct LogSink {
+    /// Whether messages are echoed to stderr.
     pub echo: bool,
+    /// The lowest status echoed.
     pub echo_min_status: c_int,
+    /// Every message kept, as a line.
     pub messages: Mutex<Vec<String>>,
 }
 
@@ -94,10 +97,12 @@ impl LogSink {
         self.echo && self.echo_min_status == OK
     }
 
+    /// A sink that echoes everything (`true`) or nothing.
     pub fn new(echo: bool) -> Box<Self> {
         Self::with_level(LogLevel::from(echo))
     }
 
+    /// A sink that echoes what `level` says.
     pub fn with_level(level: LogLevel) -> Box<Self> {
         Box::new(Self {
             echo: level != LogLevel::Off,
@@ -173,7 +178,9 @@ impl LogSink {
 
 /// An FMU unpacked and its binary loaded.
 pub struct Fmu {
+    /// What its modelDescription.xml says.
     pub description: ImportedDescription,
+    /// The .fmu file.
     pub path: PathBuf,
     functions: Fmi2Api,
     model_exchange: Option<Fmi2ModelExchangeApi>,
@@ -249,6 +256,7 @@ impl Fmu {
         })
     }
 
+    /// The value reference of the variable `name`.
     pub fn vr(&self, name: &str) -> Result<u32> {
         Ok(self.description.variable(name)?.value_reference)
     }
@@ -386,6 +394,7 @@ impl Slave<'_> {
         }
     }
 
+    /// The FMU of this instance.
     pub fn fmu(&self) -> &Fmu {
         self.fmu
     }
@@ -395,6 +404,7 @@ impl Slave<'_> {
         self.component
     }
 
+    /// The instance's log messages so far (a copy).
     pub fn log_messages(&self) -> Vec<String> {
         self.sink
             .messages
@@ -403,6 +413,7 @@ impl Slave<'_> {
             .unwrap_or_default()
     }
 
+    /// fmi2SetupExperiment: no tolerance, start time `start`, stop time `stop` if given.
     pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<()> {
         let s = unsafe {
             (self.fmu.functions.setup_experiment)(
@@ -417,21 +428,25 @@ impl Slave<'_> {
         self.check("fmi2SetupExperiment", s)
     }
 
+    /// fmi2EnterInitializationMode.
     pub fn enter_initialization_mode(&mut self) -> Result<()> {
         let s = unsafe { (self.fmu.functions.enter_initialization_mode)(self.component) };
         self.check("fmi2EnterInitializationMode", s)
     }
 
+    /// fmi2ExitInitializationMode.
     pub fn exit_initialization_mode(&mut self) -> Result<()> {
         let s = unsafe { (self.fmu.functions.exit_initialization_mode)(self.component) };
         self.check("fmi2ExitInitializationMode", s)
     }
 
+    /// fmi2Terminate.
     pub fn terminate(&mut self) -> Result<()> {
         let s = unsafe { (self.fmu.functions.terminate)(self.component) };
         self.check("fmi2Terminate", s)
     }
 
+    /// fmi2Reset.
     pub fn reset(&mut self) -> Result<()> {
         let s = unsafe { (self.fmu.functions.reset)(self.component) };
         self.check("fmi2Reset", s)?;
@@ -449,6 +464,7 @@ impl Slave<'_> {
         unsafe { (self.fmu.functions.set_debug_logging)(self.component, 1, 0, std::ptr::null()) };
     }
 
+    /// fmi2GetReal of `vrs` into `values`.
     pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<()> {
         assert_eq!(vrs.len(), values.len());
         let s = unsafe {
@@ -462,12 +478,14 @@ impl Slave<'_> {
         self.check("fmi2GetReal", s)
     }
 
+    /// fmi2GetReal of one value reference.
     pub fn get_real1(&mut self, vr: u32) -> Result<f64> {
         let mut v = [0.0];
         self.get_real(&[vr], &mut v)?;
         Ok(v[0])
     }
 
+    /// fmi2SetReal.
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<()> {
         assert_eq!(vrs.len(), values.len());
         let s = unsafe {
@@ -476,6 +494,7 @@ impl Slave<'_> {
         self.check("fmi2SetReal", s)
     }
 
+    /// fmi2SetBoolean.
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<()> {
         assert_eq!(vrs.len(), values.len());
         let v: Vec<c_int> = values.iter().map(|&b| c_int::from(b)).collect();
@@ -485,6 +504,7 @@ impl Slave<'_> {
         self.check("fmi2SetBoolean", s)
     }
 
+    /// fmi2SetInteger.
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<()> {
         assert_eq!(vrs.len(), values.len());
         let s = unsafe {
@@ -556,6 +576,7 @@ impl Slave<'_> {
         result
     }
 
+    /// fmi2DoStep from `t` over `h` (newStep true).
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<()> {
         let s = unsafe { (self.fmu.functions.do_step)(self.component, t, h, 1) };
         self.check("fmi2DoStep", s)

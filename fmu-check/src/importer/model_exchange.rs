@@ -8,9 +8,13 @@ use crate::fmi2_api::EventInfo;
 /// What fmi2NewDiscreteStates answered.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DiscreteStates {
+    /// newDiscreteStatesNeeded: call fmi2NewDiscreteStates again.
     pub new_discrete_states_needed: bool,
+    /// terminateSimulation.
     pub terminate_simulation: bool,
+    /// valuesOfContinuousStatesChanged.
     pub values_of_continuous_states_changed: bool,
+    /// nextEventTime, if nextEventTimeDefined.
     pub next_event_time: Option<f64>,
 }
 
@@ -24,11 +28,13 @@ impl Slave<'_> {
         self.fmu.description.derivatives.len()
     }
 
+    /// fmi2EnterEventMode.
     pub fn enter_event_mode(&mut self) -> Result<()> {
         let s = unsafe { (self.me()?.enter_event_mode)(self.component) };
         self.check("fmi2EnterEventMode", s)
     }
 
+    /// fmi2NewDiscreteStates.
     pub fn new_discrete_states(&mut self) -> Result<DiscreteStates> {
         let mut info = EventInfo {
             new_discrete_states_needed: 0,
@@ -67,6 +73,7 @@ impl Slave<'_> {
         bail!("the event iteration did not end after 1000 fmi2NewDiscreteStates")
     }
 
+    /// fmi2EnterContinuousTimeMode.
     pub fn enter_continuous_time_mode(&mut self) -> Result<()> {
         let s = unsafe { (self.me()?.enter_continuous_time_mode)(self.component) };
         self.check("fmi2EnterContinuousTimeMode", s)
@@ -82,33 +89,39 @@ impl Slave<'_> {
         Ok((enter != 0, terminate != 0))
     }
 
+    /// fmi2SetTime.
     pub fn set_time(&mut self, t: f64) -> Result<()> {
         let s = unsafe { (self.me()?.set_time)(self.component, t) };
         self.check("fmi2SetTime", s)
     }
 
+    /// fmi2SetContinuousStates.
     pub fn set_continuous_states(&mut self, x: &[f64]) -> Result<()> {
         let s = unsafe { (self.me()?.set_continuous_states)(self.component, x.as_ptr(), x.len()) };
         self.check("fmi2SetContinuousStates", s)
     }
 
+    /// fmi2GetContinuousStates.
     pub fn get_continuous_states(&mut self, x: &mut [f64]) -> Result<()> {
         let s =
             unsafe { (self.me()?.get_continuous_states)(self.component, x.as_mut_ptr(), x.len()) };
         self.check("fmi2GetContinuousStates", s)
     }
 
+    /// fmi2GetDerivatives.
     pub fn get_derivatives(&mut self, dx: &mut [f64]) -> Result<()> {
         let s = unsafe { (self.me()?.get_derivatives)(self.component, dx.as_mut_ptr(), dx.len()) };
         self.check("fmi2GetDerivatives", s)
     }
 
+    /// fmi2GetEventIndicators.
     pub fn get_event_indicators(&mut self, z: &mut [f64]) -> Result<()> {
         let s =
             unsafe { (self.me()?.get_event_indicators)(self.component, z.as_mut_ptr(), z.len()) };
         self.check("fmi2GetEventIndicators", s)
     }
 
+    /// fmi2GetNominalsOfContinuousStates.
     pub fn get_nominals(&mut self, nominal: &mut [f64]) -> Result<()> {
         let s = unsafe {
             (self.me()?.get_nominals_of_continuous_states)(

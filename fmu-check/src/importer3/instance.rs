@@ -7,7 +7,9 @@ use anyhow::{bail, Result};
 
 /// One instance; freed when dropped.
 pub struct Instance3<'a> {
+    /// The FMU it is an instance of.
     pub fmu: &'a Fmu3,
+    /// The fmi3Instance.
     pub c: Instance,
 }
 
@@ -23,6 +25,7 @@ impl Instance3<'_> {
         Ok(())
     }
 
+    /// fmi3EnterInitializationMode: no tolerance, start time `start`, stop time `stop` if given.
     pub fn enter_initialization_mode(&mut self, start: f64, stop: Option<f64>) -> Result<()> {
         // SAFETY: our instance.
         let s = unsafe {
@@ -38,12 +41,14 @@ impl Instance3<'_> {
         self.check("fmi3EnterInitializationMode", s)
     }
 
+    /// fmi3ExitInitializationMode.
     pub fn exit_initialization_mode(&mut self) -> Result<()> {
         // SAFETY: our instance.
         let s = unsafe { (self.fmu.api.exit_initialization_mode)(self.c) };
         self.check("fmi3ExitInitializationMode", s)
     }
 
+    /// fmi3GetFloat64 of `vrs` into `values`.
     pub fn get_float64(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<()> {
         assert_eq!(vrs.len(), values.len());
         // SAFETY: our instance and arrays of the given lengths.
@@ -59,6 +64,7 @@ impl Instance3<'_> {
         self.check("fmi3GetFloat64", s)
     }
 
+    /// fmi3SetFloat64.
     pub fn set_float64(&mut self, vrs: &[u32], values: &[f64]) -> Result<()> {
         assert_eq!(vrs.len(), values.len());
         // SAFETY: our instance and arrays of the given lengths.
@@ -116,18 +122,21 @@ impl Instance3<'_> {
         Ok(flags)
     }
 
+    /// fmi3EnterEventMode.
     pub fn enter_event_mode(&mut self) -> Result<()> {
         // SAFETY: our instance.
         let s = unsafe { (self.fmu.api.enter_event_mode)(self.c) };
         self.check("fmi3EnterEventMode", s)
     }
 
+    /// fmi3EnterStepMode.
     pub fn enter_step_mode(&mut self) -> Result<()> {
         // SAFETY: our instance.
         let s = unsafe { (self.fmu.api.enter_step_mode)(self.c) };
         self.check("fmi3EnterStepMode", s)
     }
 
+    /// fmi3Terminate.
     pub fn terminate(&mut self) -> Result<()> {
         // SAFETY: our instance.
         let s = unsafe { (self.fmu.api.terminate)(self.c) };

@@ -11,19 +11,33 @@ use std::ffi::{c_char, CStr, CString};
 /// Enumerations are Int64 (FMI 3.0 2.4.7.7).
 #[derive(Debug, Clone, PartialEq)]
 pub enum Values3 {
+    /// Float32 values.
     Float32(Vec<f32>),
+    /// Float64 values.
     Float64(Vec<f64>),
+    /// Int8 values.
     Int8(Vec<i8>),
+    /// UInt8 values.
     UInt8(Vec<u8>),
+    /// Int16 values.
     Int16(Vec<i16>),
+    /// UInt16 values.
     UInt16(Vec<u16>),
+    /// Int32 values.
     Int32(Vec<i32>),
+    /// UInt32 values.
     UInt32(Vec<u32>),
+    /// Int64 values.
     Int64(Vec<i64>),
+    /// UInt64 values.
     UInt64(Vec<u64>),
+    /// Boolean values.
     Boolean(Vec<bool>),
+    /// String values.
     String(Vec<String>),
+    /// Binary values.
     Binary(Vec<Vec<u8>>),
+    /// Clock values (active or not).
     Clock(Vec<bool>),
 }
 
@@ -116,6 +130,7 @@ impl Values3 {
         })
     }
 
+    /// How many values.
     pub fn len(&self) -> usize {
         match self {
             Values3::Float32(x) => x.len(),
@@ -127,6 +142,7 @@ impl Values3 {
         }
     }
 
+    /// Whether there is no value.
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }

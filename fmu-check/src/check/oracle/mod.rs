@@ -19,28 +19,43 @@ mod tests;
 /// Error state (an fmi3Error leads to Terminated, 2.3.1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum State {
+    /// After fmi2Instantiate / fmi3Instantiate*.
     Instantiated,
+    /// FMI 3.0 Configuration Mode (structural parameters).
     ConfigurationMode,
+    /// Initialization Mode.
     InitializationMode,
+    /// Event Mode.
     EventMode,
+    /// Model Exchange's Continuous-Time Mode.
     ContinuousTimeMode,
+    /// Co-Simulation between steps (FMI 2.0 stepComplete, FMI 3.0 Step Mode).
     StepComplete,
+    /// FMI 2.0 Co-Simulation: an asynchronous fmi2DoStep still running.
     StepInProgress,
+    /// FMI 2.0 Co-Simulation: fmi2DoStep failed (fmi2Discard).
     StepFailed,
+    /// FMI 2.0 Co-Simulation: fmi2CancelStep was called.
     StepCanceled,
+    /// FMI 3.0 Scheduled Execution: Clock Activation Mode.
     ClockActivationMode,
+    /// FMI 3.0 Reconfiguration Mode.
     ReconfigurationMode,
+    /// After fmi2Terminate / fmi3Terminate.
     Terminated,
+    /// FMI 2.0 only: after fmi2Error.
     Error,
 }
 
 /// The interface an instance was created for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Interface {
+    /// Model Exchange.
     ModelExchange,
     /// `event_mode_used`: FMI 3.0 fmi3InstantiateCoSimulation's eventModeUsed
     /// (always false in FMI 2.0).
     CoSimulation {
+        /// Whether Event Mode is used.
         event_mode_used: bool,
     },
     /// FMI 3.0 only.
@@ -117,7 +132,9 @@ impl Condition {
 /// One cell: the verdict and the clause of the standard it comes from.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Cell {
+    /// Whether the call is allowed.
     pub verdict: Verdict,
+    /// The clause of the standard the verdict comes from.
     pub clause: String,
 }
 
@@ -134,7 +151,9 @@ impl Cell {
 /// absent, `initial::resolve`).
 #[derive(Debug, Clone, PartialEq, Eq, Default)]
 pub struct Variable {
+    /// As declared: parameter, input, output, local, ...
     pub causality: String,
+    /// As declared: constant, fixed, tunable, discrete or continuous.
     pub variability: String,
     /// "exact", "approx", "calculated" or "" (none: inputs in FMI 2.0,
     /// independent variables).
@@ -193,7 +212,9 @@ pub fn for_variable(cell: Cell, variable: &Variable) -> Cell {
 /// Which standard.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Standard {
+    /// FMI 2.0.
     Fmi2,
+    /// FMI 3.0.
     Fmi3,
 }
 

@@ -21,9 +21,13 @@ use anyhow::Result;
 /// One static rule.
 #[derive(Debug, Clone, Copy)]
 pub struct Rule {
+    /// Its identifier, the `rule` of its findings.
     pub id: &'static str,
+    /// The severity of its findings.
     pub severity: Severity,
+    /// The clause of FMI 2.0 it comes from.
     pub fmi2: &'static str,
+    /// The clause of FMI 3.0 it comes from.
     pub fmi3: &'static str,
 }
 

@@ -12,21 +12,30 @@ use roxmltree::{Document, Node};
 pub struct Var {
     /// 1-based position in ModelVariables (FMI 2.0's ScalarVariable index).
     pub index: usize,
+    /// The `name` attribute.
     pub name: String,
+    /// The `valueReference` attribute (None where missing or not a number).
     pub value_reference: Option<u64>,
     /// Real, Integer, Boolean, String, Enumeration (2.0); Float64, Int32,
     /// Binary, Clock, ... (3.0).
     pub type_name: String,
     /// As declared, "local" when absent (both standards' default).
     pub causality: String,
+    /// The `variability` attribute, as written.
     pub variability: Option<String>,
+    /// The `initial` attribute, as written.
     pub initial: Option<String>,
     /// The start attribute, or FMI 3.0's `<Start>` elements joined by spaces.
     pub start: Option<String>,
+    /// The `min` attribute, as written.
     pub min: Option<String>,
+    /// The `max` attribute, as written.
     pub max: Option<String>,
+    /// The `unit` attribute, as written.
     pub unit: Option<String>,
+    /// The `displayUnit` attribute, as written.
     pub display_unit: Option<String>,
+    /// The `declaredType` attribute, as written.
     pub declared_type: Option<String>,
     /// FMI 2.0: a ScalarVariable index; FMI 3.0: a value reference.
     pub derivative: Option<String>,
@@ -40,29 +49,39 @@ pub struct Var {
     pub reinit: Option<String>,
     /// The `canHandleMultipleSetPerTimeInstant` attribute, as written.
     pub multiple_set: Option<String>,
+    /// Its line in the XML.
     pub line: u32,
 }
 
 /// The lists of ModelStructure.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum List {
+    /// `<Outputs>` (FMI 2.0) or `<Output>` (FMI 3.0).
     Output,
+    /// `<Derivatives>` or `<ContinuousStateDerivative>`.
     Derivative,
+    /// `<InitialUnknowns>` or `<InitialUnknown>`.
     InitialUnknown,
+    /// FMI 3.0 `<ClockedState>`.
     ClockedState,
+    /// FMI 3.0 `<EventIndicator>`.
     EventIndicator,
 }
 
 /// One element of ModelStructure (FMI 2.0 `Unknown`).
 #[derive(Debug, Clone)]
 pub struct Unknown {
+    /// The list it belongs to.
     pub list: List,
     /// The element's name as written (Outputs/Unknown, ContinuousStateDerivative, ...).
     pub element: String,
     /// FMI 2.0 index or FMI 3.0 value reference, as written.
     pub reference: String,
+    /// The `dependencies` attribute (None where missing).
     pub dependencies: Option<Vec<String>>,
+    /// The `dependenciesKind` attribute (None where missing).
     pub dependencies_kind: Option<Vec<String>>,
+    /// Its line in the XML.
     pub line: u32,
 }
 
@@ -89,17 +108,24 @@ pub struct Enumeration {
     pub items: Vec<(String, String, u32)>,
 }
 
+/// A model description as the static rules read it: every element they judge, with its line.
 #[derive(Debug, Clone)]
 pub struct Model {
+    /// The standard of the description (its fmiVersion).
     pub standard: Standard,
+    /// ModelVariables, in order.
     pub variables: Vec<Var>,
+    /// UnitDefinitions.
     pub units: Vec<Unit>,
+    /// TypeDefinitions (but the enumerations).
     pub types: Vec<TypeDefinition>,
+    /// ModelStructure, every list in order.
     pub structure: Vec<Unknown>,
     /// Interfaces declared: ModelExchange, CoSimulation, ScheduledExecution.
     pub interfaces: Vec<String>,
     /// Each interface's modelIdentifier, with its line.
     pub model_identifiers: Vec<(String, u32)>,
+    /// The enumeration types of TypeDefinitions.
     pub enumerations: Vec<Enumeration>,
     /// The first variable (0-based position) of each value reference.
     by_value_reference: std::collections::HashMap<u64, usize>,
