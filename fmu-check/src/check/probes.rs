@@ -1,4 +1,4 @@
-//! The probes of `mrf-tools check`, each run in a child process.
+//! The FMI 2.0 probes of the checker, each run in a child process.
 
 use super::*;
 

@@ -1,4 +1,4 @@
-//! What `mrf-tools check` reports and how it exits, for a CI pipeline to
+//! What the checker reports and how it exits, for a CI pipeline to
 //! gate on (docs/check.md, "Report and exit status"; the JSON output's
 //! schema is docs/check-report.schema.json).
 //!
@@ -21,7 +21,7 @@ pub const EXIT_CHECKER_FAILURE: u8 = 3;
 
 /// An error that is the checker's limit, not the FMU's fault: a probe that
 /// cannot run on this FMU (a type or interface it does not drive, a child
-/// process it cannot start). `mrf-tools` exits with status 3 on it, so the
+/// process it cannot start). `fmu-check` (and `mrf-tools check`) exits with status 3 on it, so the
 /// probe's parent tells it from a violation.
 #[derive(Debug)]
 pub struct CheckerLimit(pub String);

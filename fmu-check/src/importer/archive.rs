@@ -119,3 +119,31 @@ mod tests {
         assert!(message.contains("line 2, column 3"), "{message}");
     }
 }
+
+/// The `file:` URI of an absolute path (RFC 8089, RFC 3986 2.1: every byte
+/// but the unreserved ones and `/` percent-encoded), as FMI 2.0 2.1.6 gives
+/// fmuResourceLocation: `file:///tmp/a%20b/resources`.
+pub fn file_uri(path: &Path) -> String {
+    use std::os::unix::ffi::OsStrExt;
+    let mut uri = String::from("file://");
+    for &b in path.as_os_str().as_bytes() {
+        if b.is_ascii_alphanumeric() || b"-._~/".contains(&b) {
+            uri.push(char::from(b));
+        } else {
+            uri += &format!("%{b:02X}");
+        }
+    }
+    uri
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn resource_locations_are_percent_encoded_file_uris() {
+        // FMI 2.0 2.1.6: fmuResourceLocation is a URI (RFC 3986).
+        assert_eq!(
+            super::file_uri(std::path::Path::new("/tmp/a b%/résources")),
+            "file:///tmp/a%20b%25/r%C3%A9sources"
+        );
+    }
+}

@@ -1,14 +1,14 @@
-//! A small FMI 2.0 Co-Simulation importer over the C API (libloading): what
-//! the master and the benchmarks use, so they exercise exactly the shipped
-//! binaries and never link the model crates.
+//! A small FMI 2.0 importer over the C API (libloading), Co-Simulation and
+//! Model Exchange: what the checker drives an FMU with, and what a master
+//! can use to run the shipped binary itself rather than link the model.
 
 mod archive;
 mod description;
 mod model_exchange;
 
 pub use archive::{
-    extraction_folder, extraction_root, gather_extraction_folders, read_model_description,
-    remove_extraction_folders, xml_error,
+    extraction_folder, extraction_root, file_uri, gather_extraction_folders,
+    read_model_description, remove_extraction_folders, xml_error,
 };
 pub use description::{ImportedDescription, ImportedUnknown, ImportedVariable, TypedValue};
 pub use model_exchange::DiscreteStates;
@@ -326,22 +326,6 @@ impl Fmu {
     }
 }
 
-/// The `file:` URI of an absolute path (RFC 8089, RFC 3986 2.1: every byte
-/// but the unreserved ones and `/` percent-encoded), as FMI 2.0 2.1.6 gives
-/// fmuResourceLocation: `file:///tmp/a%20b/resources`.
-pub fn file_uri(path: &Path) -> String {
-    use std::os::unix::ffi::OsStrExt;
-    let mut uri = String::from("file://");
-    for &b in path.as_os_str().as_bytes() {
-        if b.is_ascii_alphanumeric() || b"-._~/".contains(&b) {
-            uri.push(char::from(b));
-        } else {
-            uri += &format!("%{b:02X}");
-        }
-    }
-    uri
-}
-
 /// One instance. Freed on drop.
 pub struct Slave<'a> {
     fmu: &'a Fmu,
@@ -586,17 +570,5 @@ impl Slave<'_> {
 impl Drop for Slave<'_> {
     fn drop(&mut self) {
         unsafe { (self.fmu.functions.free_instance)(self.component) };
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn resource_locations_are_percent_encoded_file_uris() {
-        // FMI 2.0 2.1.6: fmuResourceLocation is a URI (RFC 3986).
-        assert_eq!(
-            super::file_uri(std::path::Path::new("/tmp/a b%/résources")),
-            "file:///tmp/a%20b%25/r%C3%A9sources"
-        );
     }
 }
