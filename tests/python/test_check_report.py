@@ -1,7 +1,9 @@
 """`mrf-tools check --json` against its documented schema
 (docs/check-report.schema.json, validated with the jsonschema package), and
 its exit status as docs/check.md documents it: 0 clean, 1 violations, 2 a
-usage error (3, a probe that could not run, is tested in tools/tests)."""
+usage error (3, a probe that could not run, is tested in fmu-check/tests);
+and `fmu-check`, the same checker as a program of its own, reporting what
+`mrf-tools check` does."""
 
 import json
 import subprocess
@@ -13,7 +15,9 @@ from conftest import ROOT, _current
 
 TOOLS = ROOT / "target" / "debug" / "mrf-tools"
 SCHEMA = json.loads((ROOT / "docs" / "check-report.schema.json").read_text())
-FIXTURES = ROOT / "tools" / "tests" / "fixtures" / "static"
+FIXTURES = ROOT / "fmu-check" / "tests" / "fixtures" / "static"
+# The checker as its own program (crate fmu-check; `cargo test --workspace` builds it).
+FMU_CHECK = ROOT / "target" / "debug" / "fmu-check"
 
 
 def check(*args):
@@ -67,3 +71,22 @@ def test_a_usage_error_exits_with_2_and_prints_no_report():
     code, stdout, stderr = check("--static-only", "--start", "k=1", FIXTURES / "clean.fmi2.xml")
     assert (code, stdout) == (2, ""), stderr
     assert stderr.count("\n") == 1
+
+
+@pytest.mark.parametrize("folder", ["fmu-broken", "fmu-broken3"])
+def test_fmu_check_reports_what_mrf_tools_check_does(folder):
+    """The same FMU, the same options: the same JSON report, the same text and
+    the same exit status from `fmu-check` as from `mrf-tools check` (the fuzz
+    probe included: its sequences are seeded)."""
+    if not FMU_CHECK.exists():
+        pytest.fail(f"{FMU_CHECK} is missing: `cargo build -p fmu-check` builds it (./test.sh does)")
+    fmu = _current(ROOT / "target" / folder / "BrokenHiddenDependency.fmu")
+    options = ["--fuzz", "20", "--seed", "5", fmu]
+    ours = subprocess.run([str(FMU_CHECK), "--json", *options], capture_output=True, text=True)
+    code, stdout, stderr = check(*options)
+    assert (ours.returncode, code) == (1, 1), ours.stderr + stderr
+    assert json.loads(ours.stdout) == validated(stdout)
+    assert any(f["severity"] == "violation" for f in json.loads(ours.stdout)[0]["findings"])
+    text = [subprocess.run(command, capture_output=True, text=True).stdout
+            for command in ([str(FMU_CHECK), *options], [str(TOOLS), "check", *options])]
+    assert text[0] == text[1] and text[0].endswith("probes)\n"), text

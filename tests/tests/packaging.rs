@@ -1,19 +1,20 @@
-//! The toolkit crates can be published: `cargo package` accepts them (the
-//! manifest checks, and each crate compiled alone from its `.crate` file,
-//! the local crates standing in for crates.io), and what it packs is what a
-//! stranger who depends on them needs: the README the crate docs include,
-//! the license, and dependencies on each other by version rather than by
-//! path.
+//! The toolkit crates and the checker (`fmu-check`) can be published:
+//! `cargo package` accepts them (the manifest checks, and each crate
+//! compiled alone from its `.crate` file, the local crates standing in for
+//! crates.io), and what it packs is what a stranger who depends on them
+//! needs: the README, the license, and dependencies on each other by version
+//! rather than by path.
 
 use std::path::Path;
 use std::process::Command;
 
 /// The crates a user of the toolkit depends on, and whether each has a
 /// README (its `readme` field and the file in the package).
-const TOOLKIT: [(&str, bool); 3] = [
+const TOOLKIT: [(&str, bool); 4] = [
     ("fmu-ffi", true),
     ("model-description", true),
     ("fmu-export", true),
+    ("fmu-check", true),
 ];
 
 /// Runs `cargo package` on the toolkit into `target_dir` (verification
@@ -90,18 +91,26 @@ fn toolkit_crates_package_and_build_alone() {
             "{name}: a path dependency is left in\n{manifest}"
         );
     }
-    let export = std::fs::read_to_string(
-        scratch
-            .path()
-            .join(format!("fmu-export-{version}/Cargo.toml")),
-    )
-    .unwrap();
-    for dependency in ["fmu-ffi", "model-description"] {
+    // Each depends on the toolkit crates it uses by version; fmu-check on
+    // no crate of the MRF project (a checker a stranger can install alone).
+    for (name, dependencies) in [
+        ("fmu-export", &["fmu-ffi", "model-description"][..]),
+        ("fmu-check", &["fmu-ffi", "fmu-export"][..]),
+    ] {
+        let manifest =
+            std::fs::read_to_string(scratch.path().join(format!("{name}-{version}/Cargo.toml")))
+                .unwrap();
+        for dependency in dependencies {
+            assert!(
+                manifest.contains(&format!(
+                    "[dependencies.{dependency}]\nversion = \"{version}\""
+                )),
+                "{name} does not depend on {dependency} {version} by version:\n{manifest}"
+            );
+        }
         assert!(
-            export.contains(&format!(
-                "[dependencies.{dependency}]\nversion = \"{version}\""
-            )),
-            "fmu-export does not depend on {dependency} {version} by version:\n{export}"
+            !manifest.contains("mrf-") && !manifest.contains("plotters"),
+            "{name} depends on the MRF project's crates:\n{manifest}"
         );
     }
 }

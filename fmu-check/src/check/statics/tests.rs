@@ -1,4 +1,4 @@
-//! Each static rule fires on its fixture (tools/tests/fixtures/static,
+//! Each static rule fires on its fixture (fmu-check/tests/fixtures/static,
 //! `<rule>.<fmi2|fmi3>.xml`: a clean description with one defect), and only
 //! it; the clean descriptions give nothing.
 
