@@ -20,14 +20,25 @@
 //!
 //! # Example
 //!
-//! The static rules of a model description, and the report they give:
+//! The static rules on an FMU (a `.fmu`, or a bare `modelDescription.xml`),
+//! and the report they give:
 //!
 //! ```
 //! use fmu_check::check::{statics, Severity};
+//! # use std::io::Write;
 //! # let fixtures = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/static");
-//! # let clean = fixtures.join("clean.fmi2.xml");
-//! # let broken = fixtures.join("unique-names.fmi2.xml");
-//! // `clean` and `broken` are paths of a modelDescription.xml (or of an .fmu).
+//! # let folder = tempfile::tempdir()?;
+//! # let pack = |fixture: &str, fmu: &str| -> anyhow::Result<std::path::PathBuf> {
+//! #     let path = folder.path().join(fmu);
+//! #     let mut zip = zip::ZipWriter::new(std::fs::File::create(&path)?);
+//! #     zip.start_file("modelDescription.xml", zip::write::SimpleFileOptions::default())?;
+//! #     zip.write_all(&std::fs::read(fixtures.join(fixture))?)?;
+//! #     zip.finish()?;
+//! #     Ok(path)
+//! # };
+//! # let clean = pack("clean.fmi2.xml", "Clean.fmu")?;
+//! # let broken = pack("unique-names.fmi2.xml", "Broken.fmu")?;
+//! // `clean` and `broken` are paths of two FMUs.
 //! let report = statics::report(&clean)?;
 //! assert_eq!(report.violations(), 0);
 //! assert!(report.static_rules > 0);

@@ -13,7 +13,7 @@ use fmu_check::cli::{self, program};
 /// violation (warnings too with --strict), 3 if only the checker failed (a
 /// probe could not run), 2 on a usage error.
 #[derive(Parser)]
-#[command(name = "fmu-check", version, about)]
+#[command(name = "fmu-check", version)]
 struct Check {
     #[command(flatten)]
     args: cli::Args,

@@ -218,8 +218,21 @@ impl Report {
     }
 }
 
-/// Runs every probe on `fmu_path`, each in a child process of `exe` (this
-/// program), and collects the findings.
+/// Runs every probe on `fmu_path`, each in a child process of `exe` (a
+/// program that answers `__check-probe`, as the `fmu-check` binary does, and
+/// this program when it hands those arguments to [`crate::cli::run_probe`]),
+/// and collects the findings, the static rules' first.
+///
+/// ```no_run
+/// use fmu_check::check::{check, exit_status, CheckOptions};
+/// use std::path::Path;
+///
+/// let options = CheckOptions { fuzz_sequences: 200, seed: 1, ..Default::default() };
+/// let report = check(Path::new("fmu-check"), Path::new("X.fmu"), &options)?;
+/// print!("{}", report.text());
+/// let status = exit_status(&[report], false); // 0, 1 or 3, as docs/check.md says
+/// # Ok::<(), anyhow::Error>(())
+/// ```
 pub fn check(exe: &Path, fmu_path: &Path, options: &CheckOptions) -> Result<Report> {
     // Fail early, in this process, on what is not an FMU at all.
     // (The importers' errors name the file.)
