@@ -34,17 +34,19 @@ const PROBE_COMMAND: &str = "__check-probe";
 fn main() -> std::process::ExitCode {
     program::end_quietly_on_closed_pipe();
     let mut args: Vec<std::ffi::OsString> = std::env::args_os().collect();
-    if args.get(1).is_some_and(|a| a == PROBE_COMMAND) {
-        args.remove(1);
-        return match program::parse::<Probe>(Probe::command(), args) {
-            Ok(probe) => program::exit_status(cli::run_probe(probe.args)),
-            Err(status) => status,
+    let run: Box<dyn FnOnce() -> anyhow::Result<()>> =
+        if args.get(1).is_some_and(|a| a == PROBE_COMMAND) {
+            args.remove(1);
+            match program::parse::<Probe>(Probe::command(), args) {
+                Ok(probe) => Box::new(|| cli::run_probe(probe.args)),
+                Err(status) => return status,
+            }
+        } else {
+            match program::parse::<Check>(Check::command(), args) {
+                Ok(check) => Box::new(|| cli::run(check.args)),
+                Err(status) => return status,
+            }
         };
-    }
-    let check = match program::parse::<Check>(Check::command(), args) {
-        Ok(check) => check,
-        Err(status) => return status,
-    };
     program::remove_extracted_fmus_on_signals();
-    program::exit_status(cli::run(check.args))
+    program::exit_status(run())
 }

@@ -48,6 +48,7 @@ pub fn parse<T: clap::FromArgMatches>(
             Err(ExitCode::SUCCESS)
         }
         Err(e) => {
+            // clap's message and its tip, without the usage block.
             let rendered = e.render().to_string();
             let message: Vec<&str> = rendered
                 .lines()
