@@ -102,24 +102,6 @@ pub fn extraction_folder() -> Result<tempfile::TempDir> {
     .map_err(|e| anyhow!("cannot make a temporary folder to unpack the FMU into: {e}"))
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn an_xml_error_is_placed_by_line_and_column() {
-        let xml = "<a>\n  <b x=\"1\">\n</a>";
-        let position = xml.find("</a>").unwrap() as u64;
-        let message = at_position(xml, position, "ill-formed document").to_string();
-        assert_eq!(
-            message,
-            "modelDescription.xml line 3, column 1: ill-formed document"
-        );
-        let message = at_position(xml, 6, "x").to_string();
-        assert!(message.contains("line 2, column 3"), "{message}");
-    }
-}
-
 /// The `file:` URI of an absolute path (RFC 8089, RFC 3986 2.1: every byte
 /// but the unreserved ones and `/` percent-encoded), as FMI 2.0 2.1.6 gives
 /// fmuResourceLocation: `file:///tmp/a%20b/resources`.
@@ -138,11 +120,26 @@ pub fn file_uri(path: &Path) -> String {
 
 #[cfg(test)]
 mod tests {
+    use super::*;
+
+    #[test]
+    fn an_xml_error_is_placed_by_line_and_column() {
+        let xml = "<a>\n  <b x=\"1\">\n</a>";
+        let position = xml.find("</a>").unwrap() as u64;
+        let message = at_position(xml, position, "ill-formed document").to_string();
+        assert_eq!(
+            message,
+            "modelDescription.xml line 3, column 1: ill-formed document"
+        );
+        let message = at_position(xml, 6, "x").to_string();
+        assert!(message.contains("line 2, column 3"), "{message}");
+    }
+
     #[test]
     fn resource_locations_are_percent_encoded_file_uris() {
         // FMI 2.0 2.1.6: fmuResourceLocation is a URI (RFC 3986).
         assert_eq!(
-            super::file_uri(std::path::Path::new("/tmp/a b%/résources")),
+            file_uri(std::path::Path::new("/tmp/a b%/résources")),
             "file:///tmp/a%20b%25/r%C3%A9sources"
         );
     }
