@@ -8,7 +8,6 @@ pub mod usage;
 use crate::check::{CheckOptions, Report};
 use crate::importer::{ImportedDescription, ImportedVariable};
 use anyhow::{bail, Result};
-
 use std::path::{Path, PathBuf};
 use usage::{check_assignment, parse_assignment, usage};
 
