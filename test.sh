@@ -9,7 +9,7 @@ scripts/install-test-deps.sh
 cargo fmt --all -- --check
 cargo clippy -q --workspace --all-targets -- -D warnings
 # The toolkit's crates document every public item, with no broken link.
-RUSTDOCFLAGS="-D warnings" cargo doc -q --no-deps -p fmu-ffi -p model-description -p fmu-export
+RUSTDOCFLAGS="-D warnings" cargo doc -q --no-deps -p fmu-ffi -p model-description -p fmu-export -p cargo-fmu
 # bundle finds cargo-zigbuild and zig in .venv/bin: the FMUs are built for glibc 2.17.
 # Its default --platforms all also builds win64 and aarch64-linux (Debian's Rust,
 # MinGW-w64, zig), which tests/tests/platforms.rs runs under wine and qemu-aarch64.

@@ -10,10 +10,11 @@ use std::process::Command;
 
 /// The crates a user of the toolkit depends on, and whether each has a
 /// README (its `readme` field and the file in the package).
-const TOOLKIT: [(&str, bool); 3] = [
+const TOOLKIT: [(&str, bool); 4] = [
     ("fmu-ffi", true),
     ("model-description", true),
     ("fmu-export", true),
+    ("cargo-fmu", true),
 ];
 
 /// Runs `cargo package` on the toolkit into `target_dir` (verification

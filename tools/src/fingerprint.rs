@@ -162,17 +162,6 @@ pub fn ensure_current(workspace: &Path, fmu: &Path) -> Result<()> {
     Ok(())
 }
 
-/// The workspace package whose cdylib is `library` (`lib<name>.so`, with
-/// `-` as `_`; `<name>.dll` on Windows).
-pub fn package_of_library(workspace: &Path, library: &Path) -> Result<String> {
-    let stem = library.file_stem().unwrap_or_default().to_string_lossy();
-    let stem = stem.strip_prefix("lib").unwrap_or(&stem);
-    workspace_packages(workspace)?
-        .into_keys()
-        .find(|name| name.replace('-', "_") == stem)
-        .with_context(|| format!("no workspace package builds {}", library.display()))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -224,6 +213,5 @@ mod tests {
             missing.contains("has no record of its sources"),
             "{missing}"
         );
-        assert_eq!(package_of_library(w, Path::new("liba.so")).unwrap(), "a");
     }
 }

@@ -16,7 +16,8 @@
 //!   `aarch64-unknown-linux-gnu`, linked by zig for glibc 2.17 (cargo-zigbuild),
 //!   like the x86_64 Linux binary.
 
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
+use cargo_fmu::{Artifacts, Build};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
@@ -39,20 +40,12 @@ impl Platform {
 
     /// The FMI 3.0 platform tuple (FMI 3.0 2.5.1.4), also the name `--platforms` takes.
     pub fn name(self) -> &'static str {
-        match self {
-            Platform::X86_64Linux => "x86_64-linux",
-            Platform::X86_64Windows => "x86_64-windows",
-            Platform::Aarch64Linux => "aarch64-linux",
-        }
+        self.folders().fmi3_folder
     }
 
     /// The FMI 2.0 platform folder (FMI 2.0 2.3), if FMI 2.0 has one.
     pub fn fmi2_folder(self) -> Option<&'static str> {
-        match self {
-            Platform::X86_64Linux => Some("linux64"),
-            Platform::X86_64Windows => Some("win64"),
-            Platform::Aarch64Linux => None,
-        }
+        self.folders().fmi2_folder
     }
 
     /// The Rust target the binary is built for.
@@ -66,18 +59,12 @@ impl Platform {
 
     /// The extension of a shared library of the platform.
     pub fn library_extension(self) -> &'static str {
-        match self {
-            Platform::X86_64Windows => "dll",
-            _ => "so",
-        }
+        self.folders().library_extension
     }
 
-    /// The file cargo writes for the cdylib `lib_name`.
-    pub fn cargo_library_file(self, lib_name: &str) -> String {
-        match self {
-            Platform::X86_64Windows => format!("{lib_name}.dll"),
-            _ => format!("lib{lib_name}.so"),
-        }
+    /// The bundler's view of the platform: its folders and library extension.
+    pub fn folders(self) -> cargo_fmu::Platform {
+        cargo_fmu::Platform::of_target(self.rust_target()).expect("FMI names our three platforms")
     }
 
     /// Parses one name of `--platforms`: the FMI 3.0 tuple or the FMI 2.0 folder.
@@ -147,9 +134,60 @@ pub fn missing_for(platform: Platform, zig_dir: Option<&Option<PathBuf>>) -> Opt
     }
 }
 
+/// This process's PATH with `dir` in front.
+pub fn path_with(dir: &Path) -> Result<std::ffi::OsString> {
+    let path = std::env::var_os("PATH").unwrap_or_default();
+    let dirs = std::iter::once(dir.to_owned()).chain(std::env::split_paths(&path));
+    Ok(std::env::join_paths(dirs)?)
+}
+
 /// Builds `packages` with `profile` for `platform` (not this machine's) with
 /// Debian's Rust and a standard library built from source; returns the
-/// folder of the libraries and the seconds it took.
+/// libraries it wrote (cargo's JSON messages) and the seconds it took.
+pub fn build_cross_artifacts<'a>(
+    workspace: &Path,
+    platform: Platform,
+    zig_dir: Option<&PathBuf>,
+    profile: &str,
+    packages: impl IntoIterator<Item = &'a str>,
+) -> Result<(Artifacts, f64)> {
+    let started = Instant::now();
+    let target = platform.rust_target();
+    let mut build = Build::with(CROSS_CARGO, "build", workspace);
+    if platform == Platform::Aarch64Linux {
+        // Debian's cargo runs cargo-zigbuild as its subcommand, which
+        // runs that same cargo (and zig, beside it in .venv/bin).
+        build = Build::with(CROSS_CARGO, "zigbuild", workspace);
+        if let Some(dir) = zig_dir {
+            build = build.env("PATH", path_with(dir)?);
+        }
+        build = build.target(&format!("{target}.2.17"));
+    } else {
+        let linker = format!(
+            "CARGO_TARGET_{}_LINKER",
+            target.to_uppercase().replace('-', "_")
+        );
+        build = build.env(linker, MINGW_GCC).target(target);
+    }
+    build = build
+        .env("RUSTC", CROSS_RUSTC)
+        .env("RUSTC_BOOTSTRAP", "1")
+        // rustup's variables, inherited from `cargo run`, mean nothing to
+        // Debian's cargo, but a rustup-managed rustdoc or rustfmt would read them.
+        .env_remove("RUSTUP_TOOLCHAIN")
+        .arg("-Zbuild-std=std,panic_unwind")
+        .profile(profile);
+    for package in packages {
+        build = build.package(package);
+    }
+    let artifacts = build
+        .run()
+        .with_context(|| format!("cargo build for {} ({target})", platform.name()))?;
+    Ok((artifacts, started.elapsed().as_secs_f64()))
+}
+
+/// [`build_cross_artifacts`], returning the folder of its output
+/// (`<target_dir>/<triple>/<profile>`), where also its executables are.
 pub fn build_cross<'a>(
     workspace: &Path,
     target_dir: &Path,
@@ -158,51 +196,9 @@ pub fn build_cross<'a>(
     profile: &str,
     packages: impl IntoIterator<Item = &'a str>,
 ) -> Result<(PathBuf, f64)> {
-    let started = Instant::now();
-    let target = platform.rust_target();
-    let mut cmd = Command::new(CROSS_CARGO);
-    cmd.current_dir(workspace)
-        .env("RUSTC", CROSS_RUSTC)
-        .env("RUSTC_BOOTSTRAP", "1")
-        // rustup's variables, inherited from `cargo run`, mean nothing to
-        // Debian's cargo, but a rustup-managed rustdoc or rustfmt would read them.
-        .env_remove("RUSTUP_TOOLCHAIN");
-    match platform {
-        Platform::Aarch64Linux => {
-            // Debian's cargo runs cargo-zigbuild as its subcommand, which
-            // runs that same cargo (and zig, beside it in .venv/bin).
-            if let Some(dir) = zig_dir {
-                let path = std::env::var_os("PATH").unwrap_or_default();
-                let mut dirs = vec![dir.clone()];
-                dirs.extend(std::env::split_paths(&path));
-                cmd.env("PATH", std::env::join_paths(dirs)?);
-            }
-            cmd.args(["zigbuild", "--target", &format!("{target}.2.17")]);
-        }
-        _ => {
-            let linker = format!(
-                "CARGO_TARGET_{}_LINKER",
-                target.to_uppercase().replace('-', "_")
-            );
-            cmd.env(linker, MINGW_GCC)
-                .args(["build", "--target", target]);
-        }
-    }
-    cmd.args(["-Zbuild-std=std,panic_unwind", "--profile", profile]);
-    for package in packages {
-        cmd.args(["-p", package]);
-    }
-    let status = cmd
-        .status()
-        .with_context(|| format!("cannot run {CROSS_CARGO}"))?;
-    if !status.success() {
-        bail!(
-            "cargo build for {} ({target}) failed ({status})",
-            platform.name()
-        );
-    }
-    let dir = target_dir.join(target).join(profile);
-    Ok((dir, started.elapsed().as_secs_f64()))
+    let (_, seconds) = build_cross_artifacts(workspace, platform, zig_dir, profile, packages)?;
+    let dir = target_dir.join(platform.rust_target()).join(profile);
+    Ok((dir, seconds))
 }
 
 #[cfg(test)]
@@ -222,18 +218,6 @@ mod tests {
         assert_eq!(Platform::Aarch64Linux.fmi2_folder(), None);
         let err = Platform::parse("darwin64").unwrap_err();
         assert!(err.contains("unknown platform \"darwin64\""), "{err}");
-    }
-
-    #[test]
-    fn cargo_names_windows_and_linux_libraries_differently() {
-        assert_eq!(
-            Platform::X86_64Windows.cargo_library_file("fmu_plant"),
-            "fmu_plant.dll"
-        );
-        assert_eq!(
-            Platform::Aarch64Linux.cargo_library_file("fmu_plant"),
-            "libfmu_plant.so"
-        );
     }
 
     #[test]
