@@ -115,6 +115,35 @@ pub struct FmuContents<'a> {
 /// Writes `<out_dir>/<modelIdentifier>.fmu`: `modelDescription.xml`, the
 /// binaries under `binaries/<platform>/<modelIdentifier>.<so|dll|dylib>`,
 /// `documentation/` and `resources/`. Returns its path.
+///
+/// ```
+/// use cargo_fmu::{FmiVersion, FmuContents, ModelTexts, Platform};
+/// let dir = tempfile::tempdir()?;
+/// let library = dir.path().join("libmy_model.so"); // what `cargo build` wrote
+/// std::fs::write(&library, b"\x7fELF")?;
+/// let texts = ModelTexts {
+///     model_identifier: "MyModel".into(),
+///     description_xml: "<fmiModelDescription/>".into(),
+///     documentation_html: "<html/>".into(),
+/// };
+/// let linux = Platform::of_target("x86_64-unknown-linux-gnu")?;
+/// let fmu = cargo_fmu::write_fmu(
+///     &FmuContents {
+///         version: FmiVersion::Three,
+///         texts: &texts,
+///         binaries: &[(linux, library)],
+///         crate_dir: None,
+///     },
+///     dir.path(),
+/// )?;
+/// let zip = zip::ZipArchive::new(std::fs::File::open(&fmu)?)?;
+/// let names: Vec<&str> = zip.file_names().collect();
+/// assert_eq!(
+///     names,
+///     ["modelDescription.xml", "binaries/x86_64-linux/MyModel.so", "documentation/index.html"]
+/// );
+/// # Ok::<(), anyhow::Error>(())
+/// ```
 pub fn write_fmu(contents: &FmuContents, out_dir: &Path) -> Result<PathBuf> {
     let FmuContents {
         version,
