@@ -259,6 +259,15 @@ pub struct Artifacts {
 }
 
 impl Artifacts {
+    /// No library, for `platform` (the tests' builds).
+    #[cfg(test)]
+    pub(crate) fn empty(platform: Platform) -> Artifacts {
+        Artifacts {
+            platform,
+            artifacts: Vec::new(),
+        }
+    }
+
     /// The shared library of `package` (`.so`, `.dll` or `.dylib`: not the
     /// import library beside a DLL).
     pub fn cdylib(&self, package: &Package) -> Result<PathBuf> {

@@ -162,6 +162,12 @@ fn chosen_packages<'w>(workspace: &'w Workspace, options: &Options) -> Result<Ve
     Ok(vec![workspace.fmu_package(&package.name)?])
 }
 
+/// The build whose libraries this machine (`host`) can load, to read the
+/// description from; None if all are for other platforms.
+fn loadable_build(builds: &[Artifacts], host: Option<Platform>) -> Option<&Artifacts> {
+    builds.iter().find(|a| Some(a.platform) == host)
+}
+
 /// Builds the crates of `options` and packs each as an FMU of every
 /// version asked for, with the binaries of every target; returns the FMUs' paths.
 pub fn build_fmus(options: &Options) -> Result<Vec<PathBuf>> {
@@ -193,9 +199,8 @@ pub fn build_fmus(options: &Options) -> Result<Vec<PathBuf>> {
         }
         packed.push(artifacts);
     }
-    let host = Platform::host();
     let host_build;
-    let description_build = match packed.iter().find(|a| Some(a.platform) == host) {
+    let description_build = match loadable_build(&packed, Platform::host()) {
         Some(artifacts) => artifacts,
         None => {
             eprintln!(
@@ -225,4 +230,24 @@ pub fn build_fmus(options: &Options) -> Result<Vec<PathBuf>> {
         }
     }
     Ok(fmus)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_description_comes_from_the_build_this_machine_can_load() {
+        let platform = |t| Platform::of_target(t).unwrap();
+        let linux = platform("x86_64-unknown-linux-gnu");
+        let windows = platform("x86_64-pc-windows-gnu");
+        let builds = [Artifacts::empty(windows), Artifacts::empty(linux)];
+        // Asked for Windows and Linux on Linux: the Linux build, not a third one.
+        let chosen = loadable_build(&builds, Some(linux)).unwrap();
+        assert_eq!(chosen.platform, linux);
+        // Only Windows asked for: none, so build_fmus builds for this machine too.
+        assert!(loadable_build(&builds[..1], Some(linux)).is_none());
+        // A machine FMI names no platform for loads none.
+        assert!(loadable_build(&builds, None).is_none());
+    }
 }
