@@ -18,6 +18,8 @@
 
 use super::*;
 
+mod band;
+
 /// Active-set steps before the solve gives up and leaves the rest to the
 /// projected SOR (a step of a time integration changes the set in one or
 /// two; a cold start from the wedge's sign in a handful).
@@ -103,19 +105,29 @@ fn half(nz: usize) -> usize {
 }
 
 /// The full-film nodes' linear system in column order and its band
-/// Cholesky factor: column r of L (its diagonal and the `band` entries
-/// below it) at `factor[r * (band + 1)..]`, then `band` columns of padding
-/// (zero), so that every column's update has the same length.
+/// factorization L D L^T (no square roots: a pivot's chain to the next is
+/// a division, a product and a multiply-add).
+///
+/// A column takes part when any of its nodes is full film; then all of
+/// its nodes up to the middle are unknowns, the cavitated ones an identity
+/// row (pressure 0, coupled to nothing), so that the unknowns of a column
+/// are one block and the band a whole number of blocks: no map from nodes
+/// to unknowns.
+///
+/// A ring cut by a cavitated column is a chain of columns; its middle
+/// column separates two halves that do not couple, each eliminated towards
+/// it (the second from its far end), the two in the same loop: two
+/// independent chains of pivots the processor overlaps. The separator's
+/// block, updated by both, is eliminated last. A ring without a cut is
+/// folded into one chain (0, nt - 1, 1, nt - 2, ...: neighbours at most two
+/// columns apart, the band two blocks).
 #[derive(Default)]
 struct FullFilm {
-    /// Natural index (j * nt + i) of each unknown, in elimination order.
+    halves: [band::System; 2],
+    /// The columns in order (a chain from the cut, or folded).
     order: Vec<usize>,
-    /// Position of a natural index in `order`, or NONE.
-    position: Vec<usize>,
-    band: usize,
-    factor: Vec<f64>,
-    inverse_diagonal: Vec<f64>,
-    rhs: Vec<f64>,
+    /// Scratch: a column's block in the half being assembled, or NONE.
+    slot: Vec<usize>,
 }
 
 const NONE: usize = usize::MAX;
@@ -125,201 +137,120 @@ impl FullFilm {
     /// the factorization broke down (not positive definite: never for a
     /// film, but then the sweeps take over).
     fn solve(&mut self, it: &Iteration, columns: &[Column], free: &[bool], p: &mut [f64]) -> bool {
-        self.assemble(it, columns, free);
-        if !self.factorize() {
+        let (nt, nz, m) = (it.nt, it.nz, half(it.nz));
+        let band_blocks = self.order_columns(nt, m, free);
+        let split = band_blocks == 1 && self.order.len() >= 3;
+        let [first, second] = &mut self.halves;
+        if split {
+            let separator = self.order.len() / 2;
+            first.columns.clear();
+            first.columns.extend(&self.order[..=separator]);
+            second.columns.clear();
+            second.columns.extend(self.order[separator..].iter().rev());
+        } else {
+            first.columns.clone_from(&self.order);
+            second.columns.clear();
+        }
+        let separator = if split { m } else { 0 };
+        let band = band_blocks * m;
+        assemble(first, it, columns, free, band, true, &mut self.slot);
+        assemble(second, it, columns, free, band, false, &mut self.slot);
+        if !band::solve_halves(&mut self.halves, separator, band) {
             return false;
         }
-        self.substitute();
         p.iter_mut().for_each(|v| *v = 0.0);
-        let (nt, nz) = (it.nt, it.nz);
-        for (r, &k) in self.order.iter().enumerate() {
-            let (j, i) = (k / nt, k % nt);
-            p[k] = self.rhs[r];
-            p[(nz - 1 - j) * nt + i] = self.rhs[r];
+        for h in &self.halves {
+            for (b, &i) in h.columns.iter().enumerate() {
+                for j in 1..=m {
+                    let value = h.rhs[b * m + j - 1];
+                    p[j * nt + i] = value;
+                    p[(nz - 1 - j) * nt + i] = value;
+                }
+            }
         }
         true
     }
 
-    /// Orders the free nodes column by column, then fills the band. A
-    /// column all cavitated cuts the ring: from there the columns in turn,
-    /// and the band is one column's nodes; a ring without one is folded
-    /// (0, nt - 1, 1, nt - 2, ...: the neighbours of a column at most two
-    /// columns away, the band two columns' nodes).
-    fn assemble(&mut self, it: &Iteration, columns: &[Column], free: &[bool]) {
-        let (nt, nz) = (it.nt, it.nz);
-        let m = half(nz);
-        let empty = (0..nt).find(|&i| (1..=m).all(|j| !free[j * nt + i]));
-        let column_order: Vec<usize> = match empty {
-            Some(cut) => (cut + 1..nt).chain(0..cut).collect(),
-            None => (0..nt)
-                .map(|m| {
-                    if m.is_multiple_of(2) {
-                        m / 2
-                    } else {
-                        nt - 1 - m / 2
-                    }
-                })
-                .collect(),
-        };
+    /// The columns with a full-film node into `order`, from a cut (a column
+    /// all cavitated) around the ring, or folded where there is none; the
+    /// band in blocks.
+    fn order_columns(&mut self, nt: usize, m: usize, free: &[bool]) -> usize {
+        let has_free = |i: usize| (1..=m).any(|j| free[j * nt + i]);
         self.order.clear();
-        self.position.clear();
-        self.position.resize(nt * nz, NONE);
-        for &i in &column_order {
-            for j in 1..=m {
-                let k = j * nt + i;
-                if free[k] {
-                    self.position[k] = self.order.len();
-                    self.order.push(k);
-                }
+        match (0..nt).find(|&i| !has_free(i)) {
+            Some(cut) => {
+                let ring = (cut + 1..nt).chain(0..cut);
+                self.order.extend(ring.filter(|&i| has_free(i)));
+                1
             }
-        }
-        // The couplings to later unknowns: (row, distance, coefficient).
-        let mut couplings = Vec::with_capacity(2 * self.order.len());
-        self.rhs.clear();
-        self.inverse_diagonal.clear();
-        for &i in &column_order {
-            let [e, w, north, source, diagonal] = columns[i];
-            let (east, west) = (
-                if i + 1 == nt { 0 } else { i + 1 },
-                if i == 0 { nt - 1 } else { i - 1 },
-            );
-            for j in 1..=m {
-                let row = j * nt;
-                let r = self.position[row + i];
-                if r == NONE {
-                    continue;
-                }
-                // The middle row of an odd count is its own mirror: its
-                // north and south neighbours are one unknown (2 north),
-                // the row halved to keep the system symmetric; with an even
-                // count the last row's north neighbour is its own mirror.
-                let middle = 2 * j == nz - 1;
-                let weight = if middle { 0.5 } else { 1.0 };
-                let mut diagonal = diagonal * weight;
-                let mut later = [
-                    (row + east, e * weight),
-                    (row + west, w * weight),
-                    (NONE, 0.0),
-                ];
-                if j < m {
-                    later[2] = (row + nt + i, north);
-                } else if !middle {
-                    diagonal -= north;
-                }
-                for (q, c) in later {
-                    let at = if q == NONE { NONE } else { self.position[q] };
-                    if at != NONE && at > r {
-                        couplings.push((r, at - r, c));
-                    }
-                }
-                self.rhs.push(-source * weight);
-                self.inverse_diagonal.push(diagonal);
+            None => {
+                let folded = (0..nt).map(|s| if s % 2 == 0 { s / 2 } else { nt - 1 - s / 2 });
+                self.order.extend(folded);
+                2
             }
-        }
-        let band = couplings.iter().map(|&(_, d, _)| d).max().unwrap_or(0);
-        self.band = band;
-        let (n, stride) = (self.order.len(), self.band + 1);
-        self.factor.clear();
-        self.factor.resize((n + self.band) * stride, 0.0);
-        for (r, d) in self.inverse_diagonal.iter().enumerate() {
-            self.factor[r * stride] = *d;
-        }
-        for (r, d, c) in couplings {
-            self.factor[r * stride + d] -= c;
-        }
-        self.rhs.resize(n + self.band, 0.0);
-    }
-
-    /// The factorization and the substitutions with the band a constant
-    /// (inlined into each arm: fixed loops) where it is one of the grids of
-    /// `bench --bearing` (half a column: 3, 5, 10, 15; a folded ring's 6,
-    /// 30); others run with their own.
-    fn factorize(&mut self) -> bool {
-        let n = self.order.len();
-        let (f, d) = (&mut self.factor, &mut self.inverse_diagonal);
-        match self.band {
-            3 => factorize_band(f, d, n, 3),
-            5 => factorize_band(f, d, n, 5),
-            6 => factorize_band(f, d, n, 6),
-            10 => factorize_band(f, d, n, 10),
-            15 => factorize_band(f, d, n, 15),
-            30 => factorize_band(f, d, n, 30),
-            band => factorize_band(f, d, n, band),
-        }
-    }
-
-    fn substitute(&mut self) {
-        let n = self.order.len();
-        let (f, d, y) = (&self.factor, &self.inverse_diagonal, &mut self.rhs);
-        match self.band {
-            3 => substitute_band(f, d, y, n, 3),
-            5 => substitute_band(f, d, y, n, 5),
-            6 => substitute_band(f, d, y, n, 6),
-            10 => substitute_band(f, d, y, n, 10),
-            15 => substitute_band(f, d, y, n, 15),
-            30 => substitute_band(f, d, y, n, 30),
-            band => substitute_band(f, d, y, n, band),
         }
     }
 }
 
-/// Right-looking band Cholesky in place, column by column: scale column k
-/// by its pivot, subtract its outer product from the `band` columns after
-/// it. `inverse_diagonal` holds A's diagonal on entry (unused), 1 / L_kk
-/// on exit.
-#[inline(always)]
-fn factorize_band(factor: &mut [f64], inverse_diagonal: &mut [f64], n: usize, band: usize) -> bool {
-    let stride = band + 1;
-    for (k, inverse) in inverse_diagonal.iter_mut().enumerate().take(n) {
-        let (head, rest) = factor.split_at_mut((k + 1) * stride);
-        let column = &mut head[k * stride..];
-        let pivot = column[0];
-        if !(pivot > 0.0 && pivot.is_finite()) {
-            return false;
-        }
-        column[0] = pivot.sqrt();
-        *inverse = 1.0 / column[0];
-        let scale = *inverse;
-        column[1..].iter_mut().for_each(|l| *l *= scale);
-        for c in 1..=band {
-            let l_c = column[c];
-            let target = &mut rest[(c - 1) * stride..(c - 1) * stride + stride - c];
-            for (t, l) in target.iter_mut().zip(&column[c..]) {
-                *t -= l * l_c;
-            }
-        }
-    }
-    true
-}
-
-/// L y = b, then L^T x = y, in `rhs` (padded with `band` zeros).
-#[inline(always)]
-fn substitute_band(
-    factor: &[f64],
-    inverse_diagonal: &[f64],
-    rhs: &mut [f64],
-    n: usize,
+/// Fills `system` for its columns (blocks in elimination order): each
+/// node's diagonal, source and couplings to later unknowns. The last
+/// block's own equations only where `own_last` (a separator's belong to
+/// the first half; the second half only adds its updates to them).
+fn assemble(
+    system: &mut band::System,
+    it: &Iteration,
+    columns: &[Column],
+    free: &[bool],
     band: usize,
+    own_last: bool,
+    slot: &mut Vec<usize>,
 ) {
-    let stride = band + 1;
-    for k in 0..n {
-        let column = &factor[k * stride + 1..(k + 1) * stride];
-        let (done, rest) = rhs.split_at_mut(k + 1);
-        let y = done[k] * inverse_diagonal[k];
-        done[k] = y;
-        for (t, l) in rest[..band].iter_mut().zip(column) {
-            *t -= l * y;
-        }
+    let (nt, nz) = (it.nt, it.nz);
+    let m = half(nz);
+    slot.clear();
+    slot.resize(nt, NONE);
+    for (b, &i) in system.columns.iter().enumerate() {
+        slot[i] = b;
     }
-    for k in (0..n).rev() {
-        let column = &factor[k * stride + 1..(k + 1) * stride];
-        let (done, rest) = rhs.split_at_mut(k + 1);
-        // Four partial sums: no one chain of additions per unknown.
-        let mut sums = [0.0; 4];
-        for (m, (x, l)) in rest[..band].iter().zip(column).enumerate() {
-            sums[m % 4] += x * l;
+    let blocks = system.columns.len();
+    system.reset(blocks * m, band);
+    let stride = band + 1;
+    for (b, &i) in system.columns.iter().enumerate() {
+        if b + 1 == blocks && !own_last {
+            break;
         }
-        let sum = (sums[0] + sums[1]) + (sums[2] + sums[3]);
-        done[k] = (done[k] - sum) * inverse_diagonal[k];
+        let [e, w, north, source, diagonal] = columns[i];
+        let (east, west) = (
+            if i + 1 == nt { 0 } else { i + 1 },
+            if i == 0 { nt - 1 } else { i - 1 },
+        );
+        for j in 1..=m {
+            let (k, r) = (j * nt + i, b * m + j - 1);
+            let column = &mut system.factor[r * stride..(r + 1) * stride];
+            if !free[k] {
+                column[0] = 1.0;
+                continue;
+            }
+            // The middle row of an odd count is its own mirror: its north
+            // and south neighbours are one unknown (2 north), the row
+            // halved to keep the system symmetric; with an even count the
+            // last row's north neighbour is its own mirror.
+            let middle = 2 * j == nz - 1;
+            let weight = if middle { 0.5 } else { 1.0 };
+            column[0] = diagonal * weight;
+            if j == m && !middle {
+                column[0] -= north;
+            }
+            if j < m && free[k + nt] {
+                column[1] = -north;
+            }
+            for (neighbour, c) in [(east, e * weight), (west, w * weight)] {
+                let later = slot[neighbour];
+                if later != NONE && later > b && free[j * nt + neighbour] {
+                    column[(later - b) * m] = -c;
+                }
+            }
+            system.rhs[r] = -source * weight;
+        }
     }
 }
