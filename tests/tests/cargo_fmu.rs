@@ -89,3 +89,62 @@ fn cargo_fmu_packs_the_examples_as_bundle_does() {
         std::fs::read_to_string(workspace.join("examples/fmus/Resource/resources/y.txt")).unwrap();
     assert_eq!(resource, original);
 }
+
+/// A stranger's crate: its own workspace outside this one, depending on
+/// fmu-export by path, with a `resources/` folder, packed by running the
+/// `cargo-fmu` binary directly in its folder (no -p: the crate of the folder).
+#[test]
+fn cargo_fmu_packs_a_crate_of_another_workspace() {
+    let workspace = mrf_tools::bundle::workspace_root();
+    let bin_dir = cargo_fmu_dir(&workspace);
+    let scratch = tempfile::tempdir().unwrap();
+    let model = scratch.path().join("my-model");
+    std::fs::create_dir_all(model.join("src")).unwrap();
+    std::fs::create_dir_all(model.join("resources/tables")).unwrap();
+    let manifest = format!(
+        "[package]\nname = \"my-model\"\nversion = \"0.1.0\"\nedition = \"2021\"\n\n\
+         [lib]\ncrate-type = [\"cdylib\"]\n\n[dependencies]\nfmu-export = {{ path = {:?} }}\n\n[workspace]\n",
+        workspace.join("fmu-export")
+    );
+    std::fs::write(model.join("Cargo.toml"), manifest).unwrap();
+    // The same model as the example, so that its description must be the example's.
+    std::fs::copy(
+        workspace.join("examples/fmus/Dahlquist/src/lib.rs"),
+        model.join("src/lib.rs"),
+    )
+    .unwrap();
+    std::fs::write(model.join("resources/tables/k.csv"), "k\n1\n").unwrap();
+    // This workspace's lock file and target directory: the same dependency
+    // versions, already compiled, and no network.
+    std::fs::copy(workspace.join("Cargo.lock"), model.join("Cargo.lock")).unwrap();
+    let out = scratch.path().join("out");
+    let status = Command::new(bin_dir.join("cargo-fmu"))
+        .current_dir(&model)
+        .env(
+            "CARGO_TARGET_DIR",
+            mrf_tools::bundle::target_dir(&workspace),
+        )
+        .env("CARGO_NET_OFFLINE", "true")
+        .args(["build", "--release", "--fmi", "2.0", "--out"])
+        .arg(&out)
+        .status()
+        .unwrap();
+    assert!(status.success(), "cargo-fmu build failed");
+    let fmu = out.join("2.0/Dahlquist.fmu");
+    let (names, xml) = zip_names_and(&fmu, "modelDescription.xml");
+    let expected: BTreeSet<String> = [
+        "modelDescription.xml",
+        "binaries/linux64/Dahlquist.so",
+        "documentation/index.html",
+        "resources/tables/k.csv",
+    ]
+    .map(str::to_owned)
+    .into();
+    assert_eq!(names, expected);
+    assert!(!out.join("3.0").exists(), "--fmi 2.0 wrote FMI 3.0 too");
+    let bundled = integration_tests::current(
+        mrf_tools::bundle::default_examples_dir().join("2.0/Dahlquist.fmu"),
+    );
+    let (_, bundled_xml) = zip_names_and(&bundled, "modelDescription.xml");
+    assert_eq!(xml, bundled_xml);
+}
