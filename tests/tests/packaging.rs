@@ -10,11 +10,12 @@ use std::process::Command;
 
 /// The crates a user of the toolkit depends on, and whether each has a
 /// README (its `readme` field and the file in the package).
-const TOOLKIT: [(&str, bool); 4] = [
+const TOOLKIT: [(&str, bool); 5] = [
     ("fmu-ffi", true),
     ("model-description", true),
     ("fmu-export", true),
     ("fmu-check", true),
+    ("cargo-fmu", true),
 ];
 
 /// Runs `cargo package` on the toolkit into `target_dir` (verification
