@@ -13,10 +13,30 @@
 //! Every entry point is checked against this table before it does anything;
 //! a call outside it is refused with fmi2Error and a message naming the state
 //! and the states where it is allowed.
+//!
+//! ```
+//! use fmu_export::calls::{Function, Interface};
+//! use fmu_export::State;
+//!
+//! let step = Function::by_name("fmi3DoStep").unwrap();
+//! assert_eq!(step, Function::DoStep); // one row for fmi2DoStep and fmi3DoStep
+//! assert_eq!(step.refusal(Interface::CoSimulation, false, State::StepComplete), None);
+//! assert_eq!(
+//!     step.refusal(Interface::CoSimulation, false, State::Instantiated).unwrap(),
+//!     "not allowed in state Instantiated (FMI 2.0 section 4.2.4 allows it in StepComplete)"
+//! );
+//! ```
 
 use crate::instance::State;
 
 /// The interface an instance was created for (fmi2Instantiate's fmuType).
+///
+/// ```
+/// use fmu_export::calls::{Function, Interface};
+///
+/// let refusal = Function::DoStep.refusal(Interface::ModelExchange, false, fmu_export::State::EventMode);
+/// assert!(refusal.unwrap().contains("created for Model Exchange"));
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Interface {
     /// Model Exchange: the importer's solver integrates the states.
@@ -26,6 +46,16 @@ pub enum Interface {
 }
 
 /// A state as a bit, so that a set of states is a mask.
+///
+/// ```
+/// use fmu_export::calls::{bit, Function, Interface, RUNNING};
+/// use fmu_export::State;
+///
+/// assert_ne!(RUNNING & bit(State::StepComplete), 0);
+/// assert_eq!(RUNNING & bit(State::Instantiated), 0);
+/// let allowed = Function::Terminate.allowed(Interface::CoSimulation);
+/// assert_eq!(allowed & bit(State::StepComplete), bit(State::StepComplete));
+/// ```
 pub const fn bit(state: State) -> u8 {
     match state {
         State::Instantiated => 1,
@@ -91,6 +121,14 @@ macro_rules! functions {
 }
 
 /// The standard whose C API an instance was created through.
+///
+/// ```
+/// use fmu_export::calls::{Function, Standard};
+///
+/// assert_eq!(Function::GetReal.name_in(Standard::Fmi2), "fmi2GetReal");
+/// assert_eq!(Function::GetReal.name_in(Standard::Fmi3), "fmi3GetFloat64");
+/// assert!(!Function::GetRealStatus.in_standard(Standard::Fmi3));
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Standard {
     /// FMI 2.0 (fmi2 functions).
@@ -413,6 +451,14 @@ impl Function {
 /// words: the function and status names, the sections of the state
 /// machines, Step Mode for Step Complete. Messages are the cold path (a
 /// refusal, or logging switched on).
+///
+/// ```
+/// use fmu_export::calls::{fmi3_wording, Interface};
+///
+/// let fmi2 = "fmi2GetReal: not allowed after fmi2Instantiate";
+/// let fmi3 = fmi3_wording(fmi2, Interface::ModelExchange);
+/// assert_eq!(fmi3, "fmi3GetFloat64: not allowed after fmi3InstantiateModelExchange");
+/// ```
 pub fn fmi3_wording(message: &str, interface: Interface) -> String {
     let mut names: Vec<(&str, &str)> = Function::ALL
         .iter()

@@ -22,14 +22,28 @@ use std::alloc::{GlobalAlloc, Layout, System};
 pub const ISOLATION_BYTES: usize = 128;
 
 /// [`System`], with every block widened to whole [`ISOLATION_BYTES`] blocks
-/// on an [`ISOLATION_BYTES`] boundary. `export_fmu!` installs it as the FMU
-/// library's global allocator.
+/// on an [`ISOLATION_BYTES`] boundary. `isolating_allocator!()` (opt-in)
+/// installs it as the FMU library's global allocator.
 ///
 /// Each block is carved out of a plain `malloc` chunk that is one alignment
 /// and one word larger: the word before the block records where the chunk
 /// starts. That keeps small allocations on malloc's fast path (an aligned
 /// `posix_memalign` costs several times more, which a model that allocates
 /// per step would feel), and the block's lines lie wholly inside the chunk.
+///
+/// ```
+/// use fmu_export::{IsolatingAllocator, ISOLATION_BYTES};
+/// use std::alloc::{GlobalAlloc, Layout};
+///
+/// let layout = Layout::from_size_align(24, 8).unwrap();
+/// // SAFETY: the layout's size is not zero; the block is freed with the same layout.
+/// unsafe {
+///     let block = IsolatingAllocator.alloc(layout);
+///     assert!(!block.is_null());
+///     assert_eq!(block as usize % ISOLATION_BYTES, 0);
+///     IsolatingAllocator.dealloc(block, layout);
+/// }
+/// ```
 pub struct IsolatingAllocator;
 
 /// Room for the chunk's offset, in front of the block.

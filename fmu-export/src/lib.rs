@@ -1,10 +1,12 @@
-//! FMI 2.0 export layer (Co-Simulation and Model Exchange), written once and
-//! used by every FMU of the project.
+//! FMI 2.0 and FMI 3.0 export layer (Co-Simulation and Model Exchange from
+//! one binary).
 //!
-//! A model implements [`Model`]; one line, `fmu_export::export_fmu!(MyModel);`,
-//! stamps out every function of the FMI 2.0 common, co-simulation and
-//! model-exchange API for it (the model-exchange ones refuse every call unless
-//! the description declares Model Exchange). This layer:
+//! A model implements [`Equations`] (exported as [`Ode`]) or [`Model`]; one
+//! line, `fmu_export::export_fmu!(MyModel);`, stamps out every function of the
+//! FMI 2.0 and FMI 3.0 common, co-simulation and model-exchange APIs for it
+//! (the model-exchange ones refuse every call unless the description declares
+//! Model Exchange). [`Equations`] has a whole model as its example;
+//! [`variables!`] and [`parameters!`] declare each variable once. This layer:
 //!
 //! * keeps the instance state machines (instantiated, initialization mode,
 //!   step complete or event and continuous-time mode, terminated, error) and
@@ -24,11 +26,17 @@
 //!
 //! There is no mutable global state: every instance owns its data, so several
 //! instances may run in one process on several threads. The only statics are
-//! the variable table of the live instances ([`FmuStatics`]: the table, its
+//! the variable table of the live instances (`FmuStatics`: the table, its
 //! XML and GUID, immutable while shared, built with the first live instance
 //! and dropped with the last) and the list of live instance addresses that
-//! lets fmi2FreeInstance ignore a pointer it freed already. Nor do instances
-//! share cache lines: the FMU library's heap is [`IsolatingAllocator`].
+//! lets fmi2FreeInstance ignore a pointer it freed already. Nor need instances
+//! share cache lines: [`isolating_allocator!`] (opt-in) makes the FMU
+//! library's heap [`IsolatingAllocator`].
+//!
+//! Every public item of the user-facing API has a runnable example. What the
+//! macros need in the model's crate (the module `api`, the per-standard
+//! export macros, `ExportedTexts`, `FmuStatics`, the row builders of
+//! `parameters`) is `#[doc(hidden)]`: not an API to call.
 
 #![deny(missing_docs)]
 #![deny(unsafe_op_in_unsafe_fn)]
@@ -57,7 +65,11 @@ pub mod variables;
 #[cfg(test)]
 mod tests;
 
-pub use instance::{ExportedTexts, FmuStatics, State};
+/// What [`export_fmu!`] builds the bundler's texts and the shared table
+/// with; not an API to call.
+#[doc(hidden)]
+pub use instance::{ExportedTexts, FmuStatics};
+pub use instance::State;
 pub use isolating_alloc::{IsolatingAllocator, ISOLATION_BYTES};
 pub use model::{EventUpdate, LogCategory, LogMessage, Model};
 pub use model_description;

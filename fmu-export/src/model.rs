@@ -9,6 +9,30 @@ pub use crate::instance::Category as LogCategory;
 /// What an event update changed (fmi2NewDiscreteStates' fmi2EventInfo,
 /// fmi3UpdateDiscreteStates' output arguments). `Default`: nothing, the
 /// event iteration is complete and no time event is scheduled.
+///
+/// ```
+/// use fmu_export::model_description::{ModelDescription, Variable};
+/// use fmu_export::{Context, Equations, EventUpdate, Model, ModelError, Ode, Values};
+///
+/// /// A time event on every whole second.
+/// #[derive(Default)]
+/// struct Ticker;
+///
+/// impl Equations for Ticker {
+///     fn description() -> ModelDescription {
+///         ModelDescription { variables: vec![Variable::independent_time(0)], ..Default::default() }
+///     }
+///     fn event_update(&mut self, _: &mut Values, _: &mut [f64], t: f64, _: &mut Context) -> Result<EventUpdate, ModelError> {
+///         Ok(EventUpdate { next_event_time_s: Some(t.floor() + 1.0), ..Default::default() })
+///     }
+/// }
+///
+/// let mut values = Values::from_description(&Ticker::description());
+/// let update = Ode::<Ticker>::new(&values).event_update(&mut values, 2.5).unwrap();
+/// assert_eq!(update.next_event_time_s, Some(3.0));
+/// assert!(!update.discrete_states_need_update && !update.states_changed);
+/// assert_eq!(update.terminate, None);
+/// ```
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct EventUpdate {
     /// Another iteration is needed (a discrete state changed what it depends on).
@@ -25,6 +49,14 @@ pub struct EventUpdate {
 }
 
 /// One message a model asks the layer to log ([`Model::drain_log`]).
+///
+/// ```
+/// use fmu_export::{ffi, LogCategory, LogMessage};
+///
+/// let message = LogMessage { category: LogCategory::Warning, text: "u clipped to 10 A".into() };
+/// // A warning makes the call that logged it return fmi2Warning.
+/// assert_eq!(message.category.status(), ffi::FMI2_WARNING);
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct LogMessage {
     /// The category it goes under (and so its status).
@@ -46,6 +78,41 @@ pub struct LogMessage {
 ///
 /// Errors are plain text: the export layer adds the function name, logs the
 /// text and returns fmi2Error.
+///
+/// A model without states, y = 2 u, that writes its own step (a model with
+/// equations is shorter as [`Equations`]):
+///
+/// ```
+/// use fmu_export::model_description::{units, ModelDescription, Variable};
+/// use fmu_export::{Model, Values};
+///
+/// struct Twice;
+///
+/// impl Model for Twice {
+///     fn description() -> ModelDescription {
+///         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
+///         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
+///         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
+///     }
+///     fn new(_: &Values) -> Self { Twice }
+///     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
+///     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+///     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+///     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
+///     fn save_state(&self) -> Vec<f64> { Vec::new() }
+///     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
+///     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
+///         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
+///     }
+/// }
+///
+/// assert_eq!(Twice::description().validate(), Ok(()));
+/// let mut values = Values::from_description(&Twice::description());
+/// values.set_real(0, 1.5);
+/// Twice.do_step(&mut values, 0.0, 0.1).unwrap();
+/// assert_eq!(values.real(1), 3.0);
+/// // fmu_export::export_fmu!(Twice); in a cdylib makes it an FMU.
+/// ```
 pub trait Model: Sized + 'static {
     /// The variable table. Called once per process; the result is kept.
     fn description() -> ModelDescription;

@@ -16,7 +16,41 @@ use std::path::Path;
 
 mod integrator;
 
-/// How a model error ends the call.
+/// How a model error ends the call. A Discard leaves the instance as it
+/// was, and the layer asks [`Model::error_was_discard`] once per error:
+///
+/// ```
+/// use fmu_export::model_description::{Capabilities, ModelDescription, Variable};
+/// use fmu_export::{Equations, Model, ModelError, Ode, Values};
+///
+/// /// der(x) = -sqrt(x), undefined for x < 0.
+/// #[derive(Default)]
+/// struct Root;
+///
+/// impl Equations for Root {
+///     fn description() -> ModelDescription {
+///         let x = Variable::continuous_state(1, "x", "1", "the state");
+///         let dx = Variable::state_derivative(2, "der(x)", "1", 1, "-sqrt(x)").depends_on(&[1]);
+///         let me = Capabilities { model_exchange: true, ..Default::default() };
+///         ModelDescription { variables: vec![x, dx], capabilities: me, ..Default::default() }
+///     }
+///     fn derivatives(&self, _: &Values, x: &[f64], _t: f64, dx: &mut [f64]) -> Result<(), ModelError> {
+///         if x[0] < 0.0 {
+///             return Err(ModelError::discard("x < 0: sqrt(x) is undefined"));
+///         }
+///         dx[0] = -x[0].sqrt();
+///         Ok(())
+///     }
+/// }
+///
+/// let values = Values::from_description(&Root::description());
+/// let mut fmu = Ode::<Root>::new(&values);
+/// fmu.set_continuous_states(&[-1.0]).unwrap();
+/// let refusal = fmu.derivatives(&values, 0.0, &mut [0.0]).unwrap_err();
+/// assert_eq!(refusal, "x < 0: sqrt(x) is undefined");
+/// assert!(fmu.error_was_discard()); // fmi2Discard, not fmi2Error
+/// assert!(!fmu.error_was_discard());
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ErrorStatus {
     /// fmi2Discard: the call is refused for now, the instance keeps its
@@ -29,6 +63,21 @@ pub enum ErrorStatus {
 
 /// An error of an [`Equations`] model, with the status it returns. A plain
 /// `String` (or `&str`) converts into an Error, so `?` on text keeps working.
+///
+/// ```
+/// use fmu_export::{ErrorStatus, ModelError};
+///
+/// let retry = ModelError::discard("the Newton iteration did not converge");
+/// assert_eq!(retry.status, ErrorStatus::Discard);
+/// let wrong: ModelError = "k must be positive".into();
+/// assert_eq!(wrong, ModelError::error("k must be positive"));
+/// assert_eq!(wrong.to_string(), "k must be positive");
+///
+/// fn parse(text: &str) -> Result<f64, ModelError> {
+///     Ok(text.parse::<f64>().map_err(|e| format!("{text:?}: {e}"))?)
+/// }
+/// assert_eq!(parse("x").unwrap_err().message, "\"x\": invalid float literal");
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct ModelError {
     /// What the call returns.
@@ -75,6 +124,40 @@ impl std::fmt::Display for ModelError {
 
 /// What an [`Equations`] model gets beside its values: a logger by
 /// category, the resources folder, the interface it runs under.
+///
+/// ```
+/// use fmu_export::calls::Interface;
+/// use fmu_export::model_description::{ModelDescription, Variable};
+/// use fmu_export::{Context, Equations, LogCategory, Model, ModelError, Ode, Values};
+///
+/// /// A model that needs a table from its resources.
+/// #[derive(Default)]
+/// struct Tabled;
+///
+/// impl Equations for Tabled {
+///     fn description() -> ModelDescription {
+///         ModelDescription { variables: vec![Variable::independent_time(0)], ..Default::default() }
+///     }
+///     fn initialize(&mut self, _: &mut Values, _: &mut [f64], ctx: &mut Context) -> Result<(), ModelError> {
+///         ctx.log(LogCategory::Events, format!("initializing for {:?}", ctx.interface()));
+///         ctx.warning("no calibration given: using the defaults");
+///         let table = ctx.read_resource("table.csv")?;
+///         ctx.log(LogCategory::Events, format!("table.csv: {} bytes", table.len()));
+///         Ok(())
+///     }
+/// }
+///
+/// let mut values = Values::from_description(&Tabled::description());
+/// let mut fmu = Ode::<Tabled>::new(&values);
+/// fmu.set_interface(Interface::CoSimulation); // as fmi2Instantiate does
+/// // Instantiated without a resource location: the read is refused, with why.
+/// let refusal = fmu.initialize(&mut values, 0.0, false).unwrap_err();
+/// assert!(refusal.starts_with("the importer gave no resource location"));
+/// let mut logged = Vec::new();
+/// fmu.drain_log(&mut |m| logged.push((m.category, m.text)));
+/// assert_eq!(logged[0].1, "initializing for CoSimulation");
+/// assert_eq!(logged[1].0, LogCategory::Warning); // the call returns fmi2Warning
+/// ```
 pub struct Context<'a> {
     messages: &'a mut Vec<LogMessage>,
     resources: Option<&'a Path>,
@@ -286,6 +369,16 @@ pub trait Equations: Default + 'static {
 /// Exchange beside Co-Simulation, variable communication steps, FMU states
 /// (get, set, serialize). Set `needs_completed_integrator_step` or
 /// `has_event_mode` on top where the model wants them.
+///
+/// ```
+/// use fmu_export::model_description::{Capabilities, ModelDescription};
+///
+/// let capabilities = Capabilities { needs_completed_integrator_step: true, ..fmu_export::ode_capabilities() };
+/// assert!(capabilities.model_exchange && capabilities.can_serialize_fmu_state);
+/// let xml = ModelDescription { capabilities, ..Default::default() }.to_xml();
+/// assert!(xml.contains(r#"canGetAndSetFMUstate="true""#));
+/// assert!(xml.contains(r#"completedIntegratorStepNotNeeded="false""#));
+/// ```
 pub fn ode_capabilities() -> model_description::Capabilities {
     model_description::Capabilities {
         model_exchange: true,
@@ -300,6 +393,29 @@ pub fn ode_capabilities() -> model_description::Capabilities {
 /// (`ModelDescription::validate`, the independent variable FMI 3.0 needs):
 /// the reason if not. Use it in the model crate's tests: the bundler only
 /// sees that the description could not be built.
+///
+/// ```
+/// use fmu_export::model_description::{units, ModelDescription, Variable};
+/// use fmu_export::Equations;
+///
+/// /// A state derivative, but Model Exchange is not declared.
+/// #[derive(Default)]
+/// struct Forgetful;
+///
+/// impl Equations for Forgetful {
+///     fn description() -> ModelDescription {
+///         let x = Variable::continuous_state(1, "x", "1", "the state");
+///         let dx = Variable::state_derivative(2, "der(x)", "1", 1, "its rate").depends_on(&[1]);
+///         let time = Variable::independent_time(0);
+///         ModelDescription { units: vec![units::ONE, units::SECOND], variables: vec![time, x, dx], ..Default::default() }
+///     }
+/// }
+///
+/// assert_eq!(
+///     fmu_export::check_equations::<Forgetful>(),
+///     Err("der(x) is a state derivative, but the FMU does not declare Model Exchange".to_string())
+/// );
+/// ```
 pub fn check_equations<E: Equations>() -> Result<(), String> {
     let d = E::description();
     d.validate()?;
@@ -315,7 +431,38 @@ fn state_elements(state_vrs: &[u32], values: &Values) -> Vec<f64> {
 }
 
 /// An [`Equations`] model as an FMU ([`Model`]): Model Exchange hands its
-/// equations to the importer, Co-Simulation integrates them.
+/// equations to the importer, Co-Simulation integrates them. What an
+/// importer's solver sees under Model Exchange ([`Equations`] has the
+/// Co-Simulation side):
+///
+/// ```
+/// use fmu_export::model_description::{Capabilities, Kind, ModelDescription, Variable};
+/// use fmu_export::{Equations, Model, ModelError, Ode, Values};
+///
+/// /// der(x) = -2 x from x = 3.
+/// #[derive(Default)]
+/// struct Decay;
+///
+/// impl Equations for Decay {
+///     fn description() -> ModelDescription {
+///         let x = Variable::continuous_state(1, "x", "1", "the state").exact(Kind::real("1", Some(3.0)));
+///         let dx = Variable::state_derivative(2, "der(x)", "1", 1, "-2 x").depends_on(&[1]);
+///         let me = Capabilities { model_exchange: true, ..Default::default() };
+///         ModelDescription { variables: vec![x, dx], capabilities: me, ..Default::default() }
+///     }
+///     fn derivatives(&self, _: &Values, x: &[f64], _t: f64, dx: &mut [f64]) -> Result<(), ModelError> {
+///         dx[0] = -2.0 * x[0];
+///         Ok(())
+///     }
+/// }
+///
+/// let values = Values::from_description(&Decay::description());
+/// let mut fmu = Ode::<Decay>::new(&values);
+/// let (mut x, mut dx) = ([0.0], [0.0]);
+/// fmu.continuous_states(&mut x);
+/// fmu.derivatives(&values, 0.0, &mut dx).unwrap();
+/// assert_eq!((x, dx), ([3.0], [-6.0]));
+/// ```
 pub struct Ode<E: Equations> {
     eq: E,
     /// Value references of the states and of their derivatives, in order;

@@ -35,11 +35,13 @@
 use model_description::{EnumItem, Kind, Variability, Variable};
 
 /// The doc comment of an entry as one line.
+#[doc(hidden)]
 pub fn description(doc: &str) -> String {
     doc.split_whitespace().collect::<Vec<_>>().join(" ")
 }
 
 /// The row of a Real parameter.
+#[doc(hidden)]
 #[allow(clippy::too_many_arguments)]
 pub fn real(
     vr: u32,
@@ -80,6 +82,7 @@ fn bounds<T: PartialOrd + Copy>(range: Option<(T, T)>, min: Option<T>) -> (Optio
 }
 
 /// The row of a Boolean parameter.
+#[doc(hidden)]
 #[allow(clippy::too_many_arguments)]
 pub fn boolean(
     vr: u32,
@@ -97,6 +100,7 @@ pub fn boolean(
 
 /// The row of an Integer parameter, with the bounds its entry declares
 /// (`range`, `min`, both or none).
+#[doc(hidden)]
 #[allow(clippy::too_many_arguments)]
 pub fn integer(
     vr: u32,
@@ -127,6 +131,7 @@ pub fn integer(
 }
 
 /// The row of an enumeration parameter.
+#[doc(hidden)]
 #[allow(clippy::too_many_arguments)]
 pub fn enumeration(
     vr: u32,
@@ -169,7 +174,32 @@ macro_rules! __parameter_type {
     };
 }
 
-/// Declares parameters once; see the [module](mod@crate::parameters).
+/// Declares parameters once; see the [module](mod@crate::parameters). Each
+/// entry is `kind field: CONSTANT = vr, "name"`, then optionally `unit`,
+/// then `start`, the variability, and optionally `range`, `min`, `items`
+/// (enumerations) and `groups`; bounds become the row's min and max:
+///
+/// ```
+/// use fmu_export::model_description::EnumItem;
+///
+/// const MODES: &[EnumItem] = &[
+///     EnumItem { name: "off", value: 1, description: "no control" },
+///     EnumItem { name: "pid", value: 2, description: "the PID law" },
+/// ];
+/// fmu_export::parameters! {
+///     /// How the controller runs.
+///     pub struct Control, value references in mod control_vr {
+///         /// The control law
+///         enumeration mode: MODE = 20, "mode", start 2, Fixed, items("Mode", MODES);
+///         /// Attempts before giving up
+///         integer retries: RETRIES = 21, "retries", start 3, Tunable, min(0);
+///     }
+/// }
+///
+/// let rows = Control::variables();
+/// assert_eq!(rows[0].item_name(2), Some("pid"));
+/// assert_eq!(rows[1].check_integer(-1).unwrap_err(), "retries = -1 refused: outside its range [0, unbounded]");
+/// ```
 #[macro_export]
 macro_rules! parameters {
     (

@@ -7,6 +7,18 @@ use std::path::PathBuf;
 /// The folder of a `file:` URI (FMI 2.0 fmuResourceLocation): the scheme and
 /// an empty or `localhost` authority dropped, `%XX` decoded. Other schemes
 /// (an importer may give http URIs) are refused with the reason.
+///
+/// ```
+/// use fmu_export::path_from_file_uri;
+/// use std::path::Path;
+///
+/// let resources = path_from_file_uri("file:///tmp/my%20fmu/resources").unwrap();
+/// assert_eq!(resources, Path::new("/tmp/my fmu/resources"));
+/// assert_eq!(path_from_file_uri("file://localhost/r").unwrap(), Path::new("/r"));
+/// assert_eq!(path_from_file_uri("file:/r").unwrap(), Path::new("/r"));
+/// let refusal = path_from_file_uri("http://example.org/r").unwrap_err();
+/// assert!(refusal.ends_with("is not a file: URI, so its files cannot be read"));
+/// ```
 pub fn path_from_file_uri(uri: &str) -> Result<PathBuf, String> {
     let Some(rest) = uri
         .strip_prefix("file:")

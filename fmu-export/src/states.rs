@@ -7,6 +7,16 @@ use model_description::LOG_CATEGORIES;
 /// The FMI 2.0 states an instance can be in: those of Co-Simulation
 /// (section 4.2.4) and Model Exchange (3.2.3); Step Complete is the former's
 /// only, Event and Continuous-Time Mode the latter's.
+///
+/// ```
+/// use fmu_export::calls::Interface;
+/// use fmu_export::State;
+///
+/// assert!(State::StepComplete.belongs_to(Interface::CoSimulation, false));
+/// assert!(!State::EventMode.belongs_to(Interface::CoSimulation, false));
+/// // An FMI 3.0 Co-Simulation instance created with eventModeUsed = true:
+/// assert!(State::EventMode.belongs_to(Interface::CoSimulation, true));
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum State {
     /// After fmi2Instantiate, before fmi2EnterInitializationMode.
@@ -50,7 +60,18 @@ impl State {
 }
 
 /// The log categories of the standard ([`LOG_CATEGORIES`]) a message can
-/// go under; each has the status it is sent with.
+/// go under; each has the status it is sent with (exported as
+/// `fmu_export::LogCategory`).
+///
+/// ```
+/// use fmu_export::{ffi, LogCategory};
+///
+/// assert_eq!(LogCategory::Events.status(), ffi::FMI2_OK);
+/// assert_eq!(LogCategory::Discard.status(), ffi::FMI2_DISCARD);
+/// // Its number is its row of the XML's <LogCategories>.
+/// let (name, _) = fmu_export::model_description::LOG_CATEGORIES[LogCategory::Warning as usize];
+/// assert_eq!(name, "logStatusWarning");
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Category {
     /// logEvents: what happens (events, mode changes), status OK.

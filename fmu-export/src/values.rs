@@ -18,6 +18,26 @@ enum Slot {
 
 /// Values of all variables of one instance: parameters, inputs and outputs.
 /// Starts from the start values of the table.
+///
+/// ```
+/// use fmu_export::model_description::{ModelDescription, Variability, Variable};
+/// use fmu_export::Values;
+///
+/// let md = ModelDescription {
+///     variables: vec![
+///         Variable::real_parameter(0, "m", "kg", 2.0, Variability::Fixed, "the mass"),
+///         Variable::boolean_parameter(1, "on", true, Variability::Tunable, "the switch"),
+///         Variable::string_parameter(2, "label", "rotor", Variability::Fixed, "a name"),
+///     ],
+///     ..Default::default()
+/// };
+/// let mut values = Values::from_description(&md);
+/// assert_eq!((values.real(0), values.boolean(1)), (2.0, true));
+/// values.set_real(0, 3.0);
+/// assert_eq!(values.slice::<f64>(0), [3.0]);
+/// assert_eq!(values.slice::<String>(2), ["rotor"]);
+/// assert_eq!(values.try_slice::<i32>(0), None); // m is not an Int32
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct Values {
     slots: Vec<Slot>,
@@ -188,6 +208,22 @@ mod sealed {
 /// `u8`, `i16`, `u16`, `i32` (Int32 and enumerations), `u32`, `i64`,
 /// `u64`, `bool`, `String`, `Vec<u8>` (Binary). [`Values::slice`] reads a
 /// variable's elements as one of them.
+///
+/// ```
+/// use fmu_export::model_description::{Kind, ModelDescription, Variability, Variable};
+/// use fmu_export::{Element, Values};
+///
+/// let md = ModelDescription {
+///     variables: vec![Variable::float32_parameter(5, "g", "1", 0.5, Variability::Fixed, "a gain")],
+///     ..Default::default()
+/// };
+/// fn first<T: Element>(values: &Values, vr: u32) -> Option<T> {
+///     values.try_slice::<T>(vr)?.first().cloned()
+/// }
+/// let values = Values::from_description(&md);
+/// assert_eq!(first::<f32>(&values, 5), Some(0.5));
+/// assert_eq!(first::<f64>(&values, 5), None); // a Float32 is not a Float64
+/// ```
 pub trait Element: sealed::Access + Clone + 'static {}
 
 macro_rules! element {

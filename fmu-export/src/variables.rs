@@ -49,6 +49,21 @@ use std::marker::PhantomData;
 /// Binary or a UInt8 array, `Vec<T>` for an array of another type), as
 /// [`variables!`](macro@crate::variables) declares it: read and written with
 /// [`Values::get`] and [`Values::set`], which need no type in the call.
+///
+/// ```
+/// use fmu_export::model_description::{ModelDescription, Variable};
+/// use fmu_export::{Values, Var};
+///
+/// const COUNT: Var<i32> = Var::new(4);
+/// let md = ModelDescription {
+///     variables: vec![Variable::integer_output(4, "count", "events so far")],
+///     ..Default::default()
+/// };
+/// let mut values = Values::from_description(&md);
+/// values.set(COUNT, 7);
+/// assert_eq!(values.get(COUNT), 7);
+/// assert_eq!(values.integer(COUNT.vr), 7);
+/// ```
 #[derive(Debug)]
 pub struct Var<T> {
     /// The value reference.
@@ -74,7 +89,29 @@ impl<T: VarType> Var<T> {
     }
 }
 
-/// A value type of the variable table.
+/// A value type of the variable table: what a [`Var`] reads and writes.
+///
+/// ```
+/// use fmu_export::model_description::{ModelDescription, Variable};
+/// use fmu_export::{Values, Var, VarType};
+///
+/// /// Swaps the values of two variables of one type, whatever it is.
+/// fn swap<T: VarType>(values: &mut Values, a: Var<T>, b: Var<T>) {
+///     let (va, vb) = (values.get(a), values.get(b));
+///     values.set(a, vb);
+///     values.set(b, va);
+/// }
+/// let md = ModelDescription {
+///     variables: vec![
+///         Variable::string_input(0, "first", "left", "a text"),
+///         Variable::string_input(1, "second", "right", "another"),
+///     ],
+///     ..Default::default()
+/// };
+/// let mut values = Values::from_description(&md);
+/// swap::<String>(&mut values, Var::new(0), Var::new(1));
+/// assert_eq!(values.get(Var::<String>::new(0)), "right");
+/// ```
 pub trait VarType: Clone {
     /// The value of `vr`.
     fn get(values: &Values, vr: u32) -> Self;
@@ -126,6 +163,21 @@ scalar_var_type!(f32, i8, u8, i16, u16, u32, i64, u64, String);
 
 /// The element types of arrays read as a whole with `Var<Vec<T>>` (UInt8
 /// arrays share `Vec<u8>` with Binary, below).
+///
+/// ```
+/// use fmu_export::model_description::{Dimension, Kind, ModelDescription, Variable};
+/// use fmu_export::{Values, Var};
+///
+/// // An FMI 3.0 Float64 input of 3 elements, start 0.
+/// let u = Variable::input_of(7, "u", Kind::real("1", Some(0.0)), "the inputs")
+///     .dimensions(&[Dimension::Fixed(3)]);
+/// let md = ModelDescription { variables: vec![u], ..Default::default() };
+/// let mut values = Values::from_description(&md);
+/// const U: Var<Vec<f64>> = Var::new(7);
+/// values.set(U, vec![1.0, 2.0, 3.0]);
+/// assert_eq!(values.get(U), [1.0, 2.0, 3.0]);
+/// assert_eq!(values.element_count(7), 3);
+/// ```
 pub trait ArrayElement: crate::values::Element {}
 macro_rules! array_element {
     ($($t:ty),*) => { $(impl ArrayElement for $t {})* };
@@ -327,7 +379,35 @@ macro_rules! __variables_rows {
     };
 }
 
-/// Declares variables once; see the [module](mod@crate::variables).
+/// Declares variables once; see the [module](mod@crate::variables). An
+/// entry `.. rows;` splices in rows built elsewhere, here a
+/// [`parameters!`](crate::parameters) list's:
+///
+/// ```
+/// fmu_export::parameters! {
+///     /// The gain of y = k u.
+///     pub struct GainParameters, value references in mod gain_parameter_vr {
+///         /// The gain k
+///         real k: K = 1, "k", start 2.0, Tunable;
+///     }
+/// }
+///
+/// fmu_export::variables! {
+///     /// The rows of y = k u, in the order of ModelVariables.
+///     pub fn gain_variables, value references in mod gain_vr {
+///         /// The input u
+///         U = 0 => real_input("u", "1", 0.0, "the input");
+///         .. GainParameters::variables();
+///         /// The output y
+///         Y = 2 => real_output("y", "1", "k u").depends_on(&[U]);
+///     }
+/// }
+///
+/// let names: Vec<_> = gain_variables().into_iter().map(|v| v.name).collect();
+/// assert_eq!(names, ["u", "k", "y"]);
+/// let y: fmu_export::Var<f64> = gain_vr::typed::Y;
+/// assert_eq!((y.vr, gain_vr::U, gain_parameter_vr::K), (2, 0, 1));
+/// ```
 #[macro_export]
 macro_rules! variables {
     (

@@ -11,6 +11,14 @@
 //! caller may pass any value, and a Rust `enum` holding a value outside its
 //! variants would be undefined behaviour. Match on the constants and treat
 //! every other value as invalid input.
+//!
+//! # Examples
+//!
+//! The two examples above (a `fmi2DoStep` called through its C function
+//! type, an FMI 3.0 logger) cover the plain type aliases and constants;
+//! those items have no example of their own, as one would only repeat
+//! their C declaration. [`status_name`], the `#[repr(C)]` structs and the
+//! module [`fmi3`] have one each.
 #![deny(missing_docs)]
 
 use std::ffi::{c_char, c_int, c_uint, c_void};
@@ -153,6 +161,22 @@ pub type Fmi2StepFinished = unsafe extern "C" fn(Fmi2ComponentEnvironment, Fmi2S
 /// every pointer for NULL before it calls it, and copies the struct at
 /// instantiation, as the standard allows the importer to free it
 /// afterwards.
+///
+/// ```
+/// use fmu_ffi::Fmi2CallbackFunctions;
+///
+/// // Five pointers, as in the C struct.
+/// assert_eq!(std::mem::size_of::<Fmi2CallbackFunctions>(), 5 * std::mem::size_of::<usize>());
+/// let callbacks = Fmi2CallbackFunctions {
+///     logger: None, // an importer without a logger: the FMU must not call it
+///     allocate_memory: None,
+///     free_memory: None,
+///     step_finished: None,
+///     component_environment: std::ptr::null_mut(),
+/// };
+/// let copy = callbacks; // Copy: an FMU keeps its own at instantiation
+/// assert!(copy.logger.is_none() && copy.component_environment.is_null());
+/// ```
 #[repr(C)]
 #[derive(Clone, Copy)]
 pub struct Fmi2CallbackFunctions {
@@ -173,6 +197,23 @@ pub struct Fmi2CallbackFunctions {
 
 /// `fmi2EventInfo` (FMI 2.0 section 3.2.2): what a Model Exchange FMU
 /// reports from `fmi2NewDiscreteStates` at an event.
+///
+/// ```
+/// use fmu_ffi::{Fmi2EventInfo, FMI2_FALSE, FMI2_TRUE};
+///
+/// // Five C ints, padding, then a double: the layout of fmi2EventInfo.
+/// assert_eq!(std::mem::size_of::<Fmi2EventInfo>(), 32);
+/// assert_eq!(std::mem::offset_of!(Fmi2EventInfo, next_event_time), 24);
+/// let bounce = Fmi2EventInfo {
+///     new_discrete_states_needed: FMI2_FALSE,
+///     terminate_simulation: FMI2_FALSE,
+///     nominals_of_continuous_states_changed: FMI2_FALSE,
+///     values_of_continuous_states_changed: FMI2_TRUE, // the speed was reversed
+///     next_event_time_defined: FMI2_FALSE,
+///     next_event_time: 0.0,
+/// };
+/// assert_eq!(bounce.values_of_continuous_states_changed, 1);
+/// ```
 #[repr(C)]
 pub struct Fmi2EventInfo {
     /// `newDiscreteStatesNeeded`: the importer must call
@@ -202,6 +243,19 @@ pub struct Fmi2EventInfo {
 /// Scheduled Execution's types are declared only as far as an FMU must
 /// name them in the signatures of `fmi3InstantiateScheduledExecution` and
 /// the Clock functions.
+///
+/// ```
+/// use fmu_ffi::fmi3::{Fmi3Boolean, Fmi3Status, FMI3_DISCARD, FMI3_ERROR, FMI3_FATAL, FMI3_OK};
+/// use fmu_ffi::{FMI2_DISCARD, FMI2_ERROR, FMI2_OK};
+///
+/// // fmi3Boolean is C's one-byte bool, fmi2Boolean a C int.
+/// assert_eq!(std::mem::size_of::<Fmi3Boolean>(), 1);
+/// assert_eq!(std::mem::size_of::<fmu_ffi::Fmi2Boolean>(), 4);
+/// // The status codes agree, so one layer can answer both standards.
+/// assert_eq!([FMI3_OK, FMI3_DISCARD, FMI3_ERROR], [FMI2_OK, FMI2_DISCARD, FMI2_ERROR]);
+/// let worst: Fmi3Status = [FMI3_OK, FMI3_FATAL, FMI3_ERROR].into_iter().max().unwrap();
+/// assert_eq!(worst, FMI3_FATAL); // ordered by severity
+/// ```
 pub mod fmi3 {
     use std::ffi::{c_char, c_void};
 

@@ -11,6 +11,21 @@
 ///
 /// `Default` is a Co-Simulation FMU with fixed communication steps, Event
 /// Mode (FMI 3.0) offered and nothing else; set what the model supports.
+///
+/// ```
+/// use model_description::{units, Capabilities, ModelDescription, Variable};
+///
+/// let capabilities = Capabilities { can_handle_variable_communication_step_size: true, ..Default::default() };
+/// let md = ModelDescription {
+///     units: vec![units::SECOND],
+///     variables: vec![Variable::independent_time(0)],
+///     capabilities,
+///     ..Default::default()
+/// };
+/// assert!(md.to_xml().contains(r#"canHandleVariableCommunicationStepSize="true""#));
+/// assert!(!md.to_xml().contains("<ModelExchange")); // Co-Simulation only
+/// assert!(md.to_xml_fmi3().unwrap().contains(r#"hasEventMode="true""#));
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Capabilities {
     /// `<ModelExchange>` is declared too: the continuous states are the

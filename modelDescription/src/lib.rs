@@ -37,6 +37,14 @@ pub use variable::{Causality, EnumItem, Initial, Kind, ScalarType, Variability, 
 
 /// `<DefaultExperiment>` (FMI 2.0 section 2.2.5, FMI 3.0 section 2.4.6):
 /// the simulation an importer proposes by default.
+///
+/// ```
+/// use model_description::{DefaultExperiment, ModelDescription};
+///
+/// let run = DefaultExperiment { start_time_s: 0.0, stop_time_s: 5.0, step_size_s: 0.01 };
+/// let md = ModelDescription { default_experiment: run, ..Default::default() };
+/// assert!(md.to_xml().contains(r#"<DefaultExperiment startTime="0" stopTime="5" stepSize="0.01"/>"#));
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DefaultExperiment {
     /// `startTime`, in seconds.
@@ -517,6 +525,22 @@ impl ModelDescription {
     /// Integer, Boolean, String and Enumeration), and the FMU's fmi2 getters
     /// and setters refuse their value references. The indices are those of
     /// the variables written.
+    ///
+    /// ```
+    /// use model_description::{IntType, Kind, ModelDescription, Variable};
+    ///
+    /// let md = ModelDescription {
+    ///     variables: vec![
+    ///         Variable::integer_input(1, "count", 0, "an Int32: FMI 2.0 Integer"),
+    ///         Variable::input_of(2, "small", Kind::int(IntType::Int8, Some(0)), "an Int8: FMI 3.0 only"),
+    ///     ],
+    ///     ..Default::default()
+    /// };
+    /// let xml = md.to_xml();
+    /// assert!(xml.starts_with(r#"<?xml version="1.0" encoding="UTF-8"?>"#));
+    /// assert!(xml.contains(r#"<ScalarVariable name="count" valueReference="1""#));
+    /// assert!(!xml.contains("small"));
+    /// ```
     pub fn to_xml(&self) -> String {
         xml::write(self)
     }
@@ -544,7 +568,21 @@ impl ModelDescription {
         Ok(xml3::write(self))
     }
 
-    /// `documentation/index.html`.
+    /// `documentation/index.html`: the model's paragraphs and a table of
+    /// its variables.
+    ///
+    /// ```
+    /// use model_description::{units, ModelDescription, Variable};
+    ///
+    /// let md = ModelDescription {
+    ///     units: vec![units::AMPERE],
+    ///     variables: vec![Variable::real_input(1, "i", "A", 0.0, "the coil current")],
+    ///     documentation_html: "<p>A coil.</p>".into(),
+    ///     ..Default::default()
+    /// };
+    /// let html = md.to_html();
+    /// assert!(html.contains("<p>A coil.</p>") && html.contains("the coil current"));
+    /// ```
     pub fn to_html(&self) -> String {
         html::write(self, 2)
     }

@@ -7,6 +7,16 @@ use crate::Kind;
 
 /// The FMI 3.0 integer types other than Int32 (which is [`Kind::Integer`],
 /// FMI 2.0's Integer), FMI 3.0 section 2.4.7.5.
+///
+/// ```
+/// use model_description::{IntType, Kind, ValueType, Variable};
+///
+/// assert_eq!(IntType::UInt16.range(), (0, 65535));
+/// assert_eq!(IntType::Int8.value_type(), ValueType::Int8);
+/// let a = Variable::input_of(4, "a", Kind::int(IntType::Int8, Some(-3)), "an Int8");
+/// assert_eq!(a.check_int(200).unwrap_err(), "a = 200 refused: not a value of its type Int8 [-128, 127]");
+/// assert_eq!(a.fmi2_type(), None); // FMI 2.0 has no Int8: its file leaves a out
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum IntType {
     /// `<Int8>`, fmi3GetInt8.
@@ -68,6 +78,14 @@ impl IntType {
 
 /// The value type of a variable: what its FMI 3.0 element is called and
 /// which fmi3Get/Set function reads it (an enumeration: fmi3GetInt64).
+///
+/// ```
+/// use model_description::{ValueType, Variability, Variable};
+///
+/// let gain = Variable::float32_parameter(1, "g", "1", 0.5, Variability::Fixed, "a gain");
+/// assert_eq!(gain.value_type(), ValueType::Float32);
+/// assert_eq!(ValueType::Float32.to_string(), "Float32"); // the FMI 3.0 element
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 #[allow(missing_docs)]
 pub enum ValueType {
@@ -94,6 +112,21 @@ impl std::fmt::Display for ValueType {
 }
 
 /// One `<Dimension>` of an array variable (FMI 3.0 section 2.4.7.3).
+///
+/// ```
+/// use model_description::{units, Dimension, Kind, ModelDescription, Variability, Variable};
+///
+/// let n = Variable::structural_parameter(1, "n", 3, "the number of states");
+/// let x0 = Variable::parameter_of(2, "x0", Kind::real("1", Some(0.0)), Variability::Fixed, "start")
+///     .dimensions(&[Dimension::Parameter(1)]);
+/// let md = ModelDescription {
+///     units: vec![units::ONE, units::SECOND],
+///     variables: vec![Variable::independent_time(0), n, x0],
+///     ..Default::default()
+/// };
+/// assert_eq!(md.variables[2].element_count(&md), 3);
+/// assert!(md.to_xml_fmi3().unwrap().contains(r#"<Dimension valueReference="1"/>"#));
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Dimension {
     /// `<Dimension start="n"/>`: a fixed size.
@@ -106,6 +139,18 @@ pub enum Dimension {
 /// The element values of a variable, in row-major order (FMI 3.0 section
 /// 2.2.6.2): the start values of an array ([`Variable::start_elements`](crate::Variable::start_elements)) and
 /// what the export layer stores. One element for a scalar.
+///
+/// ```
+/// use model_description::{Dimension, Elements, Kind, ModelDescription, ValueType, Variability, Variable};
+///
+/// let v = Variable::parameter_of(5, "v", Kind::real("1", Some(0.0)), Variability::Tunable, "a vector")
+///     .dimensions(&[Dimension::Fixed(2)])
+///     .start_elements(Elements::Float64(vec![1.0, 2.5]));
+/// let md = ModelDescription { variables: vec![v.clone()], ..Default::default() };
+/// let start = v.initial_elements(&md);
+/// assert_eq!((start.len(), start.value_type()), (2, ValueType::Float64));
+/// assert_eq!(start.texts(), ["1", "2.5"]); // as the XML writes them: start="1 2.5"
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 #[allow(missing_docs)]
 pub enum Elements {

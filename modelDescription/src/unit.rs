@@ -4,6 +4,19 @@
 /// section 2.4.3): its name and its `<BaseUnit>`, the exponents of the SI
 /// base units (the seven of the SI and the radian), a factor and an offset:
 /// value_SI = factor * value + offset.
+///
+/// ```
+/// use model_description::{units, ModelDescription};
+///
+/// let md = ModelDescription { units: vec![units::MICROMETRE, units::DEGREE_CELSIUS], ..Default::default() };
+/// let xml = md.to_xml();
+/// assert!(xml.contains(r#"<Unit name="um">
+///       <BaseUnit m="1" factor="0.000001"/>"#));
+/// assert!(xml.contains(r#"<BaseUnit K="1" offset="273.15"/>"#));
+/// // 20 degC in kelvin:
+/// let c = units::DEGREE_CELSIUS;
+/// assert_eq!(c.factor * 20.0 + c.offset, 293.15);
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct Unit {
     /// The `name` attribute, which a Real variable's `unit` refers to
@@ -34,6 +47,17 @@ pub struct Unit {
 }
 
 /// `<DisplayUnit>`: value_display = factor * value (FMI 2.0 2.2.2, FMI 3.0 2.4.3).
+///
+/// ```
+/// use model_description::{DisplayUnit, ModelDescription, Unit};
+///
+/// const MILLITESLA: DisplayUnit = DisplayUnit { name: "mT", factor: 1e3 };
+/// const TESLA: Unit = Unit::new("T", 1, 0, -2, -1, 1.0).displayed_as(&[MILLITESLA]);
+/// let xml = ModelDescription { units: vec![TESLA], ..Default::default() }.to_xml_fmi3();
+/// assert!(xml.unwrap_err().contains("independent variable")); // FMI 3.0 needs time
+/// let xml = ModelDescription { units: vec![TESLA], ..Default::default() }.to_xml();
+/// assert!(xml.contains(r#"<DisplayUnit name="mT" factor="1000"/>"#));
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DisplayUnit {
     /// The `name` attribute, shown by the importer (for example `"mm"`).
@@ -87,6 +111,15 @@ impl Unit {
     }
 
     /// The same unit with an offset: value_SI = factor * value + offset.
+    ///
+    /// ```
+    /// use model_description::Unit;
+    /// // degF: K = 5/9 degF + 255.372...
+    /// const FAHRENHEIT: Unit = Unit::new("degF", 0, 0, 0, 0, 5.0 / 9.0)
+    ///     .with_exponents(1, 0, 0, 0)
+    ///     .with_offset(273.15 - 32.0 * 5.0 / 9.0);
+    /// assert!((FAHRENHEIT.factor * 212.0 + FAHRENHEIT.offset - 373.15).abs() < 1e-12);
+    /// ```
     pub const fn with_offset(mut self, offset: f64) -> Self {
         self.offset = offset;
         self
@@ -123,7 +156,18 @@ impl Unit {
     }
 }
 
-/// Ready-made SI units; declare any other with [`Unit::new`].
+/// Ready-made SI units; declare any other with [`Unit::new`]. A table
+/// declares every unit its Real variables name:
+///
+/// ```
+/// use model_description::{units, ModelDescription, Variable};
+///
+/// let speed = Variable::real_output(1, "v", "m/s", "the speed");
+/// let mut md = ModelDescription { variables: vec![speed], ..Default::default() };
+/// assert_eq!(md.validate(), Err("variable v uses undeclared unit m/s".to_string()));
+/// md.units.push(units::METRE_PER_SECOND);
+/// assert_eq!(md.validate(), Ok(()));
+/// ```
 pub mod units {
     use super::{DisplayUnit, Unit};
     /// The ampere, `A`.

@@ -3,6 +3,15 @@
 
 /// The `causality` attribute (FMI 2.0 section 2.2.7, FMI 3.0 section
 /// 2.4.7.4): what the variable is to the outside.
+///
+/// ```
+/// use model_description::{Causality, Variable};
+///
+/// let u = Variable::real_input(1, "u", "1", 0.0, "the input");
+/// assert_eq!(u.causality, Causality::Input);
+/// assert_eq!(Variable::independent_time(0).causality, Causality::Independent);
+/// assert_eq!(Variable::continuous_state(2, "x", "1", "a state").causality, Causality::Local);
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Causality {
     /// `parameter`: set by the importer before (and, if tunable, during)
@@ -28,7 +37,17 @@ pub enum Causality {
 }
 
 /// The `variability` attribute (FMI 2.0 section 2.2.7, FMI 3.0 section
-/// 2.4.7.4): when the value may change.
+/// 2.4.7.4): when the value may change. A tunable parameter may be set
+/// between steps, a fixed one only before initialization ends:
+///
+/// ```
+/// use model_description::{Variability, Variable};
+///
+/// let k = Variable::real_parameter(1, "k", "1", 2.0, Variability::Tunable, "the gain");
+/// let m = Variable::real_parameter(2, "m", "kg", 1.0, Variability::Fixed, "the mass");
+/// assert!(k.settable_between_steps() && !m.settable_between_steps());
+/// assert!(m.settable_before_initialization() && m.settable_during_initialization());
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Variability {
     /// `constant`: never changes (its start value is the value).
@@ -47,6 +66,16 @@ pub enum Variability {
 
 /// The `initial` attribute (FMI 2.0 section 2.2.7, FMI 3.0 section
 /// 2.4.7.4): how the value at initialization is found.
+///
+/// ```
+/// use model_description::{Initial, Kind, Variable};
+///
+/// let y = Variable::real_output(1, "y", "1", "computed");
+/// assert_eq!(y.initial, Some(Initial::Calculated));
+/// // A state that is an output: the importer may set its start value.
+/// let x = y.exact(Kind::real("1", Some(1.0)));
+/// assert_eq!((x.initial, x.has_start()), (Some(Initial::Exact), true));
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Initial {
     /// `exact`: initialized with the start value.
@@ -61,6 +90,16 @@ pub enum Initial {
 /// The type of a variable and its type-specific attributes (FMI 2.0
 /// section 2.2.7, FMI 3.0 section 2.4.7.5). `start`, `min` and `max` are
 /// `None` where the XML attribute is left out.
+///
+/// ```
+/// use model_description::{Kind, ScalarType, Variable};
+///
+/// let p = Variable::output(1, "p", Kind::Boolean { start: None }, "the switch is on");
+/// assert_eq!(p.scalar_type(), ScalarType::Boolean);
+/// let r = Variable::input(2, "r", Kind::real("m", Some(0.1)), "the radius").range(Some(0.0), None);
+/// assert_eq!(r.kind, Kind::Real { unit: "m", start: Some(0.1), min: Some(0.0), max: None });
+/// assert_eq!(r.limits(), (Some(0.0), None));
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 pub enum Kind {
     /// FMI 2.0 `<Real>`, FMI 3.0 `<Float64>`.
@@ -155,6 +194,18 @@ impl Kind {
 /// One `<Item>` of an enumeration type (FMI 2.0 section 2.2.3, FMI 3.0
 /// section 2.4.4).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+///
+/// ```
+/// use model_description::{EnumItem, Variability, Variable};
+///
+/// const SHAPES: &[EnumItem] = &[
+///     EnumItem { name: "plain", value: 1, description: "a plain journal" },
+///     EnumItem { name: "grooved", value: 2, description: "with grooves" },
+/// ];
+/// let shape = Variable::enumeration_parameter(1, "shape", "Shape", SHAPES, 1, Variability::Fixed, "the bearing");
+/// assert_eq!(shape.item_name(2), Some("grooved"));
+/// assert_eq!(shape.check_integer(3).unwrap_err(), "shape = 3 refused: not an item of Shape (1 = plain, 2 = grooved)");
+/// ```
 pub struct EnumItem {
     /// The item's `name`.
     pub name: &'static str,
@@ -166,6 +217,14 @@ pub struct EnumItem {
 
 /// The FMI 2.0 scalar types (which fmi2Get/Set function family a variable
 /// is accessed with), for messages and type checks.
+///
+/// ```
+/// use model_description::{ScalarType, Variable};
+///
+/// let name = Variable::string_input(1, "name", "rotor", "a label");
+/// assert_eq!(name.fmi2_type(), Some(ScalarType::String));
+/// assert_eq!(ScalarType::Integer.to_string(), "Integer");
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ScalarType {
     /// fmi2GetReal/fmi2SetReal.
@@ -283,6 +342,21 @@ impl Variable {
 
     /// An event indicator of Model Exchange (a local Real the FMU computes:
     /// an event when it crosses zero); `depends_on` holds what it depends on.
+    ///
+    /// ```
+    /// use model_description::{units, Capabilities, ModelDescription, Variable};
+    ///
+    /// let h = Variable::continuous_state(1, "h", "m", "the height");
+    /// let z = Variable::event_indicator(3, "z", "m", "h: a bounce where it reaches 0").depends_on(&[1]);
+    /// let md = ModelDescription {
+    ///     units: vec![units::METRE],
+    ///     variables: vec![h, z],
+    ///     capabilities: Capabilities { model_exchange: true, ..Default::default() },
+    ///     ..Default::default()
+    /// };
+    /// assert_eq!(md.number_of_event_indicators(), 1);
+    /// assert!(md.to_xml().contains(r#"numberOfEventIndicators="1""#));
+    /// ```
     pub fn event_indicator(vr: u32, name: &str, unit: &'static str, description: &str) -> Self {
         let mut v = Self::new(
             vr,
@@ -316,6 +390,22 @@ impl Variable {
     /// The time derivative of the continuous state `state_vr` (a local Real
     /// with the `derivative` attribute); `depends_on` holds the states and
     /// inputs it depends on.
+    ///
+    /// ```
+    /// use model_description::{units, Capabilities, ModelDescription, Variable};
+    ///
+    /// let x = Variable::continuous_state(1, "x", "m", "the position");
+    /// let v = Variable::state_derivative(2, "der(x)", "m/s", 1, "the speed").depends_on(&[1]);
+    /// assert!(x.is_state_of(&v));
+    /// let md = ModelDescription {
+    ///     units: vec![units::METRE, units::METRE_PER_SECOND],
+    ///     variables: vec![x, v],
+    ///     capabilities: Capabilities { model_exchange: true, ..Default::default() },
+    ///     ..Default::default()
+    /// };
+    /// assert_eq!(md.validate(), Ok(()));
+    /// assert!(md.to_xml().contains(r#"<Real unit="m/s" derivative="1"/>"#)); // 1-based index of x
+    /// ```
     pub fn state_derivative(
         vr: u32,
         name: &str,
@@ -333,7 +423,17 @@ impl Variable {
         derivative.derivative_of == Some(self.value_reference)
     }
 
-    /// A continuous Real input.
+    /// A continuous Real input, with its start value (required for inputs).
+    ///
+    /// ```
+    /// use model_description::{units, Variable};
+    ///
+    /// let i = Variable::real_input(1, "i", "A", 0.0, "the coil current").range(Some(-2.0), Some(2.0));
+    /// assert_eq!(i.check_real(1.5), Ok(()));
+    /// assert_eq!(i.check_real(3.0).unwrap_err(), "i = 3 A refused: outside its range [-2, 2] A");
+    /// assert!(i.check_real(f64::NAN).is_err());
+    /// # let _ = units::AMPERE;
+    /// ```
     pub fn real_input(
         vr: u32,
         name: &str,
@@ -388,6 +488,15 @@ impl Variable {
     }
 
     /// A Real parameter (initial = exact).
+    ///
+    /// ```
+    /// use model_description::{units, ModelDescription, Variability, Variable};
+    ///
+    /// let c = Variable::real_parameter(1, "c", "N", 5.0, Variability::Fixed, "the load");
+    /// let md = ModelDescription { units: vec![units::NEWTON], variables: vec![c], ..Default::default() };
+    /// assert!(md.to_xml().contains(r#"causality="parameter" variability="fixed" initial="exact">
+    ///       <Real unit="N" start="5"/>"#));
+    /// ```
     pub fn real_parameter(
         vr: u32,
         name: &str,
@@ -476,6 +585,14 @@ impl Variable {
     }
 
     /// The same variable with another variability (a discrete input or output).
+    ///
+    /// ```
+    /// use model_description::{Kind, Variability, Variable};
+    ///
+    /// let n = Variable::output(1, "n", Kind::Integer { start: None, min: None, max: None }, "the count")
+    ///     .with_variability(Variability::Discrete);
+    /// assert_eq!(n.variability, Variability::Discrete);
+    /// ```
     pub fn with_variability(mut self, variability: Variability) -> Self {
         self.variability = variability;
         self
@@ -510,6 +627,24 @@ impl Variable {
     }
 
     /// Declares what an output's initial value depends on.
+    ///
+    /// ```
+    /// use model_description::{units, ModelDescription, Variability, Variable};
+    ///
+    /// let md = ModelDescription {
+    ///     units: vec![units::ONE],
+    ///     variables: vec![
+    ///         Variable::real_input(1, "u", "1", 0.0, "the input"),
+    ///         Variable::real_parameter(2, "k", "1", 2.0, Variability::Fixed, "the gain"),
+    ///         Variable::real_output(3, "y", "1", "k u").depends_on(&[1]).initial_depends_on(&[1, 2]),
+    ///     ],
+    ///     ..Default::default()
+    /// };
+    /// assert_eq!(md.dependencies(3, false), Some(&[1][..]));
+    /// assert_eq!(md.dependencies(3, true), Some(&[1, 2][..]));
+    /// assert!(md.to_xml().contains(r#"<InitialUnknowns>
+    ///       <Unknown index="3" dependencies="1 2"/>"#));
+    /// ```
     pub fn initial_depends_on(mut self, vrs: &[u32]) -> Self {
         self.initial_depends_on = vrs.to_vec();
         self

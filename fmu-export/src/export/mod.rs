@@ -15,6 +15,35 @@ mod fmi3_simulation;
 /// once, in a cdylib. The library keeps the heap of its crate; see
 /// [`isolating_allocator!`](crate::isolating_allocator) to give each
 /// instance its own cache lines.
+///
+/// ```
+/// use fmu_export::model_description::{units, ModelDescription, Variable};
+/// use fmu_export::{Equations, Ode};
+/// use std::ffi::{c_char, CStr};
+///
+/// #[derive(Default)]
+/// struct Clock; // only time: nothing to integrate
+///
+/// impl Equations for Clock {
+///     fn description() -> ModelDescription {
+///         let time = Variable::independent_time(0);
+///         let (model_identifier, units) = ("Clock".into(), vec![units::SECOND]);
+///         ModelDescription { model_identifier, units, variables: vec![time], ..Default::default() }
+///     }
+/// }
+///
+/// fmu_export::export_fmu!(Ode<Clock>);
+///
+/// fn main() {
+///     // SAFETY: these symbols return NUL-terminated strings that live as long as the library.
+///     let text = |p: *const c_char| unsafe { CStr::from_ptr(p) }.to_str().unwrap().to_owned();
+///     assert_eq!(text(__fmi2_exports::fmi2GetVersion()), "2.0");
+///     assert_eq!(text(__fmi3_exports::fmi3GetVersion()), "3.0");
+///     assert_eq!(text(__fmi2_exports::fmu_export_model_identifier()), "Clock");
+///     let xml = text(__fmi2_exports::fmu_export_model_description_xml());
+///     assert!(xml.contains(r#"<CoSimulation modelIdentifier="Clock""#));
+/// }
+/// ```
 #[macro_export]
 macro_rules! export_fmu {
     ($model:ty) => {
@@ -68,6 +97,18 @@ macro_rules! export_fmu {
 /// library's heap, so that two instances stepped on two threads never share
 /// a cache line (opt-in: a crate with its own `#[global_allocator]` keeps it).
 /// Use it once, beside [`export_fmu!`](crate::export_fmu).
+///
+/// ```
+/// fmu_export::isolating_allocator!();
+///
+/// fn main() {
+///     // Even one byte gets a whole block of its own.
+///     let (a, b) = (Box::new(1u8), Box::new(2u8));
+///     let (a, b) = (&*a as *const u8 as usize, &*b as *const u8 as usize);
+///     assert_eq!(a % fmu_export::ISOLATION_BYTES, 0);
+///     assert!(a.abs_diff(b) >= fmu_export::ISOLATION_BYTES);
+/// }
+/// ```
 #[macro_export]
 macro_rules! isolating_allocator {
     () => {
