@@ -99,6 +99,14 @@ macro_rules! functions {
         /// the two standards have the same function under two names
         /// (fmi2GetReal, fmi3GetFloat64) it is one variant: one row of the
         /// table, one implementation.
+        ///
+        /// ```
+        /// use fmu_export::calls::{Function, Standard};
+        ///
+        /// // Each has a C name in one standard at least.
+        /// assert!(Function::ALL.iter().all(|f| f.in_standard(Standard::Fmi2) || f.in_standard(Standard::Fmi3)));
+        /// assert_eq!(Function::EnterEventMode.name(), "fmi2EnterEventMode");
+        /// ```
         #[derive(Debug, Clone, Copy, PartialEq, Eq)]
         #[allow(missing_docs)] // each variant is its C function, named in `name_in`
         pub enum Function {
@@ -110,6 +118,12 @@ macro_rules! functions {
             pub const ALL: &'static [Function] = &[$(Function::$variant,)*];
 
             /// The C name in `standard`, "" if that standard has none.
+            ///
+            /// ```
+            /// use fmu_export::calls::{Function, Standard};
+            /// assert_eq!(Function::GetBoolean.name_in(Standard::Fmi3), "fmi3GetBoolean");
+            /// assert_eq!(Function::GetRealStatus.name_in(Standard::Fmi3), ""); // FMI 2.0 only
+            /// ```
             pub const fn name_in(self, standard: Standard) -> &'static str {
                 match (self, standard) {
                     $((Function::$variant, Standard::Fmi2) => $fmi2,
@@ -221,6 +235,13 @@ impl Function {
     /// instance of `interface` (3.2.3 for Model Exchange, 4.2.4 for
     /// Co-Simulation). The masks of the states the other interface never
     /// enters do no harm: a co-simulation instance is never in Event Mode.
+    ///
+    /// ```
+    /// use fmu_export::calls::{bit, Function, Interface};
+    /// use fmu_export::State;
+    /// let mask = Function::DoStep.allowed(Interface::CoSimulation);
+    /// assert_eq!(mask, bit(State::StepComplete));
+    /// ```
     pub const fn allowed(self, interface: Interface) -> u8 {
         let me = matches!(interface, Interface::ModelExchange);
         match self {
@@ -267,6 +288,13 @@ impl Function {
 
     /// `allowed`, for an instance whose importer chose (eventModeUsed,
     /// FMI 3.0 Co-Simulation only) whether it uses Event Mode.
+    ///
+    /// ```
+    /// use fmu_export::calls::{bit, Function, Interface};
+    /// use fmu_export::State;
+    /// let in_event_mode = |used| Function::NewDiscreteStates.allowed_with(Interface::CoSimulation, used) & bit(State::EventMode) != 0;
+    /// assert!(in_event_mode(true) && !in_event_mode(false));
+    /// ```
     pub const fn allowed_with(self, interface: Interface, event_mode_used: bool) -> u8 {
         match interface {
             Interface::CoSimulation if event_mode_used => {
@@ -316,11 +344,23 @@ impl Function {
     }
 
     /// A Model Exchange function (not callable on a co-simulation instance).
+    ///
+    /// ```
+    /// use fmu_export::calls::Function;
+    /// assert!(Function::SetContinuousStates.is_model_exchange());
+    /// assert!(!Function::DoStep.is_model_exchange());
+    /// ```
     pub const fn is_model_exchange(self) -> bool {
         self.model_exchange_mask() != 0
     }
 
     /// A function of the Co-Simulation interface only.
+    ///
+    /// ```
+    /// use fmu_export::calls::Function;
+    /// assert!(Function::DoStep.is_co_simulation());
+    /// assert!(!Function::GetReal.is_co_simulation()); // common to both interfaces
+    /// ```
     pub const fn is_co_simulation(self) -> bool {
         matches!(
             self,
@@ -352,11 +392,25 @@ impl Function {
     /// Whether the function may be called in `state` (without Event Mode in
     /// Co-Simulation, as in FMI 2.0).
     #[inline]
+    ///
+    /// ```
+    /// use fmu_export::calls::{Function, Interface};
+    /// use fmu_export::State;
+    /// assert!(Function::SetReal.allowed_in(Interface::CoSimulation, State::Instantiated));
+    /// assert!(!Function::SetReal.allowed_in(Interface::CoSimulation, State::Terminated));
+    /// ```
     pub const fn allowed_in(self, interface: Interface, state: State) -> bool {
         self.allowed(interface) & bit(state) != 0
     }
 
     /// The states the table allows, for messages.
+    ///
+    /// ```
+    /// use fmu_export::calls::{Function, Interface};
+    /// use fmu_export::State;
+    /// let states = Function::ExitInitializationMode.allowed_states(Interface::ModelExchange, false);
+    /// assert_eq!(states, [State::InitializationMode]);
+    /// ```
     pub fn allowed_states(self, interface: Interface, event_mode_used: bool) -> Vec<State> {
         State::ALL
             .into_iter()
@@ -366,6 +420,13 @@ impl Function {
 
     /// Why the call is refused in `state`, or None if it is allowed there.
     #[inline]
+    ///
+    /// ```
+    /// use fmu_export::calls::{Function, Interface};
+    /// use fmu_export::State;
+    /// let why = Function::SetContinuousStates.refusal(Interface::CoSimulation, false, State::StepComplete);
+    /// assert!(why.unwrap().ends_with("and this is a Model Exchange function"));
+    /// ```
     pub fn refusal(
         self,
         interface: Interface,
@@ -408,6 +469,13 @@ impl Function {
     }
 
     /// The function by C name, of either standard.
+    ///
+    /// ```
+    /// use fmu_export::calls::Function;
+    /// assert_eq!(Function::by_name("fmi2GetReal"), Some(Function::GetReal));
+    /// assert_eq!(Function::by_name("fmi3GetFloat64"), Some(Function::GetReal));
+    /// assert_eq!(Function::by_name("fmi2Nothing"), None);
+    /// ```
     pub fn by_name(name: &str) -> Option<Function> {
         Self::ALL
             .iter()
@@ -418,6 +486,12 @@ impl Function {
     /// The C name: FMI 2.0's, or FMI 3.0's for a function only FMI 3.0 has.
     /// Messages to an FMI 3.0 instance's logger say FMI 3.0's names
     /// (`fmi3_wording`).
+    ///
+    /// ```
+    /// use fmu_export::calls::Function;
+    /// assert_eq!(Function::GetReal.name(), "fmi2GetReal");
+    /// assert_eq!(Function::EnterStepMode.name(), "fmi3EnterStepMode"); // FMI 3.0 only
+    /// ```
     pub const fn name(self) -> &'static str {
         let name = self.name_in(Standard::Fmi2);
         if name.is_empty() {
@@ -428,6 +502,12 @@ impl Function {
     }
 
     /// Whether `standard` has this function.
+    ///
+    /// ```
+    /// use fmu_export::calls::{Function, Standard};
+    /// assert!(Function::EnterStepMode.in_standard(Standard::Fmi3));
+    /// assert!(!Function::EnterStepMode.in_standard(Standard::Fmi2));
+    /// ```
     pub const fn in_standard(self, standard: Standard) -> bool {
         !self.name_in(standard).is_empty()
     }

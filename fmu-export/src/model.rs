@@ -80,7 +80,7 @@ pub struct LogMessage {
 /// text and returns fmi2Error.
 ///
 /// A model without states, y = 2 u, that writes its own step (a model with
-/// equations is shorter as [`Equations`]):
+/// equations is shorter as [`Equations`](crate::Equations)):
 ///
 /// ```
 /// use fmu_export::model_description::{units, ModelDescription, Variable};

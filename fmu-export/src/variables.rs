@@ -81,6 +81,12 @@ impl<T> Copy for Var<T> {}
 impl<T: VarType> Var<T> {
     /// The variable with value reference `vr`. [`variables!`](macro@crate::variables)
     /// makes these from the row's constructor, so type and row agree.
+    ///
+    /// ```
+    /// use fmu_export::Var;
+    /// const ON: Var<bool> = Var::new(3);
+    /// assert_eq!(ON.vr, 3);
+    /// ```
     pub const fn new(vr: u32) -> Self {
         Self {
             vr,
@@ -114,8 +120,24 @@ impl<T: VarType> Var<T> {
 /// ```
 pub trait VarType: Clone {
     /// The value of `vr`.
+    ///
+    /// ```
+    /// use fmu_export::model_description::{ModelDescription, Variable};
+    /// use fmu_export::{Values, VarType};
+    /// let md = ModelDescription { variables: vec![Variable::boolean_input(0, "b", true, "a flag")], ..Default::default() };
+    /// assert!(<bool as VarType>::get(&Values::from_description(&md), 0));
+    /// ```
     fn get(values: &Values, vr: u32) -> Self;
     /// Writes the value of `vr`.
+    ///
+    /// ```
+    /// use fmu_export::model_description::{ModelDescription, Variable};
+    /// use fmu_export::{Values, VarType};
+    /// let md = ModelDescription { variables: vec![Variable::integer_input(0, "n", 1, "a count")], ..Default::default() };
+    /// let mut values = Values::from_description(&md);
+    /// <i32 as VarType>::set(&mut values, 0, 5);
+    /// assert_eq!(values.integer(0), 5);
+    /// ```
     fn set(values: &mut Values, vr: u32, value: Self);
 }
 
@@ -381,7 +403,7 @@ macro_rules! __variables_rows {
 
 /// Declares variables once; see the [module](mod@crate::variables). An
 /// entry `.. rows;` splices in rows built elsewhere, here a
-/// [`parameters!`](crate::parameters) list's:
+/// [`parameters!`](macro@crate::parameters) list's:
 ///
 /// ```
 /// fmu_export::parameters! {

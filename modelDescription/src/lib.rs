@@ -176,16 +176,53 @@ impl Default for ModelDescription {
 
 impl ModelDescription {
     /// The variable with value reference `vr`.
+    ///
+    /// ```
+    /// use model_description::{ModelDescription, Variable};
+    /// let md = ModelDescription {
+    ///     variables: vec![
+    ///         Variable::real_input(5, "u", "1", 0.0, "the input"),
+    ///         Variable::real_output(7, "y", "1", "the output").depends_on(&[5]),
+    ///     ],
+    ///     ..Default::default()
+    /// };
+    /// assert_eq!(md.variable(7).map(|v| v.name.as_str()), Some("y"));
+    /// assert!(md.variable(6).is_none());
+    /// ```
     pub fn variable(&self, vr: u32) -> Option<&Variable> {
         self.variables.iter().find(|v| v.value_reference == vr)
     }
 
     /// The variable named `name`.
+    ///
+    /// ```
+    /// use model_description::{ModelDescription, Variable};
+    /// let md = ModelDescription {
+    ///     variables: vec![
+    ///         Variable::real_input(5, "u", "1", 0.0, "the input"),
+    ///         Variable::real_output(7, "y", "1", "the output").depends_on(&[5]),
+    ///     ],
+    ///     ..Default::default()
+    /// };
+    /// assert_eq!(md.variable_by_name("u").map(|v| v.value_reference), Some(5));
+    /// ```
     pub fn variable_by_name(&self, name: &str) -> Option<&Variable> {
         self.variables.iter().find(|v| v.name == name)
     }
 
     /// 1-based position in ModelVariables, as ModelStructure counts.
+    ///
+    /// ```
+    /// use model_description::{ModelDescription, Variable};
+    /// let md = ModelDescription {
+    ///     variables: vec![
+    ///         Variable::real_input(5, "u", "1", 0.0, "the input"),
+    ///         Variable::real_output(7, "y", "1", "the output").depends_on(&[5]),
+    ///     ],
+    ///     ..Default::default()
+    /// };
+    /// assert_eq!((md.index_of(5), md.index_of(7)), (Some(1), Some(2))); // not the value references
+    /// ```
     pub fn index_of(&self, vr: u32) -> Option<usize> {
         self.variables
             .iter()
@@ -196,12 +233,43 @@ impl ModelDescription {
     /// The state derivatives, in the order of the continuous-state vector
     /// (fmi2GetDerivatives, fmi2GetContinuousStates): the order of
     /// ModelVariables, as the standard's `<Derivatives>` list gives it.
+    ///
+    /// ```
+    /// use model_description::{Capabilities, ModelDescription, Variable};
+    /// let md = ModelDescription {
+    ///     variables: vec![
+    ///         Variable::independent_time(0),
+    ///         Variable::continuous_state(1, "h", "m", "the height"),
+    ///         Variable::state_derivative(2, "der(h)", "m/s", 1, "the speed").depends_on(&[1]),
+    ///         Variable::event_indicator(3, "z", "m", "zero at the floor").depends_on(&[1]),
+    ///     ],
+    ///     capabilities: Capabilities { model_exchange: true, ..Default::default() },
+    ///     ..Default::default()
+    /// };
+    /// let names: Vec<_> = md.state_derivatives().map(|v| v.name.as_str()).collect();
+    /// assert_eq!(names, ["der(h)"]);
+    /// ```
     pub fn state_derivatives(&self) -> impl Iterator<Item = &Variable> {
         self.variables.iter().filter(|v| v.derivative_of.is_some())
     }
 
     /// The value references of the continuous states, in the order of the
     /// state vector.
+    ///
+    /// ```
+    /// use model_description::{Capabilities, ModelDescription, Variable};
+    /// let md = ModelDescription {
+    ///     variables: vec![
+    ///         Variable::independent_time(0),
+    ///         Variable::continuous_state(1, "h", "m", "the height"),
+    ///         Variable::state_derivative(2, "der(h)", "m/s", 1, "the speed").depends_on(&[1]),
+    ///         Variable::event_indicator(3, "z", "m", "zero at the floor").depends_on(&[1]),
+    ///     ],
+    ///     capabilities: Capabilities { model_exchange: true, ..Default::default() },
+    ///     ..Default::default()
+    /// };
+    /// assert_eq!(md.continuous_states(), [1]);
+    /// ```
     pub fn continuous_states(&self) -> Vec<u32> {
         self.state_derivatives()
             .filter_map(|d| d.derivative_of)
@@ -209,17 +277,59 @@ impl ModelDescription {
     }
 
     /// The event indicators, in the order of fmi2GetEventIndicators.
+    ///
+    /// ```
+    /// use model_description::{Capabilities, ModelDescription, Variable};
+    /// let md = ModelDescription {
+    ///     variables: vec![
+    ///         Variable::independent_time(0),
+    ///         Variable::continuous_state(1, "h", "m", "the height"),
+    ///         Variable::state_derivative(2, "der(h)", "m/s", 1, "the speed").depends_on(&[1]),
+    ///         Variable::event_indicator(3, "z", "m", "zero at the floor").depends_on(&[1]),
+    ///     ],
+    ///     capabilities: Capabilities { model_exchange: true, ..Default::default() },
+    ///     ..Default::default()
+    /// };
+    /// assert_eq!(md.event_indicators().map(|v| v.value_reference).collect::<Vec<_>>(), [3]);
+    /// ```
     pub fn event_indicators(&self) -> impl Iterator<Item = &Variable> {
         self.variables.iter().filter(|v| v.event_indicator)
     }
 
     /// `numberOfEventIndicators` of FMI 2.0 (FMI 3.0 counts the
     /// `<EventIndicator>` elements).
+    ///
+    /// ```
+    /// use model_description::{Capabilities, ModelDescription, Variable};
+    /// let md = ModelDescription {
+    ///     variables: vec![
+    ///         Variable::independent_time(0),
+    ///         Variable::continuous_state(1, "h", "m", "the height"),
+    ///         Variable::state_derivative(2, "der(h)", "m/s", 1, "the speed").depends_on(&[1]),
+    ///         Variable::event_indicator(3, "z", "m", "zero at the floor").depends_on(&[1]),
+    ///     ],
+    ///     capabilities: Capabilities { model_exchange: true, ..Default::default() },
+    ///     ..Default::default()
+    /// };
+    /// assert_eq!(md.number_of_event_indicators(), 1);
+    /// ```
     pub fn number_of_event_indicators(&self) -> usize {
         self.event_indicators().count()
     }
 
     /// The outputs, in the order of ModelVariables (ModelStructure's Outputs).
+    ///
+    /// ```
+    /// use model_description::{ModelDescription, Variable};
+    /// let md = ModelDescription {
+    ///     variables: vec![
+    ///         Variable::real_input(5, "u", "1", 0.0, "the input"),
+    ///         Variable::real_output(7, "y", "1", "the output").depends_on(&[5]),
+    ///     ],
+    ///     ..Default::default()
+    /// };
+    /// assert_eq!(md.outputs().count(), 1);
+    /// ```
     pub fn outputs(&self) -> impl Iterator<Item = &Variable> {
         self.variables
             .iter()
@@ -230,6 +340,23 @@ impl ModelDescription {
     /// outputs and, for Model Exchange, the calculated continuous states and
     /// every state derivative, in the order of ModelVariables. Their
     /// dependencies are `initial_depends_on`.
+    ///
+    /// ```
+    /// use model_description::{Capabilities, ModelDescription, Variable};
+    /// let md = ModelDescription {
+    ///     variables: vec![
+    ///         Variable::independent_time(0),
+    ///         Variable::continuous_state(1, "h", "m", "the height"),
+    ///         Variable::state_derivative(2, "der(h)", "m/s", 1, "the speed").depends_on(&[1]),
+    ///         Variable::event_indicator(3, "z", "m", "zero at the floor").depends_on(&[1]),
+    ///     ],
+    ///     capabilities: Capabilities { model_exchange: true, ..Default::default() },
+    ///     ..Default::default()
+    /// };
+    /// // The state h (calculated) and its derivative.
+    /// let unknowns: Vec<_> = md.initial_unknowns().map(|v| v.value_reference).collect();
+    /// assert_eq!(unknowns, [1, 2]);
+    /// ```
     pub fn initial_unknowns(&self) -> impl Iterator<Item = &Variable> {
         self.variables.iter().filter(|v| {
             let calculated = v.initial == Some(Initial::Calculated);
@@ -244,6 +371,22 @@ impl ModelDescription {
     /// (and fmi3GetVariableDependencies answers): in Initialization Mode its
     /// InitialUnknown entry, afterwards its Output, ContinuousStateDerivative
     /// or EventIndicator entry. None: `vr` is no unknown there.
+    ///
+    /// ```
+    /// use model_description::{Capabilities, ModelDescription, Variable};
+    /// let md = ModelDescription {
+    ///     variables: vec![
+    ///         Variable::independent_time(0),
+    ///         Variable::continuous_state(1, "h", "m", "the height"),
+    ///         Variable::state_derivative(2, "der(h)", "m/s", 1, "the speed").depends_on(&[1]),
+    ///         Variable::event_indicator(3, "z", "m", "zero at the floor").depends_on(&[1]),
+    ///     ],
+    ///     capabilities: Capabilities { model_exchange: true, ..Default::default() },
+    ///     ..Default::default()
+    /// };
+    /// assert_eq!(md.dependencies(2, false), Some(&[1][..])); // der(h) depends on h
+    /// assert_eq!(md.dependencies(0, false), None); // time is no unknown
+    /// ```
     pub fn dependencies(&self, vr: u32, initialization: bool) -> Option<&[u32]> {
         let v = self.variable(vr)?;
         if initialization {
@@ -258,6 +401,21 @@ impl ModelDescription {
     }
 
     /// The independent variable (time), if the table declares one.
+    ///
+    /// ```
+    /// use model_description::{Capabilities, ModelDescription, Variable};
+    /// let md = ModelDescription {
+    ///     variables: vec![
+    ///         Variable::independent_time(0),
+    ///         Variable::continuous_state(1, "h", "m", "the height"),
+    ///         Variable::state_derivative(2, "der(h)", "m/s", 1, "the speed").depends_on(&[1]),
+    ///         Variable::event_indicator(3, "z", "m", "zero at the floor").depends_on(&[1]),
+    ///     ],
+    ///     capabilities: Capabilities { model_exchange: true, ..Default::default() },
+    ///     ..Default::default()
+    /// };
+    /// assert_eq!(md.independent().map(|v| v.name.as_str()), Some("time"));
+    /// ```
     pub fn independent(&self) -> Option<&Variable> {
         self.variables
             .iter()
@@ -265,6 +423,21 @@ impl ModelDescription {
     }
 
     /// Whether `vr` is a continuous state.
+    ///
+    /// ```
+    /// use model_description::{Capabilities, ModelDescription, Variable};
+    /// let md = ModelDescription {
+    ///     variables: vec![
+    ///         Variable::independent_time(0),
+    ///         Variable::continuous_state(1, "h", "m", "the height"),
+    ///         Variable::state_derivative(2, "der(h)", "m/s", 1, "the speed").depends_on(&[1]),
+    ///         Variable::event_indicator(3, "z", "m", "zero at the floor").depends_on(&[1]),
+    ///     ],
+    ///     capabilities: Capabilities { model_exchange: true, ..Default::default() },
+    ///     ..Default::default()
+    /// };
+    /// assert!(md.is_continuous_state(1) && !md.is_continuous_state(2));
+    /// ```
     pub fn is_continuous_state(&self, vr: u32) -> bool {
         self.state_derivatives()
             .any(|d| d.derivative_of == Some(vr))
@@ -442,6 +615,24 @@ impl ModelDescription {
 
     /// A canonical text of everything an importer relies on; the GUID is its
     /// hash, so any change of the interface changes the GUID.
+    ///
+    /// ```
+    /// use model_description::{ModelDescription, Variable};
+    /// let md = ModelDescription {
+    ///     variables: vec![
+    ///         Variable::real_input(5, "u", "1", 0.0, "the input"),
+    ///         Variable::real_output(7, "y", "1", "the output").depends_on(&[5]),
+    ///     ],
+    ///     ..Default::default()
+    /// };
+    /// let mut renamed = md.clone();
+    /// renamed.variables[1].name = "z".into();
+    /// assert_ne!(renamed.interface_fingerprint(), md.interface_fingerprint());
+    /// // The documentation is not part of the interface.
+    /// let mut documented = md.clone();
+    /// documented.documentation_html = "<p>Changed.</p>".into();
+    /// assert_eq!(documented.interface_fingerprint(), md.interface_fingerprint());
+    /// ```
     pub fn interface_fingerprint(&self) -> String {
         let mut s = String::new();
         let _ = writeln!(
@@ -588,6 +779,12 @@ impl ModelDescription {
     }
 
     /// `documentation/index.html` of the FMI 3.0 FMU.
+    ///
+    /// ```
+    /// use model_description::ModelDescription;
+    /// let md = ModelDescription { model_name: "Ball".into(), ..Default::default() };
+    /// assert!(md.to_html_fmi3().contains("Ball"));
+    /// ```
     pub fn to_html_fmi3(&self) -> String {
         html::write(self, 3)
     }
