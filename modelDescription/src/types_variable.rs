@@ -35,6 +35,14 @@ macro_rules! int_constructors {
 impl Variable {
     /// An input of any kind: continuous if a float, discrete otherwise
     /// (FMI 3.0 2.4.7.4: only floats are continuous).
+    ///
+    /// ```
+    /// use model_description::{IntType, Kind, Variability, Variable};
+    /// let n = Variable::input_of(1, "n", Kind::int(IntType::UInt16, Some(4)), "a count");
+    /// assert_eq!(n.variability, Variability::Discrete); // only floats are continuous
+    /// let f = Variable::input_of(2, "f", Kind::float32("1", Some(0.5)), "a level");
+    /// assert_eq!(f.variability, Variability::Continuous);
+    /// ```
     pub fn input_of(vr: u32, name: &str, kind: Kind, description: &str) -> Self {
         let mut v = Self::real_input(vr, name, "", 0.0, description);
         v.variability = if kind.is_float() {
@@ -48,6 +56,12 @@ impl Variable {
 
     /// An output of any kind, calculated: continuous if a float, discrete
     /// otherwise.
+    ///
+    /// ```
+    /// use model_description::{Initial, Kind, Variable};
+    /// let s = Variable::output_of(3, "state", Kind::String { start: None }, "the phase");
+    /// assert_eq!((s.initial, s.has_start()), (Some(Initial::Calculated), false));
+    /// ```
     pub fn output_of(vr: u32, name: &str, kind: Kind, description: &str) -> Self {
         let mut v = Self::input_of(vr, name, kind, description);
         v.causality = Causality::Output;
@@ -56,6 +70,13 @@ impl Variable {
     }
 
     /// A parameter of any kind (initial = exact).
+    ///
+    /// ```
+    /// use model_description::{Causality, IntType, Kind, Variability, Variable};
+    /// let p = Variable::parameter_of(4, "seed", Kind::int(IntType::UInt64, Some(7)), Variability::Fixed, "the seed");
+    /// assert_eq!(p.causality, Causality::Parameter);
+    /// assert!(p.settable_before_initialization() && !p.settable_between_steps());
+    /// ```
     pub fn parameter_of(
         vr: u32,
         name: &str,
@@ -71,6 +92,13 @@ impl Variable {
     }
 
     /// A continuous Float32 input (FMI 3.0 only).
+    ///
+    /// ```
+    /// use model_description::{ValueType, Variable};
+    /// let x = Variable::float32_input(1, "x", "1", 0.25, "a Float32").range(Some(0.0), Some(1.0));
+    /// assert_eq!(x.value_type(), ValueType::Float32);
+    /// assert_eq!(x.check_float32(2.0).unwrap_err(), "x = 2 refused: outside its range [0, 1]");
+    /// ```
     pub fn float32_input(
         vr: u32,
         name: &str,
@@ -176,6 +204,14 @@ impl Variable {
 
     /// A discrete Binary input (FMI 3.0 only), MIME type
     /// `application/octet-stream`.
+    ///
+    /// ```
+    /// use model_description::{ValueType, Variable};
+    /// let frame = Variable::binary_input(1, "frame", b"\x01\x02", "a message").max_size(4);
+    /// assert_eq!((frame.value_type(), frame.fmi2_type()), (ValueType::Binary, None)); // FMI 3.0 only
+    /// assert_eq!(frame.check_binary(4), Ok(()));
+    /// assert_eq!(frame.check_binary(5).unwrap_err(), "frame refused: 5 bytes, more than its maxSize 4");
+    /// ```
     pub fn binary_input(vr: u32, name: &str, start: &[u8], description: &str) -> Self {
         Self::input_of(vr, name, Self::binary_kind(Some(start)), description)
     }
@@ -200,6 +236,14 @@ impl Variable {
     /// A structural parameter (FMI 3.0 only): a fixed UInt64 that an
     /// array's [`Dimension::Parameter`] names as its size. This layer has
     /// no Configuration Mode, so the size is its start value.
+    ///
+    /// ```
+    /// use model_description::{Causality, Variable};
+    /// let n = Variable::structural_parameter(1, "n", 3, "the size of x");
+    /// assert_eq!(n.causality, Causality::StructuralParameter);
+    /// assert!(!n.settable_before_initialization()); // no Configuration Mode
+    /// assert_eq!(n.fmi2_type(), None);
+    /// ```
     pub fn structural_parameter(vr: u32, name: &str, start: u64, description: &str) -> Self {
         let kind = Kind::int(IntType::UInt64, Some(start.into()));
         let mut v = Self::parameter_of(vr, name, kind, Variability::Fixed, description);
@@ -229,6 +273,14 @@ impl Variable {
     }
 
     /// Sets the inclusive limits of an Integer or of an FMI 3.0 integer.
+    ///
+    /// ```
+    /// use model_description::{IntType, Kind, Variable};
+    /// let level = Variable::input_of(1, "level", Kind::int(IntType::Int16, Some(0)), "a level")
+    ///     .int_range(Some(-10), Some(10));
+    /// assert_eq!(level.check_int(-10), Ok(()));
+    /// assert!(level.check_int(11).unwrap_err().contains("outside its range [-10, 10]"));
+    /// ```
     pub fn int_range(mut self, lo: Option<i128>, hi: Option<i128>) -> Self {
         match &mut self.kind {
             Kind::Int { min, max, .. } => (*min, *max) = (lo, hi),
@@ -399,6 +451,15 @@ impl Variable {
 
     /// Whether every one of `elements` is a value this variable may take
     /// (range, finiteness, enumeration items, maxSize).
+    ///
+    /// ```
+    /// use model_description::{Dimension, Elements, Kind, Variable};
+    /// let u = Variable::input_of(1, "u", Kind::real("1", Some(0.0)), "two inputs")
+    ///     .range(Some(-1.0), Some(1.0))
+    ///     .dimensions(&[Dimension::Fixed(2)]);
+    /// assert_eq!(u.check_elements(&Elements::Float64(vec![0.5, -1.0])), Ok(()));
+    /// assert!(u.check_elements(&Elements::Float64(vec![0.5, f64::INFINITY])).is_err());
+    /// ```
     pub fn check_elements(&self, elements: &Elements) -> Result<(), String> {
         (0..elements.len()).try_for_each(|i| self.check_element(elements, i))
     }
