@@ -65,11 +65,11 @@ pub mod variables;
 #[cfg(test)]
 mod tests;
 
+pub use instance::State;
 /// What [`export_fmu!`] builds the bundler's texts and the shared table
 /// with; not an API to call.
 #[doc(hidden)]
 pub use instance::{ExportedTexts, FmuStatics};
-pub use instance::State;
 pub use isolating_alloc::{IsolatingAllocator, ISOLATION_BYTES};
 pub use model::{EventUpdate, LogCategory, LogMessage, Model};
 pub use model_description;
