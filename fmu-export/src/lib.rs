@@ -33,6 +33,28 @@
 //! share cache lines: [`isolating_allocator!`] (opt-in) makes the FMU
 //! library's heap [`IsolatingAllocator`].
 //!
+//! ```
+//! use fmu_export::model_description::{units, ModelDescription, Variable};
+//! use fmu_export::Equations;
+//!
+//! #[derive(Default)]
+//! struct Clock; // the smallest model: time only
+//!
+//! impl Equations for Clock {
+//!     fn description() -> ModelDescription {
+//!         let variables = vec![Variable::independent_time(0)];
+//!         ModelDescription { units: vec![units::SECOND], variables, ..Default::default() }
+//!     }
+//! }
+//!
+//! // One table for both standards: the FMI 2.0 guid is the FMI 3.0 instantiationToken.
+//! assert_eq!(fmu_export::check_equations::<Clock>(), Ok(()));
+//! let (md, guid) = (Clock::description(), Clock::description().guid());
+//! assert!(md.to_xml().contains(&format!(r#"guid="{guid}""#)));
+//! assert!(md.to_xml_fmi3().unwrap().contains(&format!(r#"instantiationToken="{guid}""#)));
+//! // In the model's cdylib: fmu_export::export_fmu!(fmu_export::Ode<Clock>);
+//! ```
+//!
 //! Every public item of the user-facing API has a runnable example. What the
 //! macros need in the model's crate (the module `api`, the per-standard
 //! export macros, `ExportedTexts`, `FmuStatics`, the row builders of

@@ -88,6 +88,12 @@ pub struct ModelError {
 
 impl ModelError {
     /// fmi2Error with `message`.
+    ///
+    /// ```
+    /// use fmu_export::{ErrorStatus, ModelError};
+    /// let e = ModelError::error(format!("k = {} must be positive", -1.0));
+    /// assert_eq!((e.status, e.message.as_str()), (ErrorStatus::Error, "k = -1 must be positive"));
+    /// ```
     pub fn error(message: impl Into<String>) -> Self {
         Self {
             status: ErrorStatus::Error,
@@ -96,6 +102,11 @@ impl ModelError {
     }
 
     /// fmi2Discard with `message`.
+    ///
+    /// ```
+    /// use fmu_export::{ErrorStatus, ModelError};
+    /// assert_eq!(ModelError::discard("step too long").status, ErrorStatus::Discard);
+    /// ```
     pub fn discard(message: impl Into<String>) -> Self {
         Self {
             status: ErrorStatus::Discard,

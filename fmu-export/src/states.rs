@@ -49,6 +49,12 @@ impl State {
 
     /// Whether an instance of `interface` (created with `event_mode_used`)
     /// can be in this state.
+    ///
+    /// ```
+    /// use fmu_export::{calls::Interface, State};
+    /// assert!(State::ContinuousTimeMode.belongs_to(Interface::ModelExchange, false));
+    /// assert!(!State::ContinuousTimeMode.belongs_to(Interface::CoSimulation, true));
+    /// ```
     pub const fn belongs_to(self, interface: Interface, event_mode_used: bool) -> bool {
         match self {
             State::StepComplete => matches!(interface, Interface::CoSimulation),
@@ -88,6 +94,11 @@ pub enum Category {
 
 impl Category {
     /// The status a message of this category is sent with.
+    ///
+    /// ```
+    /// use fmu_export::{ffi, LogCategory};
+    /// assert_eq!(LogCategory::Error.status(), ffi::FMI2_ERROR);
+    /// ```
     pub fn status(self) -> Fmi2Status {
         match self {
             Category::Events | Category::All => FMI2_OK,

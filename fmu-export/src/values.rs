@@ -57,6 +57,18 @@ pub(crate) struct HandedOut {
 
 impl Values {
     /// The start values of every variable of `md` (0, false where none).
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{ModelDescription, Variability, Variable};
+    /// # use fmu_export::Values;
+    /// # let md = ModelDescription { variables: vec![
+    /// #     Variable::real_input(0, "u", "1", 0.5, "a Real"),
+    /// #     Variable::integer_input(1, "n", 3, "an Integer"),
+    /// #     Variable::boolean_input(2, "on", false, "a Boolean"),
+    /// # ], ..Default::default() };
+    /// let mut values = Values::from_description(&md); // u = 0.5, n = 3, on = false
+    /// assert_eq!((values.real(0), values.integer(1), values.boolean(2)), (0.5, 3, false));
+    /// ```
     pub fn from_description(md: &ModelDescription) -> Self {
         let len = md
             .variables
@@ -84,6 +96,18 @@ impl Values {
     /// scalar, all of an array in row-major order. A model asking for a
     /// value reference of another type is a bug in the model.
     #[inline]
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{ModelDescription, Variability, Variable};
+    /// # use fmu_export::Values;
+    /// # let md = ModelDescription { variables: vec![
+    /// #     Variable::real_input(0, "u", "1", 0.5, "a Real"),
+    /// #     Variable::integer_input(1, "n", 3, "an Integer"),
+    /// #     Variable::boolean_input(2, "on", false, "a Boolean"),
+    /// # ], ..Default::default() };
+    /// let mut values = Values::from_description(&md); // u = 0.5, n = 3, on = false
+    /// assert_eq!(values.slice::<i32>(1), [3]);
+    /// ```
     pub fn slice<T: Element>(&self, vr: u32) -> &[T] {
         match T::slice(self, vr) {
             Some(elements) => elements,
@@ -102,12 +126,39 @@ impl Values {
     }
 
     /// The elements of `vr` if they are of type `T`.
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{ModelDescription, Variability, Variable};
+    /// # use fmu_export::Values;
+    /// # let md = ModelDescription { variables: vec![
+    /// #     Variable::real_input(0, "u", "1", 0.5, "a Real"),
+    /// #     Variable::integer_input(1, "n", 3, "an Integer"),
+    /// #     Variable::boolean_input(2, "on", false, "a Boolean"),
+    /// # ], ..Default::default() };
+    /// let mut values = Values::from_description(&md); // u = 0.5, n = 3, on = false
+    /// assert_eq!(values.try_slice::<bool>(2), Some(&[false][..]));
+    /// assert_eq!(values.try_slice::<f64>(2), None); // not a Float64
+    /// assert_eq!(values.try_slice::<f64>(9), None); // no such variable
+    /// ```
     pub fn try_slice<T: Element>(&self, vr: u32) -> Option<&[T]> {
         T::slice(self, vr)
     }
 
     /// The elements of `vr` to write (their number is fixed).
     #[inline]
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{ModelDescription, Variability, Variable};
+    /// # use fmu_export::Values;
+    /// # let md = ModelDescription { variables: vec![
+    /// #     Variable::real_input(0, "u", "1", 0.5, "a Real"),
+    /// #     Variable::integer_input(1, "n", 3, "an Integer"),
+    /// #     Variable::boolean_input(2, "on", false, "a Boolean"),
+    /// # ], ..Default::default() };
+    /// let mut values = Values::from_description(&md); // u = 0.5, n = 3, on = false
+    /// values.slice_mut::<f64>(0)[0] = 2.0;
+    /// assert_eq!(values.real(0), 2.0);
+    /// ```
     pub fn slice_mut<T: Element>(&mut self, vr: u32) -> &mut [T] {
         match T::slice_mut(self, vr) {
             Some(elements) => elements,
@@ -116,6 +167,18 @@ impl Values {
     }
 
     /// The number of elements of `vr` (1 for a scalar, 0 if unknown).
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{ModelDescription, Variability, Variable};
+    /// # use fmu_export::Values;
+    /// # let md = ModelDescription { variables: vec![
+    /// #     Variable::real_input(0, "u", "1", 0.5, "a Real"),
+    /// #     Variable::integer_input(1, "n", 3, "an Integer"),
+    /// #     Variable::boolean_input(2, "on", false, "a Boolean"),
+    /// # ], ..Default::default() };
+    /// let mut values = Values::from_description(&md); // u = 0.5, n = 3, on = false
+    /// assert_eq!((values.element_count(0), values.element_count(9)), (1, 0));
+    /// ```
     pub fn element_count(&self, vr: u32) -> usize {
         match self.slots.get(vr as usize) {
             Some(Slot::Elements(e)) => e.len(),
@@ -138,6 +201,18 @@ impl Values {
 
     /// The Real with value reference `vr`. A model asking for a value
     /// reference that is not a Real of its own table is a bug in the model.
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{ModelDescription, Variability, Variable};
+    /// # use fmu_export::Values;
+    /// # let md = ModelDescription { variables: vec![
+    /// #     Variable::real_input(0, "u", "1", 0.5, "a Real"),
+    /// #     Variable::integer_input(1, "n", 3, "an Integer"),
+    /// #     Variable::boolean_input(2, "on", false, "a Boolean"),
+    /// # ], ..Default::default() };
+    /// let mut values = Values::from_description(&md); // u = 0.5, n = 3, on = false
+    /// assert_eq!(values.real(0), 0.5);
+    /// ```
     pub fn real(&self, vr: u32) -> f64 {
         match self.slots.get(vr as usize) {
             Some(Slot::Real(v)) => *v,
@@ -146,6 +221,19 @@ impl Values {
     }
 
     /// Writes the Real with value reference `vr`.
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{ModelDescription, Variability, Variable};
+    /// # use fmu_export::Values;
+    /// # let md = ModelDescription { variables: vec![
+    /// #     Variable::real_input(0, "u", "1", 0.5, "a Real"),
+    /// #     Variable::integer_input(1, "n", 3, "an Integer"),
+    /// #     Variable::boolean_input(2, "on", false, "a Boolean"),
+    /// # ], ..Default::default() };
+    /// let mut values = Values::from_description(&md); // u = 0.5, n = 3, on = false
+    /// values.set_real(0, -1.0);
+    /// assert_eq!(values.real(0), -1.0);
+    /// ```
     pub fn set_real(&mut self, vr: u32, value: f64) {
         match self.slots.get_mut(vr as usize) {
             Some(Slot::Real(v)) => *v = value,
@@ -154,6 +242,18 @@ impl Values {
     }
 
     /// An Integer or enumeration value.
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{ModelDescription, Variability, Variable};
+    /// # use fmu_export::Values;
+    /// # let md = ModelDescription { variables: vec![
+    /// #     Variable::real_input(0, "u", "1", 0.5, "a Real"),
+    /// #     Variable::integer_input(1, "n", 3, "an Integer"),
+    /// #     Variable::boolean_input(2, "on", false, "a Boolean"),
+    /// # ], ..Default::default() };
+    /// let mut values = Values::from_description(&md); // u = 0.5, n = 3, on = false
+    /// assert_eq!(values.integer(1), 3);
+    /// ```
     pub fn integer(&self, vr: u32) -> i32 {
         match self.slots.get(vr as usize) {
             Some(Slot::Integer(v)) => *v,
@@ -162,6 +262,19 @@ impl Values {
     }
 
     /// Writes an Integer or enumeration value.
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{ModelDescription, Variability, Variable};
+    /// # use fmu_export::Values;
+    /// # let md = ModelDescription { variables: vec![
+    /// #     Variable::real_input(0, "u", "1", 0.5, "a Real"),
+    /// #     Variable::integer_input(1, "n", 3, "an Integer"),
+    /// #     Variable::boolean_input(2, "on", false, "a Boolean"),
+    /// # ], ..Default::default() };
+    /// let mut values = Values::from_description(&md); // u = 0.5, n = 3, on = false
+    /// values.set_integer(1, 4);
+    /// assert_eq!(values.integer(1), 4);
+    /// ```
     pub fn set_integer(&mut self, vr: u32, value: i32) {
         match self.slots.get_mut(vr as usize) {
             Some(Slot::Integer(v)) => *v = value,
@@ -170,6 +283,18 @@ impl Values {
     }
 
     /// A Boolean value.
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{ModelDescription, Variability, Variable};
+    /// # use fmu_export::Values;
+    /// # let md = ModelDescription { variables: vec![
+    /// #     Variable::real_input(0, "u", "1", 0.5, "a Real"),
+    /// #     Variable::integer_input(1, "n", 3, "an Integer"),
+    /// #     Variable::boolean_input(2, "on", false, "a Boolean"),
+    /// # ], ..Default::default() };
+    /// let mut values = Values::from_description(&md); // u = 0.5, n = 3, on = false
+    /// assert!(!values.boolean(2));
+    /// ```
     pub fn boolean(&self, vr: u32) -> bool {
         match self.slots.get(vr as usize) {
             Some(Slot::Boolean(v)) => *v,
@@ -178,6 +303,19 @@ impl Values {
     }
 
     /// Writes a Boolean value.
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{ModelDescription, Variability, Variable};
+    /// # use fmu_export::Values;
+    /// # let md = ModelDescription { variables: vec![
+    /// #     Variable::real_input(0, "u", "1", 0.5, "a Real"),
+    /// #     Variable::integer_input(1, "n", 3, "an Integer"),
+    /// #     Variable::boolean_input(2, "on", false, "a Boolean"),
+    /// # ], ..Default::default() };
+    /// let mut values = Values::from_description(&md); // u = 0.5, n = 3, on = false
+    /// values.set_boolean(2, true);
+    /// assert!(values.boolean(2));
+    /// ```
     pub fn set_boolean(&mut self, vr: u32, value: bool) {
         match self.slots.get_mut(vr as usize) {
             Some(Slot::Boolean(v)) => *v = value,

@@ -261,11 +261,38 @@ impl VarType for Vec<u8> {
 
 impl Values {
     /// The value of `var`, of the type its declaration gives it.
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{ModelDescription, Variability, Variable};
+    /// # use fmu_export::Values;
+    /// # let md = ModelDescription { variables: vec![
+    /// #     Variable::real_input(0, "u", "1", 0.5, "a Real"),
+    /// #     Variable::integer_input(1, "n", 3, "an Integer"),
+    /// #     Variable::boolean_input(2, "on", false, "a Boolean"),
+    /// # ], ..Default::default() };
+    /// let values = Values::from_description(&md); // u = 0.5, n = 3, on = false
+    /// const N: fmu_export::Var<i32> = fmu_export::Var::new(1);
+    /// assert_eq!(values.get(N), 3);
+    /// ```
     pub fn get<T: VarType>(&self, var: Var<T>) -> T {
         T::get(self, var.vr)
     }
 
     /// Writes the value of `var`.
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{ModelDescription, Variability, Variable};
+    /// # use fmu_export::Values;
+    /// # let md = ModelDescription { variables: vec![
+    /// #     Variable::real_input(0, "u", "1", 0.5, "a Real"),
+    /// #     Variable::integer_input(1, "n", 3, "an Integer"),
+    /// #     Variable::boolean_input(2, "on", false, "a Boolean"),
+    /// # ], ..Default::default() };
+    /// let mut values = Values::from_description(&md); // u = 0.5, n = 3, on = false
+    /// const ON: fmu_export::Var<bool> = fmu_export::Var::new(2);
+    /// values.set(ON, true);
+    /// assert!(values.boolean(2));
+    /// ```
     pub fn set<T: VarType>(&mut self, var: Var<T>, value: T) {
         T::set(self, var.vr, value)
     }

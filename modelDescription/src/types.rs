@@ -37,6 +37,10 @@ pub enum IntType {
 
 impl IntType {
     /// The element name of the FMI 3.0 XML.
+    ///
+    /// ```
+    /// assert_eq!(model_description::IntType::UInt64.name(), "UInt64");
+    /// ```
     pub fn name(self) -> &'static str {
         match self {
             IntType::Int8 => "Int8",
@@ -50,6 +54,11 @@ impl IntType {
     }
 
     /// The smallest and largest value of the C type.
+    ///
+    /// ```
+    /// use model_description::IntType;
+    /// assert_eq!(IntType::Int64.range(), (i64::MIN as i128, i64::MAX as i128));
+    /// ```
     pub fn range(self) -> (i128, i128) {
         match self {
             IntType::Int8 => (i8::MIN.into(), i8::MAX.into()),
@@ -63,6 +72,11 @@ impl IntType {
     }
 
     /// The value type of a variable of this integer type.
+    ///
+    /// ```
+    /// use model_description::{IntType, ValueType};
+    /// assert_eq!(IntType::UInt32.value_type(), ValueType::UInt32);
+    /// ```
     pub fn value_type(self) -> ValueType {
         match self {
             IntType::Int8 => ValueType::Int8,
@@ -197,16 +211,29 @@ pub(crate) fn hex(bytes: &[u8]) -> String {
 
 impl Elements {
     /// The number of elements.
+    ///
+    /// ```
+    /// assert_eq!(model_description::Elements::Int8(vec![1, 2, 3]).len(), 3);
+    /// ```
     pub fn len(&self) -> usize {
         each_elements!(self, v => v.len())
     }
 
     /// No elements.
+    ///
+    /// ```
+    /// assert!(model_description::Elements::Boolean(vec![]).is_empty());
+    /// ```
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }
 
     /// The value type the elements are of.
+    ///
+    /// ```
+    /// use model_description::{Elements, ValueType};
+    /// assert_eq!(Elements::Binary(vec![vec![0xff]]).value_type(), ValueType::Binary);
+    /// ```
     pub fn value_type(&self) -> ValueType {
         match self {
             Elements::Float64(_) => ValueType::Float64,
@@ -227,6 +254,11 @@ impl Elements {
 
     /// Each element as the XML writes it (a number, `true`/`false`, the
     /// string itself, hexadecimal bytes).
+    ///
+    /// ```
+    /// use model_description::Elements;
+    /// assert_eq!(Elements::Boolean(vec![true, false]).texts(), ["true", "false"]);
+    /// ```
     pub fn texts(&self) -> Vec<String> {
         match self {
             Elements::Boolean(v) => v.iter().map(|b| b.to_string()).collect(),
@@ -265,6 +297,12 @@ impl Elements {
 
     /// `n` elements of the type of `kind`, each its start value (or 0,
     /// false, empty where it has none).
+    ///
+    /// ```
+    /// use model_description::{Elements, Kind};
+    /// let zeros = Elements::filled(&Kind::real("1", Some(0.0)), 3);
+    /// assert_eq!(zeros, Elements::Float64(vec![0.0; 3]));
+    /// ```
     pub fn filled(kind: &Kind, n: usize) -> Elements {
         fn int<T: TryFrom<i128> + Default + Clone>(start: Option<i128>, n: usize) -> Vec<T> {
             let x = start.and_then(|s| T::try_from(s).ok()).unwrap_or_default();
@@ -303,6 +341,11 @@ pub(crate) enum Number {
 
 impl Kind {
     /// A Float32 without limits.
+    ///
+    /// ```
+    /// use model_description::Kind;
+    /// assert!(Kind::float32("V", Some(1.5)).is_float());
+    /// ```
     pub fn float32(unit: &'static str, start: Option<f32>) -> Self {
         Kind::Float32 {
             unit,
@@ -313,6 +356,12 @@ impl Kind {
     }
 
     /// An integer of type `ty` without limits other than the type's.
+    ///
+    /// ```
+    /// use model_description::{IntType, Kind, Variable};
+    /// let v = Variable::input_of(1, "n", Kind::int(IntType::UInt8, Some(255)), "a byte");
+    /// assert_eq!(v.check_int(256).unwrap_err(), "n = 256 refused: not a value of its type UInt8 [0, 255]");
+    /// ```
     pub fn int(ty: IntType, start: Option<i128>) -> Self {
         Kind::Int {
             ty,
@@ -325,6 +374,12 @@ impl Kind {
 
 impl Kind {
     /// A Float64 (Real) or Float32.
+    ///
+    /// ```
+    /// use model_description::Kind;
+    /// assert!(Kind::real("1", None).is_float());
+    /// assert!(!Kind::Boolean { start: None }.is_float());
+    /// ```
     pub fn is_float(&self) -> bool {
         matches!(self, Kind::Real { .. } | Kind::Float32 { .. })
     }

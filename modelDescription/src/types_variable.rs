@@ -9,15 +9,48 @@ macro_rules! int_constructors {
     ($($ty:ident, $t:ty, $input:ident, $output:ident, $parameter:ident;)*) => {
         $(
             #[doc = concat!("A discrete ", stringify!($ty), " input (FMI 3.0 only).")]
+            ///
+            /// ```
+            /// use model_description::{units, ModelDescription, Variability, Variable};
+            #[doc = concat!("let v = Variable::", stringify!($input), "(1, \"n\", 3, \"a number\");")]
+            /// let time = Variable::independent_time(0);
+            /// let md = ModelDescription { units: vec![units::SECOND], variables: vec![time, v], ..Default::default() };
+            #[doc = concat!("let element = r#\"<", stringify!($ty), " name=\"n\" valueReference=\"1\"\"#;")]
+            /// assert!(md.to_xml_fmi3().unwrap().contains(element));
+            /// assert!(!md.to_xml().contains(r#"name="n""#)); // FMI 2.0 has no such type
+            /// # let _ = Variability::Fixed;
+            /// ```
             pub fn $input(vr: u32, name: &str, start: $t, description: &str) -> Self {
                 let kind = Kind::int(IntType::$ty, Some(start.into()));
                 Self::input_of(vr, name, kind, description)
             }
             #[doc = concat!("A discrete ", stringify!($ty), " output, calculated (FMI 3.0 only).")]
+            ///
+            /// ```
+            /// use model_description::{units, ModelDescription, Variability, Variable};
+            #[doc = concat!("let v = Variable::", stringify!($output), "(1, \"n\", \"a number\");")]
+            /// let time = Variable::independent_time(0);
+            /// let md = ModelDescription { units: vec![units::SECOND], variables: vec![time, v], ..Default::default() };
+            #[doc = concat!("let element = r#\"<", stringify!($ty), " name=\"n\" valueReference=\"1\"\"#;")]
+            /// assert!(md.to_xml_fmi3().unwrap().contains(element));
+            /// assert!(!md.to_xml().contains(r#"name="n""#)); // FMI 2.0 has no such type
+            /// # let _ = Variability::Fixed;
+            /// ```
             pub fn $output(vr: u32, name: &str, description: &str) -> Self {
                 Self::output_of(vr, name, Kind::int(IntType::$ty, None), description)
             }
             #[doc = concat!("A ", stringify!($ty), " parameter, initial = exact (FMI 3.0 only).")]
+            ///
+            /// ```
+            /// use model_description::{units, ModelDescription, Variability, Variable};
+            #[doc = concat!("let v = Variable::", stringify!($parameter), "(1, \"n\", 3, Variability::Fixed, \"a number\");")]
+            /// let time = Variable::independent_time(0);
+            /// let md = ModelDescription { units: vec![units::SECOND], variables: vec![time, v], ..Default::default() };
+            #[doc = concat!("let element = r#\"<", stringify!($ty), " name=\"n\" valueReference=\"1\"\"#;")]
+            /// assert!(md.to_xml_fmi3().unwrap().contains(element));
+            /// assert!(!md.to_xml().contains(r#"name="n""#)); // FMI 2.0 has no such type
+            /// # let _ = Variability::Fixed;
+            /// ```
             pub fn $parameter(
                 vr: u32,
                 name: &str,

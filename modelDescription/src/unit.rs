@@ -150,6 +150,13 @@ impl Unit {
     }
 
     /// The same unit, with display units (the paper mixes mm, um and mT).
+    ///
+    /// ```
+    /// use model_description::{DisplayUnit, Unit};
+    /// const KILOMETRE: DisplayUnit = DisplayUnit { name: "km", factor: 1e-3 };
+    /// const METRE: Unit = Unit::new("m", 0, 1, 0, 0, 1.0).displayed_as(&[KILOMETRE]);
+    /// assert_eq!(METRE.display_units[0].name, "km");
+    /// ```
     pub const fn displayed_as(mut self, display_units: &'static [DisplayUnit]) -> Self {
         self.display_units = display_units;
         self

@@ -181,6 +181,12 @@ pub enum Kind {
 
 impl Kind {
     /// A Real without limits.
+    ///
+    /// ```
+    /// use model_description::Kind;
+    /// let k = Kind::real("N", Some(1.0));
+    /// assert_eq!(k, Kind::Real { unit: "N", start: Some(1.0), min: None, max: None });
+    /// ```
     pub fn real(unit: &'static str, start: Option<f64>) -> Self {
         Kind::Real {
             unit,
