@@ -143,11 +143,23 @@ impl Variable {
     }
 
     /// A continuous Float32 output, calculated (FMI 3.0 only).
+    ///
+    /// ```
+    /// use model_description::{ValueType, Variable};
+    /// let y = Variable::float32_output(2, "y", "V", "a voltage");
+    /// assert_eq!((y.value_type(), y.unit()), (ValueType::Float32, Some("V")));
+    /// ```
     pub fn float32_output(vr: u32, name: &str, unit: &'static str, description: &str) -> Self {
         Self::output_of(vr, name, Kind::float32(unit, None), description)
     }
 
     /// A Float32 parameter (FMI 3.0 only).
+    ///
+    /// ```
+    /// use model_description::{Variability, Variable};
+    /// let g = Variable::float32_parameter(3, "g", "1", 0.5, Variability::Tunable, "a gain");
+    /// assert!(g.has_start() && g.settable_between_steps());
+    /// ```
     pub fn float32_parameter(
         vr: u32,
         name: &str,
@@ -161,6 +173,13 @@ impl Variable {
     }
 
     /// A discrete Integer (FMI 3.0 Int32) input.
+    ///
+    /// ```
+    /// use model_description::{ScalarType, Variable};
+    /// let n = Variable::integer_input(1, "n", 3, "a count");
+    /// assert_eq!(n.fmi2_type(), Some(ScalarType::Integer)); // FMI 3.0: Int32
+    /// assert_eq!(n.check_integer(i32::MIN), Ok(()));
+    /// ```
     pub fn integer_input(vr: u32, name: &str, start: i32, description: &str) -> Self {
         let kind = Kind::Integer {
             start: Some(start),
@@ -171,6 +190,12 @@ impl Variable {
     }
 
     /// A discrete Integer (FMI 3.0 Int32) output, calculated.
+    ///
+    /// ```
+    /// use model_description::{Initial, Variability, Variable};
+    /// let n = Variable::integer_output(2, "n", "events so far");
+    /// assert_eq!((n.variability, n.initial), (Variability::Discrete, Some(Initial::Calculated)));
+    /// ```
     pub fn integer_output(vr: u32, name: &str, description: &str) -> Self {
         let kind = Kind::Integer {
             start: None,
@@ -181,11 +206,24 @@ impl Variable {
     }
 
     /// A discrete Boolean input.
+    ///
+    /// ```
+    /// use model_description::{ScalarType, Variable};
+    /// let on = Variable::boolean_input(1, "on", true, "the switch");
+    /// assert_eq!(on.scalar_type(), ScalarType::Boolean);
+    /// assert!(on.settable_between_steps());
+    /// ```
     pub fn boolean_input(vr: u32, name: &str, start: bool, description: &str) -> Self {
         Self::input_of(vr, name, Kind::Boolean { start: Some(start) }, description)
     }
 
     /// A discrete Boolean output, calculated.
+    ///
+    /// ```
+    /// use model_description::{Causality, Variable};
+    /// let done = Variable::boolean_output(2, "done", "the run has ended");
+    /// assert_eq!((done.causality, done.has_start()), (Causality::Output, false));
+    /// ```
     pub fn boolean_output(vr: u32, name: &str, description: &str) -> Self {
         Self::output_of(vr, name, Kind::Boolean { start: None }, description)
     }
@@ -201,6 +239,13 @@ impl Variable {
     }
 
     /// A discrete String input (FMI 2.0 and 3.0).
+    ///
+    /// ```
+    /// use model_description::{ModelDescription, Variable};
+    /// let label = Variable::string_input(1, "label", "rotor", "a name");
+    /// let md = ModelDescription { variables: vec![label], ..Default::default() };
+    /// assert!(md.to_xml().contains(r#"<String start="rotor"/>"#));
+    /// ```
     pub fn string_input(vr: u32, name: &str, start: &str, description: &str) -> Self {
         let kind = Kind::String {
             start: Some(start.to_owned()),
@@ -209,11 +254,22 @@ impl Variable {
     }
 
     /// A discrete String output, calculated.
+    ///
+    /// ```
+    /// use model_description::{ScalarType, Variable};
+    /// assert_eq!(Variable::string_output(2, "phase", "what runs").fmi2_type(), Some(ScalarType::String));
+    /// ```
     pub fn string_output(vr: u32, name: &str, description: &str) -> Self {
         Self::output_of(vr, name, Kind::String { start: None }, description)
     }
 
     /// A String parameter (initial = exact).
+    ///
+    /// ```
+    /// use model_description::{Variability, Variable};
+    /// let file = Variable::string_parameter(3, "file", "table.csv", Variability::Fixed, "the table");
+    /// assert!(file.settable_during_initialization() && !file.settable_between_steps());
+    /// ```
     pub fn string_parameter(
         vr: u32,
         name: &str,
@@ -250,11 +306,22 @@ impl Variable {
     }
 
     /// A discrete Binary output, calculated (FMI 3.0 only).
+    ///
+    /// ```
+    /// use model_description::{ValueType, Variable};
+    /// assert_eq!(Variable::binary_output(2, "frame", "a message").value_type(), ValueType::Binary);
+    /// ```
     pub fn binary_output(vr: u32, name: &str, description: &str) -> Self {
         Self::output_of(vr, name, Self::binary_kind(None), description)
     }
 
     /// A Binary parameter (FMI 3.0 only).
+    ///
+    /// ```
+    /// use model_description::{Variability, Variable};
+    /// let key = Variable::binary_parameter(3, "key", &[1, 2], Variability::Fixed, "a key").max_size(2);
+    /// assert!(key.check_binary(3).is_err());
+    /// ```
     pub fn binary_parameter(
         vr: u32,
         name: &str,
@@ -285,6 +352,14 @@ impl Variable {
     }
 
     /// Makes the variable an array of these dimensions (FMI 3.0 only).
+    ///
+    /// ```
+    /// use model_description::{Dimension, Kind, ModelDescription, Variable};
+    /// let a = Variable::input_of(1, "a", Kind::real("1", Some(0.0)), "a matrix")
+    ///     .dimensions(&[Dimension::Fixed(2), Dimension::Fixed(3)]);
+    /// let md = ModelDescription { variables: vec![a.clone()], ..Default::default() };
+    /// assert_eq!((a.element_count(&md), a.fmi2_type()), (6, None)); // FMI 2.0 has no arrays
+    /// ```
     pub fn dimensions(mut self, dimensions: &[Dimension]) -> Self {
         self.dimensions = dimensions.to_vec();
         self
@@ -292,12 +367,27 @@ impl Variable {
 
     /// The start values of an array's elements, in row-major order (instead
     /// of the kind's start for every element).
+    ///
+    /// ```
+    /// use model_description::{Dimension, Elements, Kind, ModelDescription, Variable};
+    /// let u = Variable::input_of(1, "u", Kind::int(model_description::IntType::Int16, Some(0)), "two levels")
+    ///     .dimensions(&[Dimension::Fixed(2)])
+    ///     .start_elements(Elements::Int16(vec![-1, 1]));
+    /// let md = ModelDescription { variables: vec![u.clone()], ..Default::default() };
+    /// assert_eq!(u.initial_elements(&md), Elements::Int16(vec![-1, 1]));
+    /// ```
     pub fn start_elements(mut self, elements: Elements) -> Self {
         self.start_elements = Some(elements);
         self
     }
 
     /// Sets a Binary's `maxSize`: longer values are refused.
+    ///
+    /// ```
+    /// use model_description::Variable;
+    /// let frame = Variable::binary_input(1, "frame", b"", "a message").max_size(8);
+    /// assert!(frame.check_binary(8).is_ok() && frame.check_binary(9).is_err());
+    /// ```
     pub fn max_size(mut self, bytes: usize) -> Self {
         if let Kind::Binary { max_size, .. } = &mut self.kind {
             *max_size = Some(bytes);
@@ -327,6 +417,11 @@ impl Variable {
     }
 
     /// The value type: the FMI 3.0 element name.
+    ///
+    /// ```
+    /// use model_description::{ValueType, Variable};
+    /// assert_eq!(Variable::integer_input(1, "n", 0, "a count").value_type(), ValueType::Int32);
+    /// ```
     pub fn value_type(&self) -> ValueType {
         match &self.kind {
             Kind::Real { .. } => ValueType::Float64,
@@ -343,6 +438,12 @@ impl Variable {
     /// The FMI 2.0 type; `None` for a variable FMI 2.0 cannot express (an
     /// FMI 3.0 type, an array, a structural parameter), which the FMI 2.0
     /// XML leaves out.
+    ///
+    /// ```
+    /// use model_description::{ScalarType, Variable};
+    /// assert_eq!(Variable::real_output(1, "y", "1", "y").fmi2_type(), Some(ScalarType::Real));
+    /// assert_eq!(Variable::structural_parameter(2, "n", 2, "a size").fmi2_type(), None);
+    /// ```
     pub fn fmi2_type(&self) -> Option<ScalarType> {
         if !self.dimensions.is_empty() || self.causality == Causality::StructuralParameter {
             return None;
@@ -359,6 +460,12 @@ impl Variable {
     /// The number of elements (FMI 3.0 nValues of this variable): 1 for a
     /// scalar, the product of the dimensions for an array, a structural
     /// parameter counting with its start value (0 if `md` has none).
+    ///
+    /// ```
+    /// use model_description::{ModelDescription, Variable};
+    /// let u = Variable::real_input(1, "u", "1", 0.0, "a scalar");
+    /// assert_eq!(u.element_count(&ModelDescription::default()), 1);
+    /// ```
     pub fn element_count(&self, md: &ModelDescription) -> usize {
         self.dimensions
             .iter()
@@ -373,6 +480,12 @@ impl Variable {
     }
 
     /// The values the variable starts with, one per element.
+    ///
+    /// ```
+    /// use model_description::{Elements, ModelDescription, Variable};
+    /// let u = Variable::real_input(1, "u", "1", 0.25, "a scalar");
+    /// assert_eq!(u.initial_elements(&ModelDescription::default()), Elements::Float64(vec![0.25]));
+    /// ```
     pub fn initial_elements(&self, md: &ModelDescription) -> Elements {
         match &self.start_elements {
             Some(e) => e.clone(),
@@ -381,6 +494,12 @@ impl Variable {
     }
 
     /// Whether the table gives a start value.
+    ///
+    /// ```
+    /// use model_description::Variable;
+    /// assert!(Variable::real_input(1, "u", "1", 0.0, "an input").has_start());
+    /// assert!(!Variable::real_output(2, "y", "1", "an output").has_start());
+    /// ```
     pub fn has_start(&self) -> bool {
         self.start_elements.is_some()
             || match &self.kind {
@@ -395,6 +514,12 @@ impl Variable {
     }
 
     /// Whether a Float32 `value` is finite and within min/max.
+    ///
+    /// ```
+    /// use model_description::Variable;
+    /// let x = Variable::float32_input(1, "x", "1", 0.0, "a level");
+    /// assert_eq!(x.check_float32(f32::INFINITY).unwrap_err(), "x = inf refused: not a finite number");
+    /// ```
     pub fn check_float32(&self, value: f32) -> Result<(), String> {
         match self.kind {
             Kind::Float32 { min, max, .. } => self.check_number(
@@ -408,6 +533,13 @@ impl Variable {
 
     /// Whether an integer `value` is within its type's range and min/max
     /// (FMI 3.0 integers, and the Integer/Int32 and enumerations).
+    ///
+    /// ```
+    /// use model_description::Variable;
+    /// let n = Variable::integer_input(1, "n", 0, "a count");
+    /// assert!(n.check_int(i32::MAX as i128).is_ok());
+    /// assert!(n.check_int(i32::MAX as i128 + 1).is_err()); // beyond Int32
+    /// ```
     pub fn check_int(&self, value: i128) -> Result<(), String> {
         match self.kind {
             Kind::Int { ty, min, max, .. } => {
@@ -437,6 +569,12 @@ impl Variable {
     }
 
     /// Whether a Binary value of `len` bytes fits its `maxSize`.
+    ///
+    /// ```
+    /// use model_description::Variable;
+    /// let frame = Variable::binary_input(1, "frame", b"", "any length"); // no maxSize
+    /// assert_eq!(frame.check_binary(1 << 20), Ok(()));
+    /// ```
     pub fn check_binary(&self, len: usize) -> Result<(), String> {
         match self.kind {
             Kind::Binary {

@@ -335,6 +335,12 @@ impl Variable {
 
     /// The independent variable, time in seconds (FMI 3.0 requires exactly
     /// one; FMI 2.0 allows it). Reading it returns the instance's time.
+    ///
+    /// ```
+    /// use model_description::{Causality, Variable};
+    /// let t = Variable::independent_time(0);
+    /// assert_eq!((t.name.as_str(), t.causality, t.unit()), ("time", Causality::Independent, Some("s")));
+    /// ```
     pub fn independent_time(vr: u32) -> Self {
         Self::new(
             vr,
@@ -380,6 +386,12 @@ impl Variable {
     /// A continuous state of Model Exchange: a local Real the FMU computes
     /// at initialization (initial = calculated) and the importer's solver
     /// integrates afterwards.
+    ///
+    /// ```
+    /// use model_description::{Causality, Initial, Variable};
+    /// let x = Variable::continuous_state(1, "x", "m", "the position");
+    /// assert_eq!((x.causality, x.initial), (Causality::Local, Some(Initial::Calculated)));
+    /// ```
     pub fn continuous_state(vr: u32, name: &str, unit: &'static str, description: &str) -> Self {
         let mut v = Self::new(
             vr,
@@ -425,6 +437,13 @@ impl Variable {
     }
 
     /// A continuous state (it has a derivative among the variables).
+    ///
+    /// ```
+    /// use model_description::Variable;
+    /// let x = Variable::continuous_state(1, "x", "1", "a state");
+    /// let dx = Variable::state_derivative(2, "der(x)", "1", 1, "its derivative");
+    /// assert!(x.is_state_of(&dx) && !dx.is_state_of(&x));
+    /// ```
     pub fn is_state_of(&self, derivative: &Variable) -> bool {
         derivative.derivative_of == Some(self.value_reference)
     }
@@ -459,6 +478,12 @@ impl Variable {
     }
 
     /// A continuous Real output, calculated by the model.
+    ///
+    /// ```
+    /// use model_description::{Initial, Variable};
+    /// let y = Variable::real_output(3, "y", "N", "the force");
+    /// assert_eq!((y.initial, y.has_start()), (Some(Initial::Calculated), false));
+    /// ```
     pub fn real_output(vr: u32, name: &str, unit: &'static str, description: &str) -> Self {
         let kind = Kind::real(unit, None);
         let mut v = Self::new(
@@ -516,6 +541,13 @@ impl Variable {
     }
 
     /// A Boolean parameter (initial = exact).
+    ///
+    /// ```
+    /// use model_description::{ModelDescription, Variability, Variable};
+    /// let on = Variable::boolean_parameter(1, "on", true, Variability::Fixed, "enabled");
+    /// let md = ModelDescription { variables: vec![on], ..Default::default() };
+    /// assert!(md.to_xml().contains(r#"<Boolean start="true"/>"#));
+    /// ```
     pub fn boolean_parameter(
         vr: u32,
         name: &str,
@@ -528,6 +560,12 @@ impl Variable {
     }
 
     /// An Integer parameter (initial = exact) with inclusive limits.
+    ///
+    /// ```
+    /// use model_description::{Variability, Variable};
+    /// let n = Variable::integer_parameter(1, "n", 3, (1, 10), Variability::Fixed, "a count");
+    /// assert_eq!(n.check_integer(11).unwrap_err(), "n = 11 refused: outside its range [1, 10]");
+    /// ```
     pub fn integer_parameter(
         vr: u32,
         name: &str,
@@ -545,6 +583,14 @@ impl Variable {
     }
 
     /// An enumeration parameter (initial = exact).
+    ///
+    /// ```
+    /// use model_description::{EnumItem, ModelDescription, Variability, Variable};
+    /// const ITEMS: &[EnumItem] = &[EnumItem { name: "a", value: 1, description: "first" }];
+    /// let e = Variable::enumeration_parameter(1, "e", "Choice", ITEMS, 1, Variability::Fixed, "a choice");
+    /// let md = ModelDescription { variables: vec![e], ..Default::default() };
+    /// assert!(md.to_xml().contains(r#"<Enumeration declaredType="Choice" start="1"/>"#));
+    /// ```
     pub fn enumeration_parameter(
         vr: u32,
         name: &str,
@@ -564,6 +610,12 @@ impl Variable {
 
     /// An output of any type, calculated by the model (continuous; use
     /// [`Variable::with_variability`] for a discrete one).
+    ///
+    /// ```
+    /// use model_description::{Kind, Variability, Variable};
+    /// let y = Variable::output(1, "y", Kind::real("1", None), "an output");
+    /// assert_eq!(y.variability, Variability::Continuous);
+    /// ```
     pub fn output(vr: u32, name: &str, kind: Kind, description: &str) -> Self {
         let mut v = Self::new(
             vr,
@@ -579,6 +631,12 @@ impl Variable {
 
     /// An input of any type (its `kind` holds the start value; continuous
     /// unless [`Variable::with_variability`] says otherwise).
+    ///
+    /// ```
+    /// use model_description::{Kind, Variable};
+    /// let u = Variable::input(1, "u", Kind::real("1", Some(2.0)), "an input");
+    /// assert_eq!(u.kind, Kind::real("1", Some(2.0)));
+    /// ```
     pub fn input(vr: u32, name: &str, kind: Kind, description: &str) -> Self {
         Self::new(
             vr,
@@ -607,6 +665,12 @@ impl Variable {
     /// The same variable with initial = exact and its `kind` (holding the
     /// start value): an output whose start the importer may set, as a
     /// state that is also an output.
+    ///
+    /// ```
+    /// use model_description::{Initial, Kind, Variable};
+    /// let x = Variable::continuous_state(1, "x", "1", "a state").exact(Kind::real("1", Some(1.0)));
+    /// assert_eq!((x.initial, x.settable_before_initialization()), (Some(Initial::Exact), true));
+    /// ```
     pub fn exact(mut self, kind: Kind) -> Self {
         self.initial = Some(Initial::Exact);
         self.kind = kind;
@@ -614,6 +678,13 @@ impl Variable {
     }
 
     /// Sets the physical limits of a Real or Float32: values outside are refused.
+    ///
+    /// ```
+    /// use model_description::Variable;
+    /// let gap = Variable::real_input(1, "gap", "m", 1e-4, "the gap").range(Some(0.0), None);
+    /// assert_eq!(gap.limits(), (Some(0.0), None));
+    /// assert!(gap.check_real(-1e-6).is_err());
+    /// ```
     pub fn range(mut self, lo: Option<f64>, hi: Option<f64>) -> Self {
         match &mut self.kind {
             Kind::Real { min, max, .. } => (*min, *max) = (lo, hi),
@@ -627,6 +698,18 @@ impl Variable {
 
     /// Declares the inputs (and, for Model Exchange, the continuous states)
     /// an output or a state derivative depends on directly.
+    ///
+    /// ```
+    /// use model_description::{ModelDescription, Variable};
+    /// let md = ModelDescription {
+    ///     variables: vec![
+    ///         Variable::real_input(1, "u", "1", 0.0, "the input"),
+    ///         Variable::real_output(2, "y", "1", "depends on u").depends_on(&[1]),
+    ///     ],
+    ///     ..Default::default()
+    /// };
+    /// assert!(md.to_xml().contains(r#"<Unknown index="2" dependencies="1"/>"#));
+    /// ```
     pub fn depends_on(mut self, vrs: &[u32]) -> Self {
         self.depends_on = vrs.to_vec();
         self
