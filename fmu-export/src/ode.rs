@@ -397,32 +397,32 @@ impl Context<'_> {
 pub trait Equations: Default + 'static {
     /// The variable table. Declare `Capabilities::model_exchange` for the
     /// Model Exchange interface (Co-Simulation is always there).
-///
-/// ```
-/// # use fmu_export::model_description::{units, Capabilities, Kind, ModelDescription, Variable};
-/// # use fmu_export::{Context, Equations, EventUpdate, LogCategory, Model, ModelError, Ode, Values};
-/// # fn ball() -> ModelDescription {
-/// #     let h = Variable::continuous_state(1, "h", "m", "the height").exact(Kind::real("m", Some(1.0)));
-/// #     let v = Variable::state_derivative(2, "der(h)", "m/s", 1, "the speed").depends_on(&[1]);
-/// #     let z = Variable::event_indicator(3, "z", "m", "above the floor").depends_on(&[1]);
-/// #     let e = Variable::real_output(4, "e", "m", "an output").depends_on(&[1]);
-/// #     let me = Capabilities { model_exchange: true, ..Default::default() };
-/// #     let units = vec![units::SECOND, units::METRE, units::METRE_PER_SECOND];
-/// #     let variables = vec![Variable::independent_time(0), h, v, z, e];
-/// #     ModelDescription { units, variables, capabilities: me, ..Default::default() }
-/// # }
-/// #[derive(Default)]
-/// struct Ball;
-/// impl Equations for Ball {
-/// #     fn description() -> ModelDescription { ball() }
-///
-/// }
-/// let mut values = Values::from_description(&ball());
-/// let mut fmu = Ode::<Ball>::new(&values);
-/// assert_eq!(fmu_export::check_equations::<Ball>(), Ok(()));
-/// assert_eq!(Ball::description().continuous_states(), [1]);
-/// # let _ = (&mut values, &mut fmu);
-/// ```
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{units, Capabilities, Kind, ModelDescription, Variable};
+    /// # use fmu_export::{Context, Equations, EventUpdate, LogCategory, Model, ModelError, Ode, Values};
+    /// # fn ball() -> ModelDescription {
+    /// #     let h = Variable::continuous_state(1, "h", "m", "the height").exact(Kind::real("m", Some(1.0)));
+    /// #     let v = Variable::state_derivative(2, "der(h)", "m/s", 1, "the speed").depends_on(&[1]);
+    /// #     let z = Variable::event_indicator(3, "z", "m", "above the floor").depends_on(&[1]);
+    /// #     let e = Variable::real_output(4, "e", "m", "an output").depends_on(&[1]);
+    /// #     let me = Capabilities { model_exchange: true, ..Default::default() };
+    /// #     let units = vec![units::SECOND, units::METRE, units::METRE_PER_SECOND];
+    /// #     let variables = vec![Variable::independent_time(0), h, v, z, e];
+    /// #     ModelDescription { units, variables, capabilities: me, ..Default::default() }
+    /// # }
+    /// #[derive(Default)]
+    /// struct Ball;
+    /// impl Equations for Ball {
+    /// #     fn description() -> ModelDescription { ball() }
+    ///
+    /// }
+    /// let mut values = Values::from_description(&ball());
+    /// let mut fmu = Ode::<Ball>::new(&values);
+    /// assert_eq!(fmu_export::check_equations::<Ball>(), Ok(()));
+    /// assert_eq!(Ball::description().continuous_states(), [1]);
+    /// # let _ = (&mut values, &mut fmu);
+    /// ```
     fn description() -> ModelDescription;
 
     /// The longest substep of the Co-Simulation integrator (seconds).
@@ -431,34 +431,34 @@ pub trait Equations: Default + 'static {
     /// Exit from Initialization Mode (and each read of an output in it):
     /// compute the calculated states and outputs from the parameters and
     /// start values. `x` holds the states' start values.
-///
-/// ```
-/// # use fmu_export::model_description::{units, Capabilities, Kind, ModelDescription, Variable};
-/// # use fmu_export::{Context, Equations, EventUpdate, LogCategory, Model, ModelError, Ode, Values};
-/// # fn ball() -> ModelDescription {
-/// #     let h = Variable::continuous_state(1, "h", "m", "the height").exact(Kind::real("m", Some(1.0)));
-/// #     let v = Variable::state_derivative(2, "der(h)", "m/s", 1, "the speed").depends_on(&[1]);
-/// #     let z = Variable::event_indicator(3, "z", "m", "above the floor").depends_on(&[1]);
-/// #     let e = Variable::real_output(4, "e", "m", "an output").depends_on(&[1]);
-/// #     let me = Capabilities { model_exchange: true, ..Default::default() };
-/// #     let units = vec![units::SECOND, units::METRE, units::METRE_PER_SECOND];
-/// #     let variables = vec![Variable::independent_time(0), h, v, z, e];
-/// #     ModelDescription { units, variables, capabilities: me, ..Default::default() }
-/// # }
-/// #[derive(Default)]
-/// struct Ball;
-/// impl Equations for Ball {
-/// #     fn description() -> ModelDescription { ball() }
-///     fn initialize(&mut self, _: &mut Values, x: &mut [f64], _: &mut Context) -> Result<(), ModelError> {
-///         x[0] *= 2.0; // a calculated start: twice the given height
-///         Ok(())
-///     }
-/// }
-/// let mut values = Values::from_description(&ball());
-/// let mut fmu = Ode::<Ball>::new(&values);
-/// fmu.initialize(&mut values, 0.0, false).unwrap();
-/// assert_eq!(values.real(1), 2.0); // the layer writes x into h
-/// ```
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{units, Capabilities, Kind, ModelDescription, Variable};
+    /// # use fmu_export::{Context, Equations, EventUpdate, LogCategory, Model, ModelError, Ode, Values};
+    /// # fn ball() -> ModelDescription {
+    /// #     let h = Variable::continuous_state(1, "h", "m", "the height").exact(Kind::real("m", Some(1.0)));
+    /// #     let v = Variable::state_derivative(2, "der(h)", "m/s", 1, "the speed").depends_on(&[1]);
+    /// #     let z = Variable::event_indicator(3, "z", "m", "above the floor").depends_on(&[1]);
+    /// #     let e = Variable::real_output(4, "e", "m", "an output").depends_on(&[1]);
+    /// #     let me = Capabilities { model_exchange: true, ..Default::default() };
+    /// #     let units = vec![units::SECOND, units::METRE, units::METRE_PER_SECOND];
+    /// #     let variables = vec![Variable::independent_time(0), h, v, z, e];
+    /// #     ModelDescription { units, variables, capabilities: me, ..Default::default() }
+    /// # }
+    /// #[derive(Default)]
+    /// struct Ball;
+    /// impl Equations for Ball {
+    /// #     fn description() -> ModelDescription { ball() }
+    ///     fn initialize(&mut self, _: &mut Values, x: &mut [f64], _: &mut Context) -> Result<(), ModelError> {
+    ///         x[0] *= 2.0; // a calculated start: twice the given height
+    ///         Ok(())
+    ///     }
+    /// }
+    /// let mut values = Values::from_description(&ball());
+    /// let mut fmu = Ode::<Ball>::new(&values);
+    /// fmu.initialize(&mut values, 0.0, false).unwrap();
+    /// assert_eq!(values.real(1), 2.0); // the layer writes x into h
+    /// ```
     fn initialize(
         &mut self,
         values: &mut Values,
@@ -470,36 +470,36 @@ pub trait Equations: Default + 'static {
     }
 
     /// der(x) at `time_s`.
-///
-/// ```
-/// # use fmu_export::model_description::{units, Capabilities, Kind, ModelDescription, Variable};
-/// # use fmu_export::{Context, Equations, EventUpdate, LogCategory, Model, ModelError, Ode, Values};
-/// # fn ball() -> ModelDescription {
-/// #     let h = Variable::continuous_state(1, "h", "m", "the height").exact(Kind::real("m", Some(1.0)));
-/// #     let v = Variable::state_derivative(2, "der(h)", "m/s", 1, "the speed").depends_on(&[1]);
-/// #     let z = Variable::event_indicator(3, "z", "m", "above the floor").depends_on(&[1]);
-/// #     let e = Variable::real_output(4, "e", "m", "an output").depends_on(&[1]);
-/// #     let me = Capabilities { model_exchange: true, ..Default::default() };
-/// #     let units = vec![units::SECOND, units::METRE, units::METRE_PER_SECOND];
-/// #     let variables = vec![Variable::independent_time(0), h, v, z, e];
-/// #     ModelDescription { units, variables, capabilities: me, ..Default::default() }
-/// # }
-/// #[derive(Default)]
-/// struct Ball;
-/// impl Equations for Ball {
-/// #     fn description() -> ModelDescription { ball() }
-///     fn derivatives(&self, _: &Values, _: &[f64], _t: f64, dx: &mut [f64]) -> Result<(), ModelError> {
-///         dx[0] = -1.0; // falling at 1 m/s
-///         Ok(())
-///     }
-/// }
-/// let mut values = Values::from_description(&ball());
-/// let mut fmu = Ode::<Ball>::new(&values);
-/// let mut dx = [0.0];
-/// fmu.derivatives(&values, 0.0, &mut dx).unwrap();
-/// assert_eq!(dx, [-1.0]);
-/// # let _ = &mut values;
-/// ```
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{units, Capabilities, Kind, ModelDescription, Variable};
+    /// # use fmu_export::{Context, Equations, EventUpdate, LogCategory, Model, ModelError, Ode, Values};
+    /// # fn ball() -> ModelDescription {
+    /// #     let h = Variable::continuous_state(1, "h", "m", "the height").exact(Kind::real("m", Some(1.0)));
+    /// #     let v = Variable::state_derivative(2, "der(h)", "m/s", 1, "the speed").depends_on(&[1]);
+    /// #     let z = Variable::event_indicator(3, "z", "m", "above the floor").depends_on(&[1]);
+    /// #     let e = Variable::real_output(4, "e", "m", "an output").depends_on(&[1]);
+    /// #     let me = Capabilities { model_exchange: true, ..Default::default() };
+    /// #     let units = vec![units::SECOND, units::METRE, units::METRE_PER_SECOND];
+    /// #     let variables = vec![Variable::independent_time(0), h, v, z, e];
+    /// #     ModelDescription { units, variables, capabilities: me, ..Default::default() }
+    /// # }
+    /// #[derive(Default)]
+    /// struct Ball;
+    /// impl Equations for Ball {
+    /// #     fn description() -> ModelDescription { ball() }
+    ///     fn derivatives(&self, _: &Values, _: &[f64], _t: f64, dx: &mut [f64]) -> Result<(), ModelError> {
+    ///         dx[0] = -1.0; // falling at 1 m/s
+    ///         Ok(())
+    ///     }
+    /// }
+    /// let mut values = Values::from_description(&ball());
+    /// let mut fmu = Ode::<Ball>::new(&values);
+    /// let mut dx = [0.0];
+    /// fmu.derivatives(&values, 0.0, &mut dx).unwrap();
+    /// assert_eq!(dx, [-1.0]);
+    /// # let _ = &mut values;
+    /// ```
     fn derivatives(
         &self,
         values: &Values,
@@ -514,37 +514,37 @@ pub trait Equations: Default + 'static {
 
     /// The event indicators (the description's `event_indicator`
     /// variables): an event where one changes sign.
-///
-/// ```
-/// # use fmu_export::model_description::{units, Capabilities, Kind, ModelDescription, Variable};
-/// # use fmu_export::{Context, Equations, EventUpdate, LogCategory, Model, ModelError, Ode, Values};
-/// # fn ball() -> ModelDescription {
-/// #     let h = Variable::continuous_state(1, "h", "m", "the height").exact(Kind::real("m", Some(1.0)));
-/// #     let v = Variable::state_derivative(2, "der(h)", "m/s", 1, "the speed").depends_on(&[1]);
-/// #     let z = Variable::event_indicator(3, "z", "m", "above the floor").depends_on(&[1]);
-/// #     let e = Variable::real_output(4, "e", "m", "an output").depends_on(&[1]);
-/// #     let me = Capabilities { model_exchange: true, ..Default::default() };
-/// #     let units = vec![units::SECOND, units::METRE, units::METRE_PER_SECOND];
-/// #     let variables = vec![Variable::independent_time(0), h, v, z, e];
-/// #     ModelDescription { units, variables, capabilities: me, ..Default::default() }
-/// # }
-/// #[derive(Default)]
-/// struct Ball;
-/// impl Equations for Ball {
-/// #     fn description() -> ModelDescription { ball() }
-///     fn event_indicators(&self, _: &Values, x: &[f64], _t: f64, z: &mut [f64]) -> Result<(), ModelError> {
-///         z[0] = x[0]; // an event where the height reaches 0
-///         Ok(())
-///     }
-/// }
-/// let mut values = Values::from_description(&ball());
-/// let mut fmu = Ode::<Ball>::new(&values);
-/// fmu.set_continuous_states(&[0.25]).unwrap();
-/// let mut z = [0.0];
-/// fmu.event_indicators(&values, 0.0, &mut z).unwrap();
-/// assert_eq!(z, [0.25]);
-/// # let _ = &mut values;
-/// ```
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{units, Capabilities, Kind, ModelDescription, Variable};
+    /// # use fmu_export::{Context, Equations, EventUpdate, LogCategory, Model, ModelError, Ode, Values};
+    /// # fn ball() -> ModelDescription {
+    /// #     let h = Variable::continuous_state(1, "h", "m", "the height").exact(Kind::real("m", Some(1.0)));
+    /// #     let v = Variable::state_derivative(2, "der(h)", "m/s", 1, "the speed").depends_on(&[1]);
+    /// #     let z = Variable::event_indicator(3, "z", "m", "above the floor").depends_on(&[1]);
+    /// #     let e = Variable::real_output(4, "e", "m", "an output").depends_on(&[1]);
+    /// #     let me = Capabilities { model_exchange: true, ..Default::default() };
+    /// #     let units = vec![units::SECOND, units::METRE, units::METRE_PER_SECOND];
+    /// #     let variables = vec![Variable::independent_time(0), h, v, z, e];
+    /// #     ModelDescription { units, variables, capabilities: me, ..Default::default() }
+    /// # }
+    /// #[derive(Default)]
+    /// struct Ball;
+    /// impl Equations for Ball {
+    /// #     fn description() -> ModelDescription { ball() }
+    ///     fn event_indicators(&self, _: &Values, x: &[f64], _t: f64, z: &mut [f64]) -> Result<(), ModelError> {
+    ///         z[0] = x[0]; // an event where the height reaches 0
+    ///         Ok(())
+    ///     }
+    /// }
+    /// let mut values = Values::from_description(&ball());
+    /// let mut fmu = Ode::<Ball>::new(&values);
+    /// fmu.set_continuous_states(&[0.25]).unwrap();
+    /// let mut z = [0.0];
+    /// fmu.event_indicators(&values, 0.0, &mut z).unwrap();
+    /// assert_eq!(z, [0.25]);
+    /// # let _ = &mut values;
+    /// ```
     fn event_indicators(
         &self,
         values: &Values,
@@ -561,38 +561,38 @@ pub trait Equations: Default + 'static {
     /// initialization): reset states in `x`, change discrete values,
     /// schedule the next time event, or end the simulation. A change of `x`
     /// is reported to the importer even if `states_changed` is not set.
-///
-/// ```
-/// # use fmu_export::model_description::{units, Capabilities, Kind, ModelDescription, Variable};
-/// # use fmu_export::{Context, Equations, EventUpdate, LogCategory, Model, ModelError, Ode, Values};
-/// # fn ball() -> ModelDescription {
-/// #     let h = Variable::continuous_state(1, "h", "m", "the height").exact(Kind::real("m", Some(1.0)));
-/// #     let v = Variable::state_derivative(2, "der(h)", "m/s", 1, "the speed").depends_on(&[1]);
-/// #     let z = Variable::event_indicator(3, "z", "m", "above the floor").depends_on(&[1]);
-/// #     let e = Variable::real_output(4, "e", "m", "an output").depends_on(&[1]);
-/// #     let me = Capabilities { model_exchange: true, ..Default::default() };
-/// #     let units = vec![units::SECOND, units::METRE, units::METRE_PER_SECOND];
-/// #     let variables = vec![Variable::independent_time(0), h, v, z, e];
-/// #     ModelDescription { units, variables, capabilities: me, ..Default::default() }
-/// # }
-/// #[derive(Default)]
-/// struct Ball;
-/// impl Equations for Ball {
-/// #     fn description() -> ModelDescription { ball() }
-///     fn event_update(&mut self, _: &mut Values, x: &mut [f64], _t: f64, _: &mut Context) -> Result<EventUpdate, ModelError> {
-///         if x[0] <= 0.0 {
-///             x[0] = 1.0; // back to the top
-///         }
-///         Ok(EventUpdate::default())
-///     }
-/// }
-/// let mut values = Values::from_description(&ball());
-/// let mut fmu = Ode::<Ball>::new(&values);
-/// fmu.set_continuous_states(&[0.0]).unwrap();
-/// let update = fmu.event_update(&mut values, 1.0).unwrap();
-/// assert!(update.states_changed); // the layer saw x change
-/// assert_eq!(values.real(1), 1.0);
-/// ```
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{units, Capabilities, Kind, ModelDescription, Variable};
+    /// # use fmu_export::{Context, Equations, EventUpdate, LogCategory, Model, ModelError, Ode, Values};
+    /// # fn ball() -> ModelDescription {
+    /// #     let h = Variable::continuous_state(1, "h", "m", "the height").exact(Kind::real("m", Some(1.0)));
+    /// #     let v = Variable::state_derivative(2, "der(h)", "m/s", 1, "the speed").depends_on(&[1]);
+    /// #     let z = Variable::event_indicator(3, "z", "m", "above the floor").depends_on(&[1]);
+    /// #     let e = Variable::real_output(4, "e", "m", "an output").depends_on(&[1]);
+    /// #     let me = Capabilities { model_exchange: true, ..Default::default() };
+    /// #     let units = vec![units::SECOND, units::METRE, units::METRE_PER_SECOND];
+    /// #     let variables = vec![Variable::independent_time(0), h, v, z, e];
+    /// #     ModelDescription { units, variables, capabilities: me, ..Default::default() }
+    /// # }
+    /// #[derive(Default)]
+    /// struct Ball;
+    /// impl Equations for Ball {
+    /// #     fn description() -> ModelDescription { ball() }
+    ///     fn event_update(&mut self, _: &mut Values, x: &mut [f64], _t: f64, _: &mut Context) -> Result<EventUpdate, ModelError> {
+    ///         if x[0] <= 0.0 {
+    ///             x[0] = 1.0; // back to the top
+    ///         }
+    ///         Ok(EventUpdate::default())
+    ///     }
+    /// }
+    /// let mut values = Values::from_description(&ball());
+    /// let mut fmu = Ode::<Ball>::new(&values);
+    /// fmu.set_continuous_states(&[0.0]).unwrap();
+    /// let update = fmu.event_update(&mut values, 1.0).unwrap();
+    /// assert!(update.states_changed); // the layer saw x change
+    /// assert_eq!(values.real(1), 1.0);
+    /// ```
     fn event_update(
         &mut self,
         values: &mut Values,
@@ -605,34 +605,34 @@ pub trait Equations: Default + 'static {
     }
 
     /// The outputs that are not states, from the states and inputs.
-///
-/// ```
-/// # use fmu_export::model_description::{units, Capabilities, Kind, ModelDescription, Variable};
-/// # use fmu_export::{Context, Equations, EventUpdate, LogCategory, Model, ModelError, Ode, Values};
-/// # fn ball() -> ModelDescription {
-/// #     let h = Variable::continuous_state(1, "h", "m", "the height").exact(Kind::real("m", Some(1.0)));
-/// #     let v = Variable::state_derivative(2, "der(h)", "m/s", 1, "the speed").depends_on(&[1]);
-/// #     let z = Variable::event_indicator(3, "z", "m", "above the floor").depends_on(&[1]);
-/// #     let e = Variable::real_output(4, "e", "m", "an output").depends_on(&[1]);
-/// #     let me = Capabilities { model_exchange: true, ..Default::default() };
-/// #     let units = vec![units::SECOND, units::METRE, units::METRE_PER_SECOND];
-/// #     let variables = vec![Variable::independent_time(0), h, v, z, e];
-/// #     ModelDescription { units, variables, capabilities: me, ..Default::default() }
-/// # }
-/// #[derive(Default)]
-/// struct Ball;
-/// impl Equations for Ball {
-/// #     fn description() -> ModelDescription { ball() }
-///     fn outputs(&mut self, values: &mut Values, x: &[f64], _t: f64, _: &mut Context) -> Result<(), ModelError> {
-///         values.set_real(4, 2.0 * x[0]);
-///         Ok(())
-///     }
-/// }
-/// let mut values = Values::from_description(&ball());
-/// let mut fmu = Ode::<Ball>::new(&values);
-/// fmu.initialize(&mut values, 0.0, false).unwrap();
-/// assert_eq!(values.real(4), 2.0);
-/// ```
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{units, Capabilities, Kind, ModelDescription, Variable};
+    /// # use fmu_export::{Context, Equations, EventUpdate, LogCategory, Model, ModelError, Ode, Values};
+    /// # fn ball() -> ModelDescription {
+    /// #     let h = Variable::continuous_state(1, "h", "m", "the height").exact(Kind::real("m", Some(1.0)));
+    /// #     let v = Variable::state_derivative(2, "der(h)", "m/s", 1, "the speed").depends_on(&[1]);
+    /// #     let z = Variable::event_indicator(3, "z", "m", "above the floor").depends_on(&[1]);
+    /// #     let e = Variable::real_output(4, "e", "m", "an output").depends_on(&[1]);
+    /// #     let me = Capabilities { model_exchange: true, ..Default::default() };
+    /// #     let units = vec![units::SECOND, units::METRE, units::METRE_PER_SECOND];
+    /// #     let variables = vec![Variable::independent_time(0), h, v, z, e];
+    /// #     ModelDescription { units, variables, capabilities: me, ..Default::default() }
+    /// # }
+    /// #[derive(Default)]
+    /// struct Ball;
+    /// impl Equations for Ball {
+    /// #     fn description() -> ModelDescription { ball() }
+    ///     fn outputs(&mut self, values: &mut Values, x: &[f64], _t: f64, _: &mut Context) -> Result<(), ModelError> {
+    ///         values.set_real(4, 2.0 * x[0]);
+    ///         Ok(())
+    ///     }
+    /// }
+    /// let mut values = Values::from_description(&ball());
+    /// let mut fmu = Ode::<Ball>::new(&values);
+    /// fmu.initialize(&mut values, 0.0, false).unwrap();
+    /// assert_eq!(values.real(4), 2.0);
+    /// ```
     fn outputs(
         &mut self,
         values: &mut Values,
@@ -645,35 +645,35 @@ pub trait Equations: Default + 'static {
     }
 
     /// The states' nominal magnitudes.
-///
-/// ```
-/// # use fmu_export::model_description::{units, Capabilities, Kind, ModelDescription, Variable};
-/// # use fmu_export::{Context, Equations, EventUpdate, LogCategory, Model, ModelError, Ode, Values};
-/// # fn ball() -> ModelDescription {
-/// #     let h = Variable::continuous_state(1, "h", "m", "the height").exact(Kind::real("m", Some(1.0)));
-/// #     let v = Variable::state_derivative(2, "der(h)", "m/s", 1, "the speed").depends_on(&[1]);
-/// #     let z = Variable::event_indicator(3, "z", "m", "above the floor").depends_on(&[1]);
-/// #     let e = Variable::real_output(4, "e", "m", "an output").depends_on(&[1]);
-/// #     let me = Capabilities { model_exchange: true, ..Default::default() };
-/// #     let units = vec![units::SECOND, units::METRE, units::METRE_PER_SECOND];
-/// #     let variables = vec![Variable::independent_time(0), h, v, z, e];
-/// #     ModelDescription { units, variables, capabilities: me, ..Default::default() }
-/// # }
-/// #[derive(Default)]
-/// struct Ball;
-/// impl Equations for Ball {
-/// #     fn description() -> ModelDescription { ball() }
-///     fn nominals(&self, nominal: &mut [f64]) {
-///         nominal[0] = 1e-3; // the height is of millimetres
-///     }
-/// }
-/// let mut values = Values::from_description(&ball());
-/// let mut fmu = Ode::<Ball>::new(&values);
-/// let mut nominal = [0.0];
-/// fmu.nominals(&mut nominal);
-/// assert_eq!(nominal, [1e-3]);
-/// # let _ = &mut values;
-/// ```
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{units, Capabilities, Kind, ModelDescription, Variable};
+    /// # use fmu_export::{Context, Equations, EventUpdate, LogCategory, Model, ModelError, Ode, Values};
+    /// # fn ball() -> ModelDescription {
+    /// #     let h = Variable::continuous_state(1, "h", "m", "the height").exact(Kind::real("m", Some(1.0)));
+    /// #     let v = Variable::state_derivative(2, "der(h)", "m/s", 1, "the speed").depends_on(&[1]);
+    /// #     let z = Variable::event_indicator(3, "z", "m", "above the floor").depends_on(&[1]);
+    /// #     let e = Variable::real_output(4, "e", "m", "an output").depends_on(&[1]);
+    /// #     let me = Capabilities { model_exchange: true, ..Default::default() };
+    /// #     let units = vec![units::SECOND, units::METRE, units::METRE_PER_SECOND];
+    /// #     let variables = vec![Variable::independent_time(0), h, v, z, e];
+    /// #     ModelDescription { units, variables, capabilities: me, ..Default::default() }
+    /// # }
+    /// #[derive(Default)]
+    /// struct Ball;
+    /// impl Equations for Ball {
+    /// #     fn description() -> ModelDescription { ball() }
+    ///     fn nominals(&self, nominal: &mut [f64]) {
+    ///         nominal[0] = 1e-3; // the height is of millimetres
+    ///     }
+    /// }
+    /// let mut values = Values::from_description(&ball());
+    /// let mut fmu = Ode::<Ball>::new(&values);
+    /// let mut nominal = [0.0];
+    /// fmu.nominals(&mut nominal);
+    /// assert_eq!(nominal, [1e-3]);
+    /// # let _ = &mut values;
+    /// ```
     fn nominals(&self, nominal: &mut [f64]) {
         nominal.fill(1.0);
     }
@@ -681,33 +681,33 @@ pub trait Equations: Default + 'static {
     /// After an accepted integrator step (the importer's under Model
     /// Exchange; each substep under Co-Simulation when the description sets
     /// `needs_completed_integrator_step`): `Ok(true)` is a step event.
-///
-/// ```
-/// # use fmu_export::model_description::{units, Capabilities, Kind, ModelDescription, Variable};
-/// # use fmu_export::{Context, Equations, EventUpdate, LogCategory, Model, ModelError, Ode, Values};
-/// # fn ball() -> ModelDescription {
-/// #     let h = Variable::continuous_state(1, "h", "m", "the height").exact(Kind::real("m", Some(1.0)));
-/// #     let v = Variable::state_derivative(2, "der(h)", "m/s", 1, "the speed").depends_on(&[1]);
-/// #     let z = Variable::event_indicator(3, "z", "m", "above the floor").depends_on(&[1]);
-/// #     let e = Variable::real_output(4, "e", "m", "an output").depends_on(&[1]);
-/// #     let me = Capabilities { model_exchange: true, ..Default::default() };
-/// #     let units = vec![units::SECOND, units::METRE, units::METRE_PER_SECOND];
-/// #     let variables = vec![Variable::independent_time(0), h, v, z, e];
-/// #     ModelDescription { units, variables, capabilities: me, ..Default::default() }
-/// # }
-/// #[derive(Default)]
-/// struct Ball;
-/// impl Equations for Ball {
-/// #     fn description() -> ModelDescription { ball() }
-///     fn completed_integrator_step(&mut self, _: &mut Values, x: &[f64], _t: f64, _: &mut Context) -> Result<bool, ModelError> {
-///         Ok(x[0] < 0.1) // a step event near the floor
-///     }
-/// }
-/// let mut values = Values::from_description(&ball());
-/// let mut fmu = Ode::<Ball>::new(&values);
-/// fmu.set_continuous_states(&[0.05]).unwrap();
-/// assert_eq!(fmu.completed_integrator_step(&mut values, 0.5), Ok(true));
-/// ```
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{units, Capabilities, Kind, ModelDescription, Variable};
+    /// # use fmu_export::{Context, Equations, EventUpdate, LogCategory, Model, ModelError, Ode, Values};
+    /// # fn ball() -> ModelDescription {
+    /// #     let h = Variable::continuous_state(1, "h", "m", "the height").exact(Kind::real("m", Some(1.0)));
+    /// #     let v = Variable::state_derivative(2, "der(h)", "m/s", 1, "the speed").depends_on(&[1]);
+    /// #     let z = Variable::event_indicator(3, "z", "m", "above the floor").depends_on(&[1]);
+    /// #     let e = Variable::real_output(4, "e", "m", "an output").depends_on(&[1]);
+    /// #     let me = Capabilities { model_exchange: true, ..Default::default() };
+    /// #     let units = vec![units::SECOND, units::METRE, units::METRE_PER_SECOND];
+    /// #     let variables = vec![Variable::independent_time(0), h, v, z, e];
+    /// #     ModelDescription { units, variables, capabilities: me, ..Default::default() }
+    /// # }
+    /// #[derive(Default)]
+    /// struct Ball;
+    /// impl Equations for Ball {
+    /// #     fn description() -> ModelDescription { ball() }
+    ///     fn completed_integrator_step(&mut self, _: &mut Values, x: &[f64], _t: f64, _: &mut Context) -> Result<bool, ModelError> {
+    ///         Ok(x[0] < 0.1) // a step event near the floor
+    ///     }
+    /// }
+    /// let mut values = Values::from_description(&ball());
+    /// let mut fmu = Ode::<Ball>::new(&values);
+    /// fmu.set_continuous_states(&[0.05]).unwrap();
+    /// assert_eq!(fmu.completed_integrator_step(&mut values, 0.5), Ok(true));
+    /// ```
     fn completed_integrator_step(
         &mut self,
         values: &mut Values,
@@ -720,72 +720,72 @@ pub trait Equations: Default + 'static {
     }
 
     /// The model's own memory (beyond `values` and `x`), for FMU states.
-///
-/// ```
-/// # use fmu_export::model_description::{units, Capabilities, Kind, ModelDescription, Variable};
-/// # use fmu_export::{Context, Equations, EventUpdate, LogCategory, Model, ModelError, Ode, Values};
-/// # fn ball() -> ModelDescription {
-/// #     let h = Variable::continuous_state(1, "h", "m", "the height").exact(Kind::real("m", Some(1.0)));
-/// #     let v = Variable::state_derivative(2, "der(h)", "m/s", 1, "the speed").depends_on(&[1]);
-/// #     let z = Variable::event_indicator(3, "z", "m", "above the floor").depends_on(&[1]);
-/// #     let e = Variable::real_output(4, "e", "m", "an output").depends_on(&[1]);
-/// #     let me = Capabilities { model_exchange: true, ..Default::default() };
-/// #     let units = vec![units::SECOND, units::METRE, units::METRE_PER_SECOND];
-/// #     let variables = vec![Variable::independent_time(0), h, v, z, e];
-/// #     ModelDescription { units, variables, capabilities: me, ..Default::default() }
-/// # }
-/// #[derive(Default)]
-/// struct Ball;
-/// impl Equations for Ball {
-/// #     fn description() -> ModelDescription { ball() }
-///     fn save(&self) -> Vec<f64> {
-///         vec![3.0] // e.g. a count of bounces
-///     }
-/// }
-/// let mut values = Values::from_description(&ball());
-/// let mut fmu = Ode::<Ball>::new(&values);
-/// let saved = fmu.save_state(); // time, next event, x, then the model's numbers
-/// assert_eq!(saved.last(), Some(&3.0));
-/// # let _ = &mut values;
-/// ```
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{units, Capabilities, Kind, ModelDescription, Variable};
+    /// # use fmu_export::{Context, Equations, EventUpdate, LogCategory, Model, ModelError, Ode, Values};
+    /// # fn ball() -> ModelDescription {
+    /// #     let h = Variable::continuous_state(1, "h", "m", "the height").exact(Kind::real("m", Some(1.0)));
+    /// #     let v = Variable::state_derivative(2, "der(h)", "m/s", 1, "the speed").depends_on(&[1]);
+    /// #     let z = Variable::event_indicator(3, "z", "m", "above the floor").depends_on(&[1]);
+    /// #     let e = Variable::real_output(4, "e", "m", "an output").depends_on(&[1]);
+    /// #     let me = Capabilities { model_exchange: true, ..Default::default() };
+    /// #     let units = vec![units::SECOND, units::METRE, units::METRE_PER_SECOND];
+    /// #     let variables = vec![Variable::independent_time(0), h, v, z, e];
+    /// #     ModelDescription { units, variables, capabilities: me, ..Default::default() }
+    /// # }
+    /// #[derive(Default)]
+    /// struct Ball;
+    /// impl Equations for Ball {
+    /// #     fn description() -> ModelDescription { ball() }
+    ///     fn save(&self) -> Vec<f64> {
+    ///         vec![3.0] // e.g. a count of bounces
+    ///     }
+    /// }
+    /// let mut values = Values::from_description(&ball());
+    /// let mut fmu = Ode::<Ball>::new(&values);
+    /// let saved = fmu.save_state(); // time, next event, x, then the model's numbers
+    /// assert_eq!(saved.last(), Some(&3.0));
+    /// # let _ = &mut values;
+    /// ```
     fn save(&self) -> Vec<f64> {
         Vec::new()
     }
 
     /// Rebuilds the memory [`Equations::save`] wrote.
-///
-/// ```
-/// # use fmu_export::model_description::{units, Capabilities, Kind, ModelDescription, Variable};
-/// # use fmu_export::{Context, Equations, EventUpdate, LogCategory, Model, ModelError, Ode, Values};
-/// # fn ball() -> ModelDescription {
-/// #     let h = Variable::continuous_state(1, "h", "m", "the height").exact(Kind::real("m", Some(1.0)));
-/// #     let v = Variable::state_derivative(2, "der(h)", "m/s", 1, "the speed").depends_on(&[1]);
-/// #     let z = Variable::event_indicator(3, "z", "m", "above the floor").depends_on(&[1]);
-/// #     let e = Variable::real_output(4, "e", "m", "an output").depends_on(&[1]);
-/// #     let me = Capabilities { model_exchange: true, ..Default::default() };
-/// #     let units = vec![units::SECOND, units::METRE, units::METRE_PER_SECOND];
-/// #     let variables = vec![Variable::independent_time(0), h, v, z, e];
-/// #     ModelDescription { units, variables, capabilities: me, ..Default::default() }
-/// # }
-/// #[derive(Default)]
-/// struct Ball;
-/// impl Equations for Ball {
-/// #     fn description() -> ModelDescription { ball() }
-///     fn restore(&mut self, saved: &[f64]) -> Result<(), ModelError> {
-///         match saved {
-///             [] => Ok(()),
-///             _ => Err(ModelError::error(format!("{} numbers, none expected", saved.len()))),
-///         }
-///     }
-/// }
-/// let mut values = Values::from_description(&ball());
-/// let mut fmu = Ode::<Ball>::new(&values);
-/// let mut saved = fmu.save_state();
-/// assert!(Ode::<Ball>::restore_state(&values, &saved).is_ok());
-/// saved.push(7.0);
-/// assert_eq!(Ode::<Ball>::restore_state(&values, &saved).err(), Some("1 numbers, none expected".into()));
-/// # let _ = &mut fmu;
-/// ```
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{units, Capabilities, Kind, ModelDescription, Variable};
+    /// # use fmu_export::{Context, Equations, EventUpdate, LogCategory, Model, ModelError, Ode, Values};
+    /// # fn ball() -> ModelDescription {
+    /// #     let h = Variable::continuous_state(1, "h", "m", "the height").exact(Kind::real("m", Some(1.0)));
+    /// #     let v = Variable::state_derivative(2, "der(h)", "m/s", 1, "the speed").depends_on(&[1]);
+    /// #     let z = Variable::event_indicator(3, "z", "m", "above the floor").depends_on(&[1]);
+    /// #     let e = Variable::real_output(4, "e", "m", "an output").depends_on(&[1]);
+    /// #     let me = Capabilities { model_exchange: true, ..Default::default() };
+    /// #     let units = vec![units::SECOND, units::METRE, units::METRE_PER_SECOND];
+    /// #     let variables = vec![Variable::independent_time(0), h, v, z, e];
+    /// #     ModelDescription { units, variables, capabilities: me, ..Default::default() }
+    /// # }
+    /// #[derive(Default)]
+    /// struct Ball;
+    /// impl Equations for Ball {
+    /// #     fn description() -> ModelDescription { ball() }
+    ///     fn restore(&mut self, saved: &[f64]) -> Result<(), ModelError> {
+    ///         match saved {
+    ///             [] => Ok(()),
+    ///             _ => Err(ModelError::error(format!("{} numbers, none expected", saved.len()))),
+    ///         }
+    ///     }
+    /// }
+    /// let mut values = Values::from_description(&ball());
+    /// let mut fmu = Ode::<Ball>::new(&values);
+    /// let mut saved = fmu.save_state();
+    /// assert!(Ode::<Ball>::restore_state(&values, &saved).is_ok());
+    /// saved.push(7.0);
+    /// assert_eq!(Ode::<Ball>::restore_state(&values, &saved).err(), Some("1 numbers, none expected".into()));
+    /// # let _ = &mut fmu;
+    /// ```
     fn restore(&mut self, saved: &[f64]) -> Result<(), ModelError> {
         let _ = saved;
         Ok(())
