@@ -115,15 +115,98 @@ pub struct LogMessage {
 /// ```
 pub trait Model: Sized + 'static {
     /// The variable table. Called once per process; the result is kept.
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::{EventUpdate, Model, Values};
+    /// # struct Twice; // y = 2 u, the trait's example
+    /// # impl Model for Twice {
+    /// #     fn description() -> ModelDescription {
+    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
+    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
+    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
+    /// #     }
+    /// #     fn new(_: &Values) -> Self { Twice }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
+    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
+    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
+    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
+    /// #     }
+    /// # }
+    /// let mut values = Values::from_description(&Twice::description());
+    /// let mut twice = Twice::new(&values);
+    /// # let _ = (&mut values, &mut twice);
+    /// assert_eq!(Twice::description().outputs().count(), 1);
+    /// ```
     fn description() -> ModelDescription;
 
     /// A fresh model, as just instantiated. `values` holds the start values.
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::{EventUpdate, Model, Values};
+    /// # struct Twice; // y = 2 u, the trait's example
+    /// # impl Model for Twice {
+    /// #     fn description() -> ModelDescription {
+    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
+    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
+    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
+    /// #     }
+    /// #     fn new(_: &Values) -> Self { Twice }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
+    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
+    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
+    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
+    /// #     }
+    /// # }
+    /// let mut values = Values::from_description(&Twice::description());
+    /// let mut twice = Twice::new(&values);
+    /// # let _ = (&mut values, &mut twice);
+    /// assert_eq!(values.real(0), 0.0); // the start values it is made from
+    /// ```
     fn new(values: &Values) -> Self;
 
     /// In Initialization Mode, where the equations are active (FMI 2.0,
     /// 4.2.4): the outputs computed from the inputs and parameters as they are
     /// now. Called when an output is read after a known changed. An error
     /// refuses the read (with the text) and changes nothing.
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::{EventUpdate, Model, Values};
+    /// # struct Twice; // y = 2 u, the trait's example
+    /// # impl Model for Twice {
+    /// #     fn description() -> ModelDescription {
+    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
+    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
+    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
+    /// #     }
+    /// #     fn new(_: &Values) -> Self { Twice }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
+    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
+    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
+    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
+    /// #     }
+    /// # }
+    /// let mut values = Values::from_description(&Twice::description());
+    /// let mut twice = Twice::new(&values);
+    /// # let _ = (&mut values, &mut twice);
+    /// values.set_real(0, 4.0); // in Initialization Mode
+    /// twice.initial_outputs(&mut values).unwrap();
+    /// assert_eq!(values.real(1), 8.0);
+    /// ```
     fn initial_outputs(&mut self, values: &mut Values) -> Result<(), String>;
 
     /// fmi2ExitInitializationMode: check the parameters together (single
@@ -132,6 +215,35 @@ pub trait Model: Sized + 'static {
     /// exactly these values, so what it built can be reused. On error the
     /// instance stays in initialization mode, so the importer can correct the
     /// parameters and try again.
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::{EventUpdate, Model, Values};
+    /// # struct Twice; // y = 2 u, the trait's example
+    /// # impl Model for Twice {
+    /// #     fn description() -> ModelDescription {
+    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
+    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
+    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
+    /// #     }
+    /// #     fn new(_: &Values) -> Self { Twice }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
+    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
+    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
+    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
+    /// #     }
+    /// # }
+    /// let mut values = Values::from_description(&Twice::description());
+    /// let mut twice = Twice::new(&values);
+    /// # let _ = (&mut values, &mut twice);
+    /// values.set_real(0, 1.0);
+    /// twice.initialize(&mut values, 0.0, false).unwrap();
+    /// assert_eq!(values.real(1), 2.0);
+    /// ```
     fn initialize(
         &mut self,
         values: &mut Values,
@@ -141,19 +253,132 @@ pub trait Model: Sized + 'static {
 
     /// Between steps, after an input or tunable parameter was set: brings
     /// the outputs up to date (those with direct feedthrough change).
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::{EventUpdate, Model, Values};
+    /// # struct Twice; // y = 2 u, the trait's example
+    /// # impl Model for Twice {
+    /// #     fn description() -> ModelDescription {
+    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
+    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
+    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
+    /// #     }
+    /// #     fn new(_: &Values) -> Self { Twice }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
+    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
+    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
+    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
+    /// #     }
+    /// # }
+    /// let mut values = Values::from_description(&Twice::description());
+    /// let mut twice = Twice::new(&values);
+    /// # let _ = (&mut values, &mut twice);
+    /// values.set_real(0, -1.0); // an input set between steps
+    /// twice.update_outputs(&mut values);
+    /// assert_eq!(values.real(1), -2.0);
+    /// ```
     fn update_outputs(&mut self, values: &mut Values);
 
     /// Advances from `time_s` by `step_s` > 0 using the inputs in `values`,
     /// and writes the outputs at `time_s + step_s`. An error puts the
     /// instance into the error state.
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::{EventUpdate, Model, Values};
+    /// # struct Twice; // y = 2 u, the trait's example
+    /// # impl Model for Twice {
+    /// #     fn description() -> ModelDescription {
+    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
+    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
+    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
+    /// #     }
+    /// #     fn new(_: &Values) -> Self { Twice }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
+    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
+    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
+    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
+    /// #     }
+    /// # }
+    /// let mut values = Values::from_description(&Twice::description());
+    /// let mut twice = Twice::new(&values);
+    /// # let _ = (&mut values, &mut twice);
+    /// values.set_real(0, 0.5);
+    /// twice.do_step(&mut values, 0.0, 1e-3).unwrap();
+    /// assert_eq!(values.real(1), 1.0);
+    /// ```
     fn do_step(&mut self, values: &mut Values, time_s: f64, step_s: f64) -> Result<(), String>;
 
     /// The model's own memory (beyond the variable values, which the export
     /// layer saves itself) as numbers, for FMU states.
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::{EventUpdate, Model, Values};
+    /// # struct Twice; // y = 2 u, the trait's example
+    /// # impl Model for Twice {
+    /// #     fn description() -> ModelDescription {
+    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
+    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
+    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
+    /// #     }
+    /// #     fn new(_: &Values) -> Self { Twice }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
+    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
+    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
+    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
+    /// #     }
+    /// # }
+    /// let mut values = Values::from_description(&Twice::description());
+    /// let mut twice = Twice::new(&values);
+    /// # let _ = (&mut values, &mut twice);
+    /// assert!(twice.save_state().is_empty()); // no memory beyond the values
+    /// ```
     fn save_state(&self) -> Vec<f64>;
 
     /// Rebuilds the model from variable values and numbers written by
     /// [`Model::save_state`]. An error refuses the FMU state.
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::{EventUpdate, Model, Values};
+    /// # struct Twice; // y = 2 u, the trait's example
+    /// # impl Model for Twice {
+    /// #     fn description() -> ModelDescription {
+    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
+    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
+    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
+    /// #     }
+    /// #     fn new(_: &Values) -> Self { Twice }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
+    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
+    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
+    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
+    /// #     }
+    /// # }
+    /// let mut values = Values::from_description(&Twice::description());
+    /// let mut twice = Twice::new(&values);
+    /// # let _ = (&mut values, &mut twice);
+    /// let saved = twice.save_state();
+    /// assert!(Twice::restore_state(&values, &saved).is_ok());
+    /// ```
     fn restore_state(values: &Values, saved: &[f64]) -> Result<Self, String>;
 
     /// The partial derivative of the Real output `output` with respect to the
@@ -164,6 +389,33 @@ pub trait Model: Sized + 'static {
     /// dependency. In Model Exchange `output` may also be a state
     /// derivative and `input` a continuous state (the Derivatives relation
     /// and the outputs' dependence on the states).
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::{EventUpdate, Model, Values};
+    /// # struct Twice; // y = 2 u, the trait's example
+    /// # impl Model for Twice {
+    /// #     fn description() -> ModelDescription {
+    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
+    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
+    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
+    /// #     }
+    /// #     fn new(_: &Values) -> Self { Twice }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
+    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
+    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
+    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
+    /// #     }
+    /// # }
+    /// let mut values = Values::from_description(&Twice::description());
+    /// let mut twice = Twice::new(&values);
+    /// # let _ = (&mut values, &mut twice);
+    /// assert_eq!(twice.partial_derivative(&values, 1, 0, false), 2.0); // dy/du
+    /// ```
     fn partial_derivative(
         &self,
         values: &Values,
@@ -176,6 +428,33 @@ pub trait Model: Sized + 'static {
     /// Real output `output` at the current time (fmi2GetRealOutputDerivatives).
     /// Where the model does not know a derivative it answers 0 (section
     /// 4.2.1 lets an FMU that declares the order answer it).
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::{EventUpdate, Model, Values};
+    /// # struct Twice; // y = 2 u, the trait's example
+    /// # impl Model for Twice {
+    /// #     fn description() -> ModelDescription {
+    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
+    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
+    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
+    /// #     }
+    /// #     fn new(_: &Values) -> Self { Twice }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
+    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
+    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
+    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
+    /// #     }
+    /// # }
+    /// let mut values = Values::from_description(&Twice::description());
+    /// let mut twice = Twice::new(&values);
+    /// # let _ = (&mut values, &mut twice);
+    /// assert_eq!(twice.output_derivative(&values, 1, 1), 0.0); // the default
+    /// ```
     fn output_derivative(&self, values: &Values, output: u32, order: u32) -> f64 {
         let _ = (values, output, order);
         0.0
@@ -183,6 +462,34 @@ pub trait Model: Sized + 'static {
 
     /// The `order`-th time derivative of the Real input `input`, to be used
     /// over the next communication step (fmi2SetRealInputDerivatives).
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::{EventUpdate, Model, Values};
+    /// # struct Twice; // y = 2 u, the trait's example
+    /// # impl Model for Twice {
+    /// #     fn description() -> ModelDescription {
+    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
+    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
+    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
+    /// #     }
+    /// #     fn new(_: &Values) -> Self { Twice }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
+    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
+    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
+    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
+    /// #     }
+    /// # }
+    /// let mut values = Values::from_description(&Twice::description());
+    /// let mut twice = Twice::new(&values);
+    /// # let _ = (&mut values, &mut twice);
+    /// // The default refuses, with why:
+    /// assert_eq!(twice.set_input_derivative(0, 1, 0.1), Err("this model does not interpolate its inputs".into()));
+    /// ```
     fn set_input_derivative(&mut self, input: u32, order: u32, value: f64) -> Result<(), String> {
         let _ = (input, order, value);
         Err("this model does not interpolate its inputs".into())
@@ -190,6 +497,33 @@ pub trait Model: Sized + 'static {
 
     /// A tunable parameter was changed between steps; `values` holds the new
     /// values. An error undoes the change.
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::{EventUpdate, Model, Values};
+    /// # struct Twice; // y = 2 u, the trait's example
+    /// # impl Model for Twice {
+    /// #     fn description() -> ModelDescription {
+    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
+    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
+    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
+    /// #     }
+    /// #     fn new(_: &Values) -> Self { Twice }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
+    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
+    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
+    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
+    /// #     }
+    /// # }
+    /// let mut values = Values::from_description(&Twice::description());
+    /// let mut twice = Twice::new(&values);
+    /// # let _ = (&mut values, &mut twice);
+    /// assert_eq!(twice.parameters_changed(&values), Ok(())); // the default accepts
+    /// ```
     fn parameters_changed(&mut self, values: &Values) -> Result<(), String> {
         let _ = values;
         Ok(())
@@ -197,18 +531,96 @@ pub trait Model: Sized + 'static {
 
     /// The interface the instance was created for; called after `new` and
     /// after `restore_state`, before anything else.
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::{calls::Interface, Context, Equations, Model, ModelError, Ode, Values};
+    /// #[derive(Default)]
+    /// struct Probe; // y tells what the layer handed over
+    /// impl Equations for Probe {
+    /// #     fn description() -> ModelDescription {
+    /// #         let variables = vec![Variable::independent_time(0), Variable::real_output(1, "y", "1", "a probe")];
+    /// #         ModelDescription { units: vec![units::SECOND, units::ONE], variables, ..Default::default() }
+    /// #     }
+    ///     fn outputs(&mut self, v: &mut Values, _: &[f64], _t: f64, ctx: &mut Context) -> Result<(), ModelError> {
+    ///         v.set_real(1, if ctx.interface() == Interface::ModelExchange { 1.0 } else { 2.0 });
+    ///         Ok(())
+    ///     }
+    /// }
+    /// let mut values = Values::from_description(&Probe::description());
+    /// let mut fmu = Ode::<Probe>::new(&values);
+    /// fmu.set_interface(Interface::ModelExchange); // as fmi2Instantiate does for fmi2ModelExchange
+    /// fmu.initialize(&mut values, 0.0, false).unwrap();
+    /// assert_eq!(values.real(1), 1.0);
+    /// ```
     fn set_interface(&mut self, interface: Interface) {
         let _ = interface;
     }
 
     /// Model Exchange: the continuous states (`x.len()` of them, as the
     /// description declares). Before initialization: their start values.
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::{EventUpdate, Model, Values};
+    /// # struct Twice; // y = 2 u, the trait's example
+    /// # impl Model for Twice {
+    /// #     fn description() -> ModelDescription {
+    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
+    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
+    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
+    /// #     }
+    /// #     fn new(_: &Values) -> Self { Twice }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
+    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
+    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
+    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
+    /// #     }
+    /// # }
+    /// let mut values = Values::from_description(&Twice::description());
+    /// let mut twice = Twice::new(&values);
+    /// # let _ = (&mut values, &mut twice);
+    /// let mut x = [7.0];
+    /// twice.continuous_states(&mut x);
+    /// assert_eq!(x, [0.0]); // the default writes zeros
+    /// ```
     fn continuous_states(&self, x: &mut [f64]) {
         x.fill(0.0);
     }
 
     /// Model Exchange: the solver's new state vector (finite, checked by
     /// the layer). An error refuses it and changes nothing.
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::{EventUpdate, Model, Values};
+    /// # struct Twice; // y = 2 u, the trait's example
+    /// # impl Model for Twice {
+    /// #     fn description() -> ModelDescription {
+    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
+    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
+    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
+    /// #     }
+    /// #     fn new(_: &Values) -> Self { Twice }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
+    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
+    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
+    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
+    /// #     }
+    /// # }
+    /// let mut values = Values::from_description(&Twice::description());
+    /// let mut twice = Twice::new(&values);
+    /// # let _ = (&mut values, &mut twice);
+    /// assert_eq!(twice.set_continuous_states(&[1.0]), Err("this model has no continuous states".into()));
+    /// ```
     fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), String> {
         let _ = x;
         Err("this model has no continuous states".into())
@@ -217,6 +629,34 @@ pub trait Model: Sized + 'static {
     /// Model Exchange: the state derivatives at `time_s` for the present
     /// states and inputs. An error is fmi2Error (the instance enters the
     /// error state); a value that is not finite is refused by the layer.
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::{EventUpdate, Model, Values};
+    /// # struct Twice; // y = 2 u, the trait's example
+    /// # impl Model for Twice {
+    /// #     fn description() -> ModelDescription {
+    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
+    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
+    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
+    /// #     }
+    /// #     fn new(_: &Values) -> Self { Twice }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
+    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
+    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
+    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
+    /// #     }
+    /// # }
+    /// let mut values = Values::from_description(&Twice::description());
+    /// let mut twice = Twice::new(&values);
+    /// # let _ = (&mut values, &mut twice);
+    /// let mut dx: [f64; 0] = [];
+    /// assert_eq!(twice.derivatives(&values, 0.0, &mut dx), Ok(()));
+    /// ```
     fn derivatives(&mut self, values: &Values, time_s: f64, dx: &mut [f64]) -> Result<(), String> {
         let _ = (values, time_s);
         dx.fill(0.0);
@@ -225,12 +665,70 @@ pub trait Model: Sized + 'static {
 
     /// Model Exchange: the nominal magnitudes of the states (the solver's
     /// error weights).
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::{EventUpdate, Model, Values};
+    /// # struct Twice; // y = 2 u, the trait's example
+    /// # impl Model for Twice {
+    /// #     fn description() -> ModelDescription {
+    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
+    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
+    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
+    /// #     }
+    /// #     fn new(_: &Values) -> Self { Twice }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
+    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
+    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
+    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
+    /// #     }
+    /// # }
+    /// let mut values = Values::from_description(&Twice::description());
+    /// let mut twice = Twice::new(&values);
+    /// # let _ = (&mut values, &mut twice);
+    /// let mut nominal = [0.0; 2];
+    /// twice.nominals(&mut nominal);
+    /// assert_eq!(nominal, [1.0, 1.0]); // the default
+    /// ```
     fn nominals(&self, nominal: &mut [f64]) {
         nominal.fill(1.0);
     }
 
     /// Model Exchange: the event indicators (`numberOfEventIndicators` of
     /// them) at `time_s`; a sign change is a state event.
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::{EventUpdate, Model, Values};
+    /// # struct Twice; // y = 2 u, the trait's example
+    /// # impl Model for Twice {
+    /// #     fn description() -> ModelDescription {
+    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
+    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
+    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
+    /// #     }
+    /// #     fn new(_: &Values) -> Self { Twice }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
+    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
+    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
+    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
+    /// #     }
+    /// # }
+    /// let mut values = Values::from_description(&Twice::description());
+    /// let mut twice = Twice::new(&values);
+    /// # let _ = (&mut values, &mut twice);
+    /// let mut z = [0.0];
+    /// twice.event_indicators(&values, 0.0, &mut z).unwrap();
+    /// assert_eq!(z, [1.0]); // the default: positive, never an event
+    /// ```
     fn event_indicators(
         &mut self,
         values: &Values,
@@ -247,6 +745,33 @@ pub trait Model: Sized + 'static {
     /// at `time_s` and says what changed ([`EventUpdate`]: another
     /// iteration, new state values or nominals, the next time event, or the
     /// end of the simulation). An error is fmi2Error (the error state).
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::{EventUpdate, Model, Values};
+    /// # struct Twice; // y = 2 u, the trait's example
+    /// # impl Model for Twice {
+    /// #     fn description() -> ModelDescription {
+    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
+    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
+    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
+    /// #     }
+    /// #     fn new(_: &Values) -> Self { Twice }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
+    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
+    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
+    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
+    /// #     }
+    /// # }
+    /// let mut values = Values::from_description(&Twice::description());
+    /// let mut twice = Twice::new(&values);
+    /// # let _ = (&mut values, &mut twice);
+    /// assert_eq!(twice.event_update(&mut values, 0.0), Ok(EventUpdate::default()));
+    /// ```
     fn event_update(&mut self, values: &mut Values, time_s: f64) -> Result<EventUpdate, String> {
         let _ = (values, time_s);
         Ok(EventUpdate::default())
@@ -257,6 +782,33 @@ pub trait Model: Sized + 'static {
     /// step event). The layer calls it whenever the importer does; a model
     /// that acts here declares `Capabilities::needs_completed_integrator_step`,
     /// so that importers must call it.
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::{EventUpdate, Model, Values};
+    /// # struct Twice; // y = 2 u, the trait's example
+    /// # impl Model for Twice {
+    /// #     fn description() -> ModelDescription {
+    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
+    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
+    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
+    /// #     }
+    /// #     fn new(_: &Values) -> Self { Twice }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
+    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
+    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
+    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
+    /// #     }
+    /// # }
+    /// let mut values = Values::from_description(&Twice::description());
+    /// let mut twice = Twice::new(&values);
+    /// # let _ = (&mut values, &mut twice);
+    /// assert_eq!(twice.completed_integrator_step(&mut values, 0.1), Ok(false)); // no step event
+    /// ```
     fn completed_integrator_step(
         &mut self,
         values: &mut Values,
@@ -270,6 +822,28 @@ pub trait Model: Sized + 'static {
     /// (FMI 2.0 fmuResourceLocation, decoded from its file URI; FMI 3.0
     /// resourcePath). Called after `new` and `restore_state`, with
     /// [`Model::set_interface`].
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::{calls::Interface, Context, Equations, Model, ModelError, Ode, Values};
+    /// #[derive(Default)]
+    /// struct Probe; // y tells what the layer handed over
+    /// impl Equations for Probe {
+    /// #     fn description() -> ModelDescription {
+    /// #         let variables = vec![Variable::independent_time(0), Variable::real_output(1, "y", "1", "a probe")];
+    /// #         ModelDescription { units: vec![units::SECOND, units::ONE], variables, ..Default::default() }
+    /// #     }
+    ///     fn outputs(&mut self, v: &mut Values, _: &[f64], _t: f64, ctx: &mut Context) -> Result<(), ModelError> {
+    ///         v.set_real(1, ctx.resources()?.components().count() as f64);
+    ///         Ok(())
+    ///     }
+    /// }
+    /// let mut values = Values::from_description(&Probe::description());
+    /// let mut fmu = Ode::<Probe>::new(&values);
+    /// fmu.set_resource_location(Some(std::path::Path::new("/unpacked/resources")));
+    /// fmu.initialize(&mut values, 0.0, false).unwrap();
+    /// assert_eq!(values.real(1), 3.0); // "/", "unpacked", "resources"
+    /// ```
     fn set_resource_location(&mut self, resources: Option<&std::path::Path>) {
         let _ = resources;
     }
@@ -278,6 +852,35 @@ pub trait Model: Sized + 'static {
     /// after every call into the model and sends them to the importer's
     /// logger under their category; a warning makes the call return
     /// fmi2Warning).
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::{EventUpdate, Model, Values};
+    /// # struct Twice; // y = 2 u, the trait's example
+    /// # impl Model for Twice {
+    /// #     fn description() -> ModelDescription {
+    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
+    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
+    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
+    /// #     }
+    /// #     fn new(_: &Values) -> Self { Twice }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
+    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
+    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
+    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
+    /// #     }
+    /// # }
+    /// let mut values = Values::from_description(&Twice::description());
+    /// let mut twice = Twice::new(&values);
+    /// # let _ = (&mut values, &mut twice);
+    /// let mut count = 0;
+    /// twice.drain_log(&mut |_| count += 1);
+    /// assert_eq!(count, 0); // the default logs nothing
+    /// ```
     fn drain_log(&mut self, sink: &mut dyn FnMut(LogMessage)) {
         let _ = sink;
     }
@@ -285,6 +888,33 @@ pub trait Model: Sized + 'static {
     /// Whether the error the model has just returned is a Discard (the call
     /// returns fmi2Discard and the instance keeps its state: a solver may
     /// retry with a smaller step) rather than an Error. Asked once per error.
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::{EventUpdate, Model, Values};
+    /// # struct Twice; // y = 2 u, the trait's example
+    /// # impl Model for Twice {
+    /// #     fn description() -> ModelDescription {
+    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
+    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
+    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
+    /// #     }
+    /// #     fn new(_: &Values) -> Self { Twice }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
+    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
+    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
+    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
+    /// #     }
+    /// # }
+    /// let mut values = Values::from_description(&Twice::description());
+    /// let mut twice = Twice::new(&values);
+    /// # let _ = (&mut values, &mut twice);
+    /// assert!(!twice.error_was_discard()); // the default: every error is fmi2Error
+    /// ```
     fn error_was_discard(&mut self) -> bool {
         false
     }
@@ -294,12 +924,66 @@ pub trait Model: Sized + 'static {
     /// The step then ends there: fmi2DoStep returns fmi2Discard with
     /// fmi2Terminated true and fmi2LastSuccessfulTime that time, fmi3DoStep
     /// sets terminateSimulation.
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::{EventUpdate, Model, Values};
+    /// # struct Twice; // y = 2 u, the trait's example
+    /// # impl Model for Twice {
+    /// #     fn description() -> ModelDescription {
+    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
+    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
+    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
+    /// #     }
+    /// #     fn new(_: &Values) -> Self { Twice }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
+    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
+    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
+    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
+    /// #     }
+    /// # }
+    /// let mut values = Values::from_description(&Twice::description());
+    /// let mut twice = Twice::new(&values);
+    /// # let _ = (&mut values, &mut twice);
+    /// assert_eq!(twice.terminated_at(), None);
+    /// ```
     fn terminated_at(&self) -> Option<f64> {
         None
     }
 
     /// Model Exchange: writes the locals the description declares (the
     /// states and their derivatives) into `values`, for fmi2GetReal.
+    ///
+    /// ```
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::{EventUpdate, Model, Values};
+    /// # struct Twice; // y = 2 u, the trait's example
+    /// # impl Model for Twice {
+    /// #     fn description() -> ModelDescription {
+    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
+    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
+    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
+    /// #     }
+    /// #     fn new(_: &Values) -> Self { Twice }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
+    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
+    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
+    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
+    /// #     }
+    /// # }
+    /// let mut values = Values::from_description(&Twice::description());
+    /// let mut twice = Twice::new(&values);
+    /// # let _ = (&mut values, &mut twice);
+    /// assert_eq!(twice.update_locals(&mut values, 0.0), Ok(()));
+    /// ```
     fn update_locals(&mut self, values: &mut Values, time_s: f64) -> Result<(), String> {
         let _ = (values, time_s);
         Ok(())
