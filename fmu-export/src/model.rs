@@ -117,26 +117,14 @@ pub trait Model: Sized + 'static {
     /// The variable table. Called once per process; the result is kept.
     ///
     /// ```
-    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable as V};
     /// # use fmu_export::{EventUpdate, Model, Values};
     /// # struct Twice; // y = 2 u, the trait's example
-    /// # impl Model for Twice {
-    /// #     fn description() -> ModelDescription {
-    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
-    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
-    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
-    /// #     }
-    /// #     fn new(_: &Values) -> Self { Twice }
-    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
-    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
-    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
-    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
-    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
-    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
-    /// #     }
-    /// # }
+    /// # impl Model for Twice { fn description() -> ModelDescription { ModelDescription { units: vec![units::ONE], variables: vec![V::real_input(0, "u", "1", 0.0, "the input"), V::real_output(1, "y", "1", "y = 2 u").depends_on(&[0])], ..Default::default() } }
+    /// #     fn new(_: &Values) -> Self { Twice } fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) } fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) } fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) } fn partial_derivative(&self, _: &Values, y: u32, u: u32, _: bool) -> f64 { if (y, u) == (1, 0) { 2.0 } else { 0.0 } } }
     /// let mut values = Values::from_description(&Twice::description());
     /// let mut twice = Twice::new(&values);
     /// # let _ = (&mut values, &mut twice);
@@ -147,26 +135,14 @@ pub trait Model: Sized + 'static {
     /// A fresh model, as just instantiated. `values` holds the start values.
     ///
     /// ```
-    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable as V};
     /// # use fmu_export::{EventUpdate, Model, Values};
     /// # struct Twice; // y = 2 u, the trait's example
-    /// # impl Model for Twice {
-    /// #     fn description() -> ModelDescription {
-    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
-    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
-    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
-    /// #     }
-    /// #     fn new(_: &Values) -> Self { Twice }
-    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
-    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
-    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
-    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
-    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
-    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
-    /// #     }
-    /// # }
+    /// # impl Model for Twice { fn description() -> ModelDescription { ModelDescription { units: vec![units::ONE], variables: vec![V::real_input(0, "u", "1", 0.0, "the input"), V::real_output(1, "y", "1", "y = 2 u").depends_on(&[0])], ..Default::default() } }
+    /// #     fn new(_: &Values) -> Self { Twice } fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) } fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) } fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) } fn partial_derivative(&self, _: &Values, y: u32, u: u32, _: bool) -> f64 { if (y, u) == (1, 0) { 2.0 } else { 0.0 } } }
     /// let mut values = Values::from_description(&Twice::description());
     /// let mut twice = Twice::new(&values);
     /// # let _ = (&mut values, &mut twice);
@@ -180,26 +156,14 @@ pub trait Model: Sized + 'static {
     /// refuses the read (with the text) and changes nothing.
     ///
     /// ```
-    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable as V};
     /// # use fmu_export::{EventUpdate, Model, Values};
     /// # struct Twice; // y = 2 u, the trait's example
-    /// # impl Model for Twice {
-    /// #     fn description() -> ModelDescription {
-    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
-    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
-    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
-    /// #     }
-    /// #     fn new(_: &Values) -> Self { Twice }
-    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
-    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
-    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
-    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
-    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
-    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
-    /// #     }
-    /// # }
+    /// # impl Model for Twice { fn description() -> ModelDescription { ModelDescription { units: vec![units::ONE], variables: vec![V::real_input(0, "u", "1", 0.0, "the input"), V::real_output(1, "y", "1", "y = 2 u").depends_on(&[0])], ..Default::default() } }
+    /// #     fn new(_: &Values) -> Self { Twice } fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) } fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) } fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) } fn partial_derivative(&self, _: &Values, y: u32, u: u32, _: bool) -> f64 { if (y, u) == (1, 0) { 2.0 } else { 0.0 } } }
     /// let mut values = Values::from_description(&Twice::description());
     /// let mut twice = Twice::new(&values);
     /// # let _ = (&mut values, &mut twice);
@@ -217,26 +181,14 @@ pub trait Model: Sized + 'static {
     /// parameters and try again.
     ///
     /// ```
-    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable as V};
     /// # use fmu_export::{EventUpdate, Model, Values};
     /// # struct Twice; // y = 2 u, the trait's example
-    /// # impl Model for Twice {
-    /// #     fn description() -> ModelDescription {
-    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
-    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
-    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
-    /// #     }
-    /// #     fn new(_: &Values) -> Self { Twice }
-    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
-    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
-    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
-    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
-    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
-    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
-    /// #     }
-    /// # }
+    /// # impl Model for Twice { fn description() -> ModelDescription { ModelDescription { units: vec![units::ONE], variables: vec![V::real_input(0, "u", "1", 0.0, "the input"), V::real_output(1, "y", "1", "y = 2 u").depends_on(&[0])], ..Default::default() } }
+    /// #     fn new(_: &Values) -> Self { Twice } fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) } fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) } fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) } fn partial_derivative(&self, _: &Values, y: u32, u: u32, _: bool) -> f64 { if (y, u) == (1, 0) { 2.0 } else { 0.0 } } }
     /// let mut values = Values::from_description(&Twice::description());
     /// let mut twice = Twice::new(&values);
     /// # let _ = (&mut values, &mut twice);
@@ -255,26 +207,14 @@ pub trait Model: Sized + 'static {
     /// the outputs up to date (those with direct feedthrough change).
     ///
     /// ```
-    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable as V};
     /// # use fmu_export::{EventUpdate, Model, Values};
     /// # struct Twice; // y = 2 u, the trait's example
-    /// # impl Model for Twice {
-    /// #     fn description() -> ModelDescription {
-    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
-    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
-    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
-    /// #     }
-    /// #     fn new(_: &Values) -> Self { Twice }
-    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
-    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
-    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
-    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
-    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
-    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
-    /// #     }
-    /// # }
+    /// # impl Model for Twice { fn description() -> ModelDescription { ModelDescription { units: vec![units::ONE], variables: vec![V::real_input(0, "u", "1", 0.0, "the input"), V::real_output(1, "y", "1", "y = 2 u").depends_on(&[0])], ..Default::default() } }
+    /// #     fn new(_: &Values) -> Self { Twice } fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) } fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) } fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) } fn partial_derivative(&self, _: &Values, y: u32, u: u32, _: bool) -> f64 { if (y, u) == (1, 0) { 2.0 } else { 0.0 } } }
     /// let mut values = Values::from_description(&Twice::description());
     /// let mut twice = Twice::new(&values);
     /// # let _ = (&mut values, &mut twice);
@@ -289,26 +229,14 @@ pub trait Model: Sized + 'static {
     /// instance into the error state.
     ///
     /// ```
-    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable as V};
     /// # use fmu_export::{EventUpdate, Model, Values};
     /// # struct Twice; // y = 2 u, the trait's example
-    /// # impl Model for Twice {
-    /// #     fn description() -> ModelDescription {
-    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
-    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
-    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
-    /// #     }
-    /// #     fn new(_: &Values) -> Self { Twice }
-    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
-    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
-    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
-    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
-    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
-    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
-    /// #     }
-    /// # }
+    /// # impl Model for Twice { fn description() -> ModelDescription { ModelDescription { units: vec![units::ONE], variables: vec![V::real_input(0, "u", "1", 0.0, "the input"), V::real_output(1, "y", "1", "y = 2 u").depends_on(&[0])], ..Default::default() } }
+    /// #     fn new(_: &Values) -> Self { Twice } fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) } fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) } fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) } fn partial_derivative(&self, _: &Values, y: u32, u: u32, _: bool) -> f64 { if (y, u) == (1, 0) { 2.0 } else { 0.0 } } }
     /// let mut values = Values::from_description(&Twice::description());
     /// let mut twice = Twice::new(&values);
     /// # let _ = (&mut values, &mut twice);
@@ -322,26 +250,14 @@ pub trait Model: Sized + 'static {
     /// layer saves itself) as numbers, for FMU states.
     ///
     /// ```
-    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable as V};
     /// # use fmu_export::{EventUpdate, Model, Values};
     /// # struct Twice; // y = 2 u, the trait's example
-    /// # impl Model for Twice {
-    /// #     fn description() -> ModelDescription {
-    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
-    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
-    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
-    /// #     }
-    /// #     fn new(_: &Values) -> Self { Twice }
-    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
-    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
-    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
-    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
-    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
-    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
-    /// #     }
-    /// # }
+    /// # impl Model for Twice { fn description() -> ModelDescription { ModelDescription { units: vec![units::ONE], variables: vec![V::real_input(0, "u", "1", 0.0, "the input"), V::real_output(1, "y", "1", "y = 2 u").depends_on(&[0])], ..Default::default() } }
+    /// #     fn new(_: &Values) -> Self { Twice } fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) } fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) } fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) } fn partial_derivative(&self, _: &Values, y: u32, u: u32, _: bool) -> f64 { if (y, u) == (1, 0) { 2.0 } else { 0.0 } } }
     /// let mut values = Values::from_description(&Twice::description());
     /// let mut twice = Twice::new(&values);
     /// # let _ = (&mut values, &mut twice);
@@ -353,26 +269,14 @@ pub trait Model: Sized + 'static {
     /// [`Model::save_state`]. An error refuses the FMU state.
     ///
     /// ```
-    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable as V};
     /// # use fmu_export::{EventUpdate, Model, Values};
     /// # struct Twice; // y = 2 u, the trait's example
-    /// # impl Model for Twice {
-    /// #     fn description() -> ModelDescription {
-    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
-    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
-    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
-    /// #     }
-    /// #     fn new(_: &Values) -> Self { Twice }
-    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
-    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
-    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
-    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
-    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
-    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
-    /// #     }
-    /// # }
+    /// # impl Model for Twice { fn description() -> ModelDescription { ModelDescription { units: vec![units::ONE], variables: vec![V::real_input(0, "u", "1", 0.0, "the input"), V::real_output(1, "y", "1", "y = 2 u").depends_on(&[0])], ..Default::default() } }
+    /// #     fn new(_: &Values) -> Self { Twice } fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) } fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) } fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) } fn partial_derivative(&self, _: &Values, y: u32, u: u32, _: bool) -> f64 { if (y, u) == (1, 0) { 2.0 } else { 0.0 } } }
     /// let mut values = Values::from_description(&Twice::description());
     /// let mut twice = Twice::new(&values);
     /// # let _ = (&mut values, &mut twice);
@@ -391,26 +295,14 @@ pub trait Model: Sized + 'static {
     /// and the outputs' dependence on the states).
     ///
     /// ```
-    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable as V};
     /// # use fmu_export::{EventUpdate, Model, Values};
     /// # struct Twice; // y = 2 u, the trait's example
-    /// # impl Model for Twice {
-    /// #     fn description() -> ModelDescription {
-    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
-    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
-    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
-    /// #     }
-    /// #     fn new(_: &Values) -> Self { Twice }
-    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
-    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
-    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
-    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
-    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
-    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
-    /// #     }
-    /// # }
+    /// # impl Model for Twice { fn description() -> ModelDescription { ModelDescription { units: vec![units::ONE], variables: vec![V::real_input(0, "u", "1", 0.0, "the input"), V::real_output(1, "y", "1", "y = 2 u").depends_on(&[0])], ..Default::default() } }
+    /// #     fn new(_: &Values) -> Self { Twice } fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) } fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) } fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) } fn partial_derivative(&self, _: &Values, y: u32, u: u32, _: bool) -> f64 { if (y, u) == (1, 0) { 2.0 } else { 0.0 } } }
     /// let mut values = Values::from_description(&Twice::description());
     /// let mut twice = Twice::new(&values);
     /// # let _ = (&mut values, &mut twice);
@@ -430,26 +322,14 @@ pub trait Model: Sized + 'static {
     /// 4.2.1 lets an FMU that declares the order answer it).
     ///
     /// ```
-    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable as V};
     /// # use fmu_export::{EventUpdate, Model, Values};
     /// # struct Twice; // y = 2 u, the trait's example
-    /// # impl Model for Twice {
-    /// #     fn description() -> ModelDescription {
-    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
-    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
-    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
-    /// #     }
-    /// #     fn new(_: &Values) -> Self { Twice }
-    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
-    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
-    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
-    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
-    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
-    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
-    /// #     }
-    /// # }
+    /// # impl Model for Twice { fn description() -> ModelDescription { ModelDescription { units: vec![units::ONE], variables: vec![V::real_input(0, "u", "1", 0.0, "the input"), V::real_output(1, "y", "1", "y = 2 u").depends_on(&[0])], ..Default::default() } }
+    /// #     fn new(_: &Values) -> Self { Twice } fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) } fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) } fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) } fn partial_derivative(&self, _: &Values, y: u32, u: u32, _: bool) -> f64 { if (y, u) == (1, 0) { 2.0 } else { 0.0 } } }
     /// let mut values = Values::from_description(&Twice::description());
     /// let mut twice = Twice::new(&values);
     /// # let _ = (&mut values, &mut twice);
@@ -464,26 +344,14 @@ pub trait Model: Sized + 'static {
     /// over the next communication step (fmi2SetRealInputDerivatives).
     ///
     /// ```
-    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable as V};
     /// # use fmu_export::{EventUpdate, Model, Values};
     /// # struct Twice; // y = 2 u, the trait's example
-    /// # impl Model for Twice {
-    /// #     fn description() -> ModelDescription {
-    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
-    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
-    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
-    /// #     }
-    /// #     fn new(_: &Values) -> Self { Twice }
-    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
-    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
-    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
-    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
-    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
-    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
-    /// #     }
-    /// # }
+    /// # impl Model for Twice { fn description() -> ModelDescription { ModelDescription { units: vec![units::ONE], variables: vec![V::real_input(0, "u", "1", 0.0, "the input"), V::real_output(1, "y", "1", "y = 2 u").depends_on(&[0])], ..Default::default() } }
+    /// #     fn new(_: &Values) -> Self { Twice } fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) } fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) } fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) } fn partial_derivative(&self, _: &Values, y: u32, u: u32, _: bool) -> f64 { if (y, u) == (1, 0) { 2.0 } else { 0.0 } } }
     /// let mut values = Values::from_description(&Twice::description());
     /// let mut twice = Twice::new(&values);
     /// # let _ = (&mut values, &mut twice);
@@ -499,26 +367,14 @@ pub trait Model: Sized + 'static {
     /// values. An error undoes the change.
     ///
     /// ```
-    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable as V};
     /// # use fmu_export::{EventUpdate, Model, Values};
     /// # struct Twice; // y = 2 u, the trait's example
-    /// # impl Model for Twice {
-    /// #     fn description() -> ModelDescription {
-    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
-    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
-    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
-    /// #     }
-    /// #     fn new(_: &Values) -> Self { Twice }
-    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
-    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
-    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
-    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
-    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
-    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
-    /// #     }
-    /// # }
+    /// # impl Model for Twice { fn description() -> ModelDescription { ModelDescription { units: vec![units::ONE], variables: vec![V::real_input(0, "u", "1", 0.0, "the input"), V::real_output(1, "y", "1", "y = 2 u").depends_on(&[0])], ..Default::default() } }
+    /// #     fn new(_: &Values) -> Self { Twice } fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) } fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) } fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) } fn partial_derivative(&self, _: &Values, y: u32, u: u32, _: bool) -> f64 { if (y, u) == (1, 0) { 2.0 } else { 0.0 } } }
     /// let mut values = Values::from_description(&Twice::description());
     /// let mut twice = Twice::new(&values);
     /// # let _ = (&mut values, &mut twice);
@@ -561,26 +417,14 @@ pub trait Model: Sized + 'static {
     /// description declares). Before initialization: their start values.
     ///
     /// ```
-    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable as V};
     /// # use fmu_export::{EventUpdate, Model, Values};
     /// # struct Twice; // y = 2 u, the trait's example
-    /// # impl Model for Twice {
-    /// #     fn description() -> ModelDescription {
-    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
-    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
-    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
-    /// #     }
-    /// #     fn new(_: &Values) -> Self { Twice }
-    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
-    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
-    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
-    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
-    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
-    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
-    /// #     }
-    /// # }
+    /// # impl Model for Twice { fn description() -> ModelDescription { ModelDescription { units: vec![units::ONE], variables: vec![V::real_input(0, "u", "1", 0.0, "the input"), V::real_output(1, "y", "1", "y = 2 u").depends_on(&[0])], ..Default::default() } }
+    /// #     fn new(_: &Values) -> Self { Twice } fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) } fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) } fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) } fn partial_derivative(&self, _: &Values, y: u32, u: u32, _: bool) -> f64 { if (y, u) == (1, 0) { 2.0 } else { 0.0 } } }
     /// let mut values = Values::from_description(&Twice::description());
     /// let mut twice = Twice::new(&values);
     /// # let _ = (&mut values, &mut twice);
@@ -596,26 +440,14 @@ pub trait Model: Sized + 'static {
     /// the layer). An error refuses it and changes nothing.
     ///
     /// ```
-    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable as V};
     /// # use fmu_export::{EventUpdate, Model, Values};
     /// # struct Twice; // y = 2 u, the trait's example
-    /// # impl Model for Twice {
-    /// #     fn description() -> ModelDescription {
-    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
-    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
-    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
-    /// #     }
-    /// #     fn new(_: &Values) -> Self { Twice }
-    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
-    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
-    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
-    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
-    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
-    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
-    /// #     }
-    /// # }
+    /// # impl Model for Twice { fn description() -> ModelDescription { ModelDescription { units: vec![units::ONE], variables: vec![V::real_input(0, "u", "1", 0.0, "the input"), V::real_output(1, "y", "1", "y = 2 u").depends_on(&[0])], ..Default::default() } }
+    /// #     fn new(_: &Values) -> Self { Twice } fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) } fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) } fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) } fn partial_derivative(&self, _: &Values, y: u32, u: u32, _: bool) -> f64 { if (y, u) == (1, 0) { 2.0 } else { 0.0 } } }
     /// let mut values = Values::from_description(&Twice::description());
     /// let mut twice = Twice::new(&values);
     /// # let _ = (&mut values, &mut twice);
@@ -631,26 +463,14 @@ pub trait Model: Sized + 'static {
     /// error state); a value that is not finite is refused by the layer.
     ///
     /// ```
-    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable as V};
     /// # use fmu_export::{EventUpdate, Model, Values};
     /// # struct Twice; // y = 2 u, the trait's example
-    /// # impl Model for Twice {
-    /// #     fn description() -> ModelDescription {
-    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
-    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
-    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
-    /// #     }
-    /// #     fn new(_: &Values) -> Self { Twice }
-    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
-    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
-    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
-    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
-    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
-    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
-    /// #     }
-    /// # }
+    /// # impl Model for Twice { fn description() -> ModelDescription { ModelDescription { units: vec![units::ONE], variables: vec![V::real_input(0, "u", "1", 0.0, "the input"), V::real_output(1, "y", "1", "y = 2 u").depends_on(&[0])], ..Default::default() } }
+    /// #     fn new(_: &Values) -> Self { Twice } fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) } fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) } fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) } fn partial_derivative(&self, _: &Values, y: u32, u: u32, _: bool) -> f64 { if (y, u) == (1, 0) { 2.0 } else { 0.0 } } }
     /// let mut values = Values::from_description(&Twice::description());
     /// let mut twice = Twice::new(&values);
     /// # let _ = (&mut values, &mut twice);
@@ -667,26 +487,14 @@ pub trait Model: Sized + 'static {
     /// error weights).
     ///
     /// ```
-    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable as V};
     /// # use fmu_export::{EventUpdate, Model, Values};
     /// # struct Twice; // y = 2 u, the trait's example
-    /// # impl Model for Twice {
-    /// #     fn description() -> ModelDescription {
-    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
-    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
-    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
-    /// #     }
-    /// #     fn new(_: &Values) -> Self { Twice }
-    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
-    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
-    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
-    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
-    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
-    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
-    /// #     }
-    /// # }
+    /// # impl Model for Twice { fn description() -> ModelDescription { ModelDescription { units: vec![units::ONE], variables: vec![V::real_input(0, "u", "1", 0.0, "the input"), V::real_output(1, "y", "1", "y = 2 u").depends_on(&[0])], ..Default::default() } }
+    /// #     fn new(_: &Values) -> Self { Twice } fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) } fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) } fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) } fn partial_derivative(&self, _: &Values, y: u32, u: u32, _: bool) -> f64 { if (y, u) == (1, 0) { 2.0 } else { 0.0 } } }
     /// let mut values = Values::from_description(&Twice::description());
     /// let mut twice = Twice::new(&values);
     /// # let _ = (&mut values, &mut twice);
@@ -702,26 +510,14 @@ pub trait Model: Sized + 'static {
     /// them) at `time_s`; a sign change is a state event.
     ///
     /// ```
-    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable as V};
     /// # use fmu_export::{EventUpdate, Model, Values};
     /// # struct Twice; // y = 2 u, the trait's example
-    /// # impl Model for Twice {
-    /// #     fn description() -> ModelDescription {
-    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
-    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
-    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
-    /// #     }
-    /// #     fn new(_: &Values) -> Self { Twice }
-    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
-    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
-    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
-    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
-    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
-    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
-    /// #     }
-    /// # }
+    /// # impl Model for Twice { fn description() -> ModelDescription { ModelDescription { units: vec![units::ONE], variables: vec![V::real_input(0, "u", "1", 0.0, "the input"), V::real_output(1, "y", "1", "y = 2 u").depends_on(&[0])], ..Default::default() } }
+    /// #     fn new(_: &Values) -> Self { Twice } fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) } fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) } fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) } fn partial_derivative(&self, _: &Values, y: u32, u: u32, _: bool) -> f64 { if (y, u) == (1, 0) { 2.0 } else { 0.0 } } }
     /// let mut values = Values::from_description(&Twice::description());
     /// let mut twice = Twice::new(&values);
     /// # let _ = (&mut values, &mut twice);
@@ -747,26 +543,14 @@ pub trait Model: Sized + 'static {
     /// end of the simulation). An error is fmi2Error (the error state).
     ///
     /// ```
-    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable as V};
     /// # use fmu_export::{EventUpdate, Model, Values};
     /// # struct Twice; // y = 2 u, the trait's example
-    /// # impl Model for Twice {
-    /// #     fn description() -> ModelDescription {
-    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
-    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
-    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
-    /// #     }
-    /// #     fn new(_: &Values) -> Self { Twice }
-    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
-    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
-    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
-    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
-    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
-    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
-    /// #     }
-    /// # }
+    /// # impl Model for Twice { fn description() -> ModelDescription { ModelDescription { units: vec![units::ONE], variables: vec![V::real_input(0, "u", "1", 0.0, "the input"), V::real_output(1, "y", "1", "y = 2 u").depends_on(&[0])], ..Default::default() } }
+    /// #     fn new(_: &Values) -> Self { Twice } fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) } fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) } fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) } fn partial_derivative(&self, _: &Values, y: u32, u: u32, _: bool) -> f64 { if (y, u) == (1, 0) { 2.0 } else { 0.0 } } }
     /// let mut values = Values::from_description(&Twice::description());
     /// let mut twice = Twice::new(&values);
     /// # let _ = (&mut values, &mut twice);
@@ -784,26 +568,14 @@ pub trait Model: Sized + 'static {
     /// so that importers must call it.
     ///
     /// ```
-    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable as V};
     /// # use fmu_export::{EventUpdate, Model, Values};
     /// # struct Twice; // y = 2 u, the trait's example
-    /// # impl Model for Twice {
-    /// #     fn description() -> ModelDescription {
-    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
-    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
-    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
-    /// #     }
-    /// #     fn new(_: &Values) -> Self { Twice }
-    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
-    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
-    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
-    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
-    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
-    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
-    /// #     }
-    /// # }
+    /// # impl Model for Twice { fn description() -> ModelDescription { ModelDescription { units: vec![units::ONE], variables: vec![V::real_input(0, "u", "1", 0.0, "the input"), V::real_output(1, "y", "1", "y = 2 u").depends_on(&[0])], ..Default::default() } }
+    /// #     fn new(_: &Values) -> Self { Twice } fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) } fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) } fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) } fn partial_derivative(&self, _: &Values, y: u32, u: u32, _: bool) -> f64 { if (y, u) == (1, 0) { 2.0 } else { 0.0 } } }
     /// let mut values = Values::from_description(&Twice::description());
     /// let mut twice = Twice::new(&values);
     /// # let _ = (&mut values, &mut twice);
@@ -854,26 +626,14 @@ pub trait Model: Sized + 'static {
     /// fmi2Warning).
     ///
     /// ```
-    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable as V};
     /// # use fmu_export::{EventUpdate, Model, Values};
     /// # struct Twice; // y = 2 u, the trait's example
-    /// # impl Model for Twice {
-    /// #     fn description() -> ModelDescription {
-    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
-    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
-    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
-    /// #     }
-    /// #     fn new(_: &Values) -> Self { Twice }
-    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
-    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
-    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
-    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
-    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
-    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
-    /// #     }
-    /// # }
+    /// # impl Model for Twice { fn description() -> ModelDescription { ModelDescription { units: vec![units::ONE], variables: vec![V::real_input(0, "u", "1", 0.0, "the input"), V::real_output(1, "y", "1", "y = 2 u").depends_on(&[0])], ..Default::default() } }
+    /// #     fn new(_: &Values) -> Self { Twice } fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) } fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) } fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) } fn partial_derivative(&self, _: &Values, y: u32, u: u32, _: bool) -> f64 { if (y, u) == (1, 0) { 2.0 } else { 0.0 } } }
     /// let mut values = Values::from_description(&Twice::description());
     /// let mut twice = Twice::new(&values);
     /// # let _ = (&mut values, &mut twice);
@@ -890,26 +650,14 @@ pub trait Model: Sized + 'static {
     /// retry with a smaller step) rather than an Error. Asked once per error.
     ///
     /// ```
-    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable as V};
     /// # use fmu_export::{EventUpdate, Model, Values};
     /// # struct Twice; // y = 2 u, the trait's example
-    /// # impl Model for Twice {
-    /// #     fn description() -> ModelDescription {
-    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
-    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
-    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
-    /// #     }
-    /// #     fn new(_: &Values) -> Self { Twice }
-    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
-    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
-    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
-    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
-    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
-    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
-    /// #     }
-    /// # }
+    /// # impl Model for Twice { fn description() -> ModelDescription { ModelDescription { units: vec![units::ONE], variables: vec![V::real_input(0, "u", "1", 0.0, "the input"), V::real_output(1, "y", "1", "y = 2 u").depends_on(&[0])], ..Default::default() } }
+    /// #     fn new(_: &Values) -> Self { Twice } fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) } fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) } fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) } fn partial_derivative(&self, _: &Values, y: u32, u: u32, _: bool) -> f64 { if (y, u) == (1, 0) { 2.0 } else { 0.0 } } }
     /// let mut values = Values::from_description(&Twice::description());
     /// let mut twice = Twice::new(&values);
     /// # let _ = (&mut values, &mut twice);
@@ -926,26 +674,14 @@ pub trait Model: Sized + 'static {
     /// sets terminateSimulation.
     ///
     /// ```
-    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable as V};
     /// # use fmu_export::{EventUpdate, Model, Values};
     /// # struct Twice; // y = 2 u, the trait's example
-    /// # impl Model for Twice {
-    /// #     fn description() -> ModelDescription {
-    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
-    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
-    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
-    /// #     }
-    /// #     fn new(_: &Values) -> Self { Twice }
-    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
-    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
-    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
-    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
-    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
-    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
-    /// #     }
-    /// # }
+    /// # impl Model for Twice { fn description() -> ModelDescription { ModelDescription { units: vec![units::ONE], variables: vec![V::real_input(0, "u", "1", 0.0, "the input"), V::real_output(1, "y", "1", "y = 2 u").depends_on(&[0])], ..Default::default() } }
+    /// #     fn new(_: &Values) -> Self { Twice } fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) } fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) } fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) } fn partial_derivative(&self, _: &Values, y: u32, u: u32, _: bool) -> f64 { if (y, u) == (1, 0) { 2.0 } else { 0.0 } } }
     /// let mut values = Values::from_description(&Twice::description());
     /// let mut twice = Twice::new(&values);
     /// # let _ = (&mut values, &mut twice);
@@ -959,26 +695,14 @@ pub trait Model: Sized + 'static {
     /// states and their derivatives) into `values`, for fmi2GetReal.
     ///
     /// ```
-    /// # use fmu_export::model_description::{units, ModelDescription, Variable};
+    /// # use fmu_export::model_description::{units, ModelDescription, Variable as V};
     /// # use fmu_export::{EventUpdate, Model, Values};
     /// # struct Twice; // y = 2 u, the trait's example
-    /// # impl Model for Twice {
-    /// #     fn description() -> ModelDescription {
-    /// #         let u = Variable::real_input(0, "u", "1", 0.0, "the input");
-    /// #         let y = Variable::real_output(1, "y", "1", "y = 2 u").depends_on(&[0]);
-    /// #         ModelDescription { units: vec![units::ONE], variables: vec![u, y], ..Default::default() }
-    /// #     }
-    /// #     fn new(_: &Values) -> Self { Twice }
-    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) }
-    /// #     fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
-    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) }
-    /// #     fn save_state(&self) -> Vec<f64> { Vec::new() }
-    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) }
-    /// #     fn partial_derivative(&self, _: &Values, output: u32, input: u32, _: bool) -> f64 {
-    /// #         if (output, input) == (1, 0) { 2.0 } else { 0.0 }
-    /// #     }
-    /// # }
+    /// # impl Model for Twice { fn description() -> ModelDescription { ModelDescription { units: vec![units::ONE], variables: vec![V::real_input(0, "u", "1", 0.0, "the input"), V::real_output(1, "y", "1", "y = 2 u").depends_on(&[0])], ..Default::default() } }
+    /// #     fn new(_: &Values) -> Self { Twice } fn update_outputs(&mut self, v: &mut Values) { v.set_real(1, 2.0 * v.real(0)) }
+    /// #     fn initial_outputs(&mut self, v: &mut Values) -> Result<(), String> { self.update_outputs(v); Ok(()) } fn initialize(&mut self, v: &mut Values, _t: f64, _: bool) -> Result<(), String> { self.initial_outputs(v) }
+    /// #     fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64) -> Result<(), String> { self.initial_outputs(v) } fn save_state(&self) -> Vec<f64> { Vec::new() }
+    /// #     fn restore_state(_: &Values, _: &[f64]) -> Result<Self, String> { Ok(Twice) } fn partial_derivative(&self, _: &Values, y: u32, u: u32, _: bool) -> f64 { if (y, u) == (1, 0) { 2.0 } else { 0.0 } } }
     /// let mut values = Values::from_description(&Twice::description());
     /// let mut twice = Twice::new(&values);
     /// # let _ = (&mut values, &mut twice);
