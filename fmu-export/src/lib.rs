@@ -1,10 +1,12 @@
-//! FMI 2.0 export layer (Co-Simulation and Model Exchange), written once and
-//! used by every FMU of the project.
+//! FMI 2.0 and FMI 3.0 export layer (Co-Simulation and Model Exchange from
+//! one binary).
 //!
-//! A model implements [`Model`]; one line, `fmu_export::export_fmu!(MyModel);`,
-//! stamps out every function of the FMI 2.0 common, co-simulation and
-//! model-exchange API for it (the model-exchange ones refuse every call unless
-//! the description declares Model Exchange). This layer:
+//! A model implements [`Equations`] (exported as [`Ode`]) or [`Model`]; one
+//! line, `fmu_export::export_fmu!(MyModel);`, stamps out every function of the
+//! FMI 2.0 and FMI 3.0 common, co-simulation and model-exchange APIs for it
+//! (the model-exchange ones refuse every call unless the description declares
+//! Model Exchange). [`Equations`] has a whole model as its example;
+//! [`variables!`] and [`parameters!`] declare each variable once. This layer:
 //!
 //! * keeps the instance state machines (instantiated, initialization mode,
 //!   step complete or event and continuous-time mode, terminated, error) and
@@ -24,11 +26,39 @@
 //!
 //! There is no mutable global state: every instance owns its data, so several
 //! instances may run in one process on several threads. The only statics are
-//! the variable table of the live instances ([`FmuStatics`]: the table, its
+//! the variable table of the live instances (`FmuStatics`: the table, its
 //! XML and GUID, immutable while shared, built with the first live instance
 //! and dropped with the last) and the list of live instance addresses that
-//! lets fmi2FreeInstance ignore a pointer it freed already. Nor do instances
-//! share cache lines: the FMU library's heap is [`IsolatingAllocator`].
+//! lets fmi2FreeInstance ignore a pointer it freed already. Nor need instances
+//! share cache lines: [`isolating_allocator!`] (opt-in) makes the FMU
+//! library's heap [`IsolatingAllocator`].
+//!
+//! ```
+//! use fmu_export::model_description::{units, ModelDescription, Variable};
+//! use fmu_export::Equations;
+//!
+//! #[derive(Default)]
+//! struct Clock; // the smallest model: time only
+//!
+//! impl Equations for Clock {
+//!     fn description() -> ModelDescription {
+//!         let variables = vec![Variable::independent_time(0)];
+//!         ModelDescription { units: vec![units::SECOND], variables, ..Default::default() }
+//!     }
+//! }
+//!
+//! // One table for both standards: the FMI 2.0 guid is the FMI 3.0 instantiationToken.
+//! assert_eq!(fmu_export::check_equations::<Clock>(), Ok(()));
+//! let (md, guid) = (Clock::description(), Clock::description().guid());
+//! assert!(md.to_xml().contains(&format!(r#"guid="{guid}""#)));
+//! assert!(md.to_xml_fmi3().unwrap().contains(&format!(r#"instantiationToken="{guid}""#)));
+//! // In the model's cdylib: fmu_export::export_fmu!(fmu_export::Ode<Clock>);
+//! ```
+//!
+//! Every public item of the user-facing API has a runnable example. What the
+//! macros need in the model's crate (the module `api`, the per-standard
+//! export macros, `ExportedTexts`, `FmuStatics`, the row builders of
+//! `parameters`) is `#[doc(hidden)]`: not an API to call.
 
 #![deny(missing_docs)]
 #![deny(unsafe_op_in_unsafe_fn)]
@@ -57,7 +87,11 @@ pub mod variables;
 #[cfg(test)]
 mod tests;
 
-pub use instance::{ExportedTexts, FmuStatics, State};
+pub use instance::State;
+/// What [`export_fmu!`] builds the bundler's texts and the shared table
+/// with; not an API to call.
+#[doc(hidden)]
+pub use instance::{ExportedTexts, FmuStatics};
 pub use isolating_alloc::{IsolatingAllocator, ISOLATION_BYTES};
 pub use model::{EventUpdate, LogCategory, LogMessage, Model};
 pub use model_description;

@@ -16,276 +16,29 @@ use std::path::Path;
 
 mod integrator;
 
-/// How a model error ends the call.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ErrorStatus {
-    /// fmi2Discard: the call is refused for now, the instance keeps its
-    /// state (a solver retries with a smaller step; a Co-Simulation master
-    /// with a shorter one).
-    Discard,
-    /// fmi2Error.
-    Error,
-}
+mod context;
+mod error;
 
-/// An error of an [`Equations`] model, with the status it returns. A plain
-/// `String` (or `&str`) converts into an Error, so `?` on text keeps working.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ModelError {
-    /// What the call returns.
-    pub status: ErrorStatus,
-    /// Why: logged with the function's name.
-    pub message: String,
-}
+mod equations;
 
-impl ModelError {
-    /// fmi2Error with `message`.
-    pub fn error(message: impl Into<String>) -> Self {
-        Self {
-            status: ErrorStatus::Error,
-            message: message.into(),
-        }
-    }
-
-    /// fmi2Discard with `message`.
-    pub fn discard(message: impl Into<String>) -> Self {
-        Self {
-            status: ErrorStatus::Discard,
-            message: message.into(),
-        }
-    }
-}
-
-impl From<String> for ModelError {
-    fn from(message: String) -> Self {
-        Self::error(message)
-    }
-}
-
-impl From<&str> for ModelError {
-    fn from(message: &str) -> Self {
-        Self::error(message)
-    }
-}
-
-impl std::fmt::Display for ModelError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.message)
-    }
-}
-
-/// What an [`Equations`] model gets beside its values: a logger by
-/// category, the resources folder, the interface it runs under.
-pub struct Context<'a> {
-    messages: &'a mut Vec<LogMessage>,
-    resources: Option<&'a Path>,
-    interface: Interface,
-}
-
-impl Context<'_> {
-    /// Logs `text` under `category` (sent when the call returns, if the
-    /// importer switched the category on).
-    pub fn log(&mut self, category: LogCategory, text: impl Into<String>) {
-        self.messages.push(LogMessage {
-            category,
-            text: text.into(),
-        });
-    }
-
-    /// Logs a warning: the call returns fmi2Warning.
-    pub fn warning(&mut self, text: impl Into<String>) {
-        self.log(LogCategory::Warning, text);
-    }
-
-    /// The FMU's unpacked `resources` folder, as the importer named it.
-    pub fn resources(&self) -> Result<&Path, ModelError> {
-        self.resources.ok_or_else(|| {
-            ModelError::error(
-                "the importer gave no resource location (fmuResourceLocation as a file: URI, or resourcePath)",
-            )
-        })
-    }
-
-    /// The bytes of `name` in the resources folder, or an error naming the path.
-    pub fn read_resource(&self, name: &str) -> Result<Vec<u8>, ModelError> {
-        let path = self.resources()?.join(name);
-        std::fs::read(&path)
-            .map_err(|e| ModelError::error(format!("cannot read {}: {e}", path.display())))
-    }
-
-    /// The interface the instance was created for.
-    pub fn interface(&self) -> Interface {
-        self.interface
-    }
-}
-
-/// A model as equations: the continuous states `x` (the variables with a
-/// derivative in the description, in the order of
-/// `ModelDescription::continuous_states`; an FMI 3.0 array state gives
-/// all its elements, in row-major order), their derivatives, event
-/// indicators, what happens at an event, the outputs. Every other value
-/// (parameters, inputs, outputs, discrete states) lives in [`Values`]; the
-/// layer writes `x` and the derivatives into their variables itself.
-/// Export it with `export_fmu!(fmu_export::Ode<MyModel>)`.
-///
-/// A whole model, the Dahlquist test equation der(x) = -k x (the cdylib
-/// crate's `lib.rs`; `examples/fmus/` of the repository has it and five more):
-///
-/// ```
-/// use fmu_export::model_description::{units, Kind, ModelDescription, Variability, Variable};
-/// use fmu_export::{Equations, ModelError, Ode, Values};
-///
-/// /// The Dahlquist test equation der(x) = -k x.
-/// #[derive(Default)]
-/// struct Dahlquist;
-///
-/// impl Equations for Dahlquist {
-///     fn description() -> ModelDescription {
-///         ModelDescription {
-///             model_name: "Dahlquist".into(),
-///             model_identifier: "Dahlquist".into(),
-///             units: vec![units::ONE, units::SECOND],
-///             variables: vec![
-///                 Variable::independent_time(0),
-///                 Variable::output(1, "x", Kind::real("1", None), "the only state")
-///                     .exact(Kind::real("1", Some(1.0)))
-///                     .depends_on(&[1]),
-///                 Variable::state_derivative(2, "der(x)", "1", 1, "der(x) = -k x")
-///                     .depends_on(&[1])
-///                     .initial_depends_on(&[1, 3]),
-///                 Variable::real_parameter(3, "k", "1", 1.0, Variability::Fixed, "the rate k"),
-///             ],
-///             capabilities: fmu_export::ode_capabilities(), // ME and CS, FMU states
-///             ..Default::default()
-///         }
-///     }
-///
-///     fn derivatives(&self, v: &Values, x: &[f64], _t: f64, dx: &mut [f64]) -> Result<(), ModelError> {
-///         dx[0] = -v.real(3) * x[0];
-///         Ok(())
-///     }
-/// }
-///
-/// // The cdylib's last line: fmu_export::export_fmu!(fmu_export::Ode<Dahlquist>);
-///
-/// // What Co-Simulation does with it: one step of 1 s from x = 1 gives exp(-1).
-/// use fmu_export::Model;
-/// assert_eq!(fmu_export::check_equations::<Dahlquist>(), Ok(()));
-/// let mut values = Values::from_description(&Dahlquist::description());
-/// let mut fmu = Ode::<Dahlquist>::new(&values);
-/// fmu.initialize(&mut values, 0.0, false).unwrap();
-/// fmu.do_step(&mut values, 0.0, 1.0).unwrap();
-/// assert!((values.real(1) - (-1.0f64).exp()).abs() < 1e-12);
-/// ```
-pub trait Equations: Default + 'static {
-    /// The variable table. Declare `Capabilities::model_exchange` for the
-    /// Model Exchange interface (Co-Simulation is always there).
-    fn description() -> ModelDescription;
-
-    /// The longest substep of the Co-Simulation integrator (seconds).
-    const MAX_SUBSTEP_S: f64 = 1e-3;
-
-    /// Exit from Initialization Mode (and each read of an output in it):
-    /// compute the calculated states and outputs from the parameters and
-    /// start values. `x` holds the states' start values.
-    fn initialize(
-        &mut self,
-        values: &mut Values,
-        x: &mut [f64],
-        ctx: &mut Context,
-    ) -> Result<(), ModelError> {
-        let _ = (values, x, ctx);
-        Ok(())
-    }
-
-    /// der(x) at `time_s`.
-    fn derivatives(
-        &self,
-        values: &Values,
-        x: &[f64],
-        time_s: f64,
-        dx: &mut [f64],
-    ) -> Result<(), ModelError> {
-        let _ = (values, x, time_s);
-        dx.fill(0.0);
-        Ok(())
-    }
-
-    /// The event indicators (the description's `event_indicator`
-    /// variables): an event where one changes sign.
-    fn event_indicators(
-        &self,
-        values: &Values,
-        x: &[f64],
-        time_s: f64,
-        z: &mut [f64],
-    ) -> Result<(), ModelError> {
-        let _ = (values, x, time_s);
-        z.fill(1.0);
-        Ok(())
-    }
-
-    /// An event at `time_s` (state, time or step event, and once after
-    /// initialization): reset states in `x`, change discrete values,
-    /// schedule the next time event, or end the simulation. A change of `x`
-    /// is reported to the importer even if `states_changed` is not set.
-    fn event_update(
-        &mut self,
-        values: &mut Values,
-        x: &mut [f64],
-        time_s: f64,
-        ctx: &mut Context,
-    ) -> Result<EventUpdate, ModelError> {
-        let _ = (values, x, time_s, ctx);
-        Ok(EventUpdate::default())
-    }
-
-    /// The outputs that are not states, from the states and inputs.
-    fn outputs(
-        &mut self,
-        values: &mut Values,
-        x: &[f64],
-        time_s: f64,
-        ctx: &mut Context,
-    ) -> Result<(), ModelError> {
-        let _ = (values, x, time_s, ctx);
-        Ok(())
-    }
-
-    /// The states' nominal magnitudes.
-    fn nominals(&self, nominal: &mut [f64]) {
-        nominal.fill(1.0);
-    }
-
-    /// After an accepted integrator step (the importer's under Model
-    /// Exchange; each substep under Co-Simulation when the description sets
-    /// `needs_completed_integrator_step`): `Ok(true)` is a step event.
-    fn completed_integrator_step(
-        &mut self,
-        values: &mut Values,
-        x: &[f64],
-        time_s: f64,
-        ctx: &mut Context,
-    ) -> Result<bool, ModelError> {
-        let _ = (values, x, time_s, ctx);
-        Ok(false)
-    }
-
-    /// The model's own memory (beyond `values` and `x`), for FMU states.
-    fn save(&self) -> Vec<f64> {
-        Vec::new()
-    }
-
-    /// Rebuilds the memory [`Equations::save`] wrote.
-    fn restore(&mut self, saved: &[f64]) -> Result<(), ModelError> {
-        let _ = saved;
-        Ok(())
-    }
-}
+pub use context::Context;
+pub use equations::Equations;
+pub use error::{ErrorStatus, ModelError};
 
 /// The capabilities [`Ode`] provides for any [`Equations`] model: Model
 /// Exchange beside Co-Simulation, variable communication steps, FMU states
 /// (get, set, serialize). Set `needs_completed_integrator_step` or
 /// `has_event_mode` on top where the model wants them.
+///
+/// ```
+/// use fmu_export::model_description::{Capabilities, ModelDescription};
+///
+/// let capabilities = Capabilities { needs_completed_integrator_step: true, ..fmu_export::ode_capabilities() };
+/// assert!(capabilities.model_exchange && capabilities.can_serialize_fmu_state);
+/// let xml = ModelDescription { capabilities, ..Default::default() }.to_xml();
+/// assert!(xml.contains(r#"canGetAndSetFMUstate="true""#));
+/// assert!(xml.contains(r#"completedIntegratorStepNotNeeded="false""#));
+/// ```
 pub fn ode_capabilities() -> model_description::Capabilities {
     model_description::Capabilities {
         model_exchange: true,
@@ -300,6 +53,29 @@ pub fn ode_capabilities() -> model_description::Capabilities {
 /// (`ModelDescription::validate`, the independent variable FMI 3.0 needs):
 /// the reason if not. Use it in the model crate's tests: the bundler only
 /// sees that the description could not be built.
+///
+/// ```
+/// use fmu_export::model_description::{units, ModelDescription, Variable};
+/// use fmu_export::Equations;
+///
+/// /// A state derivative, but Model Exchange is not declared.
+/// #[derive(Default)]
+/// struct Forgetful;
+///
+/// impl Equations for Forgetful {
+///     fn description() -> ModelDescription {
+///         let x = Variable::continuous_state(1, "x", "1", "the state");
+///         let dx = Variable::state_derivative(2, "der(x)", "1", 1, "its rate").depends_on(&[1]);
+///         let time = Variable::independent_time(0);
+///         ModelDescription { units: vec![units::ONE, units::SECOND], variables: vec![time, x, dx], ..Default::default() }
+///     }
+/// }
+///
+/// assert_eq!(
+///     fmu_export::check_equations::<Forgetful>(),
+///     Err("der(x) is a state derivative, but the FMU does not declare Model Exchange".to_string())
+/// );
+/// ```
 pub fn check_equations<E: Equations>() -> Result<(), String> {
     let d = E::description();
     d.validate()?;
@@ -315,7 +91,38 @@ fn state_elements(state_vrs: &[u32], values: &Values) -> Vec<f64> {
 }
 
 /// An [`Equations`] model as an FMU ([`Model`]): Model Exchange hands its
-/// equations to the importer, Co-Simulation integrates them.
+/// equations to the importer, Co-Simulation integrates them. What an
+/// importer's solver sees under Model Exchange ([`Equations`] has the
+/// Co-Simulation side):
+///
+/// ```
+/// use fmu_export::model_description::{Capabilities, Kind, ModelDescription, Variable};
+/// use fmu_export::{Equations, Model, ModelError, Ode, Values};
+///
+/// /// der(x) = -2 x from x = 3.
+/// #[derive(Default)]
+/// struct Decay;
+///
+/// impl Equations for Decay {
+///     fn description() -> ModelDescription {
+///         let x = Variable::continuous_state(1, "x", "1", "the state").exact(Kind::real("1", Some(3.0)));
+///         let dx = Variable::state_derivative(2, "der(x)", "1", 1, "-2 x").depends_on(&[1]);
+///         let me = Capabilities { model_exchange: true, ..Default::default() };
+///         ModelDescription { variables: vec![x, dx], capabilities: me, ..Default::default() }
+///     }
+///     fn derivatives(&self, _: &Values, x: &[f64], _t: f64, dx: &mut [f64]) -> Result<(), ModelError> {
+///         dx[0] = -2.0 * x[0];
+///         Ok(())
+///     }
+/// }
+///
+/// let values = Values::from_description(&Decay::description());
+/// let mut fmu = Ode::<Decay>::new(&values);
+/// let (mut x, mut dx) = ([0.0], [0.0]);
+/// fmu.continuous_states(&mut x);
+/// fmu.derivatives(&values, 0.0, &mut dx).unwrap();
+/// assert_eq!((x, dx), ([3.0], [-6.0]));
+/// ```
 pub struct Ode<E: Equations> {
     eq: E,
     /// Value references of the states and of their derivatives, in order;

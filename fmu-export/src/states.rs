@@ -7,6 +7,16 @@ use model_description::LOG_CATEGORIES;
 /// The FMI 2.0 states an instance can be in: those of Co-Simulation
 /// (section 4.2.4) and Model Exchange (3.2.3); Step Complete is the former's
 /// only, Event and Continuous-Time Mode the latter's.
+///
+/// ```
+/// use fmu_export::calls::Interface;
+/// use fmu_export::State;
+///
+/// assert!(State::StepComplete.belongs_to(Interface::CoSimulation, false));
+/// assert!(!State::EventMode.belongs_to(Interface::CoSimulation, false));
+/// // An FMI 3.0 Co-Simulation instance created with eventModeUsed = true:
+/// assert!(State::EventMode.belongs_to(Interface::CoSimulation, true));
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum State {
     /// After fmi2Instantiate, before fmi2EnterInitializationMode.
@@ -39,6 +49,12 @@ impl State {
 
     /// Whether an instance of `interface` (created with `event_mode_used`)
     /// can be in this state.
+    ///
+    /// ```
+    /// use fmu_export::{calls::Interface, State};
+    /// assert!(State::ContinuousTimeMode.belongs_to(Interface::ModelExchange, false));
+    /// assert!(!State::ContinuousTimeMode.belongs_to(Interface::CoSimulation, true));
+    /// ```
     pub const fn belongs_to(self, interface: Interface, event_mode_used: bool) -> bool {
         match self {
             State::StepComplete => matches!(interface, Interface::CoSimulation),
@@ -50,7 +66,18 @@ impl State {
 }
 
 /// The log categories of the standard ([`LOG_CATEGORIES`]) a message can
-/// go under; each has the status it is sent with.
+/// go under; each has the status it is sent with (exported as
+/// `fmu_export::LogCategory`).
+///
+/// ```
+/// use fmu_export::{ffi, LogCategory};
+///
+/// assert_eq!(LogCategory::Events.status(), ffi::FMI2_OK);
+/// assert_eq!(LogCategory::Discard.status(), ffi::FMI2_DISCARD);
+/// // Its number is its row of the XML's <LogCategories>.
+/// let (name, _) = fmu_export::model_description::LOG_CATEGORIES[LogCategory::Warning as usize];
+/// assert_eq!(name, "logStatusWarning");
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Category {
     /// logEvents: what happens (events, mode changes), status OK.
@@ -67,6 +94,11 @@ pub enum Category {
 
 impl Category {
     /// The status a message of this category is sent with.
+    ///
+    /// ```
+    /// use fmu_export::{ffi, LogCategory};
+    /// assert_eq!(LogCategory::Error.status(), ffi::FMI2_ERROR);
+    /// ```
     pub fn status(self) -> Fmi2Status {
         match self {
             Category::Events | Category::All => FMI2_OK,

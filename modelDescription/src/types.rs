@@ -7,6 +7,16 @@ use crate::Kind;
 
 /// The FMI 3.0 integer types other than Int32 (which is [`Kind::Integer`],
 /// FMI 2.0's Integer), FMI 3.0 section 2.4.7.5.
+///
+/// ```
+/// use model_description::{IntType, Kind, ValueType, Variable};
+///
+/// assert_eq!(IntType::UInt16.range(), (0, 65535));
+/// assert_eq!(IntType::Int8.value_type(), ValueType::Int8);
+/// let a = Variable::input_of(4, "a", Kind::int(IntType::Int8, Some(-3)), "an Int8");
+/// assert_eq!(a.check_int(200).unwrap_err(), "a = 200 refused: not a value of its type Int8 [-128, 127]");
+/// assert_eq!(a.fmi2_type(), None); // FMI 2.0 has no Int8: its file leaves a out
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum IntType {
     /// `<Int8>`, fmi3GetInt8.
@@ -27,6 +37,10 @@ pub enum IntType {
 
 impl IntType {
     /// The element name of the FMI 3.0 XML.
+    ///
+    /// ```
+    /// assert_eq!(model_description::IntType::UInt64.name(), "UInt64");
+    /// ```
     pub fn name(self) -> &'static str {
         match self {
             IntType::Int8 => "Int8",
@@ -40,6 +54,11 @@ impl IntType {
     }
 
     /// The smallest and largest value of the C type.
+    ///
+    /// ```
+    /// use model_description::IntType;
+    /// assert_eq!(IntType::Int64.range(), (i64::MIN as i128, i64::MAX as i128));
+    /// ```
     pub fn range(self) -> (i128, i128) {
         match self {
             IntType::Int8 => (i8::MIN.into(), i8::MAX.into()),
@@ -53,6 +72,11 @@ impl IntType {
     }
 
     /// The value type of a variable of this integer type.
+    ///
+    /// ```
+    /// use model_description::{IntType, ValueType};
+    /// assert_eq!(IntType::UInt32.value_type(), ValueType::UInt32);
+    /// ```
     pub fn value_type(self) -> ValueType {
         match self {
             IntType::Int8 => ValueType::Int8,
@@ -68,6 +92,14 @@ impl IntType {
 
 /// The value type of a variable: what its FMI 3.0 element is called and
 /// which fmi3Get/Set function reads it (an enumeration: fmi3GetInt64).
+///
+/// ```
+/// use model_description::{ValueType, Variability, Variable};
+///
+/// let gain = Variable::float32_parameter(1, "g", "1", 0.5, Variability::Fixed, "a gain");
+/// assert_eq!(gain.value_type(), ValueType::Float32);
+/// assert_eq!(ValueType::Float32.to_string(), "Float32"); // the FMI 3.0 element
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 #[allow(missing_docs)]
 pub enum ValueType {
@@ -94,6 +126,21 @@ impl std::fmt::Display for ValueType {
 }
 
 /// One `<Dimension>` of an array variable (FMI 3.0 section 2.4.7.3).
+///
+/// ```
+/// use model_description::{units, Dimension, Kind, ModelDescription, Variability, Variable};
+///
+/// let n = Variable::structural_parameter(1, "n", 3, "the number of states");
+/// let x0 = Variable::parameter_of(2, "x0", Kind::real("1", Some(0.0)), Variability::Fixed, "start")
+///     .dimensions(&[Dimension::Parameter(1)]);
+/// let md = ModelDescription {
+///     units: vec![units::ONE, units::SECOND],
+///     variables: vec![Variable::independent_time(0), n, x0],
+///     ..Default::default()
+/// };
+/// assert_eq!(md.variables[2].element_count(&md), 3);
+/// assert!(md.to_xml_fmi3().unwrap().contains(r#"<Dimension valueReference="1"/>"#));
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Dimension {
     /// `<Dimension start="n"/>`: a fixed size.
@@ -106,6 +153,18 @@ pub enum Dimension {
 /// The element values of a variable, in row-major order (FMI 3.0 section
 /// 2.2.6.2): the start values of an array ([`Variable::start_elements`](crate::Variable::start_elements)) and
 /// what the export layer stores. One element for a scalar.
+///
+/// ```
+/// use model_description::{Dimension, Elements, Kind, ModelDescription, ValueType, Variability, Variable};
+///
+/// let v = Variable::parameter_of(5, "v", Kind::real("1", Some(0.0)), Variability::Tunable, "a vector")
+///     .dimensions(&[Dimension::Fixed(2)])
+///     .start_elements(Elements::Float64(vec![1.0, 2.5]));
+/// let md = ModelDescription { variables: vec![v.clone()], ..Default::default() };
+/// let start = v.initial_elements(&md);
+/// assert_eq!((start.len(), start.value_type()), (2, ValueType::Float64));
+/// assert_eq!(start.texts(), ["1", "2.5"]); // as the XML writes them: start="1 2.5"
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 #[allow(missing_docs)]
 pub enum Elements {
@@ -152,16 +211,29 @@ pub(crate) fn hex(bytes: &[u8]) -> String {
 
 impl Elements {
     /// The number of elements.
+    ///
+    /// ```
+    /// assert_eq!(model_description::Elements::Int8(vec![1, 2, 3]).len(), 3);
+    /// ```
     pub fn len(&self) -> usize {
         each_elements!(self, v => v.len())
     }
 
     /// No elements.
+    ///
+    /// ```
+    /// assert!(model_description::Elements::Boolean(vec![]).is_empty());
+    /// ```
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }
 
     /// The value type the elements are of.
+    ///
+    /// ```
+    /// use model_description::{Elements, ValueType};
+    /// assert_eq!(Elements::Binary(vec![vec![0xff]]).value_type(), ValueType::Binary);
+    /// ```
     pub fn value_type(&self) -> ValueType {
         match self {
             Elements::Float64(_) => ValueType::Float64,
@@ -182,6 +254,11 @@ impl Elements {
 
     /// Each element as the XML writes it (a number, `true`/`false`, the
     /// string itself, hexadecimal bytes).
+    ///
+    /// ```
+    /// use model_description::Elements;
+    /// assert_eq!(Elements::Boolean(vec![true, false]).texts(), ["true", "false"]);
+    /// ```
     pub fn texts(&self) -> Vec<String> {
         match self {
             Elements::Boolean(v) => v.iter().map(|b| b.to_string()).collect(),
@@ -220,6 +297,12 @@ impl Elements {
 
     /// `n` elements of the type of `kind`, each its start value (or 0,
     /// false, empty where it has none).
+    ///
+    /// ```
+    /// use model_description::{Elements, Kind};
+    /// let zeros = Elements::filled(&Kind::real("1", Some(0.0)), 3);
+    /// assert_eq!(zeros, Elements::Float64(vec![0.0; 3]));
+    /// ```
     pub fn filled(kind: &Kind, n: usize) -> Elements {
         fn int<T: TryFrom<i128> + Default + Clone>(start: Option<i128>, n: usize) -> Vec<T> {
             let x = start.and_then(|s| T::try_from(s).ok()).unwrap_or_default();
@@ -258,6 +341,11 @@ pub(crate) enum Number {
 
 impl Kind {
     /// A Float32 without limits.
+    ///
+    /// ```
+    /// use model_description::Kind;
+    /// assert!(Kind::float32("V", Some(1.5)).is_float());
+    /// ```
     pub fn float32(unit: &'static str, start: Option<f32>) -> Self {
         Kind::Float32 {
             unit,
@@ -268,6 +356,12 @@ impl Kind {
     }
 
     /// An integer of type `ty` without limits other than the type's.
+    ///
+    /// ```
+    /// use model_description::{IntType, Kind, Variable};
+    /// let v = Variable::input_of(1, "n", Kind::int(IntType::UInt8, Some(255)), "a byte");
+    /// assert_eq!(v.check_int(256).unwrap_err(), "n = 256 refused: not a value of its type UInt8 [0, 255]");
+    /// ```
     pub fn int(ty: IntType, start: Option<i128>) -> Self {
         Kind::Int {
             ty,
@@ -280,6 +374,12 @@ impl Kind {
 
 impl Kind {
     /// A Float64 (Real) or Float32.
+    ///
+    /// ```
+    /// use model_description::Kind;
+    /// assert!(Kind::real("1", None).is_float());
+    /// assert!(!Kind::Boolean { start: None }.is_float());
+    /// ```
     pub fn is_float(&self) -> bool {
         matches!(self, Kind::Real { .. } | Kind::Float32 { .. })
     }
