@@ -25,6 +25,9 @@ pub struct Package {
     /// The name of its cdylib target (the library's file stem without
     /// `lib`), None if it builds no cdylib.
     pub cdylib: Option<String>,
+    /// The FMI versions its manifest says it is for
+    /// (`[package.metadata.fmu] fmi-versions = ["3.0"]`); None: any.
+    pub fmi_versions: Option<Vec<String>>,
 }
 
 impl Package {
@@ -77,6 +80,9 @@ impl Workspace {
                     .flatten()
                     .find(|t| has_kind(t, "cdylib"))
                     .map(|t| text(&t["name"])),
+                fmi_versions: p["metadata"]["fmu"]["fmi-versions"]
+                    .as_array()
+                    .map(|list| list.iter().map(text).collect()),
             })
             .collect();
         Ok(Workspace {

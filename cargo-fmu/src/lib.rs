@@ -168,8 +168,19 @@ fn loadable_build(builds: &[Artifacts], host: Option<Platform>) -> Option<&Artif
     builds.iter().find(|a| Some(a.platform) == host)
 }
 
+impl Package {
+    /// Whether the package is packed as `version`: its manifest's
+    /// `[package.metadata.fmu] fmi-versions` lists it, or has no such list.
+    /// (A model with FMI 3.0 arrays has no FMI 2.0 form worth shipping.)
+    pub fn is_for(&self, version: FmiVersion) -> bool {
+        self.fmi_versions
+            .as_ref()
+            .is_none_or(|list| list.iter().any(|v| v == version.name()))
+    }
+}
+
 /// Builds the crates of `options` and packs each as an FMU of every
-/// version asked for, with the binaries of every target; returns the FMUs' paths.
+/// version asked for (those its manifest lists: [`Package::is_for`]), with the binaries of every target; returns the FMUs' paths.
 pub fn build_fmus(options: &Options) -> Result<Vec<PathBuf>> {
     let workspace = Workspace::load(options.manifest_path.as_deref())?;
     let packages = chosen_packages(&workspace, options)?;
@@ -217,7 +228,7 @@ pub fn build_fmus(options: &Options) -> Result<Vec<PathBuf>> {
         .unwrap_or_else(|| workspace.target_dir.join("fmu"));
     let mut fmus = Vec::new();
     for &version in &options.versions {
-        for package in &packages {
+        for package in packages.iter().filter(|p| p.is_for(version)) {
             let binaries = packed
                 .iter()
                 .map(|a| Ok((a.platform, a.cdylib(package)?)))

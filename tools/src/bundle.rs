@@ -149,30 +149,10 @@ pub fn example_packages(workspace: &Workspace) -> Vec<&Package> {
     packages
 }
 
-/// Whether the example crate in `folder` is packed as FMI `version`: yes,
-/// unless its Cargo.toml lists others in `[package.metadata.fmu-examples]
-/// fmi-versions = ["3.0"]` (StateSpace: FMI 2.0 has no arrays).
-fn example_has_version(folder: &Path, version: FmiVersion) -> Result<bool> {
-    let manifest = folder.join("Cargo.toml");
-    let text = std::fs::read_to_string(&manifest)
-        .with_context(|| format!("cannot read {}", manifest.display()))?;
-    let Some(list) = text
-        .lines()
-        .find_map(|l| l.trim().strip_prefix("fmi-versions = "))
-    else {
-        return Ok(true);
-    };
-    let name = match version {
-        FmiVersion::Two => "\"2.0\"",
-        FmiVersion::Three => "\"3.0\"",
-    };
-    Ok(list.contains(name))
-}
-
 /// Builds the example FMU crates (release, this machine's glibc) and packs
 /// each, with the crate's `resources/` folder if it has one, as FMI 2.0
 /// into `<out>/2.0/<Model>.fmu` and FMI 3.0 into `<out>/3.0/<Model>.fmu`
-/// (those of `versions` the crate has: `example_has_version`).
+/// (those of `versions` its manifest lists: `Package::is_for`).
 pub fn build_and_bundle_examples(out: &Path, versions: &[FmiVersion]) -> Result<Vec<PathBuf>> {
     let workspace = workspace()?;
     let names: Vec<&str> = example_packages(&workspace)
@@ -188,7 +168,7 @@ pub fn build_and_bundle_examples(out: &Path, versions: &[FmiVersion]) -> Result<
     for &version in versions {
         let mut with_version = Vec::new();
         for &package in &packages {
-            if example_has_version(package.dir(), version)? {
+            if package.is_for(version) {
                 with_version.push(package);
             }
         }
@@ -332,16 +312,16 @@ mod tests {
 
     #[test]
     fn an_example_is_packed_as_the_versions_its_manifest_lists() {
-        let examples = workspace_root().join(EXAMPLES_DIR);
-        let versions = |model: &str| {
-            [FmiVersion::Two, FmiVersion::Three]
-                .map(|v| example_has_version(&examples.join(model), v).unwrap())
+        let workspace = workspace().unwrap();
+        let packages = example_packages(&workspace);
+        let versions = |name: &str| {
+            let package = packages.iter().find(|p| p.name == name).unwrap();
+            FmiVersion::ALL.map(|v| package.is_for(v))
         };
-        // StateSpace: fmi-versions = ["3.0"] (FMI 2.0 has no arrays).
-        assert_eq!(versions("StateSpace"), [false, true]);
+        // StateSpace: [package.metadata.fmu] fmi-versions = ["3.0"] (FMI
+        // 2.0 has no arrays).
+        assert_eq!(versions("example-state-space"), [false, true]);
         // No list: both.
-        assert_eq!(versions("Dahlquist"), [true, true]);
-        let missing = example_has_version(&examples.join("NoSuchModel"), FmiVersion::Two);
-        assert!(missing.unwrap_err().to_string().contains("cannot read"));
+        assert_eq!(versions("example-dahlquist"), [true, true]);
     }
 }
