@@ -87,7 +87,10 @@ fn cargo_fmu_packs_the_examples_as_bundle_does() {
     // StateSpace's manifest says fmi-versions = ["3.0"]: no FMI 2.0 FMU of
     // it, though `--fmi all` asked for both.
     assert!(!out.path().join("2.0/StateSpace.fmu").exists());
-    let (_, xml) = zip_names_and(&out.path().join("3.0/StateSpace.fmu"), "modelDescription.xml");
+    let (_, xml) = zip_names_and(
+        &out.path().join("3.0/StateSpace.fmu"),
+        "modelDescription.xml",
+    );
     assert!(xml.contains("fmiVersion=\"3.0\""));
     // The resource is the crate's file (the model's output is its first byte).
     let fmu = out.path().join("2.0/Resource.fmu");
