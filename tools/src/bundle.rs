@@ -166,12 +166,11 @@ pub fn build_and_bundle_examples(out: &Path, versions: &[FmiVersion]) -> Result<
         .run()?;
     let mut fmus = Vec::new();
     for &version in versions {
-        let mut with_version = Vec::new();
-        for &package in &packages {
-            if package.is_for(version) {
-                with_version.push(package);
-            }
-        }
+        let with_version: Vec<&Package> = packages
+            .iter()
+            .copied()
+            .filter(|p| p.is_for(version))
+            .collect();
         let out_dir = out.join(version.name());
         fmus.extend(bundle_builds(
             &with_version,
