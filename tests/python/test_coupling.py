@@ -1,5 +1,5 @@
 """The calling orders a master may use within FMI 2.0's rules, and the loop
-each gives with the sampled controller (README, "Coupling the two FMUs"):
+each gives with the sampled controller (docs/coupling.md):
 fmpy drives the FMUs in each order, the scipy oracle computes each loop
 independently, and our master's `--coupling` runs three of them."""
 

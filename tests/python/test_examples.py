@@ -24,6 +24,8 @@ def test_fmpy_closed_loop_example_prints_table4_igwo_row(plant_fmu, controller_f
         r"tr = (\S+) s, Mp = (\S+) %, ts = (\S+) s, rotor_y\(5 s\) = (\S+) um\n", run.stdout)
     assert printed, f"unexpected output: {run.stdout!r}"
     tr, mp, ts, y_end = map(float, printed.groups())
+    # The README quotes the line: it must be what the example prints today.
+    assert f"prints `{run.stdout.strip()}`" in (ROOT / "README.md").read_text()
 
     # Table 4, IGWO row: the acceptance figures of docs/REFERENCE.md section 1, with the
     # tolerances of test_fmus.py (the paper's figures are 0.32 s, 3.8 %, 0.87 s).

@@ -46,6 +46,12 @@ fn master_reproduces_table4() {
         md.contains("| IGWO-PID | 800 | 0.001 | 144.66 | 0.3188 [0.32] |"),
         "{md}"
     );
+    // The README shows the table `reproduce` prints: every row as printed.
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../README.md"))
+        .expect("README.md");
+    for row in md.lines().filter(|l| l.starts_with("| ") && l.contains("-PID |")) {
+        assert!(readme.contains(row), "README.md lacks the row `reproduce` prints: {row}");
+    }
 }
 
 /// The FMU path and the in-process path run the same code in the same

@@ -67,6 +67,9 @@ pub enum BuildKind {
 /// `release`).
 const FMU_PROFILE: &str = "fmu-release";
 
+/// The cargo profile of the toolkit's examples.
+const EXAMPLES_PROFILE: &str = "release";
+
 /// The workspace's packages (`cargo metadata`).
 fn workspace() -> Result<Workspace> {
     Workspace::load(Some(&workspace_root().join("Cargo.toml")))
@@ -149,21 +152,24 @@ pub fn example_packages(workspace: &Workspace) -> Vec<&Package> {
     packages
 }
 
-/// Builds the example FMU crates (release, this machine's glibc) and packs
-/// each, with the crate's `resources/` folder if it has one, as FMI 2.0
-/// into `<out>/2.0/<Model>.fmu` and FMI 3.0 into `<out>/3.0/<Model>.fmu`
-/// (those of `versions` its manifest lists: `Package::is_for`).
-pub fn build_and_bundle_examples(out: &Path, versions: &[FmiVersion]) -> Result<Vec<PathBuf>> {
+/// Builds the example FMU crates (as portable as the main FMUs: for glibc
+/// 2.17 where cargo-zigbuild is installed) and packs each, with the crate's
+/// `resources/` folder if it has one, as FMI 2.0 into `<out>/2.0/<Model>.fmu`
+/// and FMI 3.0 into `<out>/3.0/<Model>.fmu` (those of `versions` its
+/// manifest lists: `Package::is_for`).
+pub fn build_and_bundle_examples(
+    out: &Path,
+    versions: &[FmiVersion],
+) -> Result<(Vec<PathBuf>, BuildKind)> {
     let workspace = workspace()?;
     let names: Vec<&str> = example_packages(&workspace)
         .iter()
         .map(|p| p.name.as_str())
         .collect();
     let packages = fmu_packages(&workspace, &names)?;
-    let host = Build::new(&workspace.root)
-        .profile("release")
-        .packages(packages.iter().copied())
-        .run()?;
+    // The quicker `release` profile: the examples' speed does not matter,
+    // their portability does.
+    let (host, kind) = build_release(&workspace, &packages, true, EXAMPLES_PROFILE)?;
     let mut fmus = Vec::new();
     for &version in versions {
         let with_version: Vec<&Package> = packages
@@ -179,7 +185,7 @@ pub fn build_and_bundle_examples(out: &Path, versions: &[FmiVersion]) -> Result<
             &[(version, &out_dir)],
         )?);
     }
-    Ok(fmus)
+    Ok((fmus, kind))
 }
 
 /// Where cargo-zigbuild is: on PATH, or in the workspace's `.venv/bin`, where
@@ -200,13 +206,14 @@ pub fn zigbuild_dir(workspace: &Path) -> Option<Option<PathBuf>> {
     works(&venv_bin.join("cargo-zigbuild")).then_some(Some(venv_bin))
 }
 
-/// Builds `packages` with the FMUs' profile for this machine; returns the
+/// Builds `packages` with cargo `profile` for this machine; returns the
 /// libraries. `portable`: with cargo-zigbuild for glibc 2.17 when it is
 /// installed, else (or when that fails) natively, saying so.
 fn build_release(
     workspace: &Workspace,
     packages: &[&Package],
     portable: bool,
+    profile: &str,
 ) -> Result<(Artifacts, BuildKind)> {
     if portable {
         if let Some(extra_path) = zigbuild_dir(&workspace.root) {
@@ -219,7 +226,7 @@ fn build_release(
             // Not --quiet: on a fresh clone this compiles for a minute or
             // two, and cargo's "Compiling" lines show that something happens.
             match build
-                .profile(FMU_PROFILE)
+                .profile(profile)
                 .packages(packages.iter().copied())
                 .run()
             {
@@ -234,7 +241,7 @@ fn build_release(
         }
     }
     let artifacts = Build::new(&workspace.root)
-        .profile(FMU_PROFILE)
+        .profile(profile)
         .packages(packages.iter().copied())
         .run()
         .context("cargo build of the FMU crates")?;
@@ -276,7 +283,7 @@ pub fn build_and_bundle_platforms(
 ) -> Result<(Vec<PathBuf>, BuildKind)> {
     let workspace = workspace()?;
     let packages = fmu_packages(&workspace, &FMU_CRATES)?;
-    let (host, kind) = build_release(&workspace, &packages, !native)?;
+    let (host, kind) = build_release(&workspace, &packages, !native, FMU_PROFILE)?;
     let zig_dir = zigbuild_dir(&workspace.root).flatten();
     let mut cross = Vec::new();
     for &platform in others.iter().filter(|&&p| p != Platform::X86_64Linux) {

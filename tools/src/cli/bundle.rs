@@ -57,10 +57,7 @@ pub fn run(
             _ => vec![bundle::FmiVersion::Two, bundle::FmiVersion::Three],
         };
         writable_folder("--out", &out)?;
-        print_bundle((
-            bundle::build_and_bundle_examples(&out, &versions)?,
-            bundle::BuildKind::Native,
-        ));
+        print_bundle(bundle::build_and_bundle_examples(&out, &versions)?);
         return Ok(());
     }
     let out = out.unwrap_or_else(bundle::default_fmu_dir);

@@ -43,12 +43,9 @@ pub fn run(
         Some(dirs)
     };
     let phases = 4 + usize::from(function_seeds > 0) + usize::from(tuning_seeds > 0);
-    let mut phase = 0;
-    let mut next_phase = |what: &str| {
-        phase += 1;
-        announce(&format!("\n[{phase}/{phases}] {what}"));
-    };
-    next_phase("building the two FMUs (cargo) and bundling each as FMI 2.0 and FMI 3.0, and the example FMUs");
+    // Each phase's wall time, so the times a user reads come from this run.
+    let mut clock = PhaseClock::new(phases);
+    clock.next("building the two FMUs (cargo) and bundling each as FMI 2.0 and FMI 3.0, and the example FMUs");
     if let Some((dir2, dir3)) = &bundle_into {
         let targets = [
             (bundle::FmiVersion::Two, dir2.as_path()),
@@ -57,19 +54,16 @@ pub fn run(
         print_bundle(bundle::build_and_bundle_versions(&targets, false)?);
         // The toolkit's examples (the Reference FMUs' models) beside them,
         // as `bundle --examples` builds them.
-        print_bundle((
-            bundle::build_and_bundle_examples(
+        print_bundle(bundle::build_and_bundle_examples(
                 &bundle::default_examples_dir(),
                 &[bundle::FmiVersion::Two, bundle::FmiVersion::Three],
-            )?,
-            bundle::BuildKind::Native,
-        ));
+            )?);
     } else {
         announce("  --no-bundle: using the FMUs already there");
     }
     let (plant, controller) = fmus.load()?;
     let experiment = StepExperiment::default();
-    next_phase(&format!(
+    clock.next(&format!(
         "Table 4 and Figure 12: 4 closed loops of the two FMUs, {} s at h = {} s ({} steps each)",
         experiment.stop_time_s,
         experiment.step_s,
@@ -86,7 +80,7 @@ pub fn run(
         n_z: 21,
         ..Default::default()
     };
-    next_phase("Figure 9 and the bearing against current (Reynolds equation on 120 x 21 nodes)");
+    clock.next("Figure 9 and the bearing against current (Reynolds equation on 120 x 21 nodes)");
     mrf_tools::bearing_study::write_figure9(&out, &options)?;
     let table = mrf_tools::bearing_study::current_table_markdown(
         &mrf_tools::bearing_study::current_table(&options)?,
@@ -96,14 +90,14 @@ pub fn run(
         "{table}\nwrote {}/figure9.csv, figure9.png, bearing_vs_current.md",
         out.display()
     );
-    next_phase("Figure 10: 6 nonlinear rotor orbits (0, 1, 2 A; released and unbalanced), films re-solved every 1e-4 s");
+    clock.next("Figure 10: 6 nonlinear rotor orbits (0, 1, 2 A; released and unbalanced), films re-solved every 1e-4 s");
     figure10(&out)?;
     if function_seeds > 0 {
-        next_phase("Table 3 and Figure 7: the optimizers on the benchmark functions");
+        clock.next("Table 3 and Figure 7: the optimizers on the benchmark functions");
         super::functions::functions_study(function_seeds, Budget::BENCHMARK, &out)?;
     }
     if tuning_seeds > 0 {
-        next_phase("Table 4 by tuning: every optimizer on the in-process closed loop");
+        clock.next("Table 4 by tuning: every optimizer on the in-process closed loop");
         let args = ObjectiveArgs {
             fmus,
             backend: BackendChoice::InProcess,
@@ -119,7 +113,51 @@ pub fn run(
         };
         super::tune_study::tune_study(&args, tuning_seeds, Budget::PID, &out, "table4_tuned")?;
     }
+    clock.finish();
     Ok(())
+}
+
+/// Announces the phases of `reproduce` as `[k/n] what` and, as each ends,
+/// its wall time; `finish` ends the last and prints the whole run's.
+struct PhaseClock {
+    phases: usize,
+    phase: usize,
+    run_start: std::time::Instant,
+    phase_start: std::time::Instant,
+}
+
+impl PhaseClock {
+    fn new(phases: usize) -> Self {
+        let now = std::time::Instant::now();
+        Self {
+            phases,
+            phase: 0,
+            run_start: now,
+            phase_start: now,
+        }
+    }
+
+    fn end_phase(&mut self) {
+        if self.phase > 0 {
+            let seconds = self.phase_start.elapsed().as_secs_f64();
+            announce(&format!("[{}/{}] took {seconds:.1} s", self.phase, self.phases));
+        }
+    }
+
+    fn next(&mut self, what: &str) {
+        self.end_phase();
+        self.phase += 1;
+        self.phase_start = std::time::Instant::now();
+        announce(&format!("\n[{}/{}] {what}", self.phase, self.phases));
+    }
+
+    fn finish(mut self) {
+        self.end_phase();
+        announce(&format!(
+            "reproduce: done in {:.1} s",
+            self.run_start.elapsed().as_secs_f64()
+        ));
+    }
 }
 
 /// Figure 10 on the defaults: the released rotor and the unbalance orbit

@@ -41,7 +41,7 @@ pub struct Args {
     #[arg(long, value_enum, num_args = 0..=1, default_missing_value = "warnings")]
     pub log: Option<LogChoice>,
     /// Order of the calls at each communication point, each within FMI
-    /// 2.0's calling rules (README, "Coupling the two FMUs")
+    /// 2.0's calling rules (docs/coupling.md)
     #[arg(long, value_enum, default_value_t = CouplingChoice::Jacobi)]
     pub coupling: CouplingChoice,
     /// co-simulation: the sampled loop (every communication step); model-exchange:
