@@ -521,7 +521,9 @@ impl Function {
             ClockTiming => "this FMU has no clocks",
             EvaluateDiscreteStates => "the FMU declares providesEvaluateDiscreteStates = false",
             ActivateModelPartition => "this FMU does not provide Scheduled Execution",
-            CancelStep => "fmi2CancelStep is for a step that returned fmi2Pending, and this FMU never returns it",
+            CancelStep => {
+                "fmi2CancelStep is for a step that returned fmi2Pending, and this FMU never returns it"
+            }
             _ => return None,
         })
     }

@@ -74,7 +74,7 @@ fn state_from_code(c: u8) -> Result<State, String> {
         other => {
             return Err(format!(
                 "state machine code {other} is not a state an FMU state may hold"
-            ))
+            ));
         }
     })
 }
@@ -118,7 +118,9 @@ impl Snapshot {
         }
         let version = r.u32("the format version")?;
         if version != FORMAT_VERSION {
-            return Err(format!("format version {version} is not supported (this FMU reads version {FORMAT_VERSION})"));
+            return Err(format!(
+                "format version {version} is not supported (this FMU reads version {FORMAT_VERSION})"
+            ));
         }
         let n = r.u32("the GUID length")? as usize;
         let their_guid = String::from_utf8_lossy(r.take(n, "the GUID")?).into_owned();

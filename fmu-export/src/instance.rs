@@ -1,19 +1,19 @@
 //! One FMU instance: its state machine, values, model and logger.
 
-use crate::calls::{fmi3_wording, Interface};
+use crate::calls::{Interface, fmi3_wording};
 use crate::ffi::fmi3::Fmi3LogMessageCallback;
 use crate::ffi::*;
 use crate::fmu_state::Snapshot;
 use crate::model::Model;
 use crate::values::Values;
-use model_description::{Causality, ModelDescription, ScalarType, Variable, LOG_CATEGORIES};
+use model_description::{Causality, LOG_CATEGORIES, ModelDescription, ScalarType, Variable};
 use std::any::TypeId;
 use std::ffi::{CStr, CString};
 use std::sync::{Arc, Mutex};
 
-pub(crate) use crate::states::categories_at_instantiation;
 pub use crate::states::Category;
 pub use crate::states::State;
+pub(crate) use crate::states::categories_at_instantiation;
 
 /// The variable table and what is derived from it (see [`FmuStatics::shared`]).
 pub struct FmuStatics {
@@ -398,10 +398,9 @@ impl<M: Model> Instance<M> {
             if matches!(
                 v.causality,
                 model_description::Causality::Parameter | model_description::Causality::Input
-            ) {
-                if let Some(elements) = snapshot.values.elements(v.value_reference) {
-                    v.check_elements(&elements)?;
-                }
+            ) && let Some(elements) = snapshot.values.elements(v.value_reference)
+            {
+                v.check_elements(&elements)?;
             }
         }
         let mut model = M::restore_state(&snapshot.values, &snapshot.model)?;

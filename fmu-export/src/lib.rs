@@ -92,11 +92,11 @@ pub use instance::State;
 /// with; not an API to call.
 #[doc(hidden)]
 pub use instance::{ExportedTexts, FmuStatics};
-pub use isolating_alloc::{IsolatingAllocator, ISOLATION_BYTES};
+pub use isolating_alloc::{ISOLATION_BYTES, IsolatingAllocator};
 pub use model::{EventUpdate, LogCategory, LogMessage, Model};
 pub use model_description;
 pub use ode::{
-    check_equations, ode_capabilities, Context, Equations, ErrorStatus, ModelError, Ode,
+    Context, Equations, ErrorStatus, ModelError, Ode, check_equations, ode_capabilities,
 };
 pub use resources::path_from_file_uri;
 pub use values::{Element, Values};

@@ -36,7 +36,7 @@ pub fn path_from_file_uri(uri: &str) -> Result<PathBuf, String> {
             _ => {
                 return Err(format!(
                     "fmuResourceLocation {uri:?} names another host: only local files can be read"
-                ))
+                ));
             }
         }
     } else {

@@ -506,7 +506,7 @@ impl Values {
                     other => {
                         return Err(format!(
                             "value reference {vr}: Boolean byte {other} is neither 0 nor 1"
-                        ))
+                        ));
                     }
                 },
                 (3, Slot::Integer(_)) => Slot::Integer(reader.u32("an Integer value")? as i32),
@@ -517,7 +517,7 @@ impl Values {
                 _ => {
                     return Err(format!(
                         "value reference {vr}: tag {tag} does not match this model's variable"
-                    ))
+                    ));
                 }
             };
             slots.push(slot);

@@ -32,7 +32,7 @@ mod unit;
 
 pub use capabilities::Capabilities;
 pub use types::{Dimension, Elements, IntType, ValueType};
-pub use unit::{units, DisplayUnit, Unit};
+pub use unit::{DisplayUnit, Unit, units};
 pub use variable::{Causality, EnumItem, Initial, Kind, ScalarType, Variability, Variable};
 
 /// `<DefaultExperiment>` (FMI 2.0 section 2.2.5, FMI 3.0 section 2.4.6):
@@ -492,10 +492,10 @@ impl ModelDescription {
             if v.description.is_empty() {
                 return Err(format!("variable {} has no description", v.name));
             }
-            if let Some(unit) = v.unit() {
-                if !self.units.iter().any(|u| u.name == unit) {
-                    return Err(format!("variable {} uses undeclared unit {unit}", v.name));
-                }
+            if let Some(unit) = v.unit()
+                && !self.units.iter().any(|u| u.name == unit)
+            {
+                return Err(format!("variable {} uses undeclared unit {unit}", v.name));
             }
             let has_start = v.has_start();
             if v.causality == Causality::Independent
@@ -564,9 +564,9 @@ impl ModelDescription {
                             && x.value_type() == ValueType::Float64 => {}
                     _ => {
                         return Err(format!(
-                        "{} is the derivative of vr {state}, which is not a continuous local or output Real",
-                        v.name
-                    ))
+                            "{} is the derivative of vr {state}, which is not a continuous local or output Real",
+                            v.name
+                        ));
                     }
                 }
                 if !self.capabilities.model_exchange {
@@ -582,20 +582,22 @@ impl ModelDescription {
                     Some(_) if self.is_continuous_state(d) => {}
                     _ => {
                         return Err(format!(
-                        "{} depends on vr {d}, which is neither an input nor a continuous state",
-                        v.name
-                    ))
+                            "{} depends on vr {d}, which is neither an input nor a continuous state",
+                            v.name
+                        ));
                     }
                 }
             }
             for &d in v.initial_depends_on.iter() {
                 match self.variable(d) {
-                    Some(dep) if dep.causality == Causality::Input || dep.initial == Some(Initial::Exact) => {}
+                    Some(dep)
+                        if dep.causality == Causality::Input
+                            || dep.initial == Some(Initial::Exact) => {}
                     _ => {
                         return Err(format!(
                             "output {} depends initially on vr {d}, which is neither an input nor an exact parameter",
                             v.name
-                        ))
+                        ));
                     }
                 }
             }

@@ -94,10 +94,11 @@ fn validate_catches_table_mistakes() {
     assert!(md.validate().unwrap_err().contains("value reference 0"));
     let mut md = sample();
     md.variables[1].depends_on = vec![2];
-    assert!(md
-        .validate()
-        .unwrap_err()
-        .contains("neither an input nor a continuous state"));
+    assert!(
+        md.validate()
+            .unwrap_err()
+            .contains("neither an input nor a continuous state")
+    );
     let mut md = sample();
     md.variables[0] = Variable::real_input(0, "u", "N", 0.0, "input");
     assert!(md.validate().unwrap_err().contains("undeclared unit N"));
@@ -115,10 +116,11 @@ fn range_check_names_variable_value_and_limits() {
         msg.contains("k = 12.5 A") && msg.contains("[0, 10]"),
         "{msg}"
     );
-    assert!(k
-        .check_real(f64::NAN)
-        .unwrap_err()
-        .contains("not a finite number"));
+    assert!(
+        k.check_real(f64::NAN)
+            .unwrap_err()
+            .contains("not a finite number")
+    );
     assert!(k.check_real(10.0).is_ok());
 }
 
@@ -202,9 +204,10 @@ fn capability_flags_reach_the_xml_and_the_guid() {
     assert!(xml3.contains("hasEventMode=\"true\""), "{xml3}");
     md.capabilities.has_event_mode = false;
     md.capabilities.needs_completed_integrator_step = true;
-    assert!(md
-        .to_xml()
-        .contains("completedIntegratorStepNotNeeded=\"false\""));
+    assert!(
+        md.to_xml()
+            .contains("completedIntegratorStepNotNeeded=\"false\"")
+    );
     let xml3 = md.to_xml_fmi3().unwrap();
     assert!(
         xml3.contains("needsCompletedIntegratorStep=\"true\""),

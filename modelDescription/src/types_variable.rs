@@ -602,10 +602,10 @@ impl Variable {
             (Number::Int(a), Number::Int(b)) => a < b,
             _ => false,
         };
-        if let Number::Float(x) = value {
-            if !x.is_finite() {
-                return Err(format!("{} = {x} refused: not a finite number", self.name));
-            }
+        if let Number::Float(x) = value
+            && !x.is_finite()
+        {
+            return Err(format!("{} = {x} refused: not a finite number", self.name));
         }
         if lo.is_some_and(|lo| less(value, lo)) || hi.is_some_and(|hi| less(hi, value)) {
             let bound = |b: Option<Number>| b.map_or_else(|| "unbounded".to_owned(), text);

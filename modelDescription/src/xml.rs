@@ -2,7 +2,7 @@
 //! with quick-xml. Attributes are the `@` fields; element order follows the
 //! schema's sequence.
 
-use crate::{Causality, Initial, Kind, ModelDescription, Variability, LOG_CATEGORIES};
+use crate::{Causality, Initial, Kind, LOG_CATEGORIES, ModelDescription, Variability};
 use serde::Serialize;
 
 #[derive(Serialize)]
@@ -424,22 +424,21 @@ fn type_definitions(md: &ModelDescription) -> Option<TypeDefinitions<'_>> {
         if let Kind::Enumeration {
             type_name, items, ..
         } = &v.kind
+            && types.iter().all(|t| t.name != *type_name)
         {
-            if types.iter().all(|t| t.name != *type_name) {
-                types.push(SimpleType {
-                    name: type_name,
-                    enumeration: EnumerationType {
-                        items: items
-                            .iter()
-                            .map(|i| Item {
-                                name: i.name,
-                                value: i.value,
-                                description: i.description,
-                            })
-                            .collect(),
-                    },
-                });
-            }
+            types.push(SimpleType {
+                name: type_name,
+                enumeration: EnumerationType {
+                    items: items
+                        .iter()
+                        .map(|i| Item {
+                            name: i.name,
+                            value: i.value,
+                            description: i.description,
+                        })
+                        .collect(),
+                },
+            });
         }
     }
     (!types.is_empty()).then_some(TypeDefinitions { types })

@@ -6,8 +6,8 @@
 //! instantiation token, the FMI 3.0 capability flags.
 
 use crate::xml::{
-    causality, default_experiment, document, initial, log_categories, unit_definitions,
-    variability, DefaultExperiment, LogCategories, UnitDefinitions,
+    DefaultExperiment, LogCategories, UnitDefinitions, causality, default_experiment, document,
+    initial, log_categories, unit_definitions, variability,
 };
 use crate::{Dimension, IntType, Kind, ModelDescription, Variable};
 use serde::Serialize;
@@ -463,20 +463,19 @@ fn type_definitions(md: &ModelDescription) -> Option<TypeDefinitions<'_>> {
         if let Kind::Enumeration {
             type_name, items, ..
         } = &v.kind
+            && types.iter().all(|t| t.name != *type_name)
         {
-            if types.iter().all(|t| t.name != *type_name) {
-                types.push(EnumerationType {
-                    name: type_name,
-                    items: items
-                        .iter()
-                        .map(|i| Item {
-                            name: i.name,
-                            value: i64::from(i.value),
-                            description: i.description,
-                        })
-                        .collect(),
-                });
-            }
+            types.push(EnumerationType {
+                name: type_name,
+                items: items
+                    .iter()
+                    .map(|i| Item {
+                        name: i.name,
+                        value: i64::from(i.value),
+                        description: i.description,
+                    })
+                    .collect(),
+            });
         }
     }
     (!types.is_empty()).then_some(TypeDefinitions { types })

@@ -49,8 +49,14 @@ fn master_reproduces_table4() {
     // The README shows the table `reproduce` prints: every row as printed.
     let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../README.md"))
         .expect("README.md");
-    for row in md.lines().filter(|l| l.starts_with("| ") && l.contains("-PID |")) {
-        assert!(readme.contains(row), "README.md lacks the row `reproduce` prints: {row}");
+    for row in md
+        .lines()
+        .filter(|l| l.starts_with("| ") && l.contains("-PID |"))
+    {
+        assert!(
+            readme.contains(row),
+            "README.md lacks the row `reproduce` prints: {row}"
+        );
     }
 }
 

@@ -9,7 +9,7 @@
 
 use super::*;
 use crate::ffi::fmi3::*;
-use lifecycle::{c_text, create, enter_initialization, setup, Request};
+use lifecycle::{Request, c_text, create, enter_initialization, setup};
 
 pub fn version3() -> *const c_char {
     c"3.0".as_ptr()

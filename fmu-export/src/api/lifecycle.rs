@@ -244,12 +244,12 @@ pub(crate) fn setup<M: Model>(
             "startTime = {start} is not a finite number"
         )));
     }
-    if let Some(stop) = stop {
-        if !stop.is_finite() || stop < start {
-            return Err(Refused(format!(
-                "stopTime = {stop} must be a finite number not below startTime = {start}"
-            )));
-        }
+    if let Some(stop) = stop
+        && (!stop.is_finite() || stop < start)
+    {
+        return Err(Refused(format!(
+            "stopTime = {stop} must be a finite number not below startTime = {start}"
+        )));
     }
     inst.log_call(|| {
         format!("fmi2SetupExperiment(tolerance = {tolerance}, start = {start}, stop = {stop:?})")

@@ -6,12 +6,12 @@
 
 use crate::calls::{Function, Interface};
 use crate::ffi::*;
-use crate::fmu_state::{Snapshot, StateBox, STATE_BOX_MAGIC};
-use crate::instance::{FmuStatics, Instance, Logger, State, VarSlot, MAGIC};
+use crate::fmu_state::{STATE_BOX_MAGIC, Snapshot, StateBox};
+use crate::instance::{FmuStatics, Instance, Logger, MAGIC, State, VarSlot};
 use crate::model::Model;
 use model_description::{Causality, ScalarType, ValueType, Variable};
-use std::ffi::{c_char, CStr, CString};
-use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::ffi::{CStr, CString, c_char};
+use std::panic::{AssertUnwindSafe, catch_unwind};
 
 use CallError::{Discarded, Failed, NotFinite, Refused};
 
@@ -343,11 +343,7 @@ fn not_a_variable_of_type(
     let actual = expected.type_of(slot);
     let expected = expected.name();
     let article = |t: &str| {
-        if t.starts_with(['I', 'U']) {
-            "an"
-        } else {
-            "a"
-        }
+        if t.starts_with(['I', 'U']) { "an" } else { "a" }
     };
     Refused(format!(
         "variable {} (value reference {vr}) is {} {actual}, not {} {expected}",

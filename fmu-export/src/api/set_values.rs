@@ -21,11 +21,11 @@ pub(crate) fn apply<M: Model>(
         matches!(inst.state, State::StepComplete | State::EventMode) && touched.parameters;
     let before = parameters_changed.then(|| inst.values.clone());
     write(&mut inst.values);
-    if let Some(before) = before {
-        if let Err(e) = inst.model.parameters_changed(&inst.values) {
-            inst.values = before;
-            return Err(Refused(format!("parameter change refused: {e}")));
-        }
+    if let Some(before) = before
+        && let Err(e) = inst.model.parameters_changed(&inst.values)
+    {
+        inst.values = before;
+        return Err(Refused(format!("parameter change refused: {e}")));
     }
     if touched.inputs || parameters_changed || inst.state == State::InitializationMode {
         inst.outputs_stale = true;

@@ -32,13 +32,13 @@ pub(crate) fn step<M: Model>(inst: &mut Instance<M>, t: f64, h: f64) -> CallResu
                 inst.time
             )));
         }
-        if let Some(stop) = inst.stop_time {
-            if t + h > stop + 1e-9 * stop.abs().max(1.0) {
-                return Err(Refused(format!(
-                    "a step to {} s would pass the stopTime {stop} s given to fmi2SetupExperiment",
-                    t + h
-                )));
-            }
+        if let Some(stop) = inst.stop_time
+            && t + h > stop + 1e-9 * stop.abs().max(1.0)
+        {
+            return Err(Refused(format!(
+                "a step to {} s would pass the stopTime {stop} s given to fmi2SetupExperiment",
+                t + h
+            )));
         }
         inst.log_call(|| format!("fmi2DoStep(t = {t} s, h = {h} s)"));
         inst.model

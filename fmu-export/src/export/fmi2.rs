@@ -7,15 +7,15 @@
 #[macro_export]
 macro_rules! fmi2_lifecycle {
     ($model:ty) => {
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
             api::types_platform()
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub extern "C" fn fmi2GetVersion() -> *const c_char {
             api::version()
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi2SetDebugLogging(
             c: Fmi2Component,
             on: Fmi2Boolean,
@@ -24,7 +24,7 @@ macro_rules! fmi2_lifecycle {
         ) -> Fmi2Status {
             api::set_debug_logging::<$model>(c, on, n, cats)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi2Instantiate(
             name: Fmi2String,
             fmu_type: Fmi2Type,
@@ -38,11 +38,11 @@ macro_rules! fmi2_lifecycle {
                 name, fmu_type, guid, resources, functions, visible, logging_on,
             )
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi2FreeInstance(c: Fmi2Component) {
             api::free_instance::<$model>(c)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi2SetupExperiment(
             c: Fmi2Component,
             tolerance_defined: Fmi2Boolean,
@@ -78,7 +78,7 @@ macro_rules! fmi2_lifecycle {
 #[macro_export]
 macro_rules! fmi2_values {
     ($model:ty) => {
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi2GetReal(
             c: Fmi2Component,
             vr: *const Fmi2ValueReference,
@@ -87,7 +87,7 @@ macro_rules! fmi2_values {
         ) -> Fmi2Status {
             api::get_real::<$model>(c, vr, n, v)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi2GetInteger(
             c: Fmi2Component,
             vr: *const Fmi2ValueReference,
@@ -96,7 +96,7 @@ macro_rules! fmi2_values {
         ) -> Fmi2Status {
             api::get_integer::<$model>(c, vr, n, v)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi2GetBoolean(
             c: Fmi2Component,
             vr: *const Fmi2ValueReference,
@@ -105,7 +105,7 @@ macro_rules! fmi2_values {
         ) -> Fmi2Status {
             api::get_boolean::<$model>(c, vr, n, v)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi2GetString(
             c: Fmi2Component,
             vr: *const Fmi2ValueReference,
@@ -114,7 +114,7 @@ macro_rules! fmi2_values {
         ) -> Fmi2Status {
             api::get_string::<$model>(c, vr, n, v)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi2SetReal(
             c: Fmi2Component,
             vr: *const Fmi2ValueReference,
@@ -123,7 +123,7 @@ macro_rules! fmi2_values {
         ) -> Fmi2Status {
             api::set_real::<$model>(c, vr, n, v)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi2SetInteger(
             c: Fmi2Component,
             vr: *const Fmi2ValueReference,
@@ -132,7 +132,7 @@ macro_rules! fmi2_values {
         ) -> Fmi2Status {
             api::set_integer::<$model>(c, vr, n, v)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi2SetBoolean(
             c: Fmi2Component,
             vr: *const Fmi2ValueReference,
@@ -141,7 +141,7 @@ macro_rules! fmi2_values {
         ) -> Fmi2Status {
             api::set_boolean::<$model>(c, vr, n, v)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi2SetString(
             c: Fmi2Component,
             vr: *const Fmi2ValueReference,
@@ -158,25 +158,25 @@ macro_rules! fmi2_values {
 #[macro_export]
 macro_rules! fmi2_fmu_state {
     ($model:ty) => {
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi2GetFMUstate(
             c: Fmi2Component,
             s: *mut Fmi2FmuState,
         ) -> Fmi2Status {
             api::get_fmu_state::<$model>(c, s)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, s: Fmi2FmuState) -> Fmi2Status {
             api::set_fmu_state::<$model>(c, s)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi2FreeFMUstate(
             c: Fmi2Component,
             s: *mut Fmi2FmuState,
         ) -> Fmi2Status {
             api::free_fmu_state::<$model>(c, s)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
             c: Fmi2Component,
             s: Fmi2FmuState,
@@ -184,7 +184,7 @@ macro_rules! fmi2_fmu_state {
         ) -> Fmi2Status {
             api::serialized_fmu_state_size::<$model>(c, s, n)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi2SerializeFMUstate(
             c: Fmi2Component,
             s: Fmi2FmuState,
@@ -193,7 +193,7 @@ macro_rules! fmi2_fmu_state {
         ) -> Fmi2Status {
             api::serialize_fmu_state::<$model>(c, s, b, n)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
             c: Fmi2Component,
             b: *const Fmi2Byte,
@@ -210,7 +210,7 @@ macro_rules! fmi2_fmu_state {
 #[macro_export]
 macro_rules! fmi2_derivatives {
     ($model:ty) => {
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
             c: Fmi2Component,
             u: *const Fmi2ValueReference,
@@ -222,7 +222,7 @@ macro_rules! fmi2_derivatives {
         ) -> Fmi2Status {
             api::get_directional_derivative::<$model>(c, u, nu, z, nz, dv, dz)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
             c: Fmi2Component,
             vr: *const Fmi2ValueReference,
@@ -232,7 +232,7 @@ macro_rules! fmi2_derivatives {
         ) -> Fmi2Status {
             api::set_real_input_derivatives::<$model>(c, vr, n, order, v)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
             c: Fmi2Component,
             vr: *const Fmi2ValueReference,
@@ -250,7 +250,7 @@ macro_rules! fmi2_derivatives {
 #[macro_export]
 macro_rules! fmi2_co_simulation {
     ($model:ty) => {
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi2DoStep(
             c: Fmi2Component,
             t: Fmi2Real,
@@ -259,7 +259,7 @@ macro_rules! fmi2_co_simulation {
         ) -> Fmi2Status {
             api::do_step::<$model>(c, t, h, no_prior)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi2GetStatus(
             c: Fmi2Component,
             kind: Fmi2StatusKind,
@@ -267,7 +267,7 @@ macro_rules! fmi2_co_simulation {
         ) -> Fmi2Status {
             api::get_status::<$model>(c, kind, v)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi2GetRealStatus(
             c: Fmi2Component,
             kind: Fmi2StatusKind,
@@ -275,7 +275,7 @@ macro_rules! fmi2_co_simulation {
         ) -> Fmi2Status {
             api::get_real_status::<$model>(c, kind, v)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi2GetIntegerStatus(
             c: Fmi2Component,
             kind: Fmi2StatusKind,
@@ -283,7 +283,7 @@ macro_rules! fmi2_co_simulation {
         ) -> Fmi2Status {
             api::get_integer_status::<$model>(c, kind, v)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi2GetBooleanStatus(
             c: Fmi2Component,
             kind: Fmi2StatusKind,
@@ -291,7 +291,7 @@ macro_rules! fmi2_co_simulation {
         ) -> Fmi2Status {
             api::get_boolean_status::<$model>(c, kind, v)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi2GetStringStatus(
             c: Fmi2Component,
             kind: Fmi2StatusKind,
@@ -310,14 +310,14 @@ macro_rules! fmi2_model_exchange {
         // Model Exchange: answered if the description declares it;
         // otherwise every call is refused (the table has no state for
         // them on a co-simulation instance).
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi2NewDiscreteStates(
             c: Fmi2Component,
             e: *mut Fmi2EventInfo,
         ) -> Fmi2Status {
             api::new_discrete_states::<$model>(c, e)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
             c: Fmi2Component,
             no_prior: Fmi2Boolean,
@@ -326,11 +326,11 @@ macro_rules! fmi2_model_exchange {
         ) -> Fmi2Status {
             api::completed_integrator_step::<$model>(c, no_prior, enter_event, terminate)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi2SetTime(c: Fmi2Component, t: Fmi2Real) -> Fmi2Status {
             api::set_time::<$model>(c, t)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi2SetContinuousStates(
             c: Fmi2Component,
             x: *const Fmi2Real,
@@ -338,7 +338,7 @@ macro_rules! fmi2_model_exchange {
         ) -> Fmi2Status {
             api::set_continuous_states::<$model>(c, x, n)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi2GetDerivatives(
             c: Fmi2Component,
             dx: *mut Fmi2Real,
@@ -346,7 +346,7 @@ macro_rules! fmi2_model_exchange {
         ) -> Fmi2Status {
             api::get_derivatives::<$model>(c, dx, n)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi2GetEventIndicators(
             c: Fmi2Component,
             z: *mut Fmi2Real,
@@ -354,7 +354,7 @@ macro_rules! fmi2_model_exchange {
         ) -> Fmi2Status {
             api::get_event_indicators::<$model>(c, z, n)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi2GetContinuousStates(
             c: Fmi2Component,
             x: *mut Fmi2Real,
@@ -362,7 +362,7 @@ macro_rules! fmi2_model_exchange {
         ) -> Fmi2Status {
             api::get_continuous_states::<$model>(c, x, n)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
             c: Fmi2Component,
             x: *mut Fmi2Real,

@@ -34,11 +34,11 @@ macro_rules! export_fmi3 {
 #[macro_export]
 macro_rules! fmi3_lifecycle {
     ($model:ty) => {
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub extern "C" fn fmi3GetVersion() -> *const c_char {
             api::version3()
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi3SetDebugLogging(
             c: Fmi3Instance,
             on: Fmi3Boolean,
@@ -47,7 +47,7 @@ macro_rules! fmi3_lifecycle {
         ) -> Fmi3Status {
             api::set_debug_logging3::<$model>(c, on, n, cats)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi3InstantiateModelExchange(
             name: Fmi3String,
             token: Fmi3String,
@@ -61,7 +61,7 @@ macro_rules! fmi3_lifecycle {
                 name, token, resources, visible, logging_on, env, log,
             )
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
             name: Fmi3String,
             token: Fmi3String,
@@ -91,7 +91,7 @@ macro_rules! fmi3_lifecycle {
                 intermediate,
             )
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
             name: Fmi3String,
             token: Fmi3String,
@@ -117,11 +117,11 @@ macro_rules! fmi3_lifecycle {
                 unlock,
             )
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi3FreeInstance(c: Fmi3Instance) {
             api::free_instance::<$model>(c)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi3EnterInitializationMode(
             c: Fmi3Instance,
             tolerance_defined: Fmi3Boolean,
@@ -159,7 +159,7 @@ macro_rules! fmi3_lifecycle {
 #[macro_export]
 macro_rules! fmi3_values {
     ($model:ty) => {
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi3GetFloat64(
             c: Fmi3Instance,
             vr: *const Fmi3ValueReference,
@@ -169,7 +169,7 @@ macro_rules! fmi3_values {
         ) -> Fmi3Status {
             api::get_float64::<$model>(c, vr, nvr, v, nv)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi3SetFloat64(
             c: Fmi3Instance,
             vr: *const Fmi3ValueReference,
@@ -179,7 +179,7 @@ macro_rules! fmi3_values {
         ) -> Fmi3Status {
             api::set_float64::<$model>(c, vr, nvr, v, nv)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi3GetInt32(
             c: Fmi3Instance,
             vr: *const Fmi3ValueReference,
@@ -189,7 +189,7 @@ macro_rules! fmi3_values {
         ) -> Fmi3Status {
             api::get_int32::<$model>(c, vr, nvr, v, nv)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi3SetInt32(
             c: Fmi3Instance,
             vr: *const Fmi3ValueReference,
@@ -199,7 +199,7 @@ macro_rules! fmi3_values {
         ) -> Fmi3Status {
             api::set_int32::<$model>(c, vr, nvr, v, nv)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi3GetInt64(
             c: Fmi3Instance,
             vr: *const Fmi3ValueReference,
@@ -209,7 +209,7 @@ macro_rules! fmi3_values {
         ) -> Fmi3Status {
             api::get_int64::<$model>(c, vr, nvr, v, nv)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi3SetInt64(
             c: Fmi3Instance,
             vr: *const Fmi3ValueReference,
@@ -219,7 +219,7 @@ macro_rules! fmi3_values {
         ) -> Fmi3Status {
             api::set_int64::<$model>(c, vr, nvr, v, nv)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi3GetBoolean(
             c: Fmi3Instance,
             vr: *const Fmi3ValueReference,
@@ -229,7 +229,7 @@ macro_rules! fmi3_values {
         ) -> Fmi3Status {
             api::get_boolean3::<$model>(c, vr, nvr, v, nv)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi3SetBoolean(
             c: Fmi3Instance,
             vr: *const Fmi3ValueReference,
@@ -303,7 +303,7 @@ macro_rules! fmi3_values {
             get_string3,
             set_string3
         );
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi3GetBinary(
             c: Fmi3Instance,
             vr: *const Fmi3ValueReference,
@@ -314,7 +314,7 @@ macro_rules! fmi3_values {
         ) -> Fmi3Status {
             api::get_binary::<$model>(c, vr, nvr, sizes, v, nv)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi3SetBinary(
             c: Fmi3Instance,
             vr: *const Fmi3ValueReference,
@@ -326,7 +326,7 @@ macro_rules! fmi3_values {
             api::set_binary::<$model>(c, vr, nvr, sizes, v, nv)
         }
         // Clocks have no nValues: one value per value reference.
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi3GetClock(
             c: Fmi3Instance,
             vr: *const Fmi3ValueReference,
@@ -335,7 +335,7 @@ macro_rules! fmi3_values {
         ) -> Fmi3Status {
             api::get_other::<$model>(c, Fmi3Type::Clock, vr, nvr, v.is_null(), nvr)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi3SetClock(
             c: Fmi3Instance,
             vr: *const Fmi3ValueReference,
@@ -352,25 +352,25 @@ macro_rules! fmi3_values {
 #[macro_export]
 macro_rules! fmi3_fmu_state {
     ($model:ty) => {
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi3GetFMUState(
             c: Fmi3Instance,
             s: *mut Fmi3FmuState,
         ) -> Fmi3Status {
             api::get_fmu_state::<$model>(c, s)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi3SetFMUState(c: Fmi3Instance, s: Fmi3FmuState) -> Fmi3Status {
             api::set_fmu_state::<$model>(c, s)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi3FreeFMUState(
             c: Fmi3Instance,
             s: *mut Fmi3FmuState,
         ) -> Fmi3Status {
             api::free_fmu_state::<$model>(c, s)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
             c: Fmi3Instance,
             s: Fmi3FmuState,
@@ -378,7 +378,7 @@ macro_rules! fmi3_fmu_state {
         ) -> Fmi3Status {
             api::serialized_fmu_state_size::<$model>(c, s, n)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi3SerializeFMUState(
             c: Fmi3Instance,
             s: Fmi3FmuState,
@@ -387,7 +387,7 @@ macro_rules! fmi3_fmu_state {
         ) -> Fmi3Status {
             api::serialize_fmu_state::<$model>(c, s, b as *mut std::ffi::c_char, n)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi3DeserializeFMUState(
             c: Fmi3Instance,
             b: *const Fmi3Byte,
@@ -404,7 +404,7 @@ macro_rules! fmi3_fmu_state {
 #[macro_export]
 macro_rules! fmi3_typed {
     ($model:ty, $get:ident, $set:ident, $t:ty, $api_get:ident, $api_set:ident) => {
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn $get(
             c: Fmi3Instance,
             vr: *const Fmi3ValueReference,
@@ -414,7 +414,7 @@ macro_rules! fmi3_typed {
         ) -> Fmi3Status {
             api::$api_get::<$model>(c, vr, nvr, v, nv)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn $set(
             c: Fmi3Instance,
             vr: *const Fmi3ValueReference,

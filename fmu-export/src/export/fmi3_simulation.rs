@@ -7,7 +7,7 @@
 #[macro_export]
 macro_rules! fmi3_derivatives {
     ($model:ty) => {
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies(
             c: Fmi3Instance,
             vr: Fmi3ValueReference,
@@ -15,7 +15,7 @@ macro_rules! fmi3_derivatives {
         ) -> Fmi3Status {
             api::get_number_of_variable_dependencies::<$model>(c, vr, n)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi3GetVariableDependencies(
             c: Fmi3Instance,
             dependent: Fmi3ValueReference,
@@ -35,7 +35,7 @@ macro_rules! fmi3_derivatives {
                 n,
             )
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi3GetDirectionalDerivative(
             c: Fmi3Instance,
             unknowns: *const Fmi3ValueReference,
@@ -59,7 +59,7 @@ macro_rules! fmi3_derivatives {
                 n_sensitivity,
             )
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi3GetAdjointDerivative(
             c: Fmi3Instance,
             unknowns: *const Fmi3ValueReference,
@@ -125,7 +125,7 @@ macro_rules! fmi3_clocks {
             *const Fmi3UInt64,
             *const Fmi3UInt64
         );
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi3ActivateModelPartition(
             c: Fmi3Instance,
             _clock: Fmi3ValueReference,
@@ -141,7 +141,7 @@ macro_rules! fmi3_clocks {
 #[macro_export]
 macro_rules! fmi3_model_exchange {
     ($model:ty) => {
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
             c: Fmi3Instance,
             need_update: *mut Fmi3Boolean,
@@ -161,7 +161,7 @@ macro_rules! fmi3_model_exchange {
                 next,
             )
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
             c: Fmi3Instance,
             no_prior: Fmi3Boolean,
@@ -170,11 +170,11 @@ macro_rules! fmi3_model_exchange {
         ) -> Fmi3Status {
             api::completed_integrator_step3::<$model>(c, no_prior, enter_event, terminate)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi3SetTime(c: Fmi3Instance, t: Fmi3Float64) -> Fmi3Status {
             api::set_time::<$model>(c, t)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi3SetContinuousStates(
             c: Fmi3Instance,
             x: *const Fmi3Float64,
@@ -182,7 +182,7 @@ macro_rules! fmi3_model_exchange {
         ) -> Fmi3Status {
             api::set_continuous_states::<$model>(c, x, n)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(
             c: Fmi3Instance,
             dx: *mut Fmi3Float64,
@@ -190,7 +190,7 @@ macro_rules! fmi3_model_exchange {
         ) -> Fmi3Status {
             api::get_derivatives::<$model>(c, dx, n)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi3GetEventIndicators(
             c: Fmi3Instance,
             z: *mut Fmi3Float64,
@@ -198,7 +198,7 @@ macro_rules! fmi3_model_exchange {
         ) -> Fmi3Status {
             api::get_event_indicators::<$model>(c, z, n)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi3GetContinuousStates(
             c: Fmi3Instance,
             x: *mut Fmi3Float64,
@@ -206,7 +206,7 @@ macro_rules! fmi3_model_exchange {
         ) -> Fmi3Status {
             api::get_continuous_states::<$model>(c, x, n)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(
             c: Fmi3Instance,
             x: *mut Fmi3Float64,
@@ -214,14 +214,14 @@ macro_rules! fmi3_model_exchange {
         ) -> Fmi3Status {
             api::get_nominals_of_continuous_states::<$model>(c, x, n)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(
             c: Fmi3Instance,
             n: *mut usize,
         ) -> Fmi3Status {
             api::get_number_of_event_indicators::<$model>(c, n)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(
             c: Fmi3Instance,
             n: *mut usize,
@@ -236,7 +236,7 @@ macro_rules! fmi3_model_exchange {
 #[macro_export]
 macro_rules! fmi3_co_simulation {
     ($model:ty) => {
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi3GetOutputDerivatives(
             c: Fmi3Instance,
             vr: *const Fmi3ValueReference,
@@ -247,7 +247,7 @@ macro_rules! fmi3_co_simulation {
         ) -> Fmi3Status {
             api::get_output_derivatives::<$model>(c, vr, nvr, order, v, nv)
         }
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi3DoStep(
             c: Fmi3Instance,
             t: Fmi3Float64,
@@ -277,7 +277,7 @@ macro_rules! fmi3_co_simulation {
 #[macro_export]
 macro_rules! fmi3_clock_timing {
     ($model:ty, $name:ident, $($arg:ty),+) => {
-        #[no_mangle]
+        #[unsafe(no_mangle)]
         pub unsafe extern "C" fn $name(
             c: Fmi3Instance,
             _vr: *const Fmi3ValueReference,

@@ -61,23 +61,23 @@ macro_rules! export_fmu {
                 TEXTS.get_or_init($crate::ExportedTexts::new::<$model>)
             }
 
-            #[no_mangle]
+            #[unsafe(no_mangle)]
             pub extern "C" fn fmu_export_model_description_xml() -> *const c_char {
                 api::guarded_ptr(|| texts().xml.as_ptr())
             }
-            #[no_mangle]
+            #[unsafe(no_mangle)]
             pub extern "C" fn fmu_export_model_description_xml3() -> *const c_char {
                 api::guarded_ptr(|| texts().xml3.as_ptr())
             }
-            #[no_mangle]
+            #[unsafe(no_mangle)]
             pub extern "C" fn fmu_export_documentation_html() -> *const c_char {
                 api::guarded_ptr(|| texts().html.as_ptr())
             }
-            #[no_mangle]
+            #[unsafe(no_mangle)]
             pub extern "C" fn fmu_export_documentation_html3() -> *const c_char {
                 api::guarded_ptr(|| texts().html3.as_ptr())
             }
-            #[no_mangle]
+            #[unsafe(no_mangle)]
             pub extern "C" fn fmu_export_model_identifier() -> *const c_char {
                 api::guarded_ptr(|| texts().model_identifier.as_ptr())
             }
@@ -125,7 +125,7 @@ macro_rules! isolating_allocator {
 macro_rules! instance_entry_points {
     ($model:ty, $instance:ty, $status:ty; $($symbol:ident => $function:ident $(($($fixed:expr),*))?;)*) => {
         $(
-            #[no_mangle]
+            #[unsafe(no_mangle)]
             pub unsafe extern "C" fn $symbol(c: $instance) -> $status {
                 $crate::api::$function::<$model>(c $($(, $fixed)*)?)
             }

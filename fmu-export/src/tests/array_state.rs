@@ -5,7 +5,7 @@
 use crate::api;
 use crate::ffi::*;
 use crate::{Equations, Model, ModelError, Ode, Values};
-use model_description::{units, Dimension, Elements, ModelDescription, Variability};
+use model_description::{Dimension, Elements, ModelDescription, Variability, units};
 use std::ffi::CString;
 use std::ptr::null;
 

@@ -6,9 +6,9 @@ use crate::api;
 use crate::ffi::*;
 use crate::{Model, Values};
 use model_description::{
-    units, Capabilities, DefaultExperiment, ModelDescription, Variability, Variable,
+    Capabilities, DefaultExperiment, ModelDescription, Variability, Variable, units,
 };
-use std::ffi::{c_void, CStr, CString};
+use std::ffi::{CStr, CString, c_void};
 use std::ptr::null;
 use std::sync::Mutex;
 

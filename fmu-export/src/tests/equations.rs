@@ -5,7 +5,7 @@
 use crate::api;
 use crate::ffi::*;
 use crate::{Context, Equations, EventUpdate, ModelError, Ode, Values};
-use model_description::{units, Capabilities, Kind, ModelDescription, Variability, Variable};
+use model_description::{Capabilities, Kind, ModelDescription, Variability, Variable, units};
 use std::ffi::CString;
 use std::ptr::null;
 

@@ -2,12 +2,12 @@
 //! through the C entry points: round trips, refusals with their messages,
 //! FMU states with strings and arrays, the XML.
 
-use super::drain::{last_message, record, Log};
+use super::drain::{Log, last_message, record};
 use crate::api;
 use crate::ffi::*;
 use crate::{Model, Values};
-use model_description::{units, Capabilities, Dimension, Elements, ModelDescription, Variability};
-use std::ffi::{c_char, c_void, CStr, CString};
+use model_description::{Capabilities, Dimension, Elements, ModelDescription, Variability, units};
+use std::ffi::{CStr, CString, c_char, c_void};
 use std::ptr::{null, null_mut};
 
 crate::variables! {

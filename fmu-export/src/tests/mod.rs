@@ -6,7 +6,7 @@ use crate::api;
 use crate::calls::Function;
 use crate::ffi::*;
 use crate::{Model, State, Values};
-use model_description::{units, Capabilities, DefaultExperiment, ModelDescription, Variable};
+use model_description::{Capabilities, DefaultExperiment, ModelDescription, Variable, units};
 use std::ffi::CString;
 use std::ptr::null;
 
@@ -331,10 +331,12 @@ fn one_declaration_gives_the_xml_row_and_the_typed_field() {
         "{}",
         offset.description
     );
-    assert!(offset
-        .check_real(1.5)
-        .unwrap_err()
-        .contains("offset = 1.5 um refused: outside its range [-1, 1] um"));
+    assert!(
+        offset
+            .check_real(1.5)
+            .unwrap_err()
+            .contains("offset = 1.5 um refused: outside its range [-1, 1] um")
+    );
     let repeats = md.variable_by_name("repeats").unwrap();
     assert!(repeats.check_integer(10).is_err());
     let values = Values::from_description(&md);

@@ -1,10 +1,10 @@
 //! Cells of the calling-sequence table checked against the standard's text.
 
 use super::drain::*;
-use crate::api;
-use crate::calls::{bit, Function, Interface};
-use crate::ffi::*;
 use crate::State;
+use crate::api;
+use crate::calls::{Function, Interface, bit};
+use crate::ffi::*;
 
 /// FMI 2.0 3.2.3 (the table of Model Exchange's calling sequence) and FMI
 /// 3.0 3.2.1: in Continuous-Time Mode only continuous Real inputs can be

@@ -55,9 +55,9 @@ pub fn run(
         // The toolkit's examples (the Reference FMUs' models) beside them,
         // as `bundle --examples` builds them.
         print_bundle(bundle::build_and_bundle_examples(
-                &bundle::default_examples_dir(),
-                &[bundle::FmiVersion::Two, bundle::FmiVersion::Three],
-            )?);
+            &bundle::default_examples_dir(),
+            &[bundle::FmiVersion::Two, bundle::FmiVersion::Three],
+        )?);
     } else {
         announce("  --no-bundle: using the FMUs already there");
     }
@@ -140,7 +140,10 @@ impl PhaseClock {
     fn end_phase(&mut self) {
         if self.phase > 0 {
             let seconds = self.phase_start.elapsed().as_secs_f64();
-            announce(&format!("[{}/{}] took {seconds:.1} s", self.phase, self.phases));
+            announce(&format!(
+                "[{}/{}] took {seconds:.1} s",
+                self.phase, self.phases
+            ));
         }
     }
 

@@ -109,7 +109,9 @@ pub unsafe fn get_directional_derivative3<M: Model>(
 ) -> Fmi3Status {
     let function = Function::GetDirectionalDerivative;
     if n_seed != n_knowns || n_sensitivity != n_unknowns {
-        let why = format!("nSeed = {n_seed} must be nKnowns = {n_knowns} and nSensitivity = {n_sensitivity} nUnknowns = {n_unknowns} (no arrays)");
+        let why = format!(
+            "nSeed = {n_seed} must be nKnowns = {n_knowns} and nSensitivity = {n_sensitivity} nUnknowns = {n_unknowns} (no arrays)"
+        );
         // SAFETY: the importer's instance, checked by `call`.
         return unsafe { refuse::<M>(c, function, why) };
     }
@@ -144,7 +146,9 @@ pub unsafe fn get_adjoint_derivative<M: Model>(
 ) -> Fmi3Status {
     let body = |inst: &mut Instance<M>| -> CallResult {
         if n_seed != n_unknowns || n_sensitivity != n_knowns {
-            return Err(Refused(format!("nSeed = {n_seed} must be nUnknowns = {n_unknowns} and nSensitivity = {n_sensitivity} nKnowns = {n_knowns} (no arrays)")));
+            return Err(Refused(format!(
+                "nSeed = {n_seed} must be nUnknowns = {n_unknowns} and nSensitivity = {n_sensitivity} nKnowns = {n_knowns} (no arrays)"
+            )));
         }
         // SAFETY: the importer passes arrays as long as the lengths it gives (FMI 3.0);
         // `slice` refuses NULL with a length.
