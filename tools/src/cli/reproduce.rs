@@ -118,8 +118,10 @@ pub fn run(
 }
 
 /// Announces the phases of `reproduce` as `[k/n] what` and, as each ends,
-/// its wall time; `finish` ends the last and prints the whole run's.
-struct PhaseClock {
+/// its wall time; `finish` ends the last and prints the whole run's. The
+/// times a user reads (README, docs/setup.md) come from this run, not a page.
+struct PhaseClock<W: std::io::Write = std::io::Stderr> {
+    out: W,
     phases: usize,
     phase: usize,
     run_start: std::time::Instant,
@@ -128,8 +130,15 @@ struct PhaseClock {
 
 impl PhaseClock {
     fn new(phases: usize) -> Self {
+        Self::to(std::io::stderr(), phases)
+    }
+}
+
+impl<W: std::io::Write> PhaseClock<W> {
+    fn to(out: W, phases: usize) -> Self {
         let now = std::time::Instant::now();
         Self {
+            out,
             phases,
             phase: 0,
             run_start: now,
@@ -137,13 +146,16 @@ impl PhaseClock {
         }
     }
 
+    fn say(&mut self, line: &str) {
+        // Progress only: a closed stderr must not end the run.
+        let _ = writeln!(self.out, "{line}");
+    }
+
     fn end_phase(&mut self) {
         if self.phase > 0 {
             let seconds = self.phase_start.elapsed().as_secs_f64();
-            announce(&format!(
-                "[{}/{}] took {seconds:.1} s",
-                self.phase, self.phases
-            ));
+            let line = format!("[{}/{}] took {seconds:.1} s", self.phase, self.phases);
+            self.say(&line);
         }
     }
 
@@ -151,15 +163,18 @@ impl PhaseClock {
         self.end_phase();
         self.phase += 1;
         self.phase_start = std::time::Instant::now();
-        announce(&format!("\n[{}/{}] {what}", self.phase, self.phases));
+        let line = format!("\n[{}/{}] {what}", self.phase, self.phases);
+        self.say(&line);
     }
 
-    fn finish(mut self) {
+    fn finish(mut self) -> W {
         self.end_phase();
-        announce(&format!(
+        let line = format!(
             "reproduce: done in {:.1} s",
             self.run_start.elapsed().as_secs_f64()
-        ));
+        );
+        self.say(&line);
+        self.out
     }
 }
 
@@ -189,4 +204,24 @@ pub fn figure10(out: &Path) -> Result<()> {
         out.display()
     );
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::PhaseClock;
+
+    #[test]
+    fn each_phase_is_announced_and_timed_and_so_is_the_run() {
+        let mut clock = PhaseClock::to(Vec::new(), 2);
+        clock.next("building");
+        clock.next("Table 4");
+        let printed = String::from_utf8(clock.finish()).unwrap();
+        let lines: Vec<&str> = printed.lines().filter(|l| !l.is_empty()).collect();
+        assert_eq!(lines.len(), 5, "{printed}");
+        assert_eq!(lines[0], "[1/2] building");
+        assert!(lines[1].starts_with("[1/2] took ") && lines[1].ends_with(" s"), "{printed}");
+        assert_eq!(lines[2], "[2/2] Table 4");
+        assert!(lines[3].starts_with("[2/2] took "), "{printed}");
+        assert!(lines[4].starts_with("reproduce: done in "), "{printed}");
+    }
 }
