@@ -189,47 +189,77 @@ fn windows_dlls_import_only_system_dlls() {
 #[test]
 fn linux_binaries_need_glibc_2_17_at_most_and_no_gcc_runtime() {
     for (fmu, _) in fmus() {
-        let dir = tempfile::tempdir().unwrap();
-        for (folder, file) in binaries(&fmu, dir.path())
-            .into_iter()
-            .filter(|(f, _)| !is_windows(f))
-        {
-            let symbols = objdump("objdump", &["-T"], &file);
-            let versions: BTreeSet<(u32, u32)> = symbols
-                .split("GLIBC_")
-                .skip(1)
-                .filter_map(|rest| {
-                    let v: String = rest
-                        .chars()
-                        .take_while(|c| c.is_ascii_digit() || *c == '.')
-                        .collect();
-                    let mut parts = v.split('.').map(|p| p.parse::<u32>());
-                    match (parts.next(), parts.next()) {
-                        (Some(Ok(major)), Some(Ok(minor))) => Some((major, minor)),
-                        _ => None,
-                    }
-                })
-                .collect();
-            let newest = versions.iter().max().copied();
-            assert!(
-                newest.is_some_and(|v| v <= (2, 17)),
-                "{} {folder} needs GLIBC {newest:?}",
-                fmu.display()
-            );
-            let headers = objdump("objdump", &["-p"], &file);
-            let needed: Vec<&str> = headers
-                .lines()
-                .filter_map(|l| l.trim().strip_prefix("NEEDED"))
-                .map(str::trim)
-                .collect();
-            assert!(needed.contains(&"libc.so.6"), "{folder}: {needed:?}");
-            assert!(
-                !needed
-                    .iter()
-                    .any(|n| n.starts_with("libgcc_s") || n.starts_with("libstdc++")),
-                "{} {folder}: {needed:?}",
-                fmu.display()
-            );
+        assert_portable_linux_binaries(&fmu);
+    }
+}
+
+/// The toolkit's examples are built as portable as our FMUs (issue 31:
+/// they were built for this machine's glibc though zig was there).
+#[test]
+fn example_fmus_need_glibc_2_17_at_most() {
+    let examples = mrf_tools::bundle::default_examples_dir();
+    let mut checked = 0;
+    for version in ["2.0", "3.0"] {
+        let dir = examples.join(version);
+        let entries = std::fs::read_dir(&dir).unwrap_or_else(|e| {
+            panic!(
+                "{}: {e}; run `cargo run -p mrf-tools -- bundle --examples` first (./test.sh does)",
+                dir.display()
+            )
+        });
+        for fmu in entries.map(|e| e.unwrap().path()) {
+            if fmu.extension().is_some_and(|x| x == "fmu") {
+                assert_portable_linux_binaries(&integration_tests::current(fmu));
+                checked += 1;
+            }
         }
+    }
+    // Seven examples as FMI 3.0, six as FMI 2.0 (StateSpace is FMI 3.0 only).
+    assert_eq!(checked, 13);
+}
+
+/// Every Linux binary of `fmu` needs glibc 2.17 at most and no gcc runtime.
+fn assert_portable_linux_binaries(fmu: &Path) {
+    let dir = tempfile::tempdir().unwrap();
+    for (folder, file) in binaries(&fmu, dir.path())
+        .into_iter()
+        .filter(|(f, _)| !is_windows(f))
+    {
+        let symbols = objdump("objdump", &["-T"], &file);
+        let versions: BTreeSet<(u32, u32)> = symbols
+            .split("GLIBC_")
+            .skip(1)
+            .filter_map(|rest| {
+                let v: String = rest
+                    .chars()
+                    .take_while(|c| c.is_ascii_digit() || *c == '.')
+                    .collect();
+                let mut parts = v.split('.').map(|p| p.parse::<u32>());
+                match (parts.next(), parts.next()) {
+                    (Some(Ok(major)), Some(Ok(minor))) => Some((major, minor)),
+                    _ => None,
+                }
+            })
+            .collect();
+        let newest = versions.iter().max().copied();
+        assert!(
+            newest.is_some_and(|v| v <= (2, 17)),
+            "{} {folder} needs GLIBC {newest:?}",
+            fmu.display()
+        );
+        let headers = objdump("objdump", &["-p"], &file);
+        let needed: Vec<&str> = headers
+            .lines()
+            .filter_map(|l| l.trim().strip_prefix("NEEDED"))
+            .map(str::trim)
+            .collect();
+        assert!(needed.contains(&"libc.so.6"), "{folder}: {needed:?}");
+        assert!(
+            !needed
+                .iter()
+                .any(|n| n.starts_with("libgcc_s") || n.starts_with("libstdc++")),
+            "{} {folder}: {needed:?}",
+            fmu.display()
+        );
     }
 }

@@ -219,7 +219,10 @@ mod tests {
         let lines: Vec<&str> = printed.lines().filter(|l| !l.is_empty()).collect();
         assert_eq!(lines.len(), 5, "{printed}");
         assert_eq!(lines[0], "[1/2] building");
-        assert!(lines[1].starts_with("[1/2] took ") && lines[1].ends_with(" s"), "{printed}");
+        assert!(
+            lines[1].starts_with("[1/2] took ") && lines[1].ends_with(" s"),
+            "{printed}"
+        );
         assert_eq!(lines[2], "[2/2] Table 4");
         assert!(lines[3].starts_with("[2/2] took "), "{printed}");
         assert!(lines[4].starts_with("reproduce: done in "), "{printed}");
