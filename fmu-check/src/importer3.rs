@@ -405,18 +405,8 @@ impl Fmu3 {
         zip::ZipArchive::new(file)
             .and_then(|mut archive| archive.extract(dir.path()))
             .map_err(|e| anyhow::anyhow!("cannot unpack {}: {e}", path.display()))?;
-        let so = dir
-            .path()
-            .join("binaries/x86_64-linux")
-            .join(format!("{}.so", description.model_identifier));
-        // SAFETY: loading the FMU's binary runs no code of ours but its initialisers.
-        let library = unsafe { Library::new(&so) }.map_err(|e| {
-            anyhow::anyhow!(
-                "{}: cannot load binaries/x86_64-linux/{}.so: {e}",
-                path.display(),
-                description.model_identifier
-            )
-        })?;
+        let binary = crate::importer::binary_in_archive(true, &description.model_identifier);
+        let library = crate::importer::load_binary(path, dir.path(), &binary)?;
         // SAFETY: an FMI 3.0 binary: its symbols have the types of fmi3FunctionTypes.h.
         let api = unsafe { Fmi3Api::load(&library)? };
         let resources = format!("{}/resources/", dir.path().display());

@@ -15,6 +15,7 @@
 
 mod call_table3;
 mod fmi3;
+mod implementation;
 pub mod oracle;
 mod probes;
 mod report;
@@ -237,6 +238,20 @@ pub fn check(exe: &Path, fmu_path: &Path, options: &CheckOptions) -> Result<Repo
     // Fail early, in this process, on what is not an FMU at all.
     // (The importers' errors name the file.)
     let fmi3 = is_fmi3(fmu_path)?;
+    // Without the binary no probe can run: the report says so, as a finding.
+    if let Some(missing) =
+        implementation::missing_binary(fmu_path, implementation::Asked::Probes)?
+    {
+        let (mut findings, static_rules) = statics::check_file(fmu_path)?;
+        findings.push(missing);
+        return Ok(Report {
+            fmu: fmu_path.display().to_string(),
+            starts: options.starts.clone(),
+            findings,
+            probes: 0,
+            static_rules,
+        });
+    }
     // --- anyfmu: the probes of an interface the FMU does not offer are not
     // run, and one line says so.
     let (probes, without_co_simulation, offered): (&[&str], bool, String) = if fmi3 {

@@ -67,6 +67,9 @@ pub fn run(
         static_only,
     }: Args,
 ) -> Result<()> {
+    if let Some(folder) = fmus.iter().find(|p| p.is_dir()) {
+        return Err(usage(folder_given(folder)));
+    }
     let is_xml = |p: &PathBuf| p.extension().is_some_and(|e| e.eq_ignore_ascii_case("xml"));
     if static_only || fmus.iter().all(is_xml) {
         if !starts.is_empty() || each.is_some() {
@@ -121,6 +124,50 @@ pub fn run(
         print_reports(&reports, json)?;
     }
     exit_on(&reports, strict)
+}
+
+/// What to say when a folder is given where an FMU is expected: what is
+/// expected, and the FMUs that folder holds (it and two levels of
+/// subfolders, as `target` holds `target/fmu/X.fmu` and
+/// `target/fmu-examples/2.0/X.fmu`), or that it is an unpacked FMU.
+fn folder_given(folder: &Path) -> String {
+    const SHOWN: usize = 4;
+    let expected = "check takes .fmu files (or modelDescription.xml files)";
+    if folder.join("modelDescription.xml").is_file() {
+        return format!(
+            "{} is a folder, an unpacked FMU: {expected}; give the .fmu, or {} with --static-only",
+            folder.display(),
+            folder.join("modelDescription.xml").display()
+        );
+    }
+    let mut fmus = Vec::new();
+    let mut folders = vec![(folder.to_owned(), 0)];
+    while let Some((dir, depth)) = folders.pop() {
+        let Ok(entries) = std::fs::read_dir(&dir) else {
+            continue;
+        };
+        for path in entries.flatten().map(|e| e.path()) {
+            if path.is_dir() {
+                if depth < 2 {
+                    folders.push((path, depth + 1));
+                }
+            } else if path.extension().is_some_and(|e| e == "fmu") {
+                fmus.push(path);
+            }
+        }
+    }
+    fmus.sort();
+    let shown: Vec<String> = fmus
+        .iter()
+        .take(SHOWN)
+        .map(|p| p.display().to_string())
+        .collect();
+    let holds = match fmus.len() {
+        0 => "it holds none, nor do its subfolders".to_owned(),
+        n if n <= SHOWN => format!("it holds {}", shown.join(", ")),
+        n => format!("it holds {} and {} more", shown.join(", "), n - SHOWN),
+    };
+    format!("{} is a folder: {expected}; {holds}", folder.display())
 }
 
 /// The reports as text (a line per finding, then a summary) or as the JSON

@@ -26,6 +26,51 @@ pub fn read_model_description(path: &Path) -> Result<String> {
     Ok(xml)
 }
 
+/// The names of the files in the FMU's archive at `path` (its folders
+/// left out), in the archive's order.
+pub fn archive_files(path: &Path) -> Result<Vec<String>> {
+    let shown = path.display();
+    let file = std::fs::File::open(path).map_err(|e| anyhow!("cannot open {shown}: {e}"))?;
+    let archive = zip::ZipArchive::new(file)
+        .map_err(|e| anyhow!("{shown} is not an FMU (not a zip archive: {e})"))?;
+    Ok(archive
+        .file_names()
+        .filter(|name| !name.ends_with('/'))
+        .map(str::to_owned)
+        .collect())
+}
+
+/// Where in an FMU's archive the binary the importers load is: Linux on
+/// x86_64, `binaries/linux64/` (FMI 2.0 2.3) or `binaries/x86_64-linux/`
+/// (FMI 3.0 2.5.1), `<modelIdentifier>.so`.
+pub fn binary_in_archive(fmi3: bool, model_identifier: &str) -> String {
+    let platform = if fmi3 { "x86_64-linux" } else { "linux64" };
+    format!("binaries/{platform}/{model_identifier}.so")
+}
+
+/// Loads the binary at `binary` (an archive path, [`binary_in_archive`]) of
+/// the FMU at `fmu`, unpacked into `dir`. Errors name the archive path,
+/// never the temporary folder, which is gone by the time they are read.
+pub fn load_binary(fmu: &Path, dir: &Path, binary: &str) -> Result<libloading::Library> {
+    let unpacked = dir.join(binary);
+    if !unpacked.is_file() {
+        bail!(
+            "{}: its archive has no {binary}, the binary for Linux on x86_64",
+            fmu.display()
+        );
+    }
+    // SAFETY: loading the FMU's binary runs no code of ours but its initialisers.
+    unsafe { libloading::Library::new(&unpacked) }.map_err(|e| {
+        // dlerror() starts with the unpacked path: said once, as the archive's.
+        let reason = e.to_string();
+        let reason = reason
+            .strip_prefix(&format!("{}: ", unpacked.display()))
+            .unwrap_or(&reason)
+            .replace(&format!("{}/", dir.display()), "");
+        anyhow!("{}: cannot load {binary}: {reason}", fmu.display())
+    })
+}
+
 /// `error` of reading the description `xml` with `reader`, as
 /// "modelDescription.xml line L, column C: error": where the parser failed,
 /// or else the end of the element being read. The parser's message is taken
@@ -133,6 +178,33 @@ mod tests {
         );
         let message = at_position(xml, 6, "x").to_string();
         assert!(message.contains("line 2, column 3"), "{message}");
+    }
+
+    /// The unpacked folder is gone when the error is read: it names the
+    /// archive's path of the binary, and the FMU.
+    #[test]
+    fn a_binary_that_cannot_load_is_named_by_its_archive_path() {
+        let dir = tempfile::tempdir().unwrap();
+        let fmu = Path::new("X.fmu");
+        let binary = binary_in_archive(false, "M");
+        let missing = load_binary(fmu, dir.path(), &binary).unwrap_err().to_string();
+        assert_eq!(
+            missing,
+            "X.fmu: its archive has no binaries/linux64/M.so, the binary for Linux on x86_64"
+        );
+        std::fs::create_dir_all(dir.path().join("binaries/linux64")).unwrap();
+        std::fs::write(dir.path().join(&binary), "not a library").unwrap();
+        let unloadable = load_binary(fmu, dir.path(), &binary).unwrap_err().to_string();
+        assert!(
+            unloadable.starts_with("X.fmu: cannot load binaries/linux64/M.so: ")
+                && !unloadable.contains(&dir.path().display().to_string())
+                && unloadable.matches("M.so").count() == 1,
+            "{unloadable}"
+        );
+        assert_eq!(
+            binary_in_archive(true, "M"),
+            "binaries/x86_64-linux/M.so"
+        );
     }
 
     #[test]

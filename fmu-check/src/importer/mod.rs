@@ -7,8 +7,9 @@ mod description;
 mod model_exchange;
 
 pub use archive::{
-    extraction_folder, extraction_root, file_uri, gather_extraction_folders,
-    read_model_description, remove_extraction_folders, xml_error,
+    archive_files, binary_in_archive, extraction_folder, extraction_root, file_uri,
+    gather_extraction_folders, load_binary, read_model_description, remove_extraction_folders,
+    xml_error,
 };
 pub use description::{ImportedDescription, ImportedUnknown, ImportedVariable, TypedValue};
 pub use model_exchange::DiscreteStates;
@@ -201,17 +202,8 @@ impl Fmu {
         zip::ZipArchive::new(file)
             .and_then(|mut archive| archive.extract(dir.path()))
             .map_err(|e| anyhow::anyhow!("cannot unpack {}: {e}", path.display()))?;
-        let so = dir
-            .path()
-            .join("binaries/linux64")
-            .join(format!("{}.so", description.model_identifier));
-        let library = unsafe { Library::new(&so) }.map_err(|e| {
-            anyhow::anyhow!(
-                "{}: cannot load binaries/linux64/{}.so: {e}",
-                path.display(),
-                description.model_identifier
-            )
-        })?;
+        let binary = binary_in_archive(false, &description.model_identifier);
+        let library = load_binary(path, dir.path(), &binary)?;
         let functions = unsafe { Fmi2Api::load(&library)? };
         let model_exchange = match description.model_exchange {
             Some(_) => Some(unsafe { Fmi2ModelExchangeApi::load(&library)? }),
