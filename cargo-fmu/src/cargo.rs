@@ -28,6 +28,9 @@ pub struct Package {
     /// The FMI versions its manifest says it is for
     /// (`[package.metadata.fmu] fmi-versions = ["3.0"]`); None: any.
     pub fmi_versions: Option<Vec<String>>,
+    /// The packages it depends on (normal dependencies, by package name,
+    /// not by a `package =` rename), as its manifest declares them.
+    pub dependencies: Vec<String>,
 }
 
 impl Package {
@@ -36,7 +39,16 @@ impl Package {
     pub fn dir(&self) -> &Path {
         self.manifest_path.parent().unwrap_or(Path::new("."))
     }
+
+    /// Whether it can be packed as an FMU: a cdylib that depends on
+    /// fmu-export, whose `export_fmu!` gives the functions an FMU needs.
+    pub fn can_be_fmu(&self) -> bool {
+        self.cdylib.is_some() && self.dependencies.iter().any(|d| d == EXPORT_LAYER)
+    }
 }
+
+/// The crate whose `export_fmu!` makes a cdylib an FMU.
+const EXPORT_LAYER: &str = "fmu-export";
 
 /// The packages of a workspace and where it builds.
 #[derive(Debug, Clone)]
@@ -83,6 +95,14 @@ impl Workspace {
                 fmi_versions: p["metadata"]["fmu"]["fmi-versions"]
                     .as_array()
                     .map(|list| list.iter().map(text).collect()),
+                // `kind` is null for normal dependencies ("dev", "build" otherwise).
+                dependencies: p["dependencies"]
+                    .as_array()
+                    .into_iter()
+                    .flatten()
+                    .filter(|d| d["kind"].is_null())
+                    .map(|d| text(&d["name"]))
+                    .collect(),
             })
             .collect();
         Ok(Workspace {
@@ -95,11 +115,10 @@ impl Workspace {
     /// The package `name`, which must build a cdylib.
     pub fn fmu_package(&self, name: &str) -> Result<&Package> {
         let Some(package) = self.packages.iter().find(|p| p.name == name) else {
-            let names: Vec<&str> = self.packages.iter().map(|p| p.name.as_str()).collect();
             bail!(
-                "no package {name:?} in the workspace {} (its packages: {})",
+                "no package {name:?} in the workspace {}{}",
                 self.root.display(),
-                names.join(", ")
+                self.fmu_candidates()
             );
         };
         if package.cdylib.is_none() {
@@ -108,6 +127,27 @@ impl Workspace {
             );
         }
         Ok(package)
+    }
+
+    /// What to offer instead of a package that is not there: the packages
+    /// that can be FMUs ([`Package::can_be_fmu`]), never the libraries and
+    /// tools beside them.
+    fn fmu_candidates(&self) -> String {
+        let mut names: Vec<&str> = self
+            .packages
+            .iter()
+            .filter(|p| p.can_be_fmu())
+            .map(|p| p.name.as_str())
+            .collect();
+        names.sort_unstable();
+        if names.is_empty() {
+            format!(", and none of its packages is a cdylib on {EXPORT_LAYER}, which an FMU is")
+        } else {
+            format!(
+                " (its packages that can be FMUs, cdylibs on {EXPORT_LAYER}: {})",
+                names.join(", ")
+            )
+        }
     }
 
     /// The package whose folder holds `dir` (the deepest one), as `cargo

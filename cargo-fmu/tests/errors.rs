@@ -73,16 +73,73 @@ fn a_cdylib_without_the_export_layers_symbols_is_refused() {
 }
 
 #[test]
-fn an_unknown_package_is_named_with_the_workspaces_packages() {
+fn an_unknown_package_in_a_workspace_without_fmu_crates_says_so() {
     let dir = tempfile::tempdir().unwrap();
     write_crate(dir.path(), "some-crate", "", "\n");
     let out = cargo_fmu(dir.path(), &["-p", "other"]);
+    assert_eq!(out.status.code(), Some(1), "{out:?}");
     let error = the_error_line(&out);
     assert!(
         error.starts_with("error: no package \"other\" in the workspace ")
-            && error.ends_with("(its packages: some-crate)"),
+            && error.ends_with(
+                ", and none of its packages is a cdylib on fmu-export, which an FMU is"
+            ),
         "{error}"
     );
+}
+
+/// Writes a member crate `name` of a workspace at `dir/name`, a cdylib or a
+/// plain library, depending on fmu-export (this repository's, by path) or not.
+fn write_member(dir: &Path, name: &str, cdylib: bool, on_export_layer: bool) {
+    let export_layer = Path::new(env!("CARGO_MANIFEST_DIR")).join("../fmu-export");
+    let lib = if cdylib {
+        "[lib]\ncrate-type = [\"cdylib\"]\n"
+    } else {
+        ""
+    };
+    let dependency = if on_export_layer {
+        format!("fmu-export = {{ path = {:?} }}\n", export_layer.display().to_string())
+    } else {
+        String::new()
+    };
+    let member = dir.join(name);
+    std::fs::create_dir_all(member.join("src")).unwrap();
+    std::fs::write(
+        member.join("Cargo.toml"),
+        format!(
+            "[package]\nname = \"{name}\"\nversion = \"0.1.0\"\nedition = \"2021\"\n\n{lib}\n[dependencies]\n{dependency}"
+        ),
+    )
+    .unwrap();
+    std::fs::write(member.join("src/lib.rs"), "\n").unwrap();
+}
+
+/// Of a workspace's packages, only those that can be FMUs (cdylibs on
+/// fmu-export) are offered for a `-p` that names none of them: not the
+/// libraries on fmu-export, nor the cdylibs without it (a Python extension).
+#[test]
+fn an_unknown_package_is_named_with_the_packages_that_can_be_fmus() {
+    let dir = tempfile::tempdir().unwrap();
+    write_member(dir.path(), "model-b", true, true);
+    write_member(dir.path(), "model-a", true, true);
+    write_member(dir.path(), "helper-lib", false, true);
+    write_member(dir.path(), "python-extension", true, false);
+    std::fs::write(
+        dir.path().join("Cargo.toml"),
+        "[workspace]\nresolver = \"2\"\nmembers = [\"model-b\", \"model-a\", \"helper-lib\", \"python-extension\"]\n",
+    )
+    .unwrap();
+    let out = cargo_fmu(dir.path(), &["-p", "nosuch"]);
+    assert_eq!(out.status.code(), Some(1), "{out:?}");
+    let error = the_error_line(&out);
+    assert!(
+        error.starts_with("error: no package \"nosuch\" in the workspace ")
+            && error.ends_with(
+                " (its packages that can be FMUs, cdylibs on fmu-export: model-a, model-b)"
+            ),
+        "{error}"
+    );
+    assert!(!dir.path().join("target").exists(), "it built anyway");
 }
 
 #[test]
