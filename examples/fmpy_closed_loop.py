@@ -7,6 +7,7 @@ From the repository root, after `cargo run --release -p mrf-tools -- bundle` and
 """
 
 import sys
+import tempfile
 
 import numpy as np
 from fmpy import extract, read_model_description
@@ -14,13 +15,15 @@ from fmpy.fmi2 import FMU2Slave
 
 FMU_DIR = sys.argv[1] if len(sys.argv) > 1 else "target/fmu"
 SETPOINT_UM, STEP_S, STOP_S = 10.0, 1e-4, 5.0
+# Both FMUs are unpacked in here, which is removed at the end (also if the run fails).
+unpacked = tempfile.TemporaryDirectory(prefix="fmpy_closed_loop-")
 
 
 def open_fmu(model_identifier):
     """Instantiates one FMU and leaves it in Initialization Mode; returns it with its value references."""
     path = f"{FMU_DIR}/{model_identifier}.fmu"
     description = read_model_description(path)
-    fmu = FMU2Slave(guid=description.guid, unzipDirectory=extract(path),
+    fmu = FMU2Slave(guid=description.guid, unzipDirectory=extract(path, f"{unpacked.name}/{model_identifier}"),
                     modelIdentifier=model_identifier, instanceName=model_identifier)
     fmu.instantiate()
     fmu.setupExperiment(startTime=0.0, stopTime=STOP_S)
@@ -48,7 +51,8 @@ for k in range(steps + 1):
         controller.doStep(k * STEP_S, STEP_S)
 for fmu in (plant, controller):
     fmu.terminate()
-    fmu.freeInstance()
+    fmu.freeInstance()  # also unloads the binary, before its folder goes
+unpacked.cleanup()
 
 # Step metrics at the sample points (1e-4 s resolution): rise time 10-90 %, overshoot, 2 % settling time.
 t_s = np.arange(steps + 1) * STEP_S

@@ -1,5 +1,6 @@
 """The examples a newcomer copies (examples/): run as they are and checked against Table 4."""
 
+import os
 import pathlib
 import re
 import subprocess
@@ -13,13 +14,18 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 FMPY_EXAMPLE = ROOT / "examples" / "fmpy_closed_loop.py"
 
 
-def test_fmpy_closed_loop_example_prints_table4_igwo_row(plant_fmu, controller_fmu):
+def test_fmpy_closed_loop_example_prints_table4_igwo_row(plant_fmu, controller_fmu, tmp_path):
     """examples/fmpy_closed_loop.py, run as a user runs it, prints the IGWO row of Table 4, and the
-    same loop as the project's own fmpy master (tests/python/loop.py) measured at the samples."""
+    same loop as the project's own fmpy master (tests/python/loop.py) measured at the samples;
+    it leaves nothing in the temporary folder (the two unpacked FMUs were 3 MB a run)."""
     fmu_dir = pathlib.Path(plant_fmu).parent
     assert pathlib.Path(controller_fmu).parent == fmu_dir
-    run = subprocess.run([sys.executable, str(FMPY_EXAMPLE), str(fmu_dir)], capture_output=True, text=True, timeout=600)
+    own_tmp = tmp_path / "tmp"
+    own_tmp.mkdir()
+    run = subprocess.run([sys.executable, str(FMPY_EXAMPLE), str(fmu_dir)], capture_output=True, text=True,
+                         timeout=600, env={**os.environ, "TMPDIR": str(own_tmp)})
     assert run.returncode == 0, run.stderr
+    assert list(own_tmp.iterdir()) == [], "the example left these in the temporary folder"
     printed = re.fullmatch(
         r"tr = (\S+) s, Mp = (\S+) %, ts = (\S+) s, rotor_y\(5 s\) = (\S+) um\n", run.stdout)
     assert printed, f"unexpected output: {run.stdout!r}"
