@@ -106,6 +106,17 @@ pub fn write_figure9(out_dir: &Path, options: &SolverOptions) -> Result<String> 
 /// The load the film of bearing_vs_current.md carries [N]: a reference line.
 const TABLE_LOAD_N: f64 = 1000.0;
 
+/// The legend entry of Figure 9's reference line at `load_n`: what the load
+/// is, the one of [`current_table`]'s equilibria (where the curves cross the
+/// line), not the file that tabulates them, which means nothing beside a plot.
+pub fn reference_label(load_n: f64) -> String {
+    let currents: Vec<String> = FAMILY_CURRENTS_A.iter().map(|i| i.to_string()).collect();
+    format!(
+        "{load_n} N, the load of the equilibria at {} A",
+        currents.join(", ")
+    )
+}
+
 /// Figure 9: the load curves of the Table 1 bearing for each coil current
 /// (figure9_currents.csv, the left panel) and the no-field load curve of
 /// `bearing` (figure9.csv, the right panel; the paper's validation case on
@@ -170,7 +181,7 @@ pub fn write_load_curve(
         title_font_max: 16.0,
         ..Default::default()
     };
-    let reference_label = format!("{TABLE_LOAD_N} N (bearing_vs_current.md)");
+    let reference_label = reference_label(TABLE_LOAD_N);
     panels_plot(
         &out_dir.join("figure9.png"),
         (1600, 700),
@@ -197,12 +208,12 @@ pub fn write_load_curve(
 /// for 0, 1 and 2 A.
 pub fn current_table(options: &SolverOptions) -> Result<Vec<(f64, Equilibrium, Coefficients)>> {
     let coil = CoilField::default();
-    [0.0, 1.0, 2.0]
+    FAMILY_CURRENTS_A
         .iter()
         .map(|&i| {
             let op = OperatingPoint {
                 speed_rpm: 200.0,
-                load_n: 1000.0,
+                load_n: TABLE_LOAD_N,
                 flux_density_t: coil.flux_density_t(i),
                 zero_field: ZeroField::Newtonian,
             };
@@ -319,6 +330,27 @@ pub fn rotor_json(sys: &mrf_bearing::rotor::RotorSystem) -> Result<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A word like `bearing_vs_current.md` or `figure9.csv`: a stem, a dot
+    /// and a few letters (a number like 0.5 is none).
+    fn names_a_file(text: &str) -> bool {
+        text.split(|c: char| c.is_whitespace() || "(),;:".contains(c))
+            .filter_map(|word| word.rsplit_once('.'))
+            .any(|(stem, extension)| {
+                !stem.is_empty()
+                    && (1..=4).contains(&extension.len())
+                    && extension.chars().all(|c| c.is_ascii_alphabetic())
+            })
+    }
+
+    #[test]
+    fn figure9s_reference_line_is_labelled_by_its_load_not_a_file() {
+        let label = reference_label(TABLE_LOAD_N);
+        assert_eq!(label, "1000 N, the load of the equilibria at 0, 1, 2 A");
+        assert!(!names_a_file(&label), "{label}");
+        assert!(names_a_file("1000 N (bearing_vs_current.md)"));
+        assert!(!names_a_file("0.5 µm off, 1.25 s"));
+    }
 
     #[test]
     fn rotor_json_holds_eq18_and_a_stable_spectrum() {

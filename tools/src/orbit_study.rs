@@ -239,6 +239,31 @@ fn about_equilibrium(o: &Orbit, samples: &[(f64, f64, f64)]) -> Vec<(f64, f64)> 
 /// The right panel of Figure 10 shows the path within this distance of the
 /// equilibrium [um]: the table's settling band.
 const SETTLED_BAND_UM: f64 = 1.0;
+
+/// The title of Figure 10's right panel: which part of each path it draws,
+/// and no claim that a path reaches its equilibrium (the legend says how far
+/// each ends from it, [`settled_label`]).
+pub fn settled_panel_title(band_um: f64, end_s: f64) -> String {
+    format!("From where each stays within {band_um} µm of its equilibrium to the end of the run ({end_s:.2} s)")
+}
+
+/// The legend entry of one orbit in Figure 10's right panel: its current
+/// and how far from its equilibrium it ends; or, if it is not within
+/// `band_um` by the end (so not drawn), that and how far off it ends.
+pub fn settled_label(o: &Orbit, band_um: f64) -> String {
+    let off = o
+        .samples
+        .last()
+        .map_or(f64::NAN, |s| o.distance_to_equilibrium(s));
+    if o.settled_tail(band_um).is_empty() {
+        format!(
+            "{}: not within {band_um} µm by the end ({off:.2} µm off), not drawn",
+            current_label(o)
+        )
+    } else {
+        format!("{}: {off:.2} µm off at the end", current_label(o))
+    }
+}
 const ORBIT_TITLE_FONT_MAX: f64 = 18.0;
 const PANEL_TITLE_FONT_MAX: f64 = 16.0;
 
@@ -272,7 +297,7 @@ fn release_png(path: &Path, orbits: &[Orbit]) -> Result<()> {
     let spirals: Vec<Series> = orbits
         .iter()
         .map(|o| Series {
-            label: current_label(o),
+            label: settled_label(o, SETTLED_BAND_UM),
             points: about_equilibrium(o, o.settled_tail(SETTLED_BAND_UM)),
         })
         .collect();
@@ -286,6 +311,12 @@ fn release_png(path: &Path, orbits: &[Orbit]) -> Result<()> {
     let (speed, load) = orbits
         .first()
         .map_or((0.0, 0.0), |o| (o.speed_rpm, o.external_load_n));
+    let end_s = orbits
+        .iter()
+        .filter_map(|o| o.samples.last())
+        .map(|s| s.0)
+        .fold(0.0, f64::max);
+    let settled_title = settled_panel_title(SETTLED_BAND_UM, end_s);
     panels_plot(
         path,
         (1600, 800),
@@ -312,7 +343,7 @@ fn release_png(path: &Path, orbits: &[Orbit]) -> Result<()> {
             },
             Panel {
                 plot: LinePlot {
-                    title: "Within 1 µm of each equilibrium, to the end of the run",
+                    title: &settled_title,
                     x_label: "x1 - x1 at equilibrium (µm)",
                     y_label: "y1 - y1 at equilibrium (µm)",
                     x_range: band,
@@ -554,6 +585,49 @@ mod tests {
         let before = o.samples[o.samples.len() - tail.len() - 1];
         assert!(o.distance_to_equilibrium(&before) > 1.0);
         assert_eq!(Some(tail[0].0), o.settling_time_s(1.0));
+    }
+
+    /// A released orbit sampled every 10 ms for 0.6 s whose distance to
+    /// its equilibrium (at the origin) is `distance(t)`, along x.
+    fn approach(current_a: f64, distance: impl Fn(f64) -> f64) -> Orbit {
+        Orbit {
+            samples: (0..=60)
+                .map(|k| {
+                    let t = k as f64 * 0.01;
+                    (t, distance(t), 0.0)
+                })
+                .collect(),
+            current_a,
+            ..ellipse(0.0)
+        }
+    }
+
+    /// The legend of Figure 10's right panel says how far each path ends
+    /// from its equilibrium, the number the samples give, and which paths
+    /// never come within the band; the title claims no path reaches it.
+    #[test]
+    fn the_settled_panels_texts_say_where_each_path_ends() {
+        let settled = approach(0.0, |t| 50.0 * (-20.0 * t).exp());
+        let ends_off = approach(2.0, |t| if t < 0.5 { 40.0 * (0.5 - t) } else { 0.51 });
+        let never_in = approach(1.0, |t| 30.0 - 40.0 * t);
+        assert_eq!(settled_label(&settled, 1.0), "0 A (0 mT): 0.00 µm off at the end");
+        assert_eq!(settled_label(&ends_off, 1.0), "2 A (50 mT): 0.51 µm off at the end");
+        assert_eq!(
+            settled_label(&never_in, 1.0),
+            "1 A (25 mT): not within 1 µm by the end (6.00 µm off), not drawn"
+        );
+        assert!(never_in.settled_tail(1.0).is_empty(), "so it is not drawn");
+        for o in [&settled, &ends_off, &never_in] {
+            let last = o.samples.last().unwrap();
+            let off = format!("{:.2} µm off", o.distance_to_equilibrium(last));
+            assert!(settled_label(o, 1.0).contains(&off), "{off}");
+        }
+        let title = settled_panel_title(1.0, 0.6);
+        assert_eq!(
+            title,
+            "From where each stays within 1 µm of its equilibrium to the end of the run (0.60 s)"
+        );
+        assert!(!title.to_lowercase().contains("settle") && !title.contains("reach"));
     }
 
     /// With an unbalance the orbit is a steady ellipse that does not shrink
