@@ -81,9 +81,8 @@ fn an_unknown_package_in_a_workspace_without_fmu_crates_says_so() {
     let error = the_error_line(&out);
     assert!(
         error.starts_with("error: no package \"other\" in the workspace ")
-            && error.ends_with(
-                ", and none of its packages is a cdylib on fmu-export, which an FMU is"
-            ),
+            && error
+                .ends_with(", and none of its packages is a cdylib on fmu-export, which an FMU is"),
         "{error}"
     );
 }
@@ -98,7 +97,10 @@ fn write_member(dir: &Path, name: &str, cdylib: bool, on_export_layer: bool) {
         ""
     };
     let dependency = if on_export_layer {
-        format!("fmu-export = {{ path = {:?} }}\n", export_layer.display().to_string())
+        format!(
+            "fmu-export = {{ path = {:?} }}\n",
+            export_layer.display().to_string()
+        )
     } else {
         String::new()
     };

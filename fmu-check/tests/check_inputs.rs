@@ -4,8 +4,8 @@
 //! finding of the report, in every output mode). These need no bundled FMU:
 //! the archives are made here from the static rules' clean fixtures.
 
-use fmu_check::check::{Report, Severity, EXIT_CHECKER_FAILURE, EXIT_CLEAN, EXIT_USAGE};
 use fmu_check::check::EXIT_VIOLATIONS;
+use fmu_check::check::{Report, Severity, EXIT_CHECKER_FAILURE, EXIT_CLEAN, EXIT_USAGE};
 use std::io::Write;
 use std::path::Path;
 use std::process::Command;
@@ -65,11 +65,24 @@ fn a_folder_is_a_usage_error_that_lists_the_fmus_in_it() {
     std::fs::create_dir_all(target.join("fmu-examples/2.0")).unwrap();
     std::fs::create_dir_all(target.join("empty")).unwrap();
     write_fmu(&target.join("fmu"), "B.fmu", "clean.fmi2.xml", &[]);
-    write_fmu(&target.join("fmu-examples/2.0"), "A.fmu", "clean.fmi2.xml", &[]);
+    write_fmu(
+        &target.join("fmu-examples/2.0"),
+        "A.fmu",
+        "clean.fmi2.xml",
+        &[],
+    );
 
-    for args in [&["target"][..], &["--static-only", "target"], &["--json", "target"]] {
+    for args in [
+        &["target"][..],
+        &["--static-only", "target"],
+        &["--json", "target"],
+    ] {
         let (code, stdout, stderr) = fmu_check(dir.path(), args);
-        assert_eq!((code, stdout.as_str()), (i32::from(EXIT_USAGE), ""), "{stderr}");
+        assert_eq!(
+            (code, stdout.as_str()),
+            (i32::from(EXIT_USAGE), ""),
+            "{stderr}"
+        );
         assert_eq!(
             one_error_line(&stderr),
             "error: target is a folder: check takes .fmu files (or modelDescription.xml files); \
@@ -89,9 +102,8 @@ fn a_folder_is_a_usage_error_that_lists_the_fmus_in_it() {
     let (code, _, stderr) = fmu_check(dir.path(), &["unpacked"]);
     assert_eq!(code, i32::from(EXIT_USAGE));
     assert!(
-        one_error_line(&stderr).ends_with(
-            "give the .fmu, or unpacked/modelDescription.xml with --static-only"
-        ),
+        one_error_line(&stderr)
+            .ends_with("give the .fmu, or unpacked/modelDescription.xml with --static-only"),
         "{stderr}"
     );
 }
@@ -108,7 +120,8 @@ fn an_fmu_without_any_implementation_is_a_violation_in_every_mode() {
         ("clean.fmi3.xml", "binaries/x86_64-linux/M.so"),
     ] {
         write_fmu(dir.path(), "M.fmu", fixture, &["documentation/index.html"]);
-        let line = format!(
+        let line =
+            format!(
             "[archive/no-implementation] FMI {}: the FMU must be distributed with at least one \
              implementation, sources or a binary: M.fmu has no {binary}, no binary for any other \
              platform and no sources/: nothing in it can run",
@@ -117,9 +130,18 @@ fn an_fmu_without_any_implementation_is_a_violation_in_every_mode() {
         for args in [&["M.fmu"][..], &["--static-only", "M.fmu"]] {
             let (code, stdout, stderr) = fmu_check(dir.path(), args);
             assert_eq!(code, i32::from(EXIT_VIOLATIONS), "{stdout}{stderr}");
-            assert!(stdout.starts_with(&format!("VIOLATION {line}\n")), "{stdout}");
-            assert!(stdout.ends_with("M.fmu: 1 violations, 0 warnings (0 probes)\n"), "{stdout}");
-            assert!(!stderr.contains("/tmp") && !stderr.contains("fmu-check-"), "{stderr}");
+            assert!(
+                stdout.starts_with(&format!("VIOLATION {line}\n")),
+                "{stdout}"
+            );
+            assert!(
+                stdout.ends_with("M.fmu: 1 violations, 0 warnings (0 probes)\n"),
+                "{stdout}"
+            );
+            assert!(
+                !stderr.contains("/tmp") && !stderr.contains("fmu-check-"),
+                "{stderr}"
+            );
         }
         let (code, stdout, _) = fmu_check(dir.path(), &["--json", "M.fmu"]);
         assert_eq!(code, i32::from(EXIT_VIOLATIONS));
@@ -127,7 +149,11 @@ fn an_fmu_without_any_implementation_is_a_violation_in_every_mode() {
         let finding = &reports[0].findings[..];
         assert_eq!(finding.len(), 1, "{stdout}");
         assert_eq!(
-            (finding[0].severity, finding[0].probe.as_str(), reports[0].probes),
+            (
+                finding[0].severity,
+                finding[0].probe.as_str(),
+                reports[0].probes
+            ),
             (Severity::Violation, "archive", 0)
         );
         assert!(finding[0].message.contains(binary), "{stdout}");
@@ -147,7 +173,8 @@ fn an_fmu_with_binaries_for_other_platforms_only_cannot_be_probed_here() {
         "clean.fmi2.xml",
         &["binaries/win64/M.dll", "binaries/darwin64/M.dylib"],
     );
-    let said = "Win.fmu has no binaries/linux64/M.so (it has binaries/darwin64/, binaries/win64/): \
+    let said =
+        "Win.fmu has no binaries/linux64/M.so (it has binaries/darwin64/, binaries/win64/): \
                 the checker loads Linux x86_64 binaries only and builds no sources";
     let (code, stdout, _) = fmu_check(dir.path(), &["Win.fmu"]);
     assert_eq!(code, i32::from(EXIT_CHECKER_FAILURE), "{stdout}");
@@ -165,12 +192,16 @@ fn an_fmu_with_binaries_for_other_platforms_only_cannot_be_probed_here() {
     let (code, stdout, _) = fmu_check(dir.path(), &["--static-only", "Win.fmu"]);
     assert_eq!(code, i32::from(EXIT_CLEAN), "{stdout}");
     assert!(
-        stdout.starts_with(&format!("INFO [archive/no-binary-for-this-platform]"))
-            && stdout.contains(said),
+        stdout.starts_with("INFO [archive/no-binary-for-this-platform]") && stdout.contains(said),
         "{stdout}"
     );
 
-    write_fmu(dir.path(), "Src.fmu", "clean.fmi3.xml", &["sources/buildDescription.xml", "sources/m.c"]);
+    write_fmu(
+        dir.path(),
+        "Src.fmu",
+        "clean.fmi3.xml",
+        &["sources/buildDescription.xml", "sources/m.c"],
+    );
     let (code, stdout, _) = fmu_check(dir.path(), &["Src.fmu"]);
     assert_eq!(code, i32::from(EXIT_CHECKER_FAILURE), "{stdout}");
     assert!(

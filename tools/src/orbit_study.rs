@@ -610,8 +610,14 @@ mod tests {
         let settled = approach(0.0, |t| 50.0 * (-20.0 * t).exp());
         let ends_off = approach(2.0, |t| if t < 0.5 { 40.0 * (0.5 - t) } else { 0.51 });
         let never_in = approach(1.0, |t| 30.0 - 40.0 * t);
-        assert_eq!(settled_label(&settled, 1.0), "0 A (0 mT): 0.00 µm off at the end");
-        assert_eq!(settled_label(&ends_off, 1.0), "2 A (50 mT): 0.51 µm off at the end");
+        assert_eq!(
+            settled_label(&settled, 1.0),
+            "0 A (0 mT): 0.00 µm off at the end"
+        );
+        assert_eq!(
+            settled_label(&ends_off, 1.0),
+            "2 A (50 mT): 0.51 µm off at the end"
+        );
         assert_eq!(
             settled_label(&never_in, 1.0),
             "1 A (25 mT): not within 1 µm by the end (6.00 µm off), not drawn"

@@ -42,7 +42,7 @@ pub fn missing_binary(path: &Path, asked: Asked) -> Result<Option<Finding>> {
     };
     let binary = binary_in_archive(fmi3, &model_identifier);
     let files = archive_files(path)?;
-    if files.iter().any(|f| *f == binary) {
+    if files.contains(&binary) {
         return Ok(None);
     }
     let mut platforms: Vec<&str> = files

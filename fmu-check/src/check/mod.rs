@@ -239,8 +239,7 @@ pub fn check(exe: &Path, fmu_path: &Path, options: &CheckOptions) -> Result<Repo
     // (The importers' errors name the file.)
     let fmi3 = is_fmi3(fmu_path)?;
     // Without the binary no probe can run: the report says so, as a finding.
-    if let Some(missing) =
-        implementation::missing_binary(fmu_path, implementation::Asked::Probes)?
+    if let Some(missing) = implementation::missing_binary(fmu_path, implementation::Asked::Probes)?
     {
         let (mut findings, static_rules) = statics::check_file(fmu_path)?;
         findings.push(missing);
@@ -325,6 +324,20 @@ pub fn check(exe: &Path, fmu_path: &Path, options: &CheckOptions) -> Result<Repo
         probes: probes.len(),
         static_rules,
     })
+}
+
+/// What `check --static-only` says of the FMU at `path` beyond its model
+/// description: the binary a whole check would load, if the archive lacks it
+/// (`archive/no-implementation`, a violation; `no-binary-for-this-platform`,
+/// a note). None for a bare modelDescription.xml.
+pub fn archive_findings(path: &Path) -> Result<Option<Finding>> {
+    if path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("xml"))
+    {
+        return Ok(None);
+    }
+    implementation::missing_binary(path, implementation::Asked::StaticOnly)
 }
 
 /// anyfmu: the one line on the probes not run because they drive

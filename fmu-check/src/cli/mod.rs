@@ -79,7 +79,11 @@ pub fn run(
         }
         let reports: Vec<_> = fmus
             .iter()
-            .map(|p| crate::check::statics::report(p))
+            .map(|p| {
+                let mut report = crate::check::statics::report(p)?;
+                report.findings.extend(crate::check::archive_findings(p)?);
+                Ok(report)
+            })
             .collect::<Result<_>>()?;
         print_reports(&reports, json)?;
         return exit_on(&reports, strict);

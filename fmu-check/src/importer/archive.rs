@@ -187,24 +187,25 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let fmu = Path::new("X.fmu");
         let binary = binary_in_archive(false, "M");
-        let missing = load_binary(fmu, dir.path(), &binary).unwrap_err().to_string();
+        let missing = load_binary(fmu, dir.path(), &binary)
+            .unwrap_err()
+            .to_string();
         assert_eq!(
             missing,
             "X.fmu: its archive has no binaries/linux64/M.so, the binary for Linux on x86_64"
         );
         std::fs::create_dir_all(dir.path().join("binaries/linux64")).unwrap();
         std::fs::write(dir.path().join(&binary), "not a library").unwrap();
-        let unloadable = load_binary(fmu, dir.path(), &binary).unwrap_err().to_string();
+        let unloadable = load_binary(fmu, dir.path(), &binary)
+            .unwrap_err()
+            .to_string();
         assert!(
             unloadable.starts_with("X.fmu: cannot load binaries/linux64/M.so: ")
                 && !unloadable.contains(&dir.path().display().to_string())
                 && unloadable.matches("M.so").count() == 1,
             "{unloadable}"
         );
-        assert_eq!(
-            binary_in_archive(true, "M"),
-            "binaries/x86_64-linux/M.so"
-        );
+        assert_eq!(binary_in_archive(true, "M"), "binaries/x86_64-linux/M.so");
     }
 
     #[test]

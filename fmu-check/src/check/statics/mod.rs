@@ -211,20 +211,11 @@ pub fn check_file(path: &std::path::Path) -> Result<(Vec<Finding>, usize)> {
     Ok((check_xml(&xml)?, rule_count(model.standard)))
 }
 
-/// The report of the static rules alone on an FMU or a modelDescription.xml
-/// (`check --static-only`): no binary is loaded, no probe runs. An FMU's
-/// archive is also read for the binary a whole check would load, whose
-/// absence is a finding too (`archive/no-binary-for-this-platform`, a note;
-/// `archive/no-implementation`, a violation).
+/// The report of the static rules alone on an FMU or a modelDescription.xml:
+/// no binary is loaded, no probe runs. (`check --static-only` adds
+/// [`super::archive_findings`] for an FMU.)
 pub fn report(path: &std::path::Path) -> Result<super::Report> {
-    let (mut findings, static_rules) = check_file(path)?;
-    let is_xml = path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("xml"));
-    if !is_xml {
-        use super::implementation::{missing_binary, Asked};
-        findings.extend(missing_binary(path, Asked::StaticOnly)?);
-    }
+    let (findings, static_rules) = check_file(path)?;
     Ok(super::Report {
         fmu: path.display().to_string(),
         starts: vec![],
