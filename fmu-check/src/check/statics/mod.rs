@@ -211,8 +211,9 @@ pub fn check_file(path: &std::path::Path) -> Result<(Vec<Finding>, usize)> {
     Ok((check_xml(&xml)?, rule_count(model.standard)))
 }
 
-/// The report of the static rules alone on an FMU or a modelDescription.xml
-/// (`check --static-only`): no binary is loaded, no probe runs.
+/// The report of the static rules alone on an FMU or a modelDescription.xml:
+/// no binary is loaded, no probe runs. (`check --static-only` adds
+/// [`super::archive_findings`] for an FMU.)
 pub fn report(path: &std::path::Path) -> Result<super::Report> {
     let (findings, static_rules) = check_file(path)?;
     Ok(super::Report {
