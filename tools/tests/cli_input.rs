@@ -121,17 +121,161 @@ fn a_setpoint_step_outside_the_run_or_too_few_steps_is_refused() {
 }
 
 #[test]
-fn zero_seeds_are_refused_and_overwrite_nothing() {
+fn zero_seeds_or_points_are_refused_in_the_commands_own_words_and_overwrite_nothing() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("table3.md"), "reproduce's table").unwrap();
     let before = snapshot(dir.path());
-    for command in ["functions", "tune-study"] {
-        usage_error(
-            &[command, "--seeds", "0", "--out", s(dir.path())],
-            &["--seeds", "must be at least 1", "--function-seeds 0"],
-        );
+    // Each advised `reproduce --tuning-seeds 0`, which has nothing to do with
+    // the command given.
+    for (args, says) in [
+        (
+            &["functions", "--seeds", "0"][..],
+            "0 would run no optimizer",
+        ),
+        (&["tune-study", "--seeds", "0"], "0 would tune nothing"),
+        (
+            &["sweep", "--grid", "0"],
+            "1 holds each range at its low end",
+        ),
+        (
+            &["sweep", "--monte-carlo", "0"],
+            "for a grid, leave --monte-carlo out",
+        ),
+    ] {
+        let args = [args, &["--out", s(dir.path())]].concat();
+        let line = usage_error(&args, &[args[1], "must be at least 1", says]);
+        assert!(!line.contains("reproduce"), "{line}");
     }
     assert_eq!(snapshot(dir.path()), before);
+}
+
+/// `bundle --platforms bogus` was exit status 1, after making the output
+/// folders.
+#[test]
+fn bundle_refuses_an_unknown_platform_before_making_a_folder() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("fmu");
+    usage_error(
+        &[
+            "bundle",
+            "--platforms",
+            "x86_64-linux,bogus",
+            "--out",
+            s(&out),
+        ],
+        &[
+            "--platforms bogus: unknown platform \"bogus\"",
+            "x86_64-windows",
+        ],
+    );
+    assert!(
+        snapshot(dir.path()).is_empty(),
+        "{:?}",
+        snapshot(dir.path())
+    );
+}
+
+/// NaN, infinities and enumeration values that are no item went through to
+/// the FMUs, which refused them once the run had begun (exit status 1).
+#[test]
+fn values_the_model_descriptions_refuse_are_usage_errors_before_the_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("simulate.csv");
+    let simulate = |args: &[&str], needles: &[&str]| {
+        usage_error(
+            &[&["simulate"], args, &["--output", s(&csv)]].concat(),
+            needles,
+        );
+    };
+    simulate(&["--kp", "nan"], &["--kp", "must be a finite number"]);
+    simulate(&["--kd", "-inf"], &["--kd", "must be a finite number"]);
+    simulate(
+        &["--plant-param", "G1.num.s1=nan"],
+        &[
+            "--plant-param G1.num.s1=nan: nan is not a finite number",
+            "G1.num.s1 takes any finite number",
+        ],
+    );
+    simulate(
+        &["--plant-param", "external_load=inf"],
+        &[
+            "external_load=inf: inf is not a finite number",
+            "any finite number N",
+        ],
+    );
+    simulate(
+        &["--plant-param", "bearing.length=NaN"],
+        &["bearing.length takes a number in [0.0001, 10] m"],
+    );
+    simulate(
+        &["--controller-param", "current_max=inf"],
+        &["--controller-param current_max=inf", "any finite number A"],
+    );
+    simulate(
+        &["--plant-param", "model=99"],
+        &[
+            "--plant-param model=99: 99 is none of the items of model",
+            "transfer_function (1), linearized (2), nonlinear (3)",
+        ],
+    );
+    // The same check for the tuner's plant.
+    usage_error(
+        &[
+            "tune",
+            "--backend",
+            "fmu",
+            "--plant-param",
+            "external_load=inf",
+            "--out",
+            s(&dir.path().join("tune")),
+        ],
+        &["--plant-param external_load=inf: inf is not a finite number"],
+    );
+    assert!(
+        snapshot(dir.path()).is_empty(),
+        "{:?}",
+        snapshot(dir.path())
+    );
+}
+
+/// `sweep --kp nan` said "--kp NaN NaN: give one finite number, or two".
+#[test]
+fn a_sweep_refuses_a_gain_that_is_not_finite_as_given() {
+    let dir = tempfile::tempdir().unwrap();
+    // --out first: an option of one or two values takes a following
+    // `--out` as its second value (fmu-check's allow_negative_numbers).
+    for option in ["--kp", "--ki", "--g1-gain"] {
+        let line = usage_error(
+            &["sweep", "--out", s(dir.path()), option, "nan"],
+            &[&format!("'nan' for '{option}"), "must be a finite number"],
+        );
+        assert!(!line.contains("NaN NaN"), "{line}");
+    }
+    usage_error(
+        &["sweep", "--out", s(dir.path()), "--kd", "100", "inf"],
+        &["'inf' for '--kd", "must be a finite number"],
+    );
+    assert!(snapshot(dir.path()).is_empty());
+}
+
+/// `tune --algorithm` was an unexpected argument, with no pointer to
+/// `--optimizer`; a wrong choice is one line that lists the choices.
+#[test]
+fn tune_takes_algorithm_for_optimizer_and_lists_the_optimizers_in_one_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("tune");
+    usage_error(
+        &["tune", "--algorithm", "nosuch", "--out", s(&out)],
+        &[
+            "invalid value 'nosuch' for '--optimizer <OPTIMIZER>'",
+            "one of ga, pso, gwo, igwo, igwo-literal",
+        ],
+    );
+    usage_error(
+        &["simulate", "--coupling", "nosuch", "--output", s(&out)],
+        &["for '--coupling <COUPLING>': one of jacobi, gauss-seidel, gauss-seidel-plant-first"],
+    );
+    assert!(snapshot(dir.path()).is_empty());
 }
 
 #[test]

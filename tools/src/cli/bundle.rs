@@ -49,6 +49,8 @@ pub fn run(
         platforms,
     }: Args,
 ) -> Result<()> {
+    // Before any folder is made: a name that is no platform is a usage error.
+    let platforms = named_platforms(&platforms)?;
     if examples {
         let out = out.unwrap_or_else(bundle::default_examples_dir);
         let versions = match fmi_version.as_str() {
@@ -81,7 +83,7 @@ pub fn run(
         writable_folder(option, dir)?;
     }
     if packages.is_empty() {
-        let platforms = chosen_platforms(&platforms)?;
+        let platforms = buildable(platforms)?;
         print_bundle(bundle::build_and_bundle_platforms(
             &targets, native, &platforms,
         )?);
@@ -94,20 +96,32 @@ pub fn run(
     Ok(())
 }
 
-/// The platforms of `--platforms`: `all` is those this machine can build
-/// (printing why not the others); a platform named that cannot be built is
-/// an error saying why.
-fn chosen_platforms(names: &[String]) -> Result<Vec<Platform>> {
+/// What `--platforms` names: every platform for `all`, else each name's.
+struct NamedPlatforms {
+    all: bool,
+    asked: Vec<Platform>,
+}
+
+/// The platforms of `--platforms`; a name that is none is a usage error.
+fn named_platforms(names: &[String]) -> Result<NamedPlatforms> {
+    if names.iter().any(|n| n == "all") {
+        return Ok(NamedPlatforms {
+            all: true,
+            asked: Platform::ALL.to_vec(),
+        });
+    }
+    let asked = names
+        .iter()
+        .map(|n| Platform::parse(n).map_err(|e| usage(format!("--platforms {n}: {e}"))))
+        .collect::<Result<_>>()?;
+    Ok(NamedPlatforms { all: false, asked })
+}
+
+/// Of the platforms named, those this machine can build: for `all`, printing
+/// why not the others; a platform named that cannot be built is an error
+/// saying why.
+fn buildable(NamedPlatforms { all, asked }: NamedPlatforms) -> Result<Vec<Platform>> {
     let zig_dir = bundle::zigbuild_dir(&bundle::workspace_root());
-    let all = names.iter().any(|n| n == "all");
-    let asked: Vec<Platform> = if all {
-        Platform::ALL.to_vec()
-    } else {
-        names
-            .iter()
-            .map(|n| Platform::parse(n).map_err(anyhow::Error::msg))
-            .collect::<Result<_>>()?
-    };
     let mut chosen = vec![Platform::X86_64Linux];
     for platform in asked {
         match platforms::missing_for(platform, zig_dir.as_ref()) {

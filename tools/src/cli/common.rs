@@ -151,7 +151,7 @@ pub struct BearingArgs {
     #[arg(long, default_value_t = 200.0)]
     pub speed_rpm: f64,
     /// Cavitation model of the film
-    #[arg(long, value_enum, default_value_t = Cavitation::Reynolds)]
+    #[arg(long, value_enum, value_parser = one_of::<Cavitation>(), default_value_t = Cavitation::Reynolds)]
     pub cavitation: Cavitation,
     /// Film grid nodes around the journal
     #[arg(long, default_value_t = 120)]
@@ -197,6 +197,67 @@ pub fn positive(s: &str) -> Result<f64, String> {
         Ok(v) if v > 0.0 && v.is_finite() => Ok(v),
         Ok(_) => Err("must be a positive number".into()),
         Err(_) => Err(format!("{s:?} is not a number")),
+    }
+}
+
+/// Any finite number (gains): NaN and infinities are refused here, by the
+/// option's name, before any work.
+pub fn finite(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        Ok(_) => Err("must be a finite number".into()),
+        Err(_) => Err(format!("{s:?} is not a number")),
+    }
+}
+
+/// A value of the choice `E`, refused in one line that names the option and
+/// the values (clap's own refusal puts them on lines of their own): use as
+/// `value_parser = one_of::<E>()` beside `value_enum`.
+pub fn one_of<E: ValueEnum + Clone + Send + Sync + 'static>() -> OneOf<E> {
+    OneOf(std::marker::PhantomData)
+}
+
+/// The value parser of [`one_of`].
+#[derive(Clone)]
+pub struct OneOf<E>(std::marker::PhantomData<E>);
+
+impl<E: ValueEnum + Clone + Send + Sync + 'static> clap::builder::TypedValueParser for OneOf<E> {
+    type Value = E;
+
+    fn parse_ref(
+        &self,
+        cmd: &clap::Command,
+        arg: Option<&clap::Arg>,
+        value: &std::ffi::OsStr,
+    ) -> Result<E, clap::Error> {
+        let text = value.to_string_lossy();
+        E::from_str(&text, false).map_err(|_| {
+            let names: Vec<String> = self
+                .possible_values()
+                .into_iter()
+                .flatten()
+                .map(|p| p.get_name().to_owned())
+                .collect();
+            // As clap names the option in its other refusals.
+            let option = arg.map_or(String::new(), |arg| format!(" for '{arg}'"));
+            clap::Error::raw(
+                clap::error::ErrorKind::InvalidValue,
+                format!(
+                    "invalid value '{text}'{option}: one of {}\n",
+                    names.join(", ")
+                ),
+            )
+            .with_cmd(cmd)
+        })
+    }
+
+    fn possible_values(&self) -> Option<Box<dyn Iterator<Item = clap::builder::PossibleValue>>> {
+        Some(Box::new(
+            E::value_variants()
+                .iter()
+                .filter_map(ValueEnum::to_possible_value)
+                .filter(|p| !p.is_hide_set()),
+        ))
     }
 }
 

@@ -7,7 +7,7 @@ use super::prelude::*;
 #[derive(Args)]
 pub struct Args {
     /// Seeds per function and optimizer (at least 1)
-    #[arg(long, default_value_t = 30, value_parser = at_least_one)]
+    #[arg(long, default_value_t = 30, value_parser = at_least_one("run no optimizer and write an empty table3.md"))]
     pub seeds: usize,
     /// Candidates per iteration of each run, at least 4
     #[arg(long, default_value_t = 30)]

@@ -7,7 +7,7 @@ pub struct ObjectiveArgs {
     #[command(flatten)]
     pub fmus: FmuArgs,
     /// Evaluate the ITAE through the FMUs' C API or in-process (same model code)
-    #[arg(long, value_enum, default_value_t = BackendChoice::InProcess)]
+    #[arg(long, value_enum, value_parser = one_of::<BackendChoice>(), default_value_t = BackendChoice::InProcess)]
     pub backend: BackendChoice,
     /// Bounds of Kp [A/um]
     #[arg(long, num_args = 2, default_values_t = <[f64; 2]>::from(GainBounds::PAPER.kp))]

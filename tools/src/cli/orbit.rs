@@ -12,7 +12,7 @@ pub struct Args {
     #[arg(long, value_delimiter = ',', default_value = "0,1,2")]
     pub currents: Vec<f64>,
     /// What sets the orbit going
-    #[arg(long, value_enum, default_value_t = ExcitationChoice::Release)]
+    #[arg(long, value_enum, value_parser = one_of::<ExcitationChoice>(), default_value_t = ExcitationChoice::Release)]
     pub excitation: ExcitationChoice,
     /// Disk unbalance [kg m] for --excitation unbalance (default: ISO G2.5 at 200 rpm)
     #[arg(long, default_value_t = mrf_bearing::rotor::ISO_G2_5_UNBALANCE_KG_M)]

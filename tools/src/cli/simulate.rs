@@ -19,13 +19,13 @@ pub struct Args {
     #[arg(long, default_value_t = 1e-4, value_parser = positive)]
     pub step: f64,
     /// Proportional gain Kp [A/um] (default: the FMU's, the paper's IGWO row)
-    #[arg(long)]
+    #[arg(long, value_parser = finite)]
     pub kp: Option<f64>,
     /// Integral gain Ki [A/(um s)] (default: the FMU's)
-    #[arg(long)]
+    #[arg(long, value_parser = finite)]
     pub ki: Option<f64>,
     /// Derivative gain Kd [A s/um] (default: the FMU's)
-    #[arg(long)]
+    #[arg(long, value_parser = finite)]
     pub kd: Option<f64>,
     /// Any other controller parameter, NAME=VALUE (repeatable)
     #[arg(long = "controller-param", value_parser = parse_assignment)]
@@ -38,24 +38,24 @@ pub struct Args {
     pub output: PathBuf,
     /// Echo the FMUs' log messages to stderr: `--log` warnings and errors,
     /// `--log all` also a trace of every call (hundreds of thousands of lines)
-    #[arg(long, value_enum, num_args = 0..=1, default_missing_value = "warnings")]
+    #[arg(long, value_enum, value_parser = one_of::<LogChoice>(), num_args = 0..=1, default_missing_value = "warnings")]
     pub log: Option<LogChoice>,
     /// Order of the calls at each communication point, each within FMI
     /// 2.0's calling rules (README, "Coupling the two FMUs")
-    #[arg(long, value_enum, default_value_t = CouplingChoice::Jacobi)]
+    #[arg(long, value_enum, value_parser = one_of::<CouplingChoice>(), default_value_t = CouplingChoice::Jacobi)]
     pub coupling: CouplingChoice,
     /// co-simulation: the sampled loop (every communication step); model-exchange:
     /// the paper's continuous loop, the FMUs' states integrated together (the
     /// plant's rotor_y_rate drives the controller's measurement_rate); --step is then
     /// the output interval
-    #[arg(long, value_enum, default_value_t = InterfaceChoice::CoSimulation)]
+    #[arg(long, value_enum, value_parser = one_of::<InterfaceChoice>(), default_value_t = InterfaceChoice::CoSimulation)]
     pub interface: InterfaceChoice,
     /// Relative tolerance of the Model Exchange solver
     #[arg(long, default_value_t = 1e-9, value_parser = positive)]
     pub tolerance: f64,
     /// Integrator of the Model Exchange loop (auto: Dormand-Prince, and ROS2
     /// where it finds the equations stiff, as the physics plant models are)
-    #[arg(long, value_enum, default_value_t = continuous_master::OdeSolver::Auto)]
+    #[arg(long, value_enum, value_parser = one_of::<continuous_master::OdeSolver>(), default_value_t = continuous_master::OdeSolver::Auto)]
     pub ode_solver: continuous_master::OdeSolver,
 }
 

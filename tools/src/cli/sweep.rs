@@ -8,25 +8,25 @@ use mrf_tools::sweep::{self, Sampling, SweepRange, SweepSpec};
 #[derive(Args)]
 pub struct Args {
     /// Kp [A/um]: one value, or the low and high end of its range
-    #[arg(long, num_args = 1..=2, default_values_t = [200.0, 800.0])]
+    #[arg(long, num_args = 1..=2, value_parser = finite, default_values_t = [200.0, 800.0])]
     kp: Vec<f64>,
     /// Ki [A/(um s)]: one value, or a range
-    #[arg(long, num_args = 1..=2, default_values_t = [0.001])]
+    #[arg(long, num_args = 1..=2, value_parser = finite, default_values_t = [0.001])]
     ki: Vec<f64>,
     /// Kd [A s/um]: one value, or a range
-    #[arg(long, num_args = 1..=2, default_values_t = [100.0, 200.0])]
+    #[arg(long, num_args = 1..=2, value_parser = finite, default_values_t = [100.0, 200.0])]
     kd: Vec<f64>,
     /// Factor on the gain of G1 (1 = the paper's identified plant): one value, or a range
-    #[arg(long, num_args = 1..=2, default_values_t = [0.7, 1.3])]
+    #[arg(long, num_args = 1..=2, value_parser = finite, default_values_t = [0.7, 1.3])]
     g1_gain: Vec<f64>,
     /// Factor on the gain of G2: one value, or a range
-    #[arg(long, num_args = 1..=2, default_values_t = [1.0])]
+    #[arg(long, num_args = 1..=2, value_parser = finite, default_values_t = [1.0])]
     g2_gain: Vec<f64>,
     /// Points per swept range of the grid
-    #[arg(long, default_value_t = 3, value_parser = at_least_one, conflicts_with = "monte_carlo")]
+    #[arg(long, default_value_t = 3, value_parser = at_least_one("sweep no point; 1 holds each range at its low end"), conflicts_with = "monte_carlo")]
     grid: usize,
     /// Draw this many points uniformly in the ranges instead of a grid
-    #[arg(long, value_parser = at_least_one)]
+    #[arg(long, value_parser = at_least_one("draw no point; for a grid, leave --monte-carlo out"))]
     monte_carlo: Option<usize>,
     /// Seed of the Monte Carlo draw
     #[arg(long, default_value_t = 1)]

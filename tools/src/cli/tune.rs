@@ -7,7 +7,7 @@ pub struct Args {
     #[command(flatten)]
     pub objective: ObjectiveArgs,
     /// The optimizer that tunes the gains
-    #[arg(long, value_enum, default_value_t = OptimizerChoice::Igwo)]
+    #[arg(long, value_enum, value_parser = one_of::<OptimizerChoice>(), default_value_t = OptimizerChoice::Igwo, alias = "algorithm")]
     pub optimizer: OptimizerChoice,
     /// Candidates per iteration (wolves, particles, individuals), at least 4
     #[arg(long, default_value_t = 30)]

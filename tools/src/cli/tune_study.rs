@@ -9,7 +9,7 @@ pub struct Args {
     #[command(flatten)]
     pub objective: ObjectiveArgs,
     /// Seeds per optimizer (at least 1)
-    #[arg(long, default_value_t = 10, value_parser = at_least_one)]
+    #[arg(long, default_value_t = 10, value_parser = at_least_one("tune nothing and write an empty table"))]
     seeds: usize,
     /// Candidates per iteration of each run, at least 4
     #[arg(long, default_value_t = 30)]

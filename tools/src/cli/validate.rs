@@ -4,21 +4,21 @@
 //! one line with exit status 2 (as clap's own), and nothing has been written.
 
 use super::prelude::*;
-use mrf_tools::importer::ImportedDescription;
+use mrf_tools::importer::{ImportedDescription, TypedValue};
 
 // The usage errors and the check of one NAME=VALUE are fmu-check's, which
 // `check` shares: one type, so `main` knows a usage error of either.
 pub use fmu_check::cli::usage::{check_assignment, usage};
 
-/// A count of runs that must be at least 1 (`--seeds`): 0 would run nothing
-/// and write empty tables over real ones. Only `reproduce` gives 0 a meaning.
-pub fn at_least_one(s: &str) -> Result<usize, String> {
-    match s.parse::<usize>() {
-        Ok(0) => Err(
-            "must be at least 1 (0 would run nothing; to skip a study of \
-                       `reproduce`, give it --tuning-seeds 0 or --function-seeds 0)"
-                .into(),
-        ),
+/// A count that must be at least 1 (`--seeds`, `--grid`, `--monte-carlo`):
+/// 0 would run nothing and write empty tables over real ones. `zero_would`
+/// finishes "0 would ..." for the option, so that the message is the
+/// command's own.
+pub fn at_least_one(
+    zero_would: &'static str,
+) -> impl Fn(&str) -> Result<usize, String> + Clone + Send + Sync + 'static {
+    move |s| match s.parse::<usize>() {
+        Ok(0) => Err(format!("must be at least 1 (0 would {zero_would})")),
         Ok(n) => Ok(n),
         Err(_) => Err(format!("{s:?} is not a whole number")),
     }
@@ -132,9 +132,51 @@ pub fn check_parameters(
                 return Err(unknown_variable(own, &[other], name, value));
             }
             check_assignment(own, name, value)?;
+            check_declared_value(own, name, value)?;
         }
     }
     Ok(())
+}
+
+/// What [`check_assignment`] lets through and the FMU would refuse only once
+/// the run has begun: a Real that is not finite (NaN compares with no limit,
+/// and neither FMU takes an infinity) and an enumeration value that is none
+/// of its items.
+fn check_declared_value(
+    (option, own): (&str, &ImportedDescription),
+    name: &str,
+    value: &str,
+) -> Result<()> {
+    let v = own.variable(name)?;
+    let given = format!("{option} {name}={value}");
+    match v.parse_value(value)? {
+        TypedValue::Real(x) if !x.is_finite() => {
+            let unit = v.unit.as_deref().map_or(String::new(), |u| format!(" {u}"));
+            let takes = match v.limits() {
+                (None, None) => format!("any finite number{unit}"),
+                (min, max) => format!(
+                    "a number in [{}, {}]{unit}",
+                    min.map_or("-inf".into(), |m| m.to_string()),
+                    max.map_or("inf".into(), |m| m.to_string())
+                ),
+            };
+            Err(usage(format!(
+                "{given}: {value} is not a finite number; {name} takes {takes}"
+            )))
+        }
+        TypedValue::Integer(k) if !v.items.is_empty() && !v.items.iter().any(|i| i.1 == k) => {
+            let items: Vec<String> = v
+                .items
+                .iter()
+                .map(|(item, number)| format!("{item} ({number})"))
+                .collect();
+            Err(usage(format!(
+                "{given}: {k} is none of the items of {name}: {}",
+                items.join(", ")
+            )))
+        }
+        _ => Ok(()),
+    }
 }
 
 /// `{option} NAME=VALUE: X has no variable "NAME"; did you mean ...?`, with
