@@ -65,7 +65,7 @@ pub fn check_experiment(experiment: &StepExperiment) -> Result<()> {
 
 /// `x` to 6 significant digits, without trailing zeros (0.01, not
 /// 0.009999999999999787).
-fn shown(x: f64) -> String {
+pub fn shown(x: f64) -> String {
     format!("{x:.5e}").parse::<f64>().unwrap_or(x).to_string()
 }
 
