@@ -259,9 +259,10 @@ fn a_sweep_refuses_a_gain_that_is_not_finite_as_given() {
 }
 
 /// `tune --algorithm` was an unexpected argument, with no pointer to
-/// `--optimizer`; a wrong choice is one line that lists the choices.
+/// `--optimizer`; a wrong choice of any option is one line that lists the
+/// choices (clap's own put them on a second line).
 #[test]
-fn tune_takes_algorithm_for_optimizer_and_lists_the_optimizers_in_one_line() {
+fn a_wrong_choice_is_one_line_and_tune_takes_algorithm_for_optimizer() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("tune");
     usage_error(
@@ -274,6 +275,10 @@ fn tune_takes_algorithm_for_optimizer_and_lists_the_optimizers_in_one_line() {
     usage_error(
         &["simulate", "--coupling", "nosuch", "--output", s(&out)],
         &["for '--coupling <COUPLING>': one of jacobi, gauss-seidel, gauss-seidel-plant-first"],
+    );
+    usage_error(
+        &["bundle", "--fmi-version", "4", "--out", s(&out)],
+        &["invalid value '4' for '--fmi-version <FMI_VERSION>': one of 2, 3, both"],
     );
     assert!(snapshot(dir.path()).is_empty());
 }
@@ -457,6 +462,15 @@ fn an_output_folder_that_cannot_be_written_is_refused_before_the_work() {
     );
     assert_eq!(std::fs::read(&file).unwrap(), b"keep");
     assert_eq!(std::fs::read(&fmu3_file).unwrap(), b"keep");
+}
+
+/// Was exit status 1.
+#[test]
+fn fuzz_refuses_presets_for_fmi3_as_a_usage_error() {
+    usage_error(
+        &["fuzz", "--fmi-version", "3", "--preset", "model=nonlinear"],
+        &["--preset is for the FMI 2.0 fuzzer"],
+    );
 }
 
 /// A copy of the plant FMU with modelDescription.xml changed by `edit`

@@ -16,7 +16,7 @@ pub struct Args {
     #[arg(long)]
     pub out3: Option<PathBuf>,
     /// Which FMI versions to bundle: 2, 3 or both
-    #[arg(long, default_value = "both", value_parser = ["2", "3", "both"])]
+    #[arg(long, default_value = "both", value_parser = one_of_names(&["2", "3", "both"]))]
     pub fmi_version: String,
     /// Build for this machine's glibc instead of glibc 2.17 (cargo-zigbuild)
     #[arg(long)]

@@ -213,29 +213,35 @@ pub fn finite(s: &str) -> Result<f64, String> {
 /// A value of the choice `E`, refused in one line that names the option and
 /// the values (clap's own refusal puts them on lines of their own): use as
 /// `value_parser = one_of::<E>()` beside `value_enum`.
-pub fn one_of<E: ValueEnum + Clone + Send + Sync + 'static>() -> OneOf<E> {
-    OneOf(std::marker::PhantomData)
+pub fn one_of<E: ValueEnum + Clone + Send + Sync + 'static>(
+) -> OneLine<clap::builder::EnumValueParser<E>> {
+    OneLine(clap::builder::EnumValueParser::new())
 }
 
-/// The value parser of [`one_of`].
-#[derive(Clone)]
-pub struct OneOf<E>(std::marker::PhantomData<E>);
+/// One of `names`, refused in one line as with [`one_of`].
+pub fn one_of_names(names: &[&'static str]) -> OneLine<clap::builder::PossibleValuesParser> {
+    OneLine(clap::builder::PossibleValuesParser::new(names))
+}
 
-impl<E: ValueEnum + Clone + Send + Sync + 'static> clap::builder::TypedValueParser for OneOf<E> {
-    type Value = E;
+/// A value parser of a few values whose refusal is one line.
+#[derive(Clone)]
+pub struct OneLine<P>(P);
+
+impl<P: clap::builder::TypedValueParser> clap::builder::TypedValueParser for OneLine<P> {
+    type Value = P::Value;
 
     fn parse_ref(
         &self,
         cmd: &clap::Command,
         arg: Option<&clap::Arg>,
         value: &std::ffi::OsStr,
-    ) -> Result<E, clap::Error> {
-        let text = value.to_string_lossy();
-        E::from_str(&text, false).map_err(|_| {
+    ) -> Result<P::Value, clap::Error> {
+        self.0.parse_ref(cmd, arg, value).map_err(|_| {
             let names: Vec<String> = self
                 .possible_values()
                 .into_iter()
                 .flatten()
+                .filter(|p| !p.is_hide_set())
                 .map(|p| p.get_name().to_owned())
                 .collect();
             // As clap names the option in its other refusals.
@@ -243,7 +249,8 @@ impl<E: ValueEnum + Clone + Send + Sync + 'static> clap::builder::TypedValuePars
             clap::Error::raw(
                 clap::error::ErrorKind::InvalidValue,
                 format!(
-                    "invalid value '{text}'{option}: one of {}\n",
+                    "invalid value '{}'{option}: one of {}\n",
+                    value.to_string_lossy(),
                     names.join(", ")
                 ),
             )
@@ -251,13 +258,10 @@ impl<E: ValueEnum + Clone + Send + Sync + 'static> clap::builder::TypedValuePars
         })
     }
 
-    fn possible_values(&self) -> Option<Box<dyn Iterator<Item = clap::builder::PossibleValue>>> {
-        Some(Box::new(
-            E::value_variants()
-                .iter()
-                .filter_map(ValueEnum::to_possible_value)
-                .filter(|p| !p.is_hide_set()),
-        ))
+    fn possible_values(
+        &self,
+    ) -> Option<Box<dyn Iterator<Item = clap::builder::PossibleValue> + '_>> {
+        self.0.possible_values()
     }
 }
 

@@ -21,7 +21,7 @@ pub struct Args {
     pub presets: Vec<(String, String)>,
     /// The C API to fuzz: 2 (the FMUs of --fmu-dir, default target/fmu) or 3
     /// (the FMI 3.0 FMUs of --fmu-dir, default target/fmu3; no presets)
-    #[arg(long, default_value = "2", value_parser = ["2", "3"])]
+    #[arg(long, default_value = "2", value_parser = one_of_names(&["2", "3"]))]
     pub fmi_version: String,
 }
 
@@ -34,11 +34,13 @@ pub fn run(
         fmi_version,
     }: Args,
 ) -> Result<()> {
+    if fmi_version == "3" && !presets.is_empty() {
+        return Err(usage(
+            "--preset is for the FMI 2.0 fuzzer: leave it out with --fmi-version 3",
+        ));
+    }
     let start = std::time::Instant::now();
     let r = if fmi_version == "3" {
-        if !presets.is_empty() {
-            bail!("--preset is for the FMI 2.0 fuzzer");
-        }
         let dir = fmus
             .fmu_dir
             .clone()
