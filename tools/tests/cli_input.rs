@@ -238,6 +238,45 @@ fn values_the_model_descriptions_refuse_are_usage_errors_before_the_run() {
     );
 }
 
+/// The physics commands computed with NaN (`bearing --current nan`: exit
+/// status 0 and "flux_density_mt": NaN) or refused it in the library's words
+/// with exit status 1.
+#[test]
+fn the_physics_commands_refuse_numbers_that_are_not_finite() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = s(dir.path());
+    for (args, option, says) in [
+        (
+            &["bearing", "--current", "nan"][..],
+            "--current",
+            "must be a finite number",
+        ),
+        (
+            &["bearing", "--speed-rpm", "inf"],
+            "--speed-rpm",
+            "must be a positive number",
+        ),
+        (
+            &["rotor", "--load", "-inf"],
+            "--load",
+            "must be a finite number",
+        ),
+        (
+            &["orbit", "--out", out, "--currents", "0,nan"],
+            "--currents",
+            "must be a finite number",
+        ),
+        (
+            &["load-curve", "--out", out, "--viscosity", "nan"],
+            "--viscosity",
+            "must be a positive number",
+        ),
+    ] {
+        usage_error(args, &[&format!("'{option} "), says]);
+    }
+    assert!(snapshot(dir.path()).is_empty());
+}
+
 /// `sweep --kp nan` said "--kp NaN NaN: give one finite number, or two".
 #[test]
 fn a_sweep_refuses_a_gain_that_is_not_finite_as_given() {

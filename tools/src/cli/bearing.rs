@@ -14,10 +14,10 @@ pub struct Args {
     #[command(flatten)]
     pub bearing: BearingArgs,
     /// Static load on the bearing [N], downwards
-    #[arg(long, default_value_t = 1000.0)]
+    #[arg(long, default_value_t = 1000.0, value_parser = finite)]
     pub load: f64,
     /// Coil current [A] (25 mT/A in the loaded half)
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, value_parser = finite)]
     pub current: f64,
 }
 

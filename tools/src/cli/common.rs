@@ -136,19 +136,19 @@ impl FmuArgs {
 #[derive(Args, Clone)]
 pub struct BearingArgs {
     /// Journal diameter [mm] [default: 60, load-curve 50]
-    #[arg(long)]
+    #[arg(long, value_parser = positive)]
     pub diameter_mm: Option<f64>,
     /// Bearing length [mm] [default: 60, load-curve 50]
-    #[arg(long)]
+    #[arg(long, value_parser = positive)]
     pub length_mm: Option<f64>,
     /// Radial clearance [mm] [default: 0.1]
-    #[arg(long)]
+    #[arg(long, value_parser = positive)]
     pub clearance_mm: Option<f64>,
     /// MRF viscosity without field [Pa s] [default: 0.11, load-curve 0.042]
-    #[arg(long)]
+    #[arg(long, value_parser = positive)]
     pub viscosity: Option<f64>,
     /// Journal speed [rpm]
-    #[arg(long, default_value_t = 200.0)]
+    #[arg(long, default_value_t = 200.0, value_parser = positive)]
     pub speed_rpm: f64,
     /// Cavitation model of the film
     #[arg(long, value_enum, value_parser = one_of::<Cavitation>(), default_value_t = Cavitation::Reynolds)]
@@ -200,7 +200,7 @@ pub fn positive(s: &str) -> Result<f64, String> {
     }
 }
 
-/// Any finite number (gains): NaN and infinities are refused here, by the
+/// Any finite number (gains, currents, loads): NaN and infinities are refused here, by the
 /// option's name, before any work.
 pub fn finite(s: &str) -> Result<f64, String> {
     match s.parse::<f64>() {

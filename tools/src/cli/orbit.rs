@@ -9,19 +9,19 @@ use super::prelude::*;
 #[derive(Args)]
 pub struct Args {
     /// Coil currents [A]
-    #[arg(long, value_delimiter = ',', default_value = "0,1,2")]
+    #[arg(long, value_delimiter = ',', default_value = "0,1,2", value_parser = finite)]
     pub currents: Vec<f64>,
     /// What sets the orbit going
     #[arg(long, value_enum, value_parser = one_of::<ExcitationChoice>(), default_value_t = ExcitationChoice::Release)]
     pub excitation: ExcitationChoice,
     /// Disk unbalance [kg m] for --excitation unbalance (default: ISO G2.5 at 200 rpm)
-    #[arg(long, default_value_t = mrf_bearing::rotor::ISO_G2_5_UNBALANCE_KG_M)]
+    #[arg(long, default_value_t = mrf_bearing::rotor::ISO_G2_5_UNBALANCE_KG_M, value_parser = finite)]
     pub unbalance: f64,
     /// External load W on the disk [N]
-    #[arg(long, default_value_t = 1000.0)]
+    #[arg(long, default_value_t = 1000.0, value_parser = finite)]
     pub load: f64,
     /// Journal speed [rpm]
-    #[arg(long, default_value_t = 200.0)]
+    #[arg(long, default_value_t = 200.0, value_parser = positive)]
     pub speed_rpm: f64,
     /// Simulated time [s]
     #[arg(long, default_value_t = 0.6, value_parser = positive)]

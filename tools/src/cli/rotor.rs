@@ -11,16 +11,16 @@ use super::prelude::*;
 #[derive(Args)]
 pub struct Args {
     /// External load W on the disk [N]
-    #[arg(long, default_value_t = 1000.0)]
+    #[arg(long, default_value_t = 1000.0, value_parser = finite)]
     pub load: f64,
     /// Coil current [A] (25 mT/A in the loaded half)
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, value_parser = finite)]
     pub current: f64,
     /// Journal speed [rpm]
-    #[arg(long, default_value_t = 200.0)]
+    #[arg(long, default_value_t = 200.0, value_parser = positive)]
     pub speed_rpm: f64,
     /// Distance between the bearing centres [m]
-    #[arg(long, default_value_t = 0.84)]
+    #[arg(long, default_value_t = 0.84, value_parser = positive)]
     pub bearing_span: f64,
     /// Film grid nodes around the journal
     #[arg(long, default_value_t = 60)]
