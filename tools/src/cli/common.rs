@@ -136,22 +136,22 @@ impl FmuArgs {
 #[derive(Args, Clone)]
 pub struct BearingArgs {
     /// Journal diameter [mm] [default: 60, load-curve 50]
-    #[arg(long)]
+    #[arg(long, value_parser = positive)]
     pub diameter_mm: Option<f64>,
     /// Bearing length [mm] [default: 60, load-curve 50]
-    #[arg(long)]
+    #[arg(long, value_parser = positive)]
     pub length_mm: Option<f64>,
     /// Radial clearance [mm] [default: 0.1]
-    #[arg(long)]
+    #[arg(long, value_parser = positive)]
     pub clearance_mm: Option<f64>,
     /// MRF viscosity without field [Pa s] [default: 0.11, load-curve 0.042]
-    #[arg(long)]
+    #[arg(long, value_parser = positive)]
     pub viscosity: Option<f64>,
     /// Journal speed [rpm]
-    #[arg(long, default_value_t = 200.0)]
+    #[arg(long, default_value_t = 200.0, value_parser = positive)]
     pub speed_rpm: f64,
     /// Cavitation model of the film
-    #[arg(long, value_enum, default_value_t = Cavitation::Reynolds)]
+    #[arg(long, value_enum, value_parser = one_of::<Cavitation>(), default_value_t = Cavitation::Reynolds)]
     pub cavitation: Cavitation,
     /// Film grid nodes around the journal
     #[arg(long, default_value_t = 120)]
@@ -197,6 +197,71 @@ pub fn positive(s: &str) -> Result<f64, String> {
         Ok(v) if v > 0.0 && v.is_finite() => Ok(v),
         Ok(_) => Err("must be a positive number".into()),
         Err(_) => Err(format!("{s:?} is not a number")),
+    }
+}
+
+/// Any finite number (gains, currents, loads): NaN and infinities are refused here, by the
+/// option's name, before any work.
+pub fn finite(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        Ok(_) => Err("must be a finite number".into()),
+        Err(_) => Err(format!("{s:?} is not a number")),
+    }
+}
+
+/// A value of the choice `E`, refused in one line that names the option and
+/// the values (clap's own refusal puts them on lines of their own): use as
+/// `value_parser = one_of::<E>()` beside `value_enum`.
+pub fn one_of<E: ValueEnum + Clone + Send + Sync + 'static>(
+) -> OneLine<clap::builder::EnumValueParser<E>> {
+    OneLine(clap::builder::EnumValueParser::new())
+}
+
+/// One of `names`, refused in one line as with [`one_of`].
+pub fn one_of_names(names: &[&'static str]) -> OneLine<clap::builder::PossibleValuesParser> {
+    OneLine(clap::builder::PossibleValuesParser::new(names))
+}
+
+/// A value parser of a few values whose refusal is one line.
+#[derive(Clone)]
+pub struct OneLine<P>(P);
+
+impl<P: clap::builder::TypedValueParser> clap::builder::TypedValueParser for OneLine<P> {
+    type Value = P::Value;
+
+    fn parse_ref(
+        &self,
+        cmd: &clap::Command,
+        arg: Option<&clap::Arg>,
+        value: &std::ffi::OsStr,
+    ) -> Result<P::Value, clap::Error> {
+        self.0.parse_ref(cmd, arg, value).map_err(|_| {
+            let names: Vec<String> = self
+                .possible_values()
+                .into_iter()
+                .flatten()
+                .filter(|p| !p.is_hide_set())
+                .map(|p| p.get_name().to_owned())
+                .collect();
+            // As clap names the option in its other refusals.
+            let option = arg.map_or(String::new(), |arg| format!(" for '{arg}'"));
+            clap::Error::raw(
+                clap::error::ErrorKind::InvalidValue,
+                format!(
+                    "invalid value '{}'{option}: one of {}\n",
+                    value.to_string_lossy(),
+                    names.join(", ")
+                ),
+            )
+            .with_cmd(cmd)
+        })
+    }
+
+    fn possible_values(
+        &self,
+    ) -> Option<Box<dyn Iterator<Item = clap::builder::PossibleValue> + '_>> {
+        self.0.possible_values()
     }
 }
 
