@@ -84,3 +84,13 @@ def current_ssp(fmu_dir):
             if archive.read(f"resources/{name}") != bundled:
                 pytest.fail(f"{ssp} holds another {name} than {fmu_dir}: run `cargo run -p mrf-tools -- ssp` again")
     return ssp
+
+
+@pytest.fixture(scope="session")
+def binding():
+    """The Dask driver of the working tree's mrf-py (test_dask.py,
+    test_dask_cli.py), its wheel built again if a source changed
+    (install-test-deps.sh's step: nothing to do when current)."""
+    subprocess.run(["bash", "-c", "source scripts/lib.sh && venv_wheel mrf-py"], cwd=ROOT, check=True)
+    import mrf_bearing_py.dask_study as driver
+    return driver

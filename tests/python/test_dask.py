@@ -19,15 +19,6 @@ SWEEP = ["--monte-carlo", "23", "--seed", "5", "--g2-gain", "0.8", "1.2", "--lim
 
 
 @pytest.fixture(scope="module")
-def binding():
-    """The wheel of the working tree's mrf-py, built again if a source changed
-    (install-test-deps.sh's step: nothing to do when current)."""
-    subprocess.run(["bash", "-c", "source scripts/lib.sh && venv_wheel mrf-py"], cwd=ROOT, check=True)
-    import mrf_bearing_py.dask_study as driver
-    return driver
-
-
-@pytest.fixture(scope="module")
 def client(binding):
     from dask.distributed import Client, LocalCluster
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,

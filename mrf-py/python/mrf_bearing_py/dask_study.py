@@ -156,7 +156,7 @@ def gather(client, futures, no_worker_timeout):
             raise StudyFailed(
                 f"no Dask worker for {no_worker_timeout:g} s (--no-worker-timeout), "
                 f"{len(futures) - done} of {len(futures)} tasks not done: nothing written; start "
-                "workers (`dask worker SCHEDULER`) and run the study again")
+                f"workers (`dask worker {client.scheduler.address}`) and run the study again")
     try:
         return client.gather(futures)
     except KilledWorker as e:
