@@ -18,9 +18,9 @@ import time
 import pytest
 
 DASK = pathlib.Path(sys.executable).parent / "dask"
-# 8 tasks of about 0.2 s of CPU each (5 s loops at 1e-4 s, 10 agents x 20
+# 8 tasks of about 0.1 s of CPU each (5 s loops at 1e-4 s, 10 agents x 10
 # iterations): long enough for a worker to be killed in the middle.
-STUDY = ["tune-study", "--seeds", "2", "--population", "10", "--iterations", "20"]
+STUDY = ["tune-study", "--seeds", "2", "--population", "10", "--iterations", "10"]
 # A study that runs for minutes if it is not refused first (the defaults:
 # 40 runs of 30 x 100 evaluations).
 WHOLE_STUDY = ["tune-study"]
@@ -201,16 +201,23 @@ def kill_once_busy(client, worker, process, study):
     process.kill()
 
 
-def start_driver(*args, cwd):
-    return subprocess.Popen([sys.executable, "-m", "mrf_bearing_py", *args], cwd=cwd,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+@contextlib.contextmanager
+def started_driver(*args, cwd):
+    """The driver as a process, killed at the end if it still runs (a hang)."""
+    process = subprocess.Popen([sys.executable, "-m", "mrf_bearing_py", *args], cwd=cwd,
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        yield process
+    finally:
+        process.kill()
+        process.wait()
 
 
 def test_a_lost_worker_is_said_and_the_worker_left_finishes_the_study(binding, scheduler, tmp_path):
     address, client = scheduler
     args = [*STUDY, "--scheduler", address, "--out", "out", "--throughput-json", "t.json"]
-    with dask_workers(scheduler, "survivor", "victim") as workers:
-        study = start_driver(*args, cwd=tmp_path)
+    with dask_workers(scheduler, "survivor", "victim") as workers, \
+            started_driver(*args, cwd=tmp_path) as study:
         victim, victim_process = workers["victim"]
         kill_once_busy(client, victim, victim_process, study)
         stdout, stderr = study.communicate(timeout=60)
@@ -223,16 +230,16 @@ def test_a_lost_worker_is_said_and_the_worker_left_finishes_the_study(binding, s
     assert (throughput["tasks"], throughput["workers"], throughput["worker_threads"]) == (8, 1, 1)
     # The study is the one run in this process, to the bit.
     spec = json.dumps(binding.study_spec(binding.parser().parse_args(STUDY)))
-    runs = [(o, s, binding._native.tune_run(spec, o, s, 10, 20)) for o, s in binding._native.study_tasks(2)]
-    _, md, csv = binding._native.study_report(spec, 10, 20, 2, runs)
+    runs = [(o, s, binding._native.tune_run(spec, o, s, 10, 10)) for o, s in binding._native.study_tasks(2)]
+    _, md, csv = binding._native.study_report(spec, 10, 10, 2, runs)
     assert (tmp_path / "out" / "tuning.md").read_text() == md
     assert (tmp_path / "out" / "tuning_history.csv").read_text() == csv
 
 
 def test_with_every_worker_lost_the_driver_says_so_and_stops(binding, scheduler, tmp_path):
     address, client = scheduler
-    with dask_workers(scheduler, "only") as workers:
-        study = start_driver(*STUDY, "--scheduler", address, "--no-worker-timeout", "1", cwd=tmp_path)
+    with dask_workers(scheduler, "only") as workers, \
+            started_driver(*STUDY, "--scheduler", address, "--no-worker-timeout", "1", cwd=tmp_path) as study:
         only, process = workers["only"]
         kill_once_busy(client, only, process, study)
         killed = time.monotonic()
