@@ -252,3 +252,15 @@ def test_with_every_worker_lost_the_driver_says_so_and_stops(binding, scheduler,
     assert stopped.endswith(f"tasks not done: nothing written; start workers (`dask worker {address}`) "
                             "and run the study again")
     assert stdout == "" and list(tmp_path.iterdir()) == []
+
+
+def test_a_scheduler_without_workers_is_said_and_the_driver_stops(binding, scheduler, tmp_path):
+    address, client = scheduler
+    assert not worker_addresses(client)
+    run, seconds = driver(*STUDY, "--scheduler", address, "--no-worker-timeout", "0", cwd=tmp_path)
+    assert run.returncode == 1 and seconds < 10
+    assert run.stderr.splitlines() == [
+        "the scheduler has no worker",
+        "error: no Dask worker (--no-worker-timeout), 8 of 8 tasks not done: nothing written; start "
+        f"workers (`dask worker {address}`) and run the study again"]
+    assert list(tmp_path.iterdir()) == []

@@ -21,6 +21,7 @@ import argparse
 import asyncio
 import contextlib
 import json
+import logging
 import math
 import os
 import pathlib
@@ -122,13 +123,12 @@ def gather(client, futures, no_worker_timeout):
     (StudyFailed) rather than wait for ever."""
     from distributed import KilledWorker, wait
 
+    waiting = (f": waiting up to {no_worker_timeout:g} s for one to join (--no-worker-timeout)"
+               if no_worker_timeout > 0 else "")
     workers = live_workers(client)
-    alone_since = None
     if not workers:
-        alone_since = time.monotonic()
-        say(f"the scheduler has no worker: waiting up to {no_worker_timeout:g} s for one "
-            "(--no-worker-timeout)")
-    lost_any = False
+        say("the scheduler has no worker" + waiting)
+    lost_any, alone_since = False, None
     while True:
         try:
             wait(futures, timeout=POLL_S)
@@ -141,22 +141,22 @@ def gather(client, futures, no_worker_timeout):
             if now:
                 say(f"worker {worker} lost: its tasks go to the {plural(len(now), 'worker')} left")
             else:
-                say(f"worker {worker} lost, no worker left: waiting up to {no_worker_timeout:g} s "
-                    "for one to join (--no-worker-timeout)")
+                say(f"worker {worker} lost, no worker left" + waiting)
         if lost_any or not workers:
             for worker in sorted(now - workers):
                 say(f"worker {worker} joined")
         workers = now
         if workers:
             alone_since = None
-        elif alone_since is None:
-            alone_since = time.monotonic()
-        elif time.monotonic() - alone_since >= no_worker_timeout:
+            continue
+        alone_since = alone_since or time.monotonic()
+        if time.monotonic() - alone_since >= no_worker_timeout:
             done = sum(f.done() for f in futures)
+            waited = f" for {no_worker_timeout:g} s" if no_worker_timeout > 0 else ""
             raise StudyFailed(
-                f"no Dask worker for {no_worker_timeout:g} s (--no-worker-timeout), "
-                f"{len(futures) - done} of {len(futures)} tasks not done: nothing written; start "
-                f"workers (`dask worker {client.scheduler.address}`) and run the study again")
+                f"no Dask worker{waited} (--no-worker-timeout), {len(futures) - done} of "
+                f"{len(futures)} tasks not done: nothing written; start workers "
+                f"(`dask worker {client.scheduler.address}`) and run the study again")
     try:
         return client.gather(futures)
     except KilledWorker as e:
@@ -312,6 +312,10 @@ def connect(scheduler, workers, connect_timeout=10.0):
     """A client of the scheduler at `scheduler`, or of a LocalCluster of `workers` processes."""
     from dask.distributed import Client, LocalCluster
 
+    # The driver says itself, in one line each, what goes wrong (a worker
+    # lost, none left); Dask's own warnings in this process (the
+    # LocalCluster's scheduler and nannies) would add lines of its internals.
+    logging.getLogger("distributed").setLevel(logging.ERROR)
     if scheduler:
         address = reach_scheduler(scheduler, connect_timeout)
         try:
@@ -543,3 +547,6 @@ def main(argv=None):
     except StudyFailed as e:
         say(f"error: {e}")
         return 1
+    except KeyboardInterrupt:
+        say("interrupted: nothing written")
+        return 130
