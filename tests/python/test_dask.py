@@ -50,7 +50,7 @@ def test_tune_study_on_two_workers_prints_and_writes_the_in_process_study(bindin
     # (shortest round-trip digits): equal text is equal bits.
     assert files(tmp_path / "b", *names) == files(tmp_path / "a", *names)
     throughput = json.loads((tmp_path / "t.json").read_text())
-    assert throughput["tasks"] == 4 * 2 and throughput["workers"] == 2
+    assert (throughput["tasks"], throughput["workers"], throughput["worker_threads"]) == (4 * 2, 2, 2)
 
 
 def test_each_tuning_task_gives_the_gains_of_mrf_tools_tune_to_the_bit(binding, client, tmp_path):

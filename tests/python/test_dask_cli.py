@@ -142,12 +142,12 @@ def test_an_unknown_host_is_said_at_once(binding, tmp_path):
         "error: --scheduler tcp://no-such-host.invalid:8786: unknown host 'no-such-host.invalid'")
 
 
-@pytest.fixture(scope="module")
-def scheduler(binding, tmp_path_factory):
-    """A `dask scheduler` process on a free port: (address, a client of it)."""
+@contextlib.contextmanager
+def dask_scheduler(folder):
+    """A `dask scheduler` process on a free port: (address, a client of it, the process)."""
     from distributed import Client
 
-    file = tmp_path_factory.mktemp("dask") / "scheduler.json"
+    file = folder / "scheduler.json"
     process = subprocess.Popen([DASK, "scheduler", "--host", "127.0.0.1", "--port", "0", "--no-dashboard",
                                 "--scheduler-file", str(file)],
                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
@@ -155,10 +155,17 @@ def scheduler(binding, tmp_path_factory):
         wait_until(lambda: file.exists() and file.stat().st_size > 0, "the scheduler's file")
         address = json.loads(file.read_text())["address"]
         with Client(address, timeout=30) as client:
-            yield address, client
+            yield address, client, process
     finally:
-        process.terminate()
-        process.wait(10)
+        process.kill()
+        process.wait()
+
+
+@pytest.fixture(scope="module")
+def scheduler(binding, tmp_path_factory):
+    """A scheduler the tests share, each with its own workers: (address, a client of it)."""
+    with dask_scheduler(tmp_path_factory.mktemp("dask")) as (address, client, _):
+        yield address, client
 
 
 def wait_until(condition, what, timeout=60):
@@ -190,7 +197,8 @@ def dask_workers(scheduler, *names):
         for process in processes.values():
             process.kill()
             process.wait()
-        wait_until(lambda: not worker_addresses(client), "worker's leaving")
+        if client.status == "running":  # the next test starts on a scheduler without workers
+            wait_until(lambda: not worker_addresses(client), "worker's leaving")
 
 
 def kill_once_busy(client, worker, process, study):
@@ -264,3 +272,15 @@ def test_a_scheduler_without_workers_is_said_and_the_driver_stops(binding, sched
         "error: no Dask worker (--no-worker-timeout), 8 of 8 tasks not done: nothing written; start "
         f"workers (`dask worker {address}`) and run the study again"]
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_lost_scheduler_is_said_and_the_driver_stops(binding, tmp_path_factory, tmp_path):
+    with dask_scheduler(tmp_path_factory.mktemp("lost")) as (address, client, process):
+        with dask_workers((address, client), "only") as workers, \
+                started_driver(*STUDY, "--scheduler", address, cwd=tmp_path) as study:
+            kill_once_busy(client, workers["only"][0], process, study)
+            stdout, stderr = study.communicate(timeout=30)
+            client.close()
+    assert study.returncode == 1, stderr
+    assert one_line(stderr).startswith(f"error: lost the scheduler at {address} (")
+    assert stdout == "" and list(tmp_path.iterdir()) == []

@@ -119,8 +119,21 @@ def live_workers(client):
 def gather(client, futures, no_worker_timeout):
     """The results of `futures` once all are done. A worker that leaves is
     said on stderr when it is noticed (Dask gives its tasks to the others);
-    with no worker at all for `no_worker_timeout` s the study stops
-    (StudyFailed) rather than wait for ever."""
+    with no worker at all for `no_worker_timeout` s, or without the
+    scheduler, the study stops (StudyFailed) rather than wait for ever."""
+    from distributed.client import FutureCancelledError, FuturesCancelledError
+
+    address = client.scheduler.address
+    try:
+        return wait_and_gather(client, futures, no_worker_timeout)
+    except (FutureCancelledError, FuturesCancelledError, OSError) as e:
+        # Dask cancels every future when it loses the scheduler (OSError:
+        # when the driver asked it something just then).
+        raise StudyFailed(f"lost the scheduler at {address} ({type(e).__name__}): nothing written; "
+                          "is `dask scheduler` still running?") from None
+
+
+def wait_and_gather(client, futures, no_worker_timeout):
     from distributed import KilledWorker, wait
 
     waiting = (f": waiting up to {no_worker_timeout:g} s for one to join (--no-worker-timeout)"
@@ -313,9 +326,13 @@ def connect(scheduler, workers, connect_timeout=10.0):
     from dask.distributed import Client, LocalCluster
 
     # The driver says itself, in one line each, what goes wrong (a worker
-    # lost, none left); Dask's own warnings in this process (the
-    # LocalCluster's scheduler and nannies) would add lines of its internals.
-    logging.getLogger("distributed").setLevel(logging.ERROR)
+    # lost, none left, the scheduler lost); Dask's own logs in this process
+    # (the client's, the LocalCluster's scheduler and nannies) would add
+    # warnings and tracebacks of its internals.
+    # Dask's logging config gives some of its loggers levels of their own.
+    for name in ["distributed", *logging.root.manager.loggerDict]:
+        if name.split(".")[0] in ("distributed", "tornado"):
+            logging.getLogger(name).setLevel(logging.CRITICAL)
     if scheduler:
         address = reach_scheduler(scheduler, connect_timeout)
         try:
