@@ -133,33 +133,46 @@ def gather(client, futures, no_worker_timeout):
                           "is `dask scheduler` still running?") from None
 
 
+class WorkerWatch:
+    """The scheduler's workers, each change said on stderr: a worker lost,
+    and those that join once one was lost or none was there."""
+
+    def __init__(self, client, waiting):
+        self.client, self.waiting = client, waiting
+        self.workers = live_workers(client)
+        self.lost_any = False
+        if not self.workers:
+            say("the scheduler has no worker" + waiting)
+
+    def look(self):
+        """The workers now."""
+        now = live_workers(self.client)
+        for worker in sorted(self.workers - now):
+            self.lost_any = True
+            if now:
+                say(f"worker {worker} lost: its tasks go to the {plural(len(now), 'worker')} left")
+            else:
+                say(f"worker {worker} lost, no worker left" + self.waiting)
+        if self.lost_any or not self.workers:
+            for worker in sorted(now - self.workers):
+                say(f"worker {worker} joined")
+        self.workers = now
+        return now
+
+
 def wait_and_gather(client, futures, no_worker_timeout):
     from distributed import KilledWorker, wait
 
-    waiting = (f": waiting up to {no_worker_timeout:g} s for one to join (--no-worker-timeout)"
-               if no_worker_timeout > 0 else "")
-    workers = live_workers(client)
-    if not workers:
-        say("the scheduler has no worker" + waiting)
-    lost_any, alone_since = False, None
+    watch = WorkerWatch(client, f": waiting up to {no_worker_timeout:g} s for one to join "
+                        "(--no-worker-timeout)" if no_worker_timeout > 0 else "")
+    alone_since = None
     while True:
         try:
             wait(futures, timeout=POLL_S)
             break
         except (TimeoutError, asyncio.TimeoutError):
             pass
-        now = live_workers(client)
-        for worker in sorted(workers - now):
-            lost_any = True
-            if now:
-                say(f"worker {worker} lost: its tasks go to the {plural(len(now), 'worker')} left")
-            else:
-                say(f"worker {worker} lost, no worker left" + waiting)
-        if lost_any or not workers:
-            for worker in sorted(now - workers):
-                say(f"worker {worker} joined")
-        workers = now
-        if workers:
+        if watch.look():
             alone_since = None
             continue
         alone_since = alone_since or time.monotonic()
@@ -170,6 +183,7 @@ def wait_and_gather(client, futures, no_worker_timeout):
                 f"no Dask worker{waited} (--no-worker-timeout), {len(futures) - done} of "
                 f"{len(futures)} tasks not done: nothing written; start workers "
                 f"(`dask worker {client.scheduler.address}`) and run the study again")
+    watch.look()  # a worker lost in the last interval is said too
     try:
         return client.gather(futures)
     except KilledWorker as e:
