@@ -19,15 +19,6 @@ SWEEP = ["--monte-carlo", "23", "--seed", "5", "--g2-gain", "0.8", "1.2", "--lim
 
 
 @pytest.fixture(scope="module")
-def binding():
-    """The wheel of the working tree's mrf-py, built again if a source changed
-    (install-test-deps.sh's step: nothing to do when current)."""
-    subprocess.run(["bash", "-c", "source scripts/lib.sh && venv_wheel mrf-py"], cwd=ROOT, check=True)
-    import mrf_bearing_py.dask_study as driver
-    return driver
-
-
-@pytest.fixture(scope="module")
 def client(binding):
     from dask.distributed import Client, LocalCluster
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
@@ -59,7 +50,7 @@ def test_tune_study_on_two_workers_prints_and_writes_the_in_process_study(bindin
     # (shortest round-trip digits): equal text is equal bits.
     assert files(tmp_path / "b", *names) == files(tmp_path / "a", *names)
     throughput = json.loads((tmp_path / "t.json").read_text())
-    assert throughput["tasks"] == 4 * 2 and throughput["workers"] == 2
+    assert (throughput["tasks"], throughput["workers"], throughput["worker_threads"]) == (4 * 2, 2, 2)
 
 
 def test_each_tuning_task_gives_the_gains_of_mrf_tools_tune_to_the_bit(binding, client, tmp_path):
