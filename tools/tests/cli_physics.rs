@@ -38,13 +38,18 @@ fn stderr_lines(out: &Output) -> Vec<String> {
 
 /// The number after "NAME =" in `simulate`'s summary; None for "not reached".
 fn printed(out: &Output, name: &str) -> Option<f64> {
+    printed_text(out, name).parse().ok()
+}
+
+/// What `simulate`'s summary prints after "NAME =", as printed.
+fn printed_text(out: &Output, name: &str) -> String {
     let stdout = String::from_utf8_lossy(&out.stdout);
     let line = stdout
         .lines()
         .find(|l| l.contains(&format!(" {name} ")))
         .unwrap_or_else(|| panic!("no {name} in {stdout}"));
-    let value = line.split("= ").nth(1)?.split(' ').next()?;
-    value.parse().ok()
+    let value = line.split("= ").nth(1).and_then(|v| v.split(' ').next());
+    value.unwrap_or_default().to_owned()
 }
 
 /// Exit status `code` and one line on stderr, beginning with `start`, that
@@ -80,6 +85,15 @@ fn the_tuned_gains_settle_both_physics_models() {
         let mp = printed(&out, "Mp").unwrap();
         assert!(ts < 0.15, "{model}: ts = {ts} s");
         assert!((0.0..5.0).contains(&mp), "{model}: Mp = {mp} %");
+        // The README quotes both runs: its figures are what they print today.
+        let [tr, mp, ts, itae] = ["tr", "Mp", "ts", "ITAE"].map(|name| printed_text(&out, name));
+        let summary = format!("`tr = {tr} s, Mp = {mp} %, ts = {ts} s, ITAE = {itae} um s^2`");
+        let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../README.md"))
+            .expect("README.md");
+        assert!(
+            readme.contains(&summary),
+            "README.md does not quote {model}'s {summary}"
+        );
     }
 }
 
