@@ -221,7 +221,7 @@ fn example_fmus_need_glibc_2_17_at_most() {
 /// Every Linux binary of `fmu` needs glibc 2.17 at most and no gcc runtime.
 fn assert_portable_linux_binaries(fmu: &Path) {
     let dir = tempfile::tempdir().unwrap();
-    for (folder, file) in binaries(&fmu, dir.path())
+    for (folder, file) in binaries(fmu, dir.path())
         .into_iter()
         .filter(|(f, _)| !is_windows(f))
     {
