@@ -27,6 +27,8 @@ fn table_is_valid_and_defaults_are_the_paper() {
     assert_eq!(md.continuous_states().len(), MAX_STATES);
 }
 
+use mrf_bearing::reynolds::FilmMethod;
+
 fn physics_values(model: i32) -> Values {
     let md = PlantFmu::description();
     let mut values = Values::from_description(&md);
@@ -359,4 +361,87 @@ fn the_guid_is_that_of_the_shipped_interface() {
         PlantFmu::description().guid(),
         "{c6b1e21e-0a40-515e-8619-e6fac401806d}"
     );
+}
+
+/// rotor_y [um] of the nonlinear plant on the default 60 x 11 grid under
+/// the PID of docs/tuning.md's physics-tuned gains, a 10 um setpoint step
+/// at t = 0, h = 1e-4 s: `delayed` as the Jacobi master couples them (the
+/// plant gets the current computed one step before), else without delay.
+fn physics_tuned_step_response(
+    films: Option<(FilmMethod, f64)>,
+    delayed: bool,
+    steps: usize,
+) -> Vec<f64> {
+    use crate::physics::NonlinearPlant;
+    use mrf_models::{Pid, PidConfig};
+    let md = PlantFmu::description();
+    let mut values = Values::from_description(&md);
+    values.set_integer(vr::MODEL, crate::MODEL_NONLINEAR);
+    let config = PidConfig {
+        kp: 0.9895,
+        ki: 10.0,
+        kd: 0.0125,
+        derivative_on_measurement: true,
+        derivative_filter_time_s: 0.0,
+        output_limits: None,
+    };
+    let mut plant = NonlinearPlant::new(&values).unwrap();
+    if let Some(method) = films {
+        let rotor = plant.rotor_mut();
+        rotor.set_film_method(method.0);
+        rotor.set_step_films(method.0, method.1);
+    }
+    let load = values.get(vr::typed::EXTERNAL_LOAD);
+    let (mut pid, mut held) = (Pid::new(), values.get(vr::typed::COIL_CURRENT));
+    let h = 1e-4;
+    (0..steps)
+        .map(|_| {
+            let y = plant.outputs().rotor_y_um;
+            let now = pid.commit(&config, 10.0, y, h).output;
+            let current = if delayed {
+                std::mem::replace(&mut held, now)
+            } else {
+                now
+            };
+            plant.step([current, 0.0], [load, 0.0], h).unwrap();
+            y
+        })
+        .collect()
+}
+
+/// The largest difference of two responses as a share of the first's peak.
+fn largest_difference_of_peak(reference: &[f64], other: &[f64]) -> f64 {
+    let peak = reference.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let difference = reference
+        .iter()
+        .zip(other)
+        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    difference / peak
+}
+
+/// The Co-Simulation step solves its films by the active set; the same
+/// plant with every film by the projected SOR to 1e-14 (the reference,
+/// through the library) gives the same response over 0.5 s.
+#[test]
+fn active_set_steps_match_the_sor_reference() {
+    let sor = Some((FilmMethod::ProjectedSor, 1e-14));
+    let steps = 5000;
+    let reference = physics_tuned_step_response(sor, false, steps);
+    let plant = physics_tuned_step_response(None, false, steps);
+    let difference = largest_difference_of_peak(&reference, &plant);
+    assert!(difference < 1e-9, "{difference:e} of the peak");
+}
+
+/// With the Jacobi master's delay these gains make the current chatter by
+/// amperes from step to step, and any difference (the films' rounding)
+/// grows about tenfold every 4-5 ms after the first 35 ms: the two agree
+/// over the first 30 ms.
+#[test]
+fn active_set_steps_match_the_sor_reference_with_the_jacobi_delay() {
+    let sor = Some((FilmMethod::ProjectedSor, 1e-14));
+    let steps = 300;
+    let reference = physics_tuned_step_response(sor, true, steps);
+    let plant = physics_tuned_step_response(None, true, steps);
+    let difference = largest_difference_of_peak(&reference, &plant);
+    assert!(difference < 1e-9, "{difference:e} of the peak");
 }

@@ -428,10 +428,25 @@ pub fn force_derivatives(
     state: &JournalState,
     options: &SolverOptions,
 ) -> Result<Coefficients, String> {
+    let grid = FilmGrid::new(options.n_theta);
+    force_derivatives_on(&grid, b, op, state, options, None)
+}
+
+/// [`force_derivatives`] on a grid whose angles are already computed, each
+/// of its films started from `initial_pressure` (a film near `state`).
+pub fn force_derivatives_on(
+    grid: &FilmGrid,
+    b: &Bearing,
+    op: &OperatingPoint,
+    state: &JournalState,
+    options: &SolverOptions,
+    initial_pressure: Option<&[f64]>,
+) -> Result<Coefficients, String> {
     let d = 1e-4;
     let c = b.radial_clearance_m;
     let w = op.omega_rad_s();
-    let force = |s: JournalState| film_force(b, op, &s, options).map(|(_, f)| f);
+    let force =
+        |s: JournalState| film_force_on(grid, b, op, &s, options, initial_pressure).map(|(_, f)| f);
     let s0 = *state;
     let mut k = [[0.0; 2]; 2];
     let mut damping = [[0.0; 2]; 2];

@@ -209,6 +209,101 @@ pub fn us_per_instantiate(fmu: &Fmu, n: usize, repeats: usize) -> Result<f64> {
     Ok(ns * 1e-3)
 }
 
+/// What the tuner's 5 s C-API loop (the coupled outputs read, Jacobi)
+/// calls, each call timed alone in a loop of its own: ns per call, and the
+/// reset and initialization of both FMUs that start each run [us].
+#[derive(Debug, Clone, Copy)]
+pub struct LoopCallCosts {
+    pub plant_get_ns: f64,
+    pub controller_get_ns: f64,
+    /// fmi2SetReal of the setpoint and the measurement at once.
+    pub controller_set_ns: f64,
+    pub plant_set_ns: f64,
+    pub plant_step_ns: f64,
+    pub controller_step_ns: f64,
+    pub setup_us: f64,
+}
+
+impl LoopCallCosts {
+    /// The loop of `steps` steps as the sum of its calls [s]: at each of the
+    /// steps + 1 communication points both reads and both sets, and between
+    /// them both steps.
+    pub fn loop_s(&self, steps: usize) -> f64 {
+        let points = (steps + 1) as f64;
+        let exchange =
+            self.plant_get_ns + self.controller_get_ns + self.controller_set_ns + self.plant_set_ns;
+        let step = self.plant_step_ns + self.controller_step_ns;
+        (points * exchange + steps as f64 * step) * 1e-9 + self.setup_us * 1e-6
+    }
+}
+
+/// Times [`LoopCallCosts`] with the step costs given (from [`run`]).
+pub fn loop_call_costs(
+    plant: &Fmu,
+    controller: &Fmu,
+    (plant_step_ns, controller_step_ns): (f64, f64),
+    n: usize,
+    repeats: usize,
+) -> Result<LoopCallCosts> {
+    let (rotor_y, current_in) = (plant.vr("rotor_y")?, plant.vr("coil_current")?);
+    let (current_out, setpoint, measurement) = (
+        controller.vr("coil_current")?,
+        controller.vr("setpoint")?,
+        controller.vr("measurement")?,
+    );
+    let mut p = plant.instantiate("bench", false)?;
+    let mut c = controller.instantiate("bench", false)?;
+    initialize(&mut p, 1.0, &[])?;
+    initialize(&mut c, 1.0, &[])?;
+    let mut v = [0.0];
+    let plant_get_ns = ns_per_call(n, repeats, |_| p.get_real(&[rotor_y], &mut v))?;
+    let controller_get_ns = ns_per_call(n, repeats, |_| c.get_real(&[current_out], &mut v))?;
+    let controller_set_ns = ns_per_call(n, repeats, |k| {
+        c.set_real(&[setpoint, measurement], &[10.0, 1e-3 * (k % 7) as f64])
+    })?;
+    let plant_set_ns = ns_per_call(n, repeats, |k| {
+        p.set_real(&[current_in], &[1e-3 * (k % 7) as f64])
+    })?;
+    let setup_ns = ns_per_call(n / 100, repeats, |_| {
+        p.reset()?;
+        c.reset()?;
+        initialize(&mut p, 5.0, &[])?;
+        initialize(&mut c, 5.0, &[])
+    })?;
+    Ok(LoopCallCosts {
+        plant_get_ns,
+        controller_get_ns,
+        controller_set_ns,
+        plant_set_ns,
+        plant_step_ns,
+        controller_step_ns,
+        setup_us: setup_ns * 1e-3,
+    })
+}
+
+/// The nonlinear plant's 0.5 s step response through the C API as
+/// `simulate --plant-param model=nonlinear --kp 0.9895 --ki 10 --kd 0.0125
+/// --stop-time 0.5` runs it (docs/tuning.md's physics-tuned gains, Jacobi,
+/// every output recorded): seconds of wall time per simulated second,
+/// best of `repeats`.
+pub fn nonlinear_real_time_factor(plant: &Fmu, controller: &Fmu, repeats: usize) -> Result<f64> {
+    use crate::master::parameter_list;
+    let experiment = StepExperiment {
+        stop_time_s: 0.5,
+        ..StepExperiment::default()
+    };
+    let plant_parameters = parameter_list(&[("model", "nonlinear")]);
+    let gains = parameter_list(&[("Kp", "0.9895"), ("Ki", "10"), ("Kd", "0.0125")]);
+    let mut closed_loop = ClosedLoop::new(plant, controller, false)?;
+    let mut times = Vec::with_capacity(repeats);
+    for _ in 0..repeats {
+        let start = Instant::now();
+        std::hint::black_box(closed_loop.run(&experiment, &plant_parameters, &gains)?);
+        times.push(start.elapsed());
+    }
+    Ok(best(times).as_secs_f64() / experiment.stop_time_s)
+}
+
 pub struct BenchReport {
     pub plant_ns_per_step: f64,
     pub controller_ns_per_step: f64,

@@ -14,6 +14,11 @@ use nalgebra::{DMatrix, DVector};
 /// the active-set solve's threshold for a node to change sides.
 pub const MODEL_EXCHANGE_FILM_TOLERANCE: f64 = 1e-14;
 
+/// Jacobians the rotor keeps besides its current one (each 8 film solves
+/// by the sweeps when taken: the physics-tuned 0.5 s step response under
+/// the Jacobi master takes about 290 with this many kept, 4600 with none).
+const JACOBIANS_KEPT: usize = 64;
+
 /// The nonlinear rotor with the lags; the current's lags advance exactly
 /// over each internal step, the films see the flux density at its start.
 #[derive(Debug, Clone)]
@@ -49,7 +54,19 @@ pub struct NonlinearPlant {
 impl NonlinearPlant {
     pub fn new(values: &Values) -> Result<Self, String> {
         let sys = rotor_system(values)?;
-        let rotor = NonlinearRotor::at_equilibrium(&sys)?;
+        let mut rotor = NonlinearRotor::at_equilibrium(&sys)?;
+        // A step moves the journals: the active-set solve gives the
+        // converged film in one factorization where the projected SOR
+        // sweeps tens of times (the equilibrium and the Jacobian keep the
+        // sweeps at grid.tolerance).
+        rotor.set_step_films(
+            FilmMethod::ActiveSet,
+            sys.options.tolerance.min(MODEL_EXCHANGE_FILM_TOLERANCE),
+        );
+        // A sampled controller's current may swing by amperes from step to
+        // step (the Jacobi master's delay): the field then goes back and
+        // forth over Jacobians already taken.
+        rotor.keep_jacobians(JACOBIANS_KEPT);
         let lag = FieldLag::from_values(values);
         let (a, b, flux_c, flux_direct) = lag.matrices();
         let lag_system = (lag.states() > 0).then(|| StateSpace {
@@ -122,6 +139,13 @@ impl NonlinearPlant {
         let i_end = current_a + current_rate * step_s;
         self.rotor.set_flux_density_t(self.flux_t(i_end));
         Ok(())
+    }
+
+    /// The rotor, for tests that solve its films another way (the projected
+    /// SOR reference).
+    #[cfg(test)]
+    pub(crate) fn rotor_mut(&mut self) -> &mut NonlinearRotor {
+        &mut self.rotor
     }
 
     pub fn outputs(&self) -> PhysicsOutputs {

@@ -23,8 +23,8 @@
 //! for both.
 
 use crate::coefficients::{
-    equilibrium, field_sensitivity, film_force_on, force_derivatives, require_positive, Bearing,
-    Coefficients, Equilibrium, OperatingPoint,
+    equilibrium, field_sensitivity, film_force_on, force_derivatives, force_derivatives_on,
+    require_positive, Bearing, Coefficients, Equilibrium, OperatingPoint,
 };
 use crate::mrf::{CoilField, ZeroField};
 use crate::reynolds::{FilmGrid, FilmMethod, JournalState, SolverOptions};

@@ -36,9 +36,18 @@ pub struct NonlinearRotor {
     pub film_solves: u64,
     /// PSOR sweeps of the time-step film solves.
     pub film_sweeps: u64,
+    /// How the time steps' films (and [`Self::set_state_solving`]'s) are
+    /// solved, when not as the system's options (the equilibrium's and the
+    /// Jacobian's): method and tolerance.
+    step_films: Option<(FilmMethod, f64)>,
+    /// Jacobians taken before the current one, oldest first, up to
+    /// `jacobians_kept`: a field that goes back and forth (a sampled
+    /// controller's current) finds its Jacobian again.
+    kept_jacobians: Vec<Jacobian>,
+    jacobians_kept: usize,
 }
 
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 struct Jacobian {
     /// M^-1 T^T Kb T and M^-1 (T^T Cb T + omega G).
     stiffness: Matrix4<f64>,
@@ -46,6 +55,45 @@ struct Jacobian {
     journals: [JournalState; 2],
     flux_density_t: f64,
 }
+
+impl Jacobian {
+    /// Where it was taken and its blocks, as numbers (41).
+    fn to_numbers(&self, v: &mut Vec<f64>) {
+        for j in &self.journals {
+            v.extend([j.x, j.y, j.vx, j.vy]);
+        }
+        v.push(self.flux_density_t);
+        v.extend(self.stiffness.iter());
+        v.extend(self.damping.iter());
+    }
+
+    fn from_numbers(k: &[f64]) -> Self {
+        let at = |i: usize| JournalState {
+            x: k[i],
+            y: k[i + 1],
+            vx: k[i + 2],
+            vy: k[i + 3],
+        };
+        Self {
+            journals: [at(0), at(4)],
+            flux_density_t: k[8],
+            stiffness: Matrix4::from_column_slice(&k[9..25]),
+            damping: Matrix4::from_column_slice(&k[25..41]),
+        }
+    }
+    /// Whether it may stand for the Jacobian at journal positions `js` and
+    /// field `flux_density_t` (never before the first is taken: NaN).
+    fn serves(&self, js: &[JournalState; 2], flux_density_t: f64) -> bool {
+        let moved = js
+            .iter()
+            .zip(&self.journals)
+            .any(|(a, b)| (a.x - b.x).hypot(a.y - b.y) > 0.05);
+        !moved && (flux_density_t - self.flux_density_t).abs() <= 1e-3
+    }
+}
+
+/// How many numbers [`Jacobian::to_numbers`] writes.
+const JACOBIAN_NUMBERS: usize = 41;
 
 /// Static journal position from an equilibrium, in rotor coordinates.
 fn centred_q(eq: &Equilibrium, c: f64) -> [f64; 4] {
@@ -85,6 +133,9 @@ impl NonlinearRotor {
             film_forces_n: [0.0; 4],
             film_solves: 0,
             film_sweeps: 0,
+            step_films: None,
+            kept_jacobians: Vec::new(),
+            jacobians_kept: 0,
         };
         let journals = r.journal_states()?;
         r.refresh_jacobian(&journals)?;
@@ -98,15 +149,45 @@ impl NonlinearRotor {
 
     /// The relative convergence tolerance of the film solves from now on
     /// (an importer's error-controlled solver needs the film forces smooth
-    /// in the state: tighter than a fixed-step integration does).
+    /// in the state: tighter than a fixed-step integration does); the time
+    /// steps' films keep theirs if [`Self::set_step_films`] gave them one.
     pub fn set_film_tolerance(&mut self, tolerance: f64) {
         self.system.options.tolerance = tolerance;
     }
 
     /// How the films are solved from now on (Model Exchange: the active-set
-    /// solve, whose forces do not depend on the start).
+    /// solve, whose forces do not depend on the start); the time steps'
+    /// films keep theirs if [`Self::set_step_films`] gave them one.
     pub fn set_film_method(&mut self, method: FilmMethod) {
         self.system.options.method = method;
+    }
+
+    /// How the films of the time steps are solved from now on, with the
+    /// equilibrium and the Jacobian's films as the system's options say: a
+    /// time step moves the journals, which the projected SOR follows in tens
+    /// of sweeps and the active-set solve in one factorization (the
+    /// converged film, whatever the start).
+    pub fn set_step_films(&mut self, method: FilmMethod, tolerance: f64) {
+        self.step_films = Some((method, tolerance));
+    }
+
+    /// Keeps up to `count` Jacobians besides the current one, to be used
+    /// again where they serve (see `refresh_jacobian`).
+    pub fn keep_jacobians(&mut self, count: usize) {
+        self.jacobians_kept = count;
+        self.kept_jacobians.truncate(count);
+    }
+
+    /// The options the films of a time step are solved with.
+    fn step_options(&self) -> SolverOptions {
+        match self.step_films {
+            Some((method, tolerance)) => SolverOptions {
+                method,
+                tolerance,
+                ..self.system.options
+            },
+            None => self.system.options,
+        }
     }
 
     pub fn flux_density_t(&self) -> f64 {
@@ -176,7 +257,8 @@ impl NonlinearRotor {
     /// journal states are solved once.
     fn forces(&mut self, js: &[JournalState; 2]) -> Result<[f64; 4], String> {
         let op = self.system.operating_point(self.flux_density_t);
-        let (b, o) = (&self.system.bearing, &self.system.options);
+        let o = &self.step_options();
+        let b = &self.system.bearing;
         let g = &self.grid;
         let (film, f1) = film_force_on(g, b, &op, &js[0], o, Some(&self.pressure[0]))?;
         self.film_solves += 1;
@@ -195,62 +277,89 @@ impl NonlinearRotor {
         Ok([f1[0], f1[1], f2[0], f2[1]])
     }
 
+    /// A Jacobian serves while the journals are within 5 % of the clearance
+    /// and the field within 1 mT of where it was taken; the current one
+    /// first, then the kept ones (the nearest field), else a new one.
     fn refresh_jacobian(&mut self, js: &[JournalState; 2]) -> Result<(), String> {
-        let moved = js
-            .iter()
-            .zip(&self.jacobian.journals)
-            .any(|(a, b)| (a.x - b.x).hypot(a.y - b.y) > 0.05);
-        // NaN before the first Jacobian: always "moved".
-        let field_moved = self.jacobian.flux_density_t.is_nan()
-            || (self.flux_density_t - self.jacobian.flux_density_t).abs() > 1e-3;
-        if !(moved || field_moved) {
+        if self.jacobian.serves(js, self.flux_density_t) {
             return Ok(());
         }
-        self.compute_jacobian(js, self.flux_density_t)
+        let flux = self.flux_density_t;
+        let kept = self
+            .kept_jacobians
+            .iter()
+            .enumerate()
+            .filter(|(_, j)| j.serves(js, flux))
+            .min_by(|(_, a), (_, b)| {
+                let distance = |j: &Jacobian| (j.flux_density_t - flux).abs();
+                distance(a).total_cmp(&distance(b))
+            })
+            .map(|(k, _)| k);
+        let next = match kept {
+            Some(k) => self.kept_jacobians.remove(k),
+            None => self.jacobian_at(js, flux)?,
+        };
+        let last = std::mem::replace(&mut self.jacobian, next);
+        if self.jacobians_kept > 0 && !last.flux_density_t.is_nan() {
+            if self.kept_jacobians.len() == self.jacobians_kept {
+                self.kept_jacobians.remove(0);
+            }
+            self.kept_jacobians.push(last);
+        }
+        Ok(())
     }
 
-    fn compute_jacobian(
+    /// The Jacobian's blocks with the film derivatives at the journals'
+    /// positions `js` and the field `flux_density_t`.
+    fn jacobian_at(
         &mut self,
         js: &[JournalState; 2],
         flux_density_t: f64,
-    ) -> Result<(), String> {
+    ) -> Result<Jacobian, String> {
         let op = self.system.operating_point(flux_density_t);
-        let (b, o) = (&self.system.bearing, &self.system.options);
-        // Positions only: the velocity enters the film linearly.
-        let at = |j: &JournalState| {
-            force_derivatives(
-                b,
-                &op,
-                &JournalState {
-                    vx: 0.0,
-                    vy: 0.0,
-                    ..*j
-                },
-                o,
-            )
+        let b = &self.system.bearing;
+        // With films of their own for the time steps the derivatives' films
+        // are solved that way too, each from its journal's last film (eight
+        // sweeps from zero to grid.tolerance were most of a step's cost).
+        let (o, warm) = match self.step_films {
+            Some(_) => (self.step_options(), true),
+            None => (self.system.options, false),
         };
-        let d1 = at(&js[0])?;
-        let d2 = if js[1] == js[0] { d1 } else { at(&js[1])? };
+        let at = |j: &JournalState, last: &Vec<f64>| {
+            // Positions only: the velocity enters the film linearly.
+            let at_rest = JournalState {
+                vx: 0.0,
+                vy: 0.0,
+                ..*j
+            };
+            let start = (warm && !last.is_empty()).then_some(last.as_slice());
+            force_derivatives_on(&self.grid, b, &op, &at_rest, &o, start)
+        };
+        let d1 = at(&js[0], &self.pressure[0])?;
+        let d2 = if js[1] == js[0] {
+            d1
+        } else {
+            at(&js[1], &self.pressure[1])?
+        };
         self.film_solves += 16;
         let r = &self.system.rotor;
         let t = r.journal_transform();
         let m_inv = self.mass_inverse;
         let kb = block_diagonal(d1.stiffness, d2.stiffness);
         let cb = block_diagonal(d1.damping, d2.damping);
-        self.jacobian = Jacobian {
+        Ok(Jacobian {
             stiffness: m_inv * t.transpose() * kb * t,
             damping: m_inv
                 * (t.transpose() * cb * t + r.gyroscopic_matrix(self.system.omega_rad_s())),
             journals: *js,
             flux_density_t,
-        };
-        Ok(())
+        })
     }
 
     /// Everything the next steps depend on, as numbers: time, q, q', the
     /// flux density, the last film forces, where the Jacobian was taken and
-    /// both films' pressures (the warm start), so that a restored rotor
-    /// continues bit for bit.
+    /// both films' pressures (the warm start), the Jacobian's blocks, then
+    /// each kept Jacobian, so that a restored rotor continues bit for bit.
     pub fn save(&self) -> Vec<f64> {
         let mut v = vec![self.state.time_s];
         v.extend(self.state.q);
@@ -264,6 +373,12 @@ impl NonlinearRotor {
         for p in &self.pressure {
             v.push(p.len() as f64);
             v.extend(p);
+        }
+        v.extend(self.jacobian.stiffness.iter());
+        v.extend(self.jacobian.damping.iter());
+        v.push(self.kept_jacobians.len() as f64);
+        for kept in &self.kept_jacobians {
+            kept.to_numbers(&mut v);
         }
         v
     }
@@ -294,6 +409,18 @@ impl NonlinearRotor {
             }
             *p = take(n as usize)?.to_vec();
         }
+        let blocks = take(32)?.to_vec();
+        let n = take(1)?[0];
+        if !(n >= 0.0 && n <= self.jacobians_kept as f64 && n.fract() == 0.0) {
+            return Err(format!(
+                "the memory keeps {n} Jacobians, the rotor at most {}",
+                self.jacobians_kept
+            ));
+        }
+        let kept = take(JACOBIAN_NUMBERS * n as usize)?.to_vec();
+        if blocks.iter().chain(&kept).any(|v| !v.is_finite()) {
+            return Err("a Jacobian in the rotor memory is not finite".into());
+        }
         self.state = RotorState {
             time_s: head[0],
             q: head[1..5].try_into().expect("4"),
@@ -301,13 +428,15 @@ impl NonlinearRotor {
         };
         self.flux_density_t = head[9];
         self.film_forces_n = head[10..14].try_into().expect("4");
-        let j = |k: usize| JournalState {
-            x: head[k],
-            y: head[k + 1],
-            vx: head[k + 2],
-            vy: head[k + 3],
-        };
-        self.compute_jacobian(&[j(14), j(18)], head[22])?;
+        // The Jacobians as they were (their films started from films long
+        // gone: solved again, they could differ in the last bits).
+        let mut current = head[14..23].to_vec();
+        current.extend(&blocks);
+        self.jacobian = Jacobian::from_numbers(&current);
+        self.kept_jacobians = kept
+            .chunks_exact(JACOBIAN_NUMBERS)
+            .map(Jacobian::from_numbers)
+            .collect();
         self.pressure = pressure;
         Ok(pos)
     }

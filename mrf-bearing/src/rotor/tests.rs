@@ -169,3 +169,40 @@ fn settled_rotor_rests_in_its_own_films() {
     assert!(moved < 1e-12, "{moved:e} m");
     assert_eq!(rotor.state.q_dot, [0.0; 4]);
 }
+
+/// A field that goes back and forth (a sampled controller's current)
+/// finds the Jacobians taken before; a restored rotor holds them as they
+/// were and continues bit for bit, without new ones.
+#[test]
+fn kept_jacobians_are_used_again_and_restored() {
+    let mut sys = RotorSystem::paper();
+    (sys.options.n_theta, sys.options.n_z) = (36, 7);
+    let configured = |sys: &RotorSystem| {
+        let mut rotor = NonlinearRotor::at_equilibrium(sys).unwrap();
+        rotor.set_step_films(FilmMethod::ActiveSet, 1e-14);
+        rotor.keep_jacobians(4);
+        rotor
+    };
+    let mut rotor = configured(&sys);
+    // Three fields more than 1 mT apart, in turn.
+    let field = |k: usize| 0.02 * (k % 3) as f64;
+    let step = |r: &mut NonlinearRotor, k: usize| {
+        r.set_flux_density_t(field(k));
+        r.advance(1e-4, 1e-4).unwrap();
+    };
+    for k in 0..6 {
+        step(&mut rotor, k);
+    }
+    let saved = rotor.save();
+    let mut restored = configured(&sys);
+    restored.restore(&saved).unwrap();
+    let (solves, restored_solves) = (rotor.film_solves, restored.film_solves);
+    for k in 6..12 {
+        step(&mut rotor, k);
+        step(&mut restored, k);
+    }
+    // Two films per step (identical journals: one solve each), no Jacobian.
+    assert_eq!(rotor.film_solves - solves, 2 * 6);
+    assert_eq!(restored.film_solves - restored_solves, 2 * 6);
+    assert_eq!(rotor.save(), restored.save());
+}

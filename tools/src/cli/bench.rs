@@ -36,6 +36,14 @@ pub fn run(
 ) -> Result<()> {
     if model_exchange {
         let (plant, controller) = fmus.load()?;
+        // The baseline of every figure here: one film of the same run.
+        let m = bench::moved_film(60, 11, repeats.max(1))?;
+        let film_us = m.sor_from_last.0;
+        let in_films = |us: f64| format!("{:9.4} SOR films", us / film_us);
+        println!(
+            "baseline: one film at a moved state (60 x 11), projected SOR to 1e-14 from the last film: {film_us:.2} us ({:.1} sweeps)",
+            m.sor_from_last.1
+        );
         let grid = [("grid.n_theta", "60"), ("grid.n_z", "11")];
         for (model, n) in [
             ("transfer_function", 100_000),
@@ -44,14 +52,16 @@ pub fn run(
         ] {
             let mut p = vec![("model".to_string(), model.to_string())];
             p.extend(grid.iter().map(|(k, v)| (k.to_string(), v.to_string())));
+            let us = bench::us_per_derivative_evaluation(&plant, &p, n, repeats.max(1))?;
             println!(
-                "Model Exchange, plant model = {model} (60 x 11 grid): {:10.3} us per fmi2SetTime + fmi2SetContinuousStates + fmi2GetDerivatives",
-                bench::us_per_derivative_evaluation(&plant, &p, n, repeats.max(1))?
+                "Model Exchange, plant model = {model} (60 x 11 grid), fmi2SetTime + fmi2SetContinuousStates + fmi2GetDerivatives: {} ({us:.3} us)",
+                in_films(us)
             );
         }
+        let us = bench::us_per_derivative_evaluation(&controller, &[], 100_000, repeats.max(1))?;
         println!(
-            "Model Exchange, controller: {:10.3} us per fmi2SetTime + fmi2SetContinuousStates + fmi2GetDerivatives",
-            bench::us_per_derivative_evaluation(&controller, &[], 100_000, repeats.max(1))?
+            "Model Exchange, controller, fmi2SetTime + fmi2SetContinuousStates + fmi2GetDerivatives: {} ({us:.3} us)",
+            in_films(us)
         );
         use mrf_tools::continuous_master::{OdeSolver, Tolerances};
         let named = mrf_tools::master::parameter_list;
@@ -99,14 +109,14 @@ pub fn run(
                 repeats.max(1),
             )?;
             println!(
-                "continuous loop of the two ME FMUs, {what}: {:8.2} ms ({} accepted steps, {} rejected, {} evaluations of both FMUs)",
+                "continuous loop of the two ME FMUs, {what}: {} ({:.2} ms; {} accepted steps, {} rejected, {} evaluations of both FMUs)",
+                in_films(s * 1e6),
                 s * 1e3,
                 stats.accepted_steps,
                 stats.rejected_steps,
                 stats.derivative_evaluations
             );
         }
-        let m = bench::moved_film(60, 11, repeats.max(1))?;
         for (what, (us, sweeps)) in [
             ("projected SOR to 1e-14 from the last film", m.sor_from_last),
             (
@@ -115,12 +125,13 @@ pub fn run(
             ),
             ("projected SOR to 1e-10 from the last film", m.sor_loose),
             (
-                "active set from the last film's full-film set (the plant's)",
+                "active set from the last film's full-film set (the plant's, both interfaces)",
                 m.active_set,
             ),
         ] {
             println!(
-                "one film at a moved state (60 x 11), {what}: {us:8.2} us ({sweeps:.1} sweeps or steps)"
+                "one film at a moved state (60 x 11), {what}: {} ({us:.2} us, {sweeps:.1} sweeps or steps)",
+                in_films(us)
             );
         }
         return Ok(());
@@ -128,24 +139,34 @@ pub fn run(
     if bearing {
         let grids = [(36, 7), (60, 11), (120, 21), (180, 31)];
         let (plant, _) = fmus.load()?;
+        // The baseline of every figure here: one film of the same run.
+        let film_us = bench::moved_film(60, 11, repeats.max(1))?.sor_from_last.0;
+        let in_films = |us: f64| format!("{:9.3} SOR films", us / film_us);
+        println!(
+            "baseline: one film at a moved state (60 x 11), projected SOR to 1e-14 from the last film: {film_us:.2} us"
+        );
         for model in ["transfer_function", "linearized", "nonlinear"] {
             let p = [("model".to_string(), model.to_string())];
             let steps = if model == "nonlinear" { 2000 } else { 20000 };
+            let ns = bench::ns_per_do_step_with(&plant, &p, steps, repeats.max(1))?;
             println!(
-                "fmi2DoStep of the plant FMU, model = {model} (h = 1e-4 s, default grid): {:10.1} ns/step",
-                bench::ns_per_do_step_with(&plant, &p, steps, repeats.max(1))?
+                "fmi2DoStep of the plant FMU, model = {model} (h = 1e-4 s, default grid): {} ({ns:.1} ns/step)",
+                in_films(ns * 1e-3)
             );
         }
-        println!("film grid | static solve (ms, PSOR sweeps) | equilibrium + 8 coefficients (ms) | nonlinear step at rest (us, 1e-4 s) | nonlinear orbit (s per simulated s, step 1e-4 s)");
+        println!("film grid | static solve (SOR films; ms, PSOR sweeps) | equilibrium + 8 coefficients (SOR films; ms) | nonlinear step at rest (SOR films; us, 1e-4 s) | nonlinear orbit (s per simulated s, step 1e-4 s)");
         let benches = bench::bearing(&grids, repeats.max(1))?;
         for b in &benches {
             println!(
-                "{:>4} x {:<3} | {:10.2} ({:5}) | {:10.1} | {:10.1} | {:8.2}",
+                "{:>4} x {:<3} | {} ({:.3}, {}) | {} ({:.2}) | {} ({:.1}) | {:8.2}",
                 b.n_theta,
                 b.n_z,
+                in_films(b.static_solve_ms * 1e3),
                 b.static_solve_ms,
                 b.static_sweeps,
+                in_films(b.equilibrium_and_coefficients_ms * 1e3),
                 b.equilibrium_and_coefficients_ms,
+                in_films(b.step_at_rest_us),
                 b.step_at_rest_us,
                 b.orbit_s_per_simulated_s
             );
@@ -164,13 +185,18 @@ pub fn run(
             fit(|b| b.step_at_rest_us),
             fit(|b| b.orbit_s_per_simulated_s)
         );
-        println!("film grid | one film at a moved state: projected SOR to 1e-14 from the last film (us, sweeps) | active set, Model Exchange's (us, steps)");
+        println!("film grid | one film at a moved state: projected SOR to 1e-14 from the last film (SOR films of 60 x 11; us, sweeps) | active set, the plant's (SOR films of 60 x 11; us, steps)");
         let mut moved = Vec::new();
         for &(n_theta, n_z) in &grids {
             let m = bench::moved_film(n_theta, n_z, repeats.max(1))?;
             println!(
-                "{n_theta:>4} x {n_z:<3} | {:10.1} ({:5.1}) | {:10.1} ({:4.1})",
-                m.sor_from_last.0, m.sor_from_last.1, m.active_set.0, m.active_set.1
+                "{n_theta:>4} x {n_z:<3} | {} ({:.1}, {:.1}) | {} ({:.1}, {:.1})",
+                in_films(m.sor_from_last.0),
+                m.sor_from_last.0,
+                m.sor_from_last.1,
+                in_films(m.active_set.0),
+                m.active_set.0,
+                m.active_set.1
             );
             moved.push(((n_theta * n_z) as f64, m));
         }
@@ -186,11 +212,21 @@ pub fn run(
         return Ok(());
     }
     let (plant, controller) = fmus.load()?;
+    // The baseline of every figure here: the in-process loop of the same run
+    // (a ratio carries from one machine to the next, a time does not).
+    let r = bench::run(&plant, &controller, repeats.max(1))?;
+    let loop_step_ns = r.closed_loop_in_process_s * 1e9 / r.steps as f64;
+    let in_loop_steps = |ns: f64| format!("{:7.2} in-process loop steps", ns / loop_step_ns);
+    println!(
+        "baseline: closed loop 5 s at h = 1e-4 s, in-process: {:8.3} ms ({loop_step_ns:.1} ns per step)",
+        r.closed_loop_in_process_s * 1e3
+    );
     for fmu in [&plant, &controller] {
+        let us = bench::us_per_instantiate(fmu, 1000, repeats.max(1))?;
         println!(
-            "fmi2Instantiate + fmi2FreeInstance, {}: {:8.1} us",
+            "fmi2Instantiate + fmi2FreeInstance, {}: {} ({us:.1} us)",
             fmu.description.model_identifier,
-            bench::us_per_instantiate(fmu, 1000, repeats.max(1))?
+            in_loop_steps(us * 1e3)
         );
     }
     for (fmu, output, input) in [
@@ -199,51 +235,71 @@ pub fn run(
     ] {
         let (get, set) = bench::ns_per_get_and_set(fmu, output, input, 200_000, repeats.max(1))?;
         println!(
-            "fmi2GetReal of {output} / fmi2SetReal of {input}, {}: {get:6.1} / {set:6.1} ns per call",
-            fmu.description.model_identifier
+            "fmi2GetReal of {output} / fmi2SetReal of {input}, {}: {} / {} ({get:.1} / {set:.1} ns per call)",
+            fmu.description.model_identifier,
+            in_loop_steps(get),
+            in_loop_steps(set)
         );
     }
     for fmu in [&plant, &controller] {
         let (count, ns) = bench::ns_per_get_of_every_output(fmu, 200_000, repeats.max(1))?;
         println!(
-            "fmi2GetReal of all {count} outputs, {}: {ns:6.1} ns per call",
-            fmu.description.model_identifier
+            "fmi2GetReal of all {count} outputs, {}: {} ({ns:.1} ns per call)",
+            fmu.description.model_identifier,
+            in_loop_steps(ns)
         );
     }
-    let r = bench::run(&plant, &controller, repeats.max(1))?;
     println!(
-        "fmi2DoStep, MrfBearingPlant (h = 1e-4 s):     {:8.1} ns/step",
+        "fmi2DoStep, MrfBearingPlant (h = 1e-4 s): {} ({:.1} ns/step)",
+        in_loop_steps(r.plant_ns_per_step),
         r.plant_ns_per_step
     );
     println!(
-        "fmi2DoStep, IgwoPidController (h = 1e-4 s):   {:8.1} ns/step",
+        "fmi2DoStep, IgwoPidController (h = 1e-4 s): {} ({:.1} ns/step)",
+        in_loop_steps(r.controller_ns_per_step),
         r.controller_ns_per_step
     );
+    let of_in_process = |s: f64| s / r.closed_loop_in_process_s;
     println!(
-        "closed loop 5 s at h = 1e-4 s, C API:         {:8.2} ms",
+        "closed loop 5 s at h = 1e-4 s, C API, every output recorded: {:7.2} x the in-process loop ({:.2} ms)",
+        of_in_process(r.closed_loop_fmu_s),
         r.closed_loop_fmu_s * 1e3
     );
+    let calls = bench::loop_call_costs(
+        &plant,
+        &controller,
+        (r.plant_ns_per_step, r.controller_ns_per_step),
+        200_000,
+        repeats.max(1),
+    )?;
+    let sum_s = calls.loop_s(r.steps);
     println!(
-        "closed loop 5 s at h = 1e-4 s, in-process:    {:8.2} ms ({:.1} ns per step)",
-        r.closed_loop_in_process_s * 1e3,
-        r.closed_loop_in_process_s * 1e9 / r.steps as f64
-    );
-    println!(
-        "closed loop 5 s at h = 1e-4 s, C API:         {:8.1} ns per step",
-        r.closed_loop_fmu_s * 1e9 / r.steps as f64
-    );
-    println!(
-        "closed loop 5 s, C API, only the coupled outputs read (the tuner's ITAE): {:8.2} ms ({:.1} ns per step)",
+        "closed loop 5 s, C API, only the coupled outputs read (the tuner's ITAE): {:7.2} x the in-process loop ({:.2} ms); the sum of its calls, each timed alone: {:7.2} x ({:.2} ms: per step plant get {:.1}, controller get {:.1}, controller set of 2 {:.1}, plant set {:.1}, plant step {:.1}, controller step {:.1} ns; resets and initializations {:.1} us); the loop / that sum: {:.2}",
+        of_in_process(r.closed_loop_coupled_fmu_s),
         r.closed_loop_coupled_fmu_s * 1e3,
-        r.closed_loop_coupled_fmu_s * 1e9 / r.steps as f64
+        of_in_process(sum_s),
+        sum_s * 1e3,
+        calls.plant_get_ns,
+        calls.controller_get_ns,
+        calls.controller_set_ns,
+        calls.plant_set_ns,
+        calls.plant_step_ns,
+        calls.controller_step_ns,
+        calls.setup_us,
+        r.closed_loop_coupled_fmu_s / sum_s
     );
     for fmu in [&plant, &controller] {
+        let ns = bench::ns_per_do_step_on_threads(fmu, 2, 1_000_000, repeats.max(1))?;
         println!(
-            "fmi2DoStep, {}, 2 instances made on one thread, stepped on 2 threads at once: {:6.1} ns/step per thread",
+            "fmi2DoStep, {}, 2 instances made on one thread, stepped on 2 threads at once: {} per thread ({ns:.1} ns/step)",
             fmu.description.model_identifier,
-            bench::ns_per_do_step_on_threads(fmu, 2, 1_000_000, repeats.max(1))?
+            in_loop_steps(ns)
         );
     }
+    let rtf = bench::nonlinear_real_time_factor(&plant, &controller, repeats.clamp(1, 3))?;
+    println!(
+        "nonlinear plant 60 x 11, 0.5 s step response with the physics-tuned gains (Kp 0.9895, Ki 10, Kd 0.0125; Jacobi, h = 1e-4 s, every output recorded): real-time factor {rtf:.3} (wall s per simulated s)"
+    );
     if tuning {
         for t in bench::tuning(&plant, &controller)? {
             println!("{t}");
