@@ -33,14 +33,15 @@ pub enum Cavitation {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum FilmMethod {
     /// Projected successive over-relaxation until a sweep changes P by less
-    /// than `tolerance` of its peak (the default: Co-Simulation and every
-    /// static study).
+    /// than `tolerance` of its peak (the default: every static study, the
+    /// equilibrium and the rotor's orbits).
     #[default]
     ProjectedSor,
     /// The primal-dual active-set iteration with an exact (Cholesky) solve
     /// of the full-film nodes, started from the last film's full-film set:
     /// the converged solution of the same discrete problem, independent of
-    /// the start, in one factorization for a small move (Model Exchange).
+    /// the start, in one factorization for a small move (the plant's films
+    /// under Model Exchange and in its Co-Simulation steps).
     /// A nodes leaves or joins the set beyond `tolerance` of the peak
     /// pressure; should the set not settle, the sweeps finish the solve.
     ActiveSet,

@@ -18,7 +18,8 @@ pub struct RotorState {
 /// squeeze damping makes the system stiff: c / m near 5e4 1/s at the
 /// paper's point). Its Jacobian comes from the film-force derivatives,
 /// refreshed when a journal has moved more than 5 % of the clearance or the
-/// field more than 1 mT since they were taken.
+/// field more than 1 mT since they were taken (or one kept from before
+/// serves: [`NonlinearRotor::keep_jacobians`]).
 #[derive(Debug, Clone)]
 pub struct NonlinearRotor {
     system: RotorSystem,
