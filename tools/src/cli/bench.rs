@@ -12,7 +12,10 @@ pub struct Args {
     #[arg(long, default_value_t = 5)]
     pub repeats: usize,
     /// Also time ITAE evaluations and a full 30 x 100 IGWO tuning, in-process
-    /// and through the FMUs, on 1 and 2 threads (a few minutes)
+    /// and through the FMUs, on 1 and 2 threads, and a 30 x 10 GWO tuning
+    /// against the same in numpy (tools/src/bench_gwo.py, with the
+    /// workspace's .venv/bin/python if there is one, else python3) (a few
+    /// minutes)
     #[arg(long)]
     pub tuning: bool,
     /// Also time the bearing physics per film grid: a static Reynolds
@@ -301,6 +304,29 @@ pub fn run(
         "nonlinear plant 60 x 11, 0.5 s step response with the physics-tuned gains (Kp 0.9895, Ki 10, Kd 0.0125; Jacobi, h = 1e-4 s, every output recorded): real-time factor {rtf:.3} (wall s per simulated s)"
     );
     if tuning {
+        // The baseline of the tuning figures: the same GWO tuning in numpy.
+        let budget = mrf_optim::Budget {
+            population: 30,
+            iterations: 10,
+        };
+        match bench::numpy_tuning(budget, 1) {
+            Ok(n) => println!(
+                "GWO tuning {} x {} in-process against numpy vectorized over the wolves: {:.2} x faster on one thread, {:.2} x on two ({:.3} s / {:.3} s, best ITAE {:.6}; numpy {:.3} s, best ITAE {:.6}; the ITAE at Kp, Ki, Kd = {:?}: {:.9} here, {:.9} by numpy)",
+                budget.population,
+                budget.iterations,
+                n.numpy_s / n.rust_s,
+                n.numpy_s / n.rust_two_threads_s,
+                n.rust_s,
+                n.rust_two_threads_s,
+                n.rust_best_itae,
+                n.numpy_s,
+                n.numpy_best_itae,
+                n.check_gains,
+                n.rust_check_itae,
+                n.numpy_check_itae
+            ),
+            Err(e) => println!("GWO tuning against numpy: not measured: {e:#}"),
+        }
         for t in bench::tuning(&plant, &controller)? {
             println!("{t}");
         }
