@@ -209,6 +209,101 @@ pub fn us_per_instantiate(fmu: &Fmu, n: usize, repeats: usize) -> Result<f64> {
     Ok(ns * 1e-3)
 }
 
+/// What the tuner's 5 s C-API loop (the coupled outputs read, Jacobi)
+/// calls, each call timed alone in a loop of its own: ns per call, and the
+/// reset and initialization of both FMUs that start each run [us].
+#[derive(Debug, Clone, Copy)]
+pub struct LoopCallCosts {
+    pub plant_get_ns: f64,
+    pub controller_get_ns: f64,
+    /// fmi2SetReal of the setpoint and the measurement at once.
+    pub controller_set_ns: f64,
+    pub plant_set_ns: f64,
+    pub plant_step_ns: f64,
+    pub controller_step_ns: f64,
+    pub setup_us: f64,
+}
+
+impl LoopCallCosts {
+    /// The loop of `steps` steps as the sum of its calls [s]: at each of the
+    /// steps + 1 communication points both reads and both sets, and between
+    /// them both steps.
+    pub fn loop_s(&self, steps: usize) -> f64 {
+        let points = (steps + 1) as f64;
+        let exchange =
+            self.plant_get_ns + self.controller_get_ns + self.controller_set_ns + self.plant_set_ns;
+        let step = self.plant_step_ns + self.controller_step_ns;
+        (points * exchange + steps as f64 * step) * 1e-9 + self.setup_us * 1e-6
+    }
+}
+
+/// Times [`LoopCallCosts`] with the step costs given (from [`run`]).
+pub fn loop_call_costs(
+    plant: &Fmu,
+    controller: &Fmu,
+    (plant_step_ns, controller_step_ns): (f64, f64),
+    n: usize,
+    repeats: usize,
+) -> Result<LoopCallCosts> {
+    let (rotor_y, current_in) = (plant.vr("rotor_y")?, plant.vr("coil_current")?);
+    let (current_out, setpoint, measurement) = (
+        controller.vr("coil_current")?,
+        controller.vr("setpoint")?,
+        controller.vr("measurement")?,
+    );
+    let mut p = plant.instantiate("bench", false)?;
+    let mut c = controller.instantiate("bench", false)?;
+    initialize(&mut p, 1.0, &[])?;
+    initialize(&mut c, 1.0, &[])?;
+    let mut v = [0.0];
+    let plant_get_ns = ns_per_call(n, repeats, |_| p.get_real(&[rotor_y], &mut v))?;
+    let controller_get_ns = ns_per_call(n, repeats, |_| c.get_real(&[current_out], &mut v))?;
+    let controller_set_ns = ns_per_call(n, repeats, |k| {
+        c.set_real(&[setpoint, measurement], &[10.0, 1e-3 * (k % 7) as f64])
+    })?;
+    let plant_set_ns = ns_per_call(n, repeats, |k| {
+        p.set_real(&[current_in], &[1e-3 * (k % 7) as f64])
+    })?;
+    let setup_ns = ns_per_call(n / 100, repeats, |_| {
+        p.reset()?;
+        c.reset()?;
+        initialize(&mut p, 5.0, &[])?;
+        initialize(&mut c, 5.0, &[])
+    })?;
+    Ok(LoopCallCosts {
+        plant_get_ns,
+        controller_get_ns,
+        controller_set_ns,
+        plant_set_ns,
+        plant_step_ns,
+        controller_step_ns,
+        setup_us: setup_ns * 1e-3,
+    })
+}
+
+/// The nonlinear plant's 0.5 s step response through the C API as
+/// `simulate --plant-param model=nonlinear --kp 0.9895 --ki 10 --kd 0.0125
+/// --stop-time 0.5` runs it (docs/tuning.md's physics-tuned gains, Jacobi,
+/// every output recorded): seconds of wall time per simulated second,
+/// best of `repeats`.
+pub fn nonlinear_real_time_factor(plant: &Fmu, controller: &Fmu, repeats: usize) -> Result<f64> {
+    use crate::master::parameter_list;
+    let experiment = StepExperiment {
+        stop_time_s: 0.5,
+        ..StepExperiment::default()
+    };
+    let plant_parameters = parameter_list(&[("model", "nonlinear")]);
+    let gains = parameter_list(&[("Kp", "0.9895"), ("Ki", "10"), ("Kd", "0.0125")]);
+    let mut closed_loop = ClosedLoop::new(plant, controller, false)?;
+    let mut times = Vec::with_capacity(repeats);
+    for _ in 0..repeats {
+        let start = Instant::now();
+        std::hint::black_box(closed_loop.run(&experiment, &plant_parameters, &gains)?);
+        times.push(start.elapsed());
+    }
+    Ok(best(times).as_secs_f64() / experiment.stop_time_s)
+}
+
 pub struct BenchReport {
     pub plant_ns_per_step: f64,
     pub controller_ns_per_step: f64,
@@ -365,6 +460,127 @@ pub fn tuning(plant: &Fmu, controller: &Fmu) -> Result<Vec<String>> {
         ));
     }
     Ok(lines)
+}
+
+/// The same GWO tuning in numpy (`bench_gwo.py`, vectorized over the
+/// wolves) and in-process on one thread: seconds and best ITAE of each, and
+/// the ITAE of one gain set by both loops (the same objective).
+#[derive(Debug, Clone, Copy)]
+pub struct NumpyComparison {
+    pub numpy_s: f64,
+    pub numpy_best_itae: f64,
+    pub rust_s: f64,
+    pub rust_best_itae: f64,
+    /// The in-process tuning with the population evaluated on two threads.
+    pub rust_two_threads_s: f64,
+    pub check_gains: [f64; 3],
+    pub numpy_check_itae: f64,
+    pub rust_check_itae: f64,
+}
+
+/// The Python that runs `bench_gwo.py`: the workspace's `.venv` if it has
+/// one, else `python3`.
+fn python() -> std::path::PathBuf {
+    let venv = crate::bundle::workspace_root().join(".venv/bin/python");
+    if venv.exists() {
+        venv
+    } else {
+        "python3".into()
+    }
+}
+
+/// Runs [`NumpyComparison`] for `budget`; Err says why numpy could not run
+/// (no Python, no numpy).
+pub fn numpy_tuning(budget: mrf_optim::Budget, seed: u64) -> Result<NumpyComparison> {
+    use crate::tune::{Backend, GainBounds, ItaeObjective, PlantVariant, Scenario};
+    use mrf_optim::{Gwo, Optimizer};
+    let scenario = Scenario::default();
+    let experiment = scenario.experiment;
+    let plant = IdentifiedPlant::paper();
+    let d = plant
+        .system()
+        .discretize(experiment.step_s)
+        .map_err(|e| anyhow::anyhow!("{e}"))?;
+    let rows = |m: &nalgebra::DMatrix<f64>| -> Vec<Vec<f64>> {
+        m.row_iter().map(|r| r.iter().copied().collect()).collect()
+    };
+    // rotor_y's row of C, read through the plant: its output at each unit state.
+    let states = plant.state().len();
+    let rotor_y_row: Vec<f64> = (0..states)
+        .map(|j| {
+            let mut unit = IdentifiedPlant::paper();
+            let mut e = vec![0.0; states];
+            e[j] = 1.0;
+            unit.set_state(&e).map(|()| unit.rotor_y_um())
+        })
+        .collect::<Result<_, _>>()
+        .map_err(|e| anyhow::anyhow!("{e}"))?;
+    let bounds = GainBounds::default();
+    let check_gains = [800.0, 0.001, 144.66];
+    let problem = serde_json::json!({
+        "ad": rows(&d.ad),
+        "bd": d.bd.iter().copied().collect::<Vec<f64>>(),
+        "c": rotor_y_row,
+        "h": experiment.step_s,
+        "steps": experiment.step_count(),
+        "setpoint": experiment.setpoint_um,
+        "lower": [bounds.kp.0, bounds.ki.0, bounds.kd.0],
+        "upper": [bounds.kp.1, bounds.ki.1, bounds.kd.1],
+        "population": budget.population,
+        "iterations": budget.iterations,
+        "seed": seed,
+        "check": check_gains,
+    });
+    let mut child = std::process::Command::new(python())
+        .arg("-c")
+        .arg(include_str!("bench_gwo.py"))
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .map_err(|e| anyhow::anyhow!("{}: {e}", python().display()))?;
+    {
+        use std::io::Write;
+        let mut stdin = child.stdin.take().expect("piped");
+        stdin.write_all(problem.to_string().as_bytes())?;
+    }
+    let out = child.wait_with_output()?;
+    if !out.status.success() {
+        anyhow::bail!(
+            "{} could not run the numpy tuning (is numpy installed?): {}",
+            python().display(),
+            String::from_utf8_lossy(&out.stderr).trim()
+        );
+    }
+    let answer: serde_json::Value = serde_json::from_slice(&out.stdout)?;
+    let number = |key: &str| {
+        answer[key]
+            .as_f64()
+            .ok_or_else(|| anyhow::anyhow!("bench_gwo.py gave no {key}"))
+    };
+    let objective = ItaeObjective::new(scenario, Backend::InProcess, bounds);
+    let rust_check_itae = objective.itae(&check_gains, &PlantVariant::NOMINAL);
+    let mut tuned = Vec::new();
+    for threads in [1, 2] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()?;
+        // A fresh objective: it remembers what it has evaluated.
+        let objective = ItaeObjective::new(Scenario::default(), Backend::InProcess, bounds);
+        let start = Instant::now();
+        let r = pool.install(|| Gwo.minimize(&objective, budget, seed));
+        tuned.push((start.elapsed().as_secs_f64(), r.best_f));
+    }
+    Ok(NumpyComparison {
+        numpy_s: number("seconds")?,
+        numpy_best_itae: number("best_itae")?,
+        rust_s: tuned[0].0,
+        rust_best_itae: tuned[0].1,
+        rust_two_threads_s: tuned[1].0,
+        check_gains,
+        numpy_check_itae: number("check_itae")?,
+        rust_check_itae,
+    })
 }
 
 /// Timings of the bearing physics on one film grid.
