@@ -65,3 +65,4 @@ pub mod fuzz;
 pub mod fuzz3;
 pub mod importer;
 pub mod importer3;
+pub mod simulate;

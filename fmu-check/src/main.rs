@@ -11,7 +11,8 @@ use fmu_check::cli::{self, program};
 /// short fuzz; and the model description's static rules (alone with
 /// --static-only). One line per finding (or --json); exit status 1 on a
 /// violation (warnings too with --strict), 3 if only the checker failed (a
-/// probe could not run), 2 on a usage error.
+/// probe could not run), 2 on a usage error. `fmu-check simulate --help`:
+/// the cross-check mode, an FMU run on an input file against a reference.
 #[derive(Parser)]
 #[command(name = "fmu-check", version)]
 struct Check {
@@ -28,8 +29,20 @@ struct Probe {
     args: cli::ProbeArgs,
 }
 
+/// `fmu-check simulate FMU --reference REF.csv [--input IN.csv]`: the
+/// cross-check mode (docs/check.md, "Cross-check mode").
+#[derive(Parser)]
+#[command(name = "fmu-check simulate", version)]
+struct Simulate {
+    #[command(flatten)]
+    args: cli::simulate::SimulateArgs,
+}
+
 /// The hidden first argument of a probe's child process.
 const PROBE_COMMAND: &str = "__check-probe";
+/// The first argument of the cross-check mode (a subcommand beside the
+/// default form `fmu-check FMU...`, which takes no subcommand).
+const SIMULATE_COMMAND: &str = "simulate";
 
 fn main() -> std::process::ExitCode {
     program::end_quietly_on_closed_pipe();
@@ -39,6 +52,12 @@ fn main() -> std::process::ExitCode {
             args.remove(1);
             match program::parse::<Probe>(Probe::command(), args) {
                 Ok(probe) => Box::new(|| cli::run_probe(probe.args)),
+                Err(status) => return status,
+            }
+        } else if args.get(1).is_some_and(|a| a == SIMULATE_COMMAND) {
+            args.remove(1);
+            match program::parse::<Simulate>(Simulate::command(), args) {
+                Ok(simulate) => Box::new(|| cli::simulate::run(simulate.args)),
                 Err(status) => return status,
             }
         } else {

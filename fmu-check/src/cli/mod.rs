@@ -3,6 +3,7 @@
 //! `__check-probe` of the child processes ([`ProbeArgs`], [`run_probe`]).
 
 pub mod program;
+pub mod simulate;
 pub mod usage;
 
 use crate::check::{CheckOptions, Report};

@@ -5,6 +5,7 @@
 mod archive;
 mod description;
 mod model_exchange;
+mod more_values;
 
 pub use archive::{
     archive_files, binary_in_archive, extraction_folder, extraction_root, file_uri,

@@ -57,16 +57,23 @@ impl Slave<'_> {
     /// The event iteration after initialization or an event: until no new
     /// discrete states are needed. Err if the FMU asks to terminate.
     pub fn settle_events(&mut self) -> Result<DiscreteStates> {
+        let d = self.iterate_events()?;
+        if d.terminate_simulation {
+            bail!(
+                "{} asked to terminate the simulation: {}",
+                self.fmu.description.model_identifier,
+                self.log_messages().last().cloned().unwrap_or_default()
+            );
+        }
+        Ok(d)
+    }
+
+    /// The event iteration: until no new discrete states are needed, or the
+    /// FMU asks to terminate (for a caller that ends the run there).
+    pub fn iterate_events(&mut self) -> Result<DiscreteStates> {
         for _ in 0..1000 {
             let d = self.new_discrete_states()?;
-            if d.terminate_simulation {
-                bail!(
-                    "{} asked to terminate the simulation: {}",
-                    self.fmu.description.model_identifier,
-                    self.log_messages().last().cloned().unwrap_or_default()
-                );
-            }
-            if !d.new_discrete_states_needed {
+            if d.terminate_simulation || !d.new_discrete_states_needed {
                 return Ok(d);
             }
         }
