@@ -5,8 +5,8 @@
 //! its band; 1: one outside (or the run failed); 2: a wrong command line;
 //! 3: the checker's own failure.
 
-use crate::check::{checker_limit, is_checker_limit};
-use crate::cli::usage::{check_assignment, is_usage_error, parse_assignment, usage};
+use crate::check::checker_limit;
+use crate::cli::usage::{check_assignment, parse_assignment, usage};
 use crate::importer::{Fmu, ImportedDescription, ImportedVariable};
 use crate::simulate::band::DEFAULT_TOLERANCE;
 use crate::simulate::run::{EarlyEnd, Experiment, Interface};
@@ -62,9 +62,12 @@ pub struct SimulateArgs {
 
 /// Runs the cross-check of `args`, prints a line per output and a summary,
 /// writes `--output` and `--plot`, and returns the error of the exit status
-/// ([`crate::cli::program::exit_status`] maps it).
+/// ([`crate::cli::program::exit_status`] maps it): a usage error (2) for
+/// the command line, a checker limit (3) for an FMI 3.0 FMU or a file it
+/// cannot write, any other error (1) for an output outside its band, a run
+/// that failed, or an FMU that cannot be read or instantiated.
 pub fn run(args: SimulateArgs) -> Result<()> {
-    let (fmu, plan) = plan(&args).map_err(as_checker_failure)?;
+    let (fmu, plan) = plan(&args)?;
     let checked = cross_check(
         &fmu,
         (&plan.inputs, plan.input_variables),
@@ -72,8 +75,7 @@ pub fn run(args: SimulateArgs) -> Result<()> {
         &plan.experiment,
         args.tolerance,
         &args.starts,
-    )
-    .map_err(as_checker_failure)?;
+    )?;
     for judged in &checked.judged {
         println!("{}", judged.line());
     }
@@ -89,11 +91,11 @@ pub fn run(args: SimulateArgs) -> Result<()> {
     let outside = checked.judged.iter().filter(|j| !j.verdict.passed()).count();
     let e = &plan.experiment;
     println!(
-        "{} of {} outputs within the band (tolerance {}, {:?} interface, step {}, t = {} .. {})",
+        "{} of {} outputs within the band (tolerance {}, interface {}, step {}, t = {} .. {})",
         checked.judged.len() - outside,
         checked.judged.len(),
         args.tolerance,
-        e.interface,
+        clap::ValueEnum::to_possible_value(&e.interface).map_or_else(String::new, |v| v.get_name().to_owned()),
         e.step,
         e.start,
         e.stop
@@ -118,14 +120,10 @@ struct Plan {
     experiment: Experiment,
 }
 
-/// The command line's mistakes are usage errors (exit status 2); every
-/// other error here is the checker's (3), never a verdict on the FMU.
+/// A file the checker could not write is its own failure (exit status 3),
+/// never a verdict on the FMU.
 fn as_checker_failure(e: anyhow::Error) -> anyhow::Error {
-    if is_usage_error(&e) || is_checker_limit(&e) {
-        e
-    } else {
-        checker_limit(format!("{e:#}"))
-    }
+    checker_limit(format!("{e:#}"))
 }
 
 /// A file of signals, or a usage error that names it.

@@ -369,6 +369,12 @@ impl Trajectory<'_, '_, '_> {
     }
 }
 
+/// The FMU ended the simulation at `time`: its outputs there are the last sample.
+fn ended_at(slave: &mut Slave<'_>, recorder: &mut Recorder, time: f64) -> Result<Option<EarlyEnd>> {
+    recorder.sample(slave, time)?;
+    Ok(Some(EarlyEnd::Terminated { time }))
+}
+
 /// The Model Exchange master of FMI 2.0 3.2.3's pseudo-code: after
 /// initialization the event iteration; then steps of at most the
 /// communication step, cut at the next time event (the FMU's nextEventTime
@@ -387,7 +393,7 @@ fn model_exchange(
     let inputs = settings.0;
     let mut m = Trajectory { slave, inputs };
     let Some(mut next_time_event) = m.settle()? else {
-        return Ok(Some(EarlyEnd::Terminated { time: e.start }));
+        return ended_at(m.slave, recorder, e.start);
     };
     let mut x = m.states()?;
     let mut z = m.indicators(e.start, &x)?;
@@ -420,13 +426,13 @@ fn model_exchange(
             z = z_end;
             let (step_event, terminate) = m.slave.completed_integrator_step()?;
             if terminate {
-                return Ok(Some(EarlyEnd::Terminated { time: reached }));
+                return ended_at(m.slave, recorder, reached);
             }
             let time_event = reached >= next_time_event || reached >= inputs.next_jump(t);
             if state_event || time_event || step_event {
                 match m.event(reached)? {
                     Some(next) => next_time_event = next,
-                    None => return Ok(Some(EarlyEnd::Terminated { time: reached })),
+                    None => return ended_at(m.slave, recorder, reached),
                 }
                 x = m.states()?;
                 z = m.indicators(reached, &x)?;
