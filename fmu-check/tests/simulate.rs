@@ -47,7 +47,11 @@ fn example(name: &str) -> PathBuf {
 }
 
 /// A cross-check CSV of `names` sampled from `f(t)` at `times`.
-fn csv(names: &[&str], times: impl IntoIterator<Item = f64>, f: impl Fn(f64) -> Vec<f64>) -> String {
+fn csv(
+    names: &[&str],
+    times: impl IntoIterator<Item = f64>,
+    f: impl Fn(f64) -> Vec<f64>,
+) -> String {
     let mut text = std::iter::once("time")
         .chain(names.iter().copied())
         .map(|n| format!("\"{n}\""))
@@ -55,7 +59,10 @@ fn csv(names: &[&str], times: impl IntoIterator<Item = f64>, f: impl Fn(f64) -> 
         .join(",");
     text.push('\n');
     for t in times {
-        let row: Vec<String> = std::iter::once(t).chain(f(t)).map(|v| v.to_string()).collect();
+        let row: Vec<String> = std::iter::once(t)
+            .chain(f(t))
+            .map(|v| v.to_string())
+            .collect();
         text.push_str(&row.join(","));
         text.push('\n');
     }
@@ -110,13 +117,24 @@ fn solution(
 fn dahlquist_follows_its_exact_solution_under_both_interfaces() {
     let dir = tempfile::tempdir().unwrap();
     // x' = -k x, x(0) = 1, k = 1 (the model's defaults): x = exp(-t).
-    let reference = file(&dir, "ref.csv", &csv(&["x"], grid(10.0, 200), |t| vec![(-t).exp()]));
+    let reference = file(
+        &dir,
+        "ref.csv",
+        &csv(&["x"], grid(10.0, 200), |t| vec![(-t).exp()]),
+    );
     for interface in ["cs", "me"] {
         // A tenth of the cross-check's band: RK4 at the default step 0.1
         // is closer than that.
         let run = simulate(
             &example("Dahlquist"),
-            &["--reference", &reference, "--interface", interface, "--tolerance", "0.01"],
+            &[
+                "--reference",
+                &reference,
+                "--interface",
+                interface,
+                "--tolerance",
+                "0.01",
+            ],
         );
         assert_eq!(run.status, 0, "{interface}: {run:?}");
         assert!(run.stdout.starts_with("PASS x: all "), "{run:?}");
@@ -127,7 +145,11 @@ fn dahlquist_follows_its_exact_solution_under_both_interfaces() {
 fn a_wrong_reference_fails_naming_the_output_where_it_left_the_band_and_plots_it() {
     let dir = tempfile::tempdir().unwrap();
     // exp(-t / 2) where the model gives exp(-t).
-    let wrong = file(&dir, "wrong.csv", &csv(&["x"], grid(10.0, 200), |t| vec![(-t / 2.0).exp()]));
+    let wrong = file(
+        &dir,
+        "wrong.csv",
+        &csv(&["x"], grid(10.0, 200), |t| vec![(-t / 2.0).exp()]),
+    );
     let png = dir.path().join("differs.png");
     let result = dir.path().join("result.csv");
     let run = simulate(
@@ -143,7 +165,10 @@ fn a_wrong_reference_fails_naming_the_output_where_it_left_the_band_and_plots_it
     );
     assert_eq!(run.status, 1, "{run:?}");
     let line = run.stdout.lines().next().unwrap();
-    assert!(line.starts_with("FAIL x: leaves the band at t = "), "{run:?}");
+    assert!(
+        line.starts_with("FAIL x: leaves the band at t = "),
+        "{run:?}"
+    );
     // The band's half-width is a tenth of the range (1 - exp(-5)); exp(-t)
     // and exp(-t/2) part by more than that, less the 2 % horizontal
     // window, near t = 0.4.
@@ -154,9 +179,16 @@ fn a_wrong_reference_fails_naming_the_output_where_it_left_the_band_and_plots_it
         .parse()
         .unwrap();
     assert!((0.2..0.8).contains(&t), "{line}");
-    assert!(run.stderr.contains("1 of 1 outputs outside the band"), "{run:?}");
+    assert!(
+        run.stderr.contains("1 of 1 outputs outside the band"),
+        "{run:?}"
+    );
     let bytes = std::fs::read(&png).unwrap();
-    assert!(bytes.starts_with(b"\x89PNG\r\n\x1a\n") && bytes.len() > 10_000, "{} bytes", bytes.len());
+    assert!(
+        bytes.starts_with(b"\x89PNG\r\n\x1a\n") && bytes.len() > 10_000,
+        "{} bytes",
+        bytes.len()
+    );
     // The result as written is the model's exp(-t), not the reference.
     let written = std::fs::read_to_string(&result).unwrap();
     let last = written.lines().last().unwrap();
@@ -190,43 +222,78 @@ fn bouncing_ball(t: f64) -> Vec<f64> {
 #[test]
 fn bouncing_ball_bounces_where_its_parabolas_meet_the_ground() {
     let dir = tempfile::tempdir().unwrap();
-    let reference = file(&dir, "ref.csv", &csv(&["h", "v"], grid(3.0, 3000), bouncing_ball));
+    let reference = file(
+        &dir,
+        "ref.csv",
+        &csv(&["h", "v"], grid(3.0, 3000), bouncing_ball),
+    );
     // Under Model Exchange the checker's own integrator finds the state
     // events (the indicator h) by bisection: within a tenth of the
     // cross-check's band; without them the ball would fall through.
     let me = simulate(
         &example("BouncingBall"),
-        &["--reference", &reference, "--interface", "me", "--tolerance", "0.01"],
+        &[
+            "--reference",
+            &reference,
+            "--interface",
+            "me",
+            "--tolerance",
+            "0.01",
+        ],
     );
     assert_eq!(me.status, 0, "{me:?}");
-    let cs = simulate(&example("BouncingBall"), &["--reference", &reference, "--interface", "cs"]);
+    let cs = simulate(
+        &example("BouncingBall"),
+        &["--reference", &reference, "--interface", "cs"],
+    );
     assert_eq!(cs.status, 0, "{cs:?}");
-    assert!(cs.stdout.contains("PASS h: ") && cs.stdout.contains("PASS v: "), "{cs:?}");
+    assert!(
+        cs.stdout.contains("PASS h: ") && cs.stdout.contains("PASS v: "),
+        "{cs:?}"
+    );
 }
 
 #[test]
 fn stair_steps_at_its_time_events_and_ends_where_it_ends_the_simulation() {
     let dir = tempfile::tempdir().unwrap();
     // counter = 1 + floor(t), up to 10 at t = 9, when the FMU ends the run.
-    let reference = file(&dir, "ref.csv", &csv(&["counter"], grid(10.0, 100), |t| {
-        vec![(1.0 + t.floor()).min(10.0)]
-    }));
+    let reference = file(
+        &dir,
+        "ref.csv",
+        &csv(&["counter"], grid(10.0, 100), |t| {
+            vec![(1.0 + t.floor()).min(10.0)]
+        }),
+    );
     for interface in ["me", "cs"] {
-        let run = simulate(&example("Stair"), &["--reference", &reference, "--interface", interface]);
+        let run = simulate(
+            &example("Stair"),
+            &["--reference", &reference, "--interface", interface],
+        );
         assert_eq!(run.status, 0, "{interface}: {run:?}");
         assert!(run.stdout.contains("PASS counter: "), "{run:?}");
         assert!(
-            run.stdout.contains("NOTE the FMU ended the simulation at t = 9"),
+            run.stdout
+                .contains("NOTE the FMU ended the simulation at t = 9"),
             "{interface}: {run:?}"
         );
     }
     // A counter one second late is outside the band.
-    let late = file(&dir, "late.csv", &csv(&["counter"], grid(10.0, 100), |t| {
-        vec![t.floor().clamp(1.0, 10.0)]
-    }));
-    let run = simulate(&example("Stair"), &["--reference", &late, "--interface", "me"]);
+    let late = file(
+        &dir,
+        "late.csv",
+        &csv(&["counter"], grid(10.0, 100), |t| {
+            vec![t.floor().clamp(1.0, 10.0)]
+        }),
+    );
+    let run = simulate(
+        &example("Stair"),
+        &["--reference", &late, "--interface", "me"],
+    );
     assert_eq!(run.status, 1, "{run:?}");
-    assert!(run.stdout.contains("FAIL counter: leaves the band at t = "), "{run:?}");
+    assert!(
+        run.stdout.contains("FAIL counter: leaves the band at t = "),
+        "{run:?}"
+    );
 }
 
 #[test]
@@ -252,7 +319,16 @@ fn feedthrough_follows_an_input_file_of_ramps_and_jumps_under_both_interfaces() 
     for interface in ["cs", "me"] {
         let run = simulate(
             &example("Feedthrough"),
-            &["--input", &input, "--reference", &reference, "--interface", interface, "--tolerance", "0.01"],
+            &[
+                "--input",
+                &input,
+                "--reference",
+                &reference,
+                "--interface",
+                interface,
+                "--tolerance",
+                "0.01",
+            ],
         );
         assert_eq!(run.status, 0, "{interface}: {run:?}");
         assert_eq!(run.stdout.matches("PASS ").count(), 4, "{run:?}");
@@ -271,13 +347,24 @@ fn van_der_pol_agrees_with_an_integration_of_its_equations() {
         &times,
         1e-3,
     );
-    let reference = file(&dir, "ref.csv", &csv(&["x0", "x1"], times.iter().copied(), |t| {
-        x[times.iter().position(|&s| s == t).unwrap()].clone()
-    }));
+    let reference = file(
+        &dir,
+        "ref.csv",
+        &csv(&["x0", "x1"], times.iter().copied(), |t| {
+            x[times.iter().position(|&s| s == t).unwrap()].clone()
+        }),
+    );
     for interface in ["cs", "me"] {
         let run = simulate(
             &example("VanDerPol"),
-            &["--reference", &reference, "--interface", interface, "--tolerance", "0.01"],
+            &[
+                "--reference",
+                &reference,
+                "--interface",
+                interface,
+                "--tolerance",
+                "0.01",
+            ],
         );
         assert_eq!(run.status, 0, "{interface}: {run:?}");
     }
@@ -295,14 +382,22 @@ impl TransferFunction<'_> {
         let n = self.denominator.len() - 1;
         let lead = self.denominator[n];
         let mut dz: Vec<f64> = z[1..].to_vec();
-        dz.push(u - (0..n).map(|i| self.denominator[i] / lead * z[i]).sum::<f64>());
+        dz.push(
+            u - (0..n)
+                .map(|i| self.denominator[i] / lead * z[i])
+                .sum::<f64>(),
+        );
         dz
     }
 
     /// The output of the canonical form.
     fn output(&self, z: &[f64]) -> f64 {
         let lead = self.denominator[self.denominator.len() - 1];
-        self.numerator.iter().zip(z).map(|(b, z)| b / lead * z).sum()
+        self.numerator
+            .iter()
+            .zip(z)
+            .map(|(b, z)| b / lead * z)
+            .sum()
     }
 }
 
@@ -320,7 +415,14 @@ fn our_plant_follows_its_transfer_functions_from_a_coil_current_file() {
         denominator: &[58.55, 5442.0, 818200.0, 3646.0, 4.1],
     };
     // A ramp to 1 A over [0.1, 0.3] s, held, a ramp down to 0.5 A over [1, 1.2] s.
-    let current_rows = [(0.0, 0.0), (0.1, 0.0), (0.3, 1.0), (1.0, 1.0), (1.2, 0.5), (2.0, 0.5)];
+    let current_rows = [
+        (0.0, 0.0),
+        (0.1, 0.0),
+        (0.3, 1.0),
+        (1.0, 1.0),
+        (1.2, 0.5),
+        (2.0, 0.5),
+    ];
     let current = |t: f64| {
         let k = current_rows.iter().rposition(|&(s, _)| s <= t).unwrap();
         match current_rows.get(k + 1) {
@@ -344,28 +446,60 @@ fn our_plant_follows_its_transfer_functions_from_a_coil_current_file() {
         1e-4,
     );
     let dir = tempfile::tempdir().unwrap();
-    let input = file(&dir, "in.csv", &csv(&["coil_current"], current_rows.map(|r| r.0), |t| vec![current(t)]));
-    let reference = file(&dir, "ref.csv", &csv(&["film_force", "rotor_y"], times.iter().copied(), |t| {
-        let z = &states[times.iter().position(|&s| s == t).unwrap()];
-        vec![g1.output(&z[..2]), g2.output(&z[2..])]
-    }));
+    let input = file(
+        &dir,
+        "in.csv",
+        &csv(&["coil_current"], current_rows.map(|r| r.0), |t| {
+            vec![current(t)]
+        }),
+    );
+    let reference = file(
+        &dir,
+        "ref.csv",
+        &csv(&["film_force", "rotor_y"], times.iter().copied(), |t| {
+            let z = &states[times.iter().position(|&s| s == t).unwrap()];
+            vec![g1.output(&z[..2]), g2.output(&z[2..])]
+        }),
+    );
     let plant = fmu("fmu", "MrfBearingPlant.fmu");
     for interface in ["cs", "me"] {
         let run = simulate(
             &plant,
-            &["--input", &input, "--reference", &reference, "--interface", interface, "--step", "1e-3", "--tolerance", "0.01"],
+            &[
+                "--input",
+                &input,
+                "--reference",
+                &reference,
+                "--interface",
+                interface,
+                "--step",
+                "1e-3",
+                "--tolerance",
+                "0.01",
+            ],
         );
         assert_eq!(run.status, 0, "{interface}: {run:?}");
         assert!(run.stdout.contains("PASS rotor_y: "), "{run:?}");
     }
     // The same plant against a reference of twice the gain: rotor_y fails.
-    let doubled = file(&dir, "doubled.csv", &csv(&["rotor_y"], times.iter().copied(), |t| {
-        let z = &states[times.iter().position(|&s| s == t).unwrap()];
-        vec![2.0 * g2.output(&z[2..])]
-    }));
-    let run = simulate(&plant, &["--input", &input, "--reference", &doubled, "--step", "1e-3"]);
+    let doubled = file(
+        &dir,
+        "doubled.csv",
+        &csv(&["rotor_y"], times.iter().copied(), |t| {
+            let z = &states[times.iter().position(|&s| s == t).unwrap()];
+            vec![2.0 * g2.output(&z[2..])]
+        }),
+    );
+    let run = simulate(
+        &plant,
+        &["--input", &input, "--reference", &doubled, "--step", "1e-3"],
+    );
     assert_eq!(run.status, 1, "{run:?}");
-    assert!(run.stdout.starts_with("FAIL rotor_y: leaves the band at t = "), "{run:?}");
+    assert!(
+        run.stdout
+            .starts_with("FAIL rotor_y: leaves the band at t = "),
+        "{run:?}"
+    );
 }
 
 #[test]
@@ -376,21 +510,37 @@ fn command_line_mistakes_are_one_line_and_exit_status_2() {
     let run = simulate(&dahlquist, &["--reference", &unknown]);
     assert_eq!(run.status, 2, "{run:?}");
     assert_eq!(run.stderr.lines().count(), 1, "{run:?}");
-    assert!(run.stderr.contains("Dahlquist has no variable \"xx\"; did you mean `x`?"), "{run:?}");
+    assert!(
+        run.stderr
+            .contains("Dahlquist has no variable \"xx\"; did you mean `x`?"),
+        "{run:?}"
+    );
 
     let reference = file(&dir, "ref.csv", "time,x\n0,1\n1,0.37\n");
     let not_an_input = file(&dir, "in.csv", "time,x\n0,1\n");
-    let run = simulate(&dahlquist, &["--reference", &reference, "--input", &not_an_input]);
+    let run = simulate(
+        &dahlquist,
+        &["--reference", &reference, "--input", &not_an_input],
+    );
     assert_eq!(run.status, 2, "{run:?}");
     assert!(run.stderr.contains("--input: x is not an input"), "{run:?}");
 
-    let run = simulate(&dahlquist, &["--reference", &dir.path().join("none.csv").display().to_string()]);
+    let run = simulate(
+        &dahlquist,
+        &[
+            "--reference",
+            &dir.path().join("none.csv").display().to_string(),
+        ],
+    );
     assert_eq!(run.status, 2, "{run:?}");
     assert!(run.stderr.contains("cannot read"), "{run:?}");
 
     let run = simulate(&dahlquist, &["--reference", &reference, "--step", "-1"]);
     assert_eq!(run.status, 2, "{run:?}");
-    assert!(run.stderr.contains("--step -1: must be a positive number"), "{run:?}");
+    assert!(
+        run.stderr.contains("--step -1: must be a positive number"),
+        "{run:?}"
+    );
 
     let run = simulate(&dahlquist, &[]);
     assert_eq!(run.status, 2, "{run:?}");
@@ -401,7 +551,10 @@ fn command_line_mistakes_are_one_line_and_exit_status_2() {
 fn an_fmi3_fmu_is_the_checkers_limit_exit_status_3() {
     let dir = tempfile::tempdir().unwrap();
     let reference = file(&dir, "ref.csv", "time,x\n0,1\n1,0.37\n");
-    let run = simulate(&fmu("fmu-examples/3.0", "Dahlquist.fmu"), &["--reference", &reference]);
+    let run = simulate(
+        &fmu("fmu-examples/3.0", "Dahlquist.fmu"),
+        &["--reference", &reference],
+    );
     assert_eq!(run.status, 3, "{run:?}");
     assert!(run.stderr.contains("FMI 2.0 FMUs only"), "{run:?}");
 }

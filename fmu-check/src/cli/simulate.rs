@@ -88,14 +88,19 @@ pub fn run(args: SimulateArgs) -> Result<()> {
         }
         None => {}
     }
-    let outside = checked.judged.iter().filter(|j| !j.verdict.passed()).count();
+    let outside = checked
+        .judged
+        .iter()
+        .filter(|j| !j.verdict.passed())
+        .count();
     let e = &plan.experiment;
     println!(
         "{} of {} outputs within the band (tolerance {}, interface {}, step {}, t = {} .. {})",
         checked.judged.len() - outside,
         checked.judged.len(),
         args.tolerance,
-        clap::ValueEnum::to_possible_value(&e.interface).map_or_else(String::new, |v| v.get_name().to_owned()),
+        clap::ValueEnum::to_possible_value(&e.interface)
+            .map_or_else(String::new, |v| v.get_name().to_owned()),
         e.step,
         e.start,
         e.stop
@@ -105,7 +110,11 @@ pub fn run(args: SimulateArgs) -> Result<()> {
         bail!(
             "{outside} of {} outputs outside the band{}",
             checked.judged.len(),
-            if outside == 0 { " (the run failed)" } else { "" }
+            if outside == 0 {
+                " (the run failed)"
+            } else {
+                ""
+            }
         );
     }
     Ok(())
@@ -198,6 +207,7 @@ fn variables_of(
                 let hint = if close.is_empty() {
                     String::new()
                 } else {
+                    let close: Vec<String> = close.iter().map(|n| format!("`{n}`")).collect();
                     format!("; did you mean {}?", close.join(" or "))
                 };
                 return Err(usage(format!(
@@ -241,7 +251,11 @@ fn experiment(
     if !(stop > start) {
         return Err(usage(format!(
             "the stop time {stop} is not after the reference's first time {start}{}",
-            if args.stop_time.is_none() { " (the reference spans no time: give --stop-time)" } else { "" }
+            if args.stop_time.is_none() {
+                " (the reference spans no time: give --stop-time)"
+            } else {
+                ""
+            }
         )));
     }
     let step = args
@@ -268,7 +282,11 @@ fn write_files(args: &SimulateArgs, checked: &CrossCheck) -> Result<()> {
     if let Some(path) = &args.plot {
         let all = checked.judged.iter().enumerate();
         let differ: Vec<_> = all.clone().filter(|(_, j)| !j.verdict.passed()).collect();
-        let shown = if differ.is_empty() { all.collect() } else { differ };
+        let shown = if differ.is_empty() {
+            all.collect()
+        } else {
+            differ
+        };
         let result = &checked.run.result;
         let panels: Vec<plot::Panel<'_>> = shown
             .into_iter()

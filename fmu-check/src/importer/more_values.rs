@@ -2,7 +2,7 @@
 //! and Boolean values read, and whether the FMU ended the simulation.
 
 use super::*;
-use crate::fmi2_api::status_kind::TERMINATED;
+use crate::fmi2_api::status_kind::{LAST_SUCCESSFUL_TIME, TERMINATED};
 
 impl Slave<'_> {
     /// fmi2GetInteger of `vrs` into `values`.
@@ -47,5 +47,16 @@ impl Slave<'_> {
             (self.fmu.functions.get_boolean_status)(self.component, TERMINATED, &mut terminated)
         };
         s == OK && terminated != 0
+    }
+
+    /// After an fmi2DoStep that returned fmi2Discard: the time up to which
+    /// the step succeeded (fmi2GetRealStatus of fmi2LastSuccessfulTime, FMI
+    /// 2.0 4.2.3), if the slave says.
+    pub fn last_successful_time(&mut self) -> Option<f64> {
+        let mut time = 0.0;
+        let s = unsafe {
+            (self.fmu.functions.get_real_status)(self.component, LAST_SUCCESSFUL_TIME, &mut time)
+        };
+        (s == OK).then_some(time)
     }
 }

@@ -146,7 +146,10 @@ impl Band {
                     e
                 }
             };
-            if verdict.largest.is_none_or(|l| distance(&departure) > distance(&l)) {
+            if verdict
+                .largest
+                .is_none_or(|l| distance(&departure) > distance(&l))
+            {
                 verdict.largest = Some(departure);
             }
         }
@@ -212,11 +215,19 @@ mod tests {
     #[test]
     fn the_half_width_is_the_tolerance_times_the_range_or_the_value_or_one_half() {
         let (t, y) = ramp();
-        assert_eq!(Band::around(&t, &y, Interpolation::Linear, 0.1).half_width, 0.1);
+        assert_eq!(
+            Band::around(&t, &y, Interpolation::Linear, 0.1).half_width,
+            0.1
+        );
         let three = vec![3.0; t.len()];
-        assert!((Band::around(&t, &three, Interpolation::Linear, 0.1).half_width - 0.3).abs() < 1e-15);
+        assert!(
+            (Band::around(&t, &three, Interpolation::Linear, 0.1).half_width - 0.3).abs() < 1e-15
+        );
         let zero = vec![0.0; t.len()];
-        assert_eq!(Band::around(&t, &zero, Interpolation::Linear, 0.1).half_width, 0.5);
+        assert_eq!(
+            Band::around(&t, &zero, Interpolation::Linear, 0.1).half_width,
+            0.5
+        );
     }
 
     #[test]
@@ -236,7 +247,10 @@ mod tests {
         assert!(!verdict.passed());
         let first = verdict.first.unwrap();
         assert_eq!(first.time, 0.5);
-        assert!((first.excess() - (0.2 - 0.1 - 0.009)).abs() < 2e-3, "{first:?}");
+        assert!(
+            (first.excess() - (0.2 - 0.1 - 0.009)).abs() < 2e-3,
+            "{first:?}"
+        );
         // 0.5 ..= 0.99: the end sample is not judged.
         assert_eq!(verdict.outside, 50);
     }
@@ -244,7 +258,11 @@ mod tests {
     #[test]
     fn a_step_a_little_late_is_within_the_horizontal_tolerance_and_a_nan_is_not() {
         let t: Vec<f64> = (0..=1000).map(|k| k as f64 / 1000.0).collect();
-        let step = |at: f64| t.iter().map(|&s| f64::from(u8::from(s >= at))).collect::<Vec<_>>();
+        let step = |at: f64| {
+            t.iter()
+                .map(|&s| f64::from(u8::from(s >= at)))
+                .collect::<Vec<_>>()
+        };
         let band = Band::around(&t, &step(0.5), Interpolation::Hold, 0.1);
         assert!(band.judge(&t, &step(0.505)).passed());
         assert!(!band.judge(&t, &step(0.6)).passed());

@@ -42,7 +42,11 @@ impl Judged {
                 )
             };
         };
-        let side = if first.value > first.upper { "above" } else { "below" };
+        let side = if first.value > first.upper {
+            "above"
+        } else {
+            "below"
+        };
         let farthest = match v.largest {
             Some(l) if l != first => format!("; farthest {} at t = {}", l.excess(), l.time),
             _ => String::new(),

@@ -41,7 +41,11 @@ pub fn plot(path: &Path, panels: &[Panel<'_>]) -> Result<()> {
     let height = PANEL_HEIGHT * panels.len().max(1) as u32;
     let root = BitMapBackend::new(path, (WIDTH, height)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(&e))?;
-    for (area, panel) in root.split_evenly((panels.len().max(1), 1)).iter().zip(panels) {
+    for (area, panel) in root
+        .split_evenly((panels.len().max(1), 1))
+        .iter()
+        .zip(panels)
+    {
         draw(area, panel).map_err(|e| err(&e))?;
     }
     root.present().map_err(|e| err(&e))
@@ -82,17 +86,27 @@ fn draw(area: &Area<'_>, panel: &Panel<'_>) -> Result<(), String> {
         .map_err(|e| err(&e))?;
     let green = RGBColor(0, 128, 0);
     let upper = band.time.iter().zip(&band.upper).map(|(&t, &u)| (t, u));
-    let lower = band.time.iter().zip(&band.lower).rev().map(|(&t, &l)| (t, l));
+    let lower = band
+        .time
+        .iter()
+        .zip(&band.lower)
+        .rev()
+        .map(|(&t, &l)| (t, l));
+    let band_fill = green.mix(0.15).filled();
     chart
         .draw_series(std::iter::once(Polygon::new(
             upper.chain(lower).collect::<Vec<_>>(),
-            green.mix(0.15).filled(),
+            band_fill,
         )))
-        .map_err(|e| err(&e))?;
+        .map_err(|e| err(&e))?
+        .label("band")
+        .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 20, y + 5)], band_fill));
     let reference = band.time.iter().zip(&band.reference).map(|(&t, &r)| (t, r));
     chart
         .draw_series(LineSeries::new(reference, BLACK.stroke_width(1)))
-        .map_err(|e| err(&e))?;
+        .map_err(|e| err(&e))?
+        .label("reference")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(1)));
     let result = t.iter().zip(y).filter(|(_, v)| v.is_finite());
     let blue = RGBColor(31, 119, 180);
     chart
@@ -100,10 +114,21 @@ fn draw(area: &Area<'_>, panel: &Panel<'_>) -> Result<(), String> {
             result.clone().map(|(&t, &v)| (t, v)),
             blue.stroke_width(2),
         ))
-        .map_err(|e| err(&e))?;
+        .map_err(|e| err(&e))?
+        .label("result")
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], blue.stroke_width(2)));
     let outside = result.filter(|(&t, &v)| band.judges(t) && !band.contains(t, v));
     chart
         .draw_series(outside.map(|(&t, &v)| Circle::new((t, v), 3, RED.filled())))
-        .map_err(|e| err(&e))?;
-    Ok(())
+        .map_err(|e| err(&e))?
+        .label("outside the band")
+        .legend(|(x, y)| Circle::new((x + 10, y), 3, RED.filled()));
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .label_font(("sans-serif", 13))
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK.mix(0.3))
+        .draw()
+        .map_err(|e| err(&e))
 }

@@ -212,11 +212,23 @@ pub fn simulate(
     let early_end = match experiment.interface {
         Interface::Cs => {
             let mut slave = fmu.instantiate_logging("simulate", LogLevel::Off)?;
-            co_simulation(&mut slave, (inputs, starts), &mut recorder, experiment, &mut time)
+            co_simulation(
+                &mut slave,
+                (inputs, starts),
+                &mut recorder,
+                experiment,
+                &mut time,
+            )
         }
         Interface::Me => {
             let mut slave = fmu.instantiate_model_exchange("simulate", LogLevel::Off)?;
-            model_exchange(&mut slave, (inputs, starts), &mut recorder, experiment, &mut time)
+            model_exchange(
+                &mut slave,
+                (inputs, starts),
+                &mut recorder,
+                experiment,
+                &mut time,
+            )
         }
     };
     let early_end = match early_end {
@@ -267,10 +279,15 @@ fn co_simulation(
     recorder.sample(slave, e.start)?;
     for t in communication_points(e) {
         if let Err(error) = slave.do_step(*time, t - *time) {
-            if slave.terminated() {
-                return Ok(Some(EarlyEnd::Terminated { time: *time }));
+            if !slave.terminated() {
+                return Err(error);
             }
-            return Err(error);
+            // The outputs where the slave ended (fmi2GetXXX is allowed
+            // after a discarded step, FMI 2.0 4.2.4).
+            match slave.last_successful_time() {
+                Some(end) if end > *time => return ended_at(slave, recorder, end),
+                _ => return Ok(Some(EarlyEnd::Terminated { time: *time })),
+            }
         }
         *time = t;
         inputs.set(slave, t, false)?;
