@@ -144,7 +144,7 @@ fn plan(args: &SimulateArgs) -> Result<(Fmu, Plan)> {
     if !args.fmu.is_file() {
         return Err(usage(format!("{}: no such FMU", args.fmu.display())));
     }
-    if !(args.tolerance >= 0.0) {
+    if args.tolerance.is_nan() || args.tolerance < 0.0 {
         return Err(usage(format!(
             "--tolerance {}: must be a number >= 0",
             args.tolerance
@@ -248,7 +248,7 @@ fn experiment(
     let stop = args
         .stop_time
         .unwrap_or(reference.time[reference.time.len() - 1]);
-    if !(stop > start) {
+    if stop.is_nan() || stop <= start {
         return Err(usage(format!(
             "the stop time {stop} is not after the reference's first time {start}{}",
             if args.stop_time.is_none() {
