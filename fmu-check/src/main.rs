@@ -29,10 +29,15 @@ struct Probe {
     args: cli::ProbeArgs,
 }
 
-/// `fmu-check simulate FMU --reference REF.csv [--input IN.csv]`: the
-/// cross-check mode (docs/check.md, "Cross-check mode").
+/// Run an FMU (FMI 2.0) on an input file and judge each output against a
+/// reference file with the FMI cross-check's tolerance band (the
+/// cross-check mode, docs/check.md). Files in the cross-check's CSV: a
+/// header "time","name",..., one row per time. One line per output (PASS,
+/// or FAIL with where it first left the band and by how much); exit status
+/// 0 all within, 1 one outside or the run failed, 2 a wrong command line,
+/// 3 the checker's own failure.
 #[derive(Parser)]
-#[command(name = "fmu-check simulate", version)]
+#[command(name = "fmu-check simulate", bin_name = "fmu-check simulate", version)]
 struct Simulate {
     #[command(flatten)]
     args: cli::simulate::SimulateArgs,

@@ -548,6 +548,17 @@ fn command_line_mistakes_are_one_line_and_exit_status_2() {
 }
 
 #[test]
+fn simulate_is_a_subcommand_with_its_own_help() {
+    let run = simulate(Path::new("--help"), &[]);
+    assert_eq!(run.status, 0, "{run:?}");
+    assert!(
+        run.stdout
+            .contains("Usage: fmu-check simulate [OPTIONS] --reference <REFERENCE> <FMU>"),
+        "{run:?}"
+    );
+}
+
+#[test]
 fn an_fmi3_fmu_is_the_checkers_limit_exit_status_3() {
     let dir = tempfile::tempdir().unwrap();
     let reference = file(&dir, "ref.csv", "time,x\n0,1\n1,0.37\n");

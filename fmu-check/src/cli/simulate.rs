@@ -15,12 +15,8 @@ use crate::simulate::{cross_check, plot, CrossCheck};
 use anyhow::{bail, Result};
 use std::path::{Path, PathBuf};
 
-/// Run an FMU (FMI 2.0) on an input file and judge each output against a
-/// reference file with the FMI cross-check's tolerance band. Files in the
-/// cross-check's CSV: a header "time","name",..., one row per time. One
-/// line per output (PASS, or FAIL with where it first left the band and by
-/// how much); exit status 0 all within, 1 one outside or the run failed, 2
-/// a wrong command line, 3 the checker's own failure.
+/// The command line of `fmu-check simulate` (the module's documentation
+/// says what it does).
 #[derive(clap::Args)]
 pub struct SimulateArgs {
     /// The FMU
@@ -37,11 +33,11 @@ pub struct SimulateArgs {
     /// checker's RK4 with event handling); default cs if the FMU offers it
     #[arg(long, value_enum)]
     pub interface: Option<Interface>,
-    /// The communication step, also the RK4 step under me [s] (default:
+    /// The communication step in seconds, also the RK4 step under me (default:
     /// the DefaultExperiment's stepSize, else 1/500 of the span)
     #[arg(long)]
     pub step: Option<f64>,
-    /// The stop time [s] (default: the reference's last time)
+    /// The stop time in seconds (default: the reference's last time)
     #[arg(long)]
     pub stop_time: Option<f64>,
     /// The band's half-width relative to the reference's range (fmpy's and
