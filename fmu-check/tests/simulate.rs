@@ -569,3 +569,58 @@ fn an_fmi3_fmu_is_the_checkers_limit_exit_status_3() {
     assert_eq!(run.status, 3, "{run:?}");
     assert!(run.stderr.contains("FMI 2.0 FMUs only"), "{run:?}");
 }
+
+/// The fixtures `tests/fixtures/simulate/closed_loop_*.csv` are the CSV
+/// `mrf-tools simulate --stop-time 1 --step 2e-3` wrote (the closed loop of
+/// our two FMUs, the paper's IGWO gains, the plant's transfer_function
+/// model), split into the controller's coil current and the plant's
+/// rotor_y and film_force.
+fn closed_loop_fixture(name: &str) -> String {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures/simulate")
+        .join(name);
+    path.to_str().unwrap().to_owned()
+}
+
+#[test]
+fn our_plant_alone_fed_the_closed_loops_coil_current_gives_its_rotor_y() {
+    let plant = fmu("fmu", "MrfBearingPlant.fmu");
+    let input = closed_loop_fixture("closed_loop_coil_current.csv");
+    let reference = closed_loop_fixture("closed_loop_rotor_y.csv");
+    // Co-Simulation at the loop's step holds each current over its step,
+    // as the loop did: the same samples, within a hundredth of the band.
+    let cs = simulate(
+        &plant,
+        &[
+            "--input",
+            &input,
+            "--reference",
+            &reference,
+            "--step",
+            "2e-3",
+            "--tolerance",
+            "0.001",
+        ],
+    );
+    assert_eq!(cs.status, 0, "{cs:?}");
+    assert!(
+        cs.stdout.contains("PASS rotor_y: ") && cs.stdout.contains("PASS film_force: "),
+        "{cs:?}"
+    );
+    // Model Exchange reads the held current linearly between rows, as the
+    // cross-check's rule says: half a step off, within the cross-check's band.
+    let me = simulate(
+        &plant,
+        &[
+            "--input",
+            &input,
+            "--reference",
+            &reference,
+            "--step",
+            "2e-3",
+            "--interface",
+            "me",
+        ],
+    );
+    assert_eq!(me.status, 0, "{me:?}");
+}
