@@ -32,7 +32,7 @@ impl Judged {
         let Some(first) = v.first else {
             return if v.samples == 0 {
                 format!(
-                    "FAIL {}: no sample of the result inside the reference's span",
+                    "FAIL {}: no sample of the result strictly inside the reference's span (a smaller --step gives some)",
                     self.name
                 )
             } else {

@@ -6,7 +6,7 @@
 
 use super::signals::{Interpolation, Signals};
 use crate::importer::{Fmu, ImportedVariable, LogLevel, Slave};
-use anyhow::Result;
+use anyhow::{bail, Result};
 
 /// Which interface a run drives.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -419,6 +419,12 @@ fn model_exchange(
         while *time < t_out {
             let t = *time;
             let t_end = t_out.min(next_time_event).min(inputs.next_jump(t));
+            if t_end <= t {
+                // An event at a time already handled would repeat forever.
+                bail!(
+                    "the FMU's nextEventTime {next_time_event} is not after the time reached, {t}"
+                );
+            }
             let mut x_end = m.rk4(t, &x, t_end - t)?;
             let mut z_end = m.indicators(t_end, &x_end)?;
             let mut reached = t_end;
