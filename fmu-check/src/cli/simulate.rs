@@ -40,8 +40,8 @@ pub struct SimulateArgs {
     /// The stop time in seconds (default: the reference's last time)
     #[arg(long)]
     pub stop_time: Option<f64>,
-    /// The band's half-width relative to the reference's range (fmpy's and
-    /// the cross-check's 0.1)
+    /// The band's half-width relative to the reference's range (fmpy's
+    /// validate_signal default)
     #[arg(long, default_value_t = DEFAULT_TOLERANCE)]
     pub tolerance: f64,
     /// Write a PNG of the reference, band and result of each output that
