@@ -2,9 +2,11 @@
 //! in `Fmi2ModelExchangeApi`) of a loaded binary, resolved once: the one
 //! table of function pointers the importer, the fuzzer and the checker call
 //! through. Every function of the common and co-simulation API must be
-//! exported (FMI 2.0, 2.1); a missing symbol is an error at load time.
+//! exported (FMI 2.0 2.1); `load` refuses a binary that lacks one,
+//! `load_lenient` stands in a stub for it (the checker reports the missing
+//! ones and skips what needs them).
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use libloading::Library;
 use std::ffi::{c_char, c_int};
 
@@ -65,13 +67,49 @@ macro_rules! api {
             /// # Safety
             /// `lib` must be an FMI 2.0 binary: its symbols have the standard's types.
             pub unsafe fn load(lib: &Library) -> Result<Self> {
-                Ok(Self { $($field: unsafe {
-                    *lib.get::<unsafe extern "C" fn($($arg),*) $(-> $ret)?>($symbol.as_bytes())
-                        .with_context(|| format!("symbol {} missing", $symbol))?
-                },)* })
+                let (api, missing) = unsafe { Self::load_lenient(lib) };
+                match missing.first() {
+                    Some(first) => Err(anyhow::anyhow!("symbol {first} missing")),
+                    None => Ok(api),
+                }
+            }
+
+            /// The functions, and the names of those the binary does not
+            /// export: each of these is a stub that ends the process
+            /// ([`missing_function`]), so what does not need them still runs.
+            ///
+            /// # Safety
+            /// As [`Self::load`].
+            pub unsafe fn load_lenient(lib: &Library) -> (Self, Vec<&'static str>) {
+                let mut missing = Vec::new();
+                let api = Self { $($field: {
+                    unsafe extern "C" fn stub($(_: $arg),*) $(-> $ret)? {
+                        $crate::fmi2_api::missing_function($symbol)
+                    }
+                    match unsafe { lib.get::<unsafe extern "C" fn($($arg),*) $(-> $ret)?>($symbol.as_bytes()) } {
+                        Ok(f) => *f,
+                        Err(_) => {
+                            missing.push($symbol);
+                            stub
+                        }
+                    }
+                },)* };
+                (api, missing)
             }
         }
     };
+}
+
+/// The exit status of a probe's child that called a function the binary
+/// does not export: the probe needs it, and is skipped.
+pub const EXIT_MISSING_FUNCTION: i32 = 4;
+
+/// What the stub of a function the binary lacks does: says which on
+/// stderr (`missing NAME`) and ends the process, since there is no answer
+/// to give in the FMU's place.
+pub fn missing_function(name: &str) -> ! {
+    eprintln!("missing {name}");
+    std::process::exit(EXIT_MISSING_FUNCTION)
 }
 
 api! {

@@ -3,7 +3,7 @@
 //! only refuses), as one table the FMI 3.0 importer, fuzzer and memcheck
 //! cycles call through. A missing symbol is an error at load time.
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use libloading::Library;
 use std::ffi::{c_char, c_void};
 

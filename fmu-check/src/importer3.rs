@@ -438,11 +438,7 @@ impl Fmu3 {
 
     /// The messages since the last call.
     pub fn take_log(&self) -> Vec<String> {
-        self.sink
-            .messages
-            .lock()
-            .map(|mut m| std::mem::take(&mut *m))
-            .unwrap_or_default()
+        self.sink.take()
     }
 
     /// A new Co-Simulation instance (no event mode, no intermediate update).

@@ -22,6 +22,7 @@ fn run(path: &Path, starts: &[(&str, &str)], fuzz: usize) -> Report {
             .collect(),
         fuzz_sequences: fuzz,
         seed: 3,
+        ..Default::default()
     };
     check(exe(), path, &options).unwrap()
 }

@@ -19,6 +19,7 @@ mod implementation;
 pub mod oracle;
 mod probes;
 mod report;
+mod runner;
 pub mod statics;
 
 pub use fmi3::{is_fmi3, PROBES3};
@@ -26,6 +27,7 @@ pub use report::{
     checker_limit, exit_status, is_checker_limit, CheckerLimit, EXIT_CHECKER_FAILURE, EXIT_CLEAN,
     EXIT_USAGE, EXIT_VIOLATIONS,
 };
+pub use runner::end_running_probe;
 
 use crate::fmi2_api::{status, status_kind, Component, FmuState};
 use crate::importer::{Fmu, ImportedVariable, Slave, TypedValue};
@@ -38,7 +40,6 @@ use probes::{lists, perturbed};
 use serde::{Deserialize, Serialize};
 use std::ffi::c_int;
 use std::path::Path;
-use std::process::Command;
 
 /// How bad a finding is: what decides the exit status (docs/check.md).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -108,6 +109,39 @@ pub struct CheckOptions {
     pub fuzz_sequences: usize,
     /// Seed of the fuzz probe's random call sequences.
     pub seed: u64,
+    /// The time limit of one probe's child process, in seconds (None:
+    /// [`DEFAULT_PROBE_TIMEOUT`]).
+    #[serde(default)]
+    pub probe_timeout: Option<f64>,
+    /// The time limit of all probes of one FMU, in seconds (None:
+    /// [`DEFAULT_FMU_TIMEOUT`]).
+    #[serde(default)]
+    pub fmu_timeout: Option<f64>,
+    /// Internal: the call-table cells a resumed child skips (those its
+    /// crashed or hung predecessor got through).
+    #[serde(default)]
+    pub skip_cells: usize,
+}
+
+/// The default time limit of one probe (`--timeout`): a probe of a sound
+/// FMU takes seconds; a minute is what a user waits before calling it a hang.
+pub const DEFAULT_PROBE_TIMEOUT: f64 = 60.0;
+
+/// The default time limit of one FMU's probes (`--fmu-timeout`).
+pub const DEFAULT_FMU_TIMEOUT: f64 = 600.0;
+
+impl CheckOptions {
+    fn probe_limit(&self) -> std::time::Duration {
+        seconds_limit(self.probe_timeout.unwrap_or(DEFAULT_PROBE_TIMEOUT))
+    }
+
+    fn fmu_limit(&self) -> std::time::Duration {
+        seconds_limit(self.fmu_timeout.unwrap_or(DEFAULT_FMU_TIMEOUT))
+    }
+}
+
+fn seconds_limit(s: f64) -> std::time::Duration {
+    std::time::Duration::try_from_secs_f64(s).unwrap_or(std::time::Duration::MAX)
 }
 
 /// Every probe, in the order they run.
@@ -251,6 +285,7 @@ pub fn check(exe: &Path, fmu_path: &Path, options: &CheckOptions) -> Result<Repo
             static_rules,
         });
     }
+    let mut missing: Vec<&str> = Vec::new();
     // --- anyfmu: the probes of an interface the FMU does not offer are not
     // run, and one line says so.
     let (probes, without_co_simulation, offered): (&[&str], bool, String) = if fmi3 {
@@ -264,7 +299,8 @@ pub fn check(exe: &Path, fmu_path: &Path, options: &CheckOptions) -> Result<Repo
             .collect();
         (&PROBES3, !fmu.offers(cs), offered.join(", "))
     } else {
-        let fmu = Fmu::load(fmu_path)?;
+        let fmu = Fmu::load_allowing_missing(fmu_path)?;
+        missing = fmu.missing_functions().to_vec();
         (
             &PROBES,
             !fmu.description.offers_co_simulation(),
@@ -283,36 +319,29 @@ pub fn check(exe: &Path, fmu_path: &Path, options: &CheckOptions) -> Result<Repo
         findings.push(not_run(fmi3, probes, &offered, &drives_co_simulation));
     }
     // --- anyfmu end ---
-    for &probe in probes {
-        if probe.ends_with("fuzz") && options.fuzz_sequences == 0 {
-            continue;
+    if !missing.is_empty() {
+        findings.push(missing_functions(&missing));
+    }
+    let started = std::time::Instant::now();
+    let runnable: Vec<&str> = probes
+        .iter()
+        .copied()
+        .filter(|p| !(p.ends_with("fuzz") && options.fuzz_sequences == 0))
+        .filter(|p| !(without_co_simulation && drives_co_simulation(p)))
+        .collect();
+    for (n, &probe) in runnable.iter().enumerate() {
+        let left = options.fmu_limit().saturating_sub(started.elapsed());
+        if left.is_zero() {
+            findings.push(fmu_out_of_time(options, &runnable[n..]));
+            break;
         }
-        if without_co_simulation && drives_co_simulation(probe) {
-            continue;
-        }
-        let mut child = Command::new(exe);
-        child
-            .arg("__check-probe")
-            .arg(probe)
-            .arg(fmu_path)
-            .arg(serde_json::to_string(options)?);
-        if let Some(root) = crate::importer::extraction_root() {
-            // What a crashed child leaves is then removed with ours.
-            child.env("TMPDIR", root);
-        }
-        let out = child
-            .output()
-            .map_err(|e| checker_limit(format!("cannot run {}: {e}", exe.display())))?;
-        let stdout = String::from_utf8_lossy(&out.stdout);
-        for line in stdout.lines() {
-            if let Some(json) = line.strip_prefix("FINDING ") {
-                findings.push(serde_json::from_str(json)?);
-            }
-        }
-        if !out.status.success() {
-            let stderr = String::from_utf8_lossy(&out.stderr);
-            findings.push(failed_probe(probe, fmi3, &out.status, &stderr));
-        }
+        runner::progress(&format!(
+            "  probe {}/{} {probe} ({} elapsed)",
+            n + 1,
+            runnable.len(),
+            runner::seconds(std::time::Duration::from_secs(started.elapsed().as_secs()))
+        ));
+        findings.extend(run_one_probe(exe, fmu_path, probe, fmi3, options, started)?);
     }
     // The model description's own consistency (no binary loaded), first.
     let (static_findings, static_rules) = statics::check_file(fmu_path)?;
@@ -324,6 +353,181 @@ pub fn check(exe: &Path, fmu_path: &Path, options: &CheckOptions) -> Result<Repo
         probes: probes.len(),
         static_rules,
     })
+}
+
+/// Runs `probe` in a child process (again after a crash or hang in a
+/// call-table cell, from the next cell), within its time limit and what is
+/// left of the FMU's: its findings and those of how it ended.
+fn run_one_probe(
+    exe: &Path,
+    fmu_path: &Path,
+    probe: &str,
+    fmi3: bool,
+    options: &CheckOptions,
+    fmu_started: std::time::Instant,
+) -> Result<Vec<Finding>> {
+    let mut findings = Vec::new();
+    let mut options = options.clone();
+    loop {
+        let left = options.fmu_limit().saturating_sub(fmu_started.elapsed());
+        let limit = options.probe_limit().min(left);
+        let command =
+            runner::probe_command(exe, probe, fmu_path, &serde_json::to_string(&options)?);
+        let run = runner::run_limited(command, limit)
+            .map_err(|e| checker_limit(format!("cannot run {}: {e}", exe.display())))?;
+        for line in run.stdout.lines() {
+            if let Some(json) = line.strip_prefix("FINDING ") {
+                findings.push(serde_json::from_str(json)?);
+            }
+        }
+        let cell = runner::open_cell(&run.stderr);
+        match run.end {
+            runner::End::Exited(status) if status.success() => {
+                // The call table of an FMU instantiable once per process:
+                // one cell per child.
+                match run.stdout.lines().find_map(|l| l.strip_prefix("RESUME ")) {
+                    Some(next) => {
+                        options.skip_cells = next.parse()?;
+                        continue;
+                    }
+                    None => return Ok(findings),
+                }
+            }
+            runner::End::Exited(status)
+                if status.code() == Some(crate::fmi2_api::EXIT_MISSING_FUNCTION) =>
+            {
+                findings.push(skipped_for_missing(probe, &run.stderr));
+            }
+            runner::End::Exited(status) => {
+                let mut f = failed_probe(probe, fmi3, &status, &run.stderr);
+                if let Some(c) = cell.as_ref().filter(|c| !c.allowed && f.rule == "crash") {
+                    f = made_by_the_checker(f, &c.call);
+                }
+                findings.push(f);
+            }
+            runner::End::TimedOut(limit) => {
+                findings.push(timed_out(probe, fmi3, limit, &run.stderr, cell.as_ref()));
+            }
+        }
+        // A call-table cell ended the child: the rest of the table in a
+        // fresh one. Any other probe ends here.
+        match cell {
+            Some(c) => options.skip_cells = c.number + 1,
+            None => return Ok(findings),
+        }
+        if fmu_started.elapsed() >= options.fmu_limit() {
+            findings.push(fmu_out_of_time(&options, &[probe]));
+            return Ok(findings);
+        }
+    }
+}
+
+/// A crash in or after a call the table does not allow: the checker made
+/// the call on purpose, and the environment must not (FMI 2.0 2.1): the
+/// FMU's robustness, a warning, not a violation.
+fn made_by_the_checker(mut f: Finding, call: &str) -> Finding {
+    f.severity = Severity::Warning;
+    f.rule = "crash-after-forbidden-call".into();
+    f.clause = format!(
+        "{} (robustness: the call is not allowed there, the environment must not make it)",
+        if f.clause.starts_with("FMI 3.0") {
+            "FMI 3.0 2.2.3"
+        } else {
+            "FMI 2.0 2.1"
+        }
+    );
+    f.message = format!(
+        "after {call}, which the table does not allow: {}; the probe went on with the next cell in a fresh process",
+        f.message
+    );
+    f
+}
+
+/// A probe (or a call-table cell) still running at its time limit: killed,
+/// a warning naming the last call it made. A hang in a call the table does
+/// not allow is the checker's doing; in an allowed one it is the FMU's, but
+/// the checker cannot tell a slow FMU from a hung one, hence no violation.
+fn timed_out(
+    probe: &str,
+    fmi3: bool,
+    limit: std::time::Duration,
+    stderr: &str,
+    cell: Option<&runner::OpenCell>,
+) -> Finding {
+    let last = runner::last_call(stderr).map_or_else(
+        || "before its first call".into(),
+        |c| format!("its last call {c}"),
+    );
+    let (rule, why) = match cell {
+        Some(c) if !c.allowed => (
+            "hang-after-forbidden-call",
+            format!("; in the cell {}, a call the table does not allow (robustness); the probe went on with the next cell in a fresh process", c.call),
+        ),
+        Some(c) => ("timeout", format!("; in the cell {}; the probe went on with the next cell in a fresh process", c.call)),
+        None => ("timeout", String::new()),
+    };
+    Finding::new(
+        probe,
+        Severity::Warning,
+        rule,
+        if fmi3 {
+            "FMI 3.0 2.2.3: functions return a status (a call that does not return gives none)"
+        } else {
+            "FMI 2.0 2.1: functions return a status (a call that does not return gives none)"
+        },
+        format!(
+            "probe {probe} did not end within its limit of {} and was killed, {last}{why}",
+            runner::seconds(limit)
+        ),
+        false,
+    )
+}
+
+/// The FMU's time ran out before these probes: not run.
+fn fmu_out_of_time(options: &CheckOptions, not_run: &[&str]) -> Finding {
+    Finding::new(
+        "check",
+        Severity::Warning,
+        "fmu-timeout",
+        "the checker's time limit per FMU (--fmu-timeout)",
+        format!(
+            "the FMU's probes used up its limit of {}: not run, or not to their end: {}",
+            runner::seconds(options.fmu_limit()),
+            not_run.join(", ")
+        ),
+        false,
+    )
+}
+
+/// The functions of the API the binary does not export.
+fn missing_functions(missing: &[&str]) -> Finding {
+    Finding::new(
+        "binary",
+        Severity::Violation,
+        "missing-functions",
+        "FMI 2.0 2.1: every function of the API is in the binary, also one a capability flag says is not supported",
+        format!(
+            "the binary does not export {}; the probes that call one of them stop there (said as skipped)",
+            missing.join(", ")
+        ),
+        false,
+    )
+}
+
+/// A probe's child that called a function the binary lacks.
+fn skipped_for_missing(probe: &str, stderr: &str) -> Finding {
+    let name = runner::missing_called(stderr).unwrap_or("a function");
+    Finding::new(
+        probe,
+        Severity::Info,
+        "skipped-missing-function",
+        "FMI 2.0 2.1: every function of the API is in the binary",
+        format!(
+            "probe {probe} needs {name}, which the binary does not export (binary/missing-functions): \
+             not run from there on; what it found before is kept"
+        ),
+        false,
+    )
 }
 
 /// What `check --static-only` says of the FMU at `path` beyond its model
@@ -477,13 +681,84 @@ pub fn run_probe(probe: &str, fmu_path: &Path, options: &CheckOptions) -> Result
         }
         return Ok(());
     }
-    let fmu = Fmu::load(fmu_path)?;
+    let fmu = Fmu::load_allowing_missing(fmu_path)?;
     let probe_context = Probe {
         fmu: &fmu,
         options,
         name: probe,
     };
-    let findings = match probe {
+    let findings = match run_probe2(&probe_context, probe) {
+        Ok(findings) => findings,
+        // The capability, honoured: the probe stops at the second instance.
+        Err(e) if crate::importer::is_once_per_process(&e) => {
+            println!(
+                "FINDING {}",
+                serde_json::to_string(&once_per_process(probe))?
+            );
+            return Ok(());
+        }
+        // The FMU refused a call of the probe's (allowed) sequence: its
+        // answer, a finding on the FMU, not the checker's failure.
+        Err(e) if crate::importer::refusal(&e).is_some() => {
+            let refusal = crate::importer::refusal(&e).expect("just found");
+            println!(
+                "FINDING {}",
+                serde_json::to_string(&refused(probe, refusal))?
+            );
+            return Ok(());
+        }
+        Err(e) => return Err(e),
+    };
+    for f in findings {
+        println!("FINDING {}", serde_json::to_string(&f)?);
+    }
+    trace(AT_EXIT);
+    Ok(())
+}
+
+/// A probe stopped by the FMU's refusal of a call its sequence makes, one
+/// the standard allows there. A refusal with the FMU's reason may be right
+/// (an input outside the model's domain): robustness at most, a warning; one
+/// without a message breaks 2.1.5's "should" too, said in the message.
+fn refused(probe: &str, refusal: &crate::importer::Refusal) -> Finding {
+    Finding::new(
+        probe,
+        Severity::Warning,
+        "refused-allowed-call",
+        "FMI 2.0 2.1.3: fmi2Error/fmi2Discard, the FMU's answer (2.1.5: the logger says why)",
+        format!(
+            "the FMU answered {} with {} ({}), in a sequence the standard allows; the probe \
+             stopped there",
+            refusal.function,
+            refusal.status,
+            refusal.message.as_deref().map_or_else(
+                || "without a message".to_owned(),
+                |m| format!("its message: {m}")
+            )
+        ),
+        false,
+    )
+}
+
+/// A probe stopped at the second instance it needed, which an FMU with
+/// canBeInstantiatedOnlyOncePerProcess cannot give in one process.
+fn once_per_process(probe: &str) -> Finding {
+    Finding::new(
+        probe,
+        Severity::Info,
+        "once-per-process",
+        "FMI 2.0 4.3.1: canBeInstantiatedOnlyOncePerProcess",
+        format!(
+            "probe {probe} needs a second instance in one process, which the FMU says it cannot \
+             have: it stopped there (its findings up to there are not reported)"
+        ),
+        false,
+    )
+}
+
+/// The FMI 2.0 probe `probe`, its findings.
+fn run_probe2(probe_context: &Probe<'_>, probe: &str) -> Result<Vec<Finding>> {
+    Ok(match probe {
         "initialization" => probe_context.initialization()?,
         "initial-dependencies" => probe_context.initial_dependencies()?,
         "output-dependencies" => probe_context.output_dependencies()?,
@@ -500,12 +775,7 @@ pub fn run_probe(probe: &str, fmu_path: &Path, options: &CheckOptions) -> Result
                 PROBES.join(", ")
             )))
         }
-    };
-    for f in findings {
-        println!("FINDING {}", serde_json::to_string(&f)?);
-    }
-    trace(AT_EXIT);
-    Ok(())
+    })
 }
 
 /// anyfmu: the last "call" of a child whose probe ended: a crash after it

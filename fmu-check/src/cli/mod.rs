@@ -49,6 +49,22 @@ pub struct Args {
     /// modelDescription.xml (implied when every path given ends in .xml)
     #[arg(long)]
     pub static_only: bool,
+    /// The time limit of each probe, in seconds: a probe still running then
+    /// is killed, a warning naming its last call
+    #[arg(long, value_name = "SECONDS", default_value_t = crate::check::DEFAULT_PROBE_TIMEOUT, value_parser = positive_seconds)]
+    pub timeout: f64,
+    /// The time limit of all probes of one FMU, in seconds: the probes left
+    /// then are not run, a warning says which
+    #[arg(long, value_name = "SECONDS", default_value_t = crate::check::DEFAULT_FMU_TIMEOUT, value_parser = positive_seconds)]
+    pub fmu_timeout: f64,
+}
+
+/// A time limit: a positive number of seconds.
+fn positive_seconds(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(x) if x > 0.0 && x.is_finite() => Ok(x),
+        _ => Err(format!("{s:?} must be a positive number of seconds")),
+    }
 }
 
 /// Checks the FMUs of `args`, prints the reports (lines, or JSON with
@@ -65,6 +81,8 @@ pub fn run(
         fuzz,
         seed,
         static_only,
+        timeout,
+        fmu_timeout,
     }: Args,
 ) -> Result<()> {
     if let Some(folder) = fmus.iter().find(|p| p.is_dir()) {
@@ -117,6 +135,9 @@ pub fn run(
             starts: run_starts,
             fuzz_sequences: fuzz,
             seed,
+            probe_timeout: Some(timeout),
+            fmu_timeout: Some(fmu_timeout),
+            skip_cells: 0,
         };
         let report = crate::check::check(&exe, path, &options)?;
         if !json {

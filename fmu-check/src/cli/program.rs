@@ -79,6 +79,8 @@ pub fn remove_extracted_fmus_on_signals() {
         return; // No temporary folder at all: the first FMU load will say so.
     }
     let handler = ctrlc::set_handler(|| {
+        // A probe's child has a process group of its own: end it too.
+        crate::check::end_running_probe();
         remove_extraction_folders();
         eprintln!("interrupted: removed the unpacked FMUs");
         std::process::exit(130);

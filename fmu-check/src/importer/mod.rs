@@ -18,7 +18,6 @@ use anyhow::{bail, Context, Result};
 use libloading::Library;
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
 
 use crate::fmi2_api::Status;
 pub use crate::fmi2_api::{CallbackFunctions, Component, Fmi2Api, Fmi2ModelExchangeApi};
@@ -83,13 +82,24 @@ impl LogLevel {
 
 /// Where one instance's log messages go: kept for error reports, and echoed
 /// to stderr when `echo` is set (with status `echo_min_status` or above).
+///
+/// No lock: an FMU may log from any call and from any thread, also while
+/// another of its threads logs or while the checker reads the messages, so
+/// a message is pushed onto a lock-free list (one compare-and-swap) and an
+/// echo is one write(2) of the whole line (no stderr lock either).
 pub struct LogSink {
     /// Whether messages are echoed to stderr.
     pub echo: bool,
     /// The lowest status echoed.
     pub echo_min_status: c_int,
-    /// Every message kept, as a line.
-    pub messages: Mutex<Vec<String>>,
+    /// The messages kept, newest first (a Treiber stack).
+    newest: std::sync::atomic::AtomicPtr<LogNode>,
+}
+
+/// One kept message.
+struct LogNode {
+    line: String,
+    older: *mut LogNode,
 }
 
 impl LogSink {
@@ -108,18 +118,73 @@ impl LogSink {
         Box::new(Self {
             echo: level != LogLevel::Off,
             echo_min_status: if level == LogLevel::All { OK } else { WARNING },
-            messages: Mutex::new(Vec::new()),
+            newest: std::sync::atomic::AtomicPtr::new(std::ptr::null_mut()),
         })
     }
 
-    /// Every message so far, and forgets them.
+    /// Every message so far, oldest first, and forgets them.
     pub fn take(&self) -> Vec<String> {
-        self.messages
-            .lock()
-            .map(|mut m| std::mem::take(&mut *m))
-            .unwrap_or_default()
+        use std::sync::atomic::Ordering;
+        let mut node = self.newest.swap(std::ptr::null_mut(), Ordering::AcqRel);
+        let mut lines = Vec::new();
+        while !node.is_null() {
+            // SAFETY: the swap made this list ours alone; each node was a Box.
+            let boxed = unsafe { Box::from_raw(node) };
+            node = boxed.older;
+            lines.push(boxed.line);
+        }
+        lines.reverse();
+        lines
+    }
+
+    /// Every message so far, oldest first (kept).
+    pub fn messages(&self) -> Vec<String> {
+        // Taken and put back: reading the list in place would race with a
+        // take on another thread. (A message logged meanwhile by another
+        // thread may then come before these.)
+        let lines = self.take();
+        for line in &lines {
+            self.push(line.clone());
+        }
+        lines
+    }
+
+    /// The last message, if any (kept).
+    pub fn last_message(&self) -> Option<String> {
+        self.messages().pop()
+    }
+
+    fn push(&self, line: String) {
+        use std::sync::atomic::Ordering;
+        let node = Box::into_raw(Box::new(LogNode {
+            line,
+            older: std::ptr::null_mut(),
+        }));
+        let mut head = self.newest.load(Ordering::Acquire);
+        loop {
+            // SAFETY: `node` is ours until the exchange publishes it.
+            unsafe { (*node).older = head };
+            match self
+                .newest
+                .compare_exchange_weak(head, node, Ordering::AcqRel, Ordering::Acquire)
+            {
+                Ok(_) => return,
+                Err(now) => head = now,
+            }
+        }
     }
 }
+
+impl Drop for LogSink {
+    fn drop(&mut self) {
+        self.take();
+    }
+}
+
+// SAFETY: the list is only touched through atomics (push) or after an atomic
+// swap made it one thread's own (take).
+unsafe impl Send for LogSink {}
+unsafe impl Sync for LogSink {}
 
 /// Callbacks that log into `sink`, which must outlive every instance created
 /// with them.
@@ -168,12 +233,11 @@ impl LogSink {
             format!("[{instance}] ")
         };
         if self.echo && status >= self.echo_min_status {
-            eprintln!("{prefix}{category}: {message}");
+            let echoed = format!("{prefix}{category}: {message}\n");
+            // One write(2), no lock: a short write of a log line is lost, not waited on.
+            unsafe { libc::write(2, echoed.as_ptr().cast(), echoed.len()) };
         }
-        let line = format!("{prefix}{category} status {status}: {message}");
-        if let Ok(mut m) = self.messages.lock() {
-            m.push(line);
-        }
+        self.push(format!("{prefix}{category} status {status}: {message}"));
     }
 }
 
@@ -185,6 +249,7 @@ pub struct Fmu {
     pub path: PathBuf,
     functions: Fmi2Api,
     model_exchange: Option<Fmi2ModelExchangeApi>,
+    missing: Vec<&'static str>,
     _library: Library,
     _dir: tempfile::TempDir,
 }
@@ -192,7 +257,20 @@ pub struct Fmu {
 impl Fmu {
     /// Unpacks `path` (a .fmu) into a temporary folder and loads
     /// `binaries/linux64/<modelIdentifier>.so`.
+    /// A binary that lacks a function of the API is refused.
     pub fn load(path: &Path) -> Result<Self> {
+        let fmu = Self::load_allowing_missing(path)?;
+        match fmu.missing.first() {
+            Some(first) => bail!("{}: symbol {first} missing", path.display()),
+            None => Ok(fmu),
+        }
+    }
+
+    /// [`Self::load`], but a function the binary does not export is a stub
+    /// that ends the process when called (`fmi2_api::missing_function`), and
+    /// [`Self::missing_functions`] names them: what the checker uses, to
+    /// report them and still probe the rest.
+    pub fn load_allowing_missing(path: &Path) -> Result<Self> {
         let xml = read_model_description(path)?;
         let description =
             ImportedDescription::parse(&xml).with_context(|| format!("{}", path.display()))?;
@@ -204,9 +282,13 @@ impl Fmu {
             .map_err(|e| anyhow::anyhow!("cannot unpack {}: {e}", path.display()))?;
         let binary = binary_in_archive(false, &description.model_identifier);
         let library = load_binary(path, dir.path(), &binary)?;
-        let functions = unsafe { Fmi2Api::load(&library)? };
+        let (functions, mut missing) = unsafe { Fmi2Api::load_lenient(&library) };
         let model_exchange = match description.model_exchange {
-            Some(_) => Some(unsafe { Fmi2ModelExchangeApi::load(&library)? }),
+            Some(_) => {
+                let (api, also) = unsafe { Fmi2ModelExchangeApi::load_lenient(&library) };
+                missing.extend(also);
+                Some(api)
+            }
             None => None,
         };
         Ok(Self {
@@ -214,9 +296,16 @@ impl Fmu {
             path: path.to_owned(),
             functions,
             model_exchange,
+            missing,
             _library: library,
             _dir: dir,
         })
+    }
+
+    /// The functions of the API (common, Co-Simulation, and Model Exchange
+    /// if declared) the binary does not export.
+    pub fn missing_functions(&self) -> &[&'static str] {
+        &self.missing
     }
 
     /// The binary's FMI 2.0 functions, for callers that drive the C API
@@ -273,12 +362,31 @@ impl Fmu {
         self.instantiate_as(instance_name, level, crate::fmi2_api::MODEL_EXCHANGE)
     }
 
+    /// Whether the description says canBeInstantiatedOnlyOncePerProcess
+    /// (FMI 2.0 3.3.1, 4.3.1), on either interface.
+    pub fn once_per_process(&self) -> bool {
+        let flag = "canBeInstantiatedOnlyOncePerProcess";
+        self.description.capability(flag)
+            || self
+                .description
+                .model_exchange
+                .as_ref()
+                .is_some_and(|a| a.get(flag).is_some_and(|v| v == "true"))
+    }
+
     fn instantiate_as(
         &self,
         instance_name: &str,
         level: LogLevel,
         fmu_type: c_int,
     ) -> Result<Slave<'_>> {
+        // The capability binds the importer: never a second instance in a
+        // process of an FMU that says it cannot have one.
+        if self.once_per_process()
+            && INSTANTIATIONS.fetch_add(1, std::sync::atomic::Ordering::SeqCst) > 0
+        {
+            return Err(OncePerProcess.into());
+        }
         let sink = LogSink::with_level(level);
         let callbacks = Box::new(callbacks(&sink));
         let name = CString::new(instance_name)?;
@@ -301,7 +409,7 @@ impl Fmu {
             bail!(
                 "fmi2Instantiate of {} failed: {}",
                 self.description.model_identifier,
-                sink.messages.lock().unwrap().join("; ")
+                sink.messages().join("; ")
             );
         }
         let slave = Slave {
@@ -316,6 +424,66 @@ impl Fmu {
         }
         Ok(slave)
     }
+}
+
+/// How many instances this process made of FMUs that can be instantiated
+/// only once per process.
+static INSTANTIATIONS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+
+/// The error of a second instantiation, in one process, of an FMU that
+/// declares canBeInstantiatedOnlyOncePerProcess: the importer does not make
+/// it (a caller that needs a second instance needs another process).
+#[derive(Debug)]
+pub struct OncePerProcess;
+
+impl std::fmt::Display for OncePerProcess {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "the FMU can be instantiated only once per process (canBeInstantiatedOnlyOncePerProcess) and this process made an instance already"
+        )
+    }
+}
+
+impl std::error::Error for OncePerProcess {}
+
+/// Whether `error` (or what it wraps) is [`OncePerProcess`].
+pub fn is_once_per_process(error: &anyhow::Error) -> bool {
+    error.chain().any(|e| e.is::<OncePerProcess>())
+}
+
+/// A call the FMU answered with fmi2Discard, fmi2Error or fmi2Fatal: the
+/// FMU's answer, which a caller can tell from the importer's own errors.
+#[derive(Debug, Clone)]
+pub struct Refusal {
+    /// The function called, `fmi2DoStep`.
+    pub function: String,
+    /// `fmi2Error`.
+    pub status: &'static str,
+    /// The FMU's last log message, if it gave one.
+    pub message: Option<String>,
+    /// Its model identifier.
+    pub model_identifier: String,
+}
+
+impl std::fmt::Display for Refusal {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match &self.message {
+            Some(message) => write!(f, "{message}"),
+            None => write!(
+                f,
+                "{} of {} returned {} without a message",
+                self.function, self.model_identifier, self.status
+            ),
+        }
+    }
+}
+
+impl std::error::Error for Refusal {}
+
+/// The [`Refusal`] in `error`'s chain, if the FMU refused a call.
+pub fn refusal(error: &anyhow::Error) -> Option<&Refusal> {
+    error.chain().find_map(|e| e.downcast_ref::<Refusal>())
 }
 
 /// One instance. Freed on drop.
@@ -346,12 +514,7 @@ impl Slave<'_> {
     #[cold]
     #[inline(never)]
     fn failed(&self, function: &str, status: Status) -> Result<()> {
-        let log = self
-            .sink
-            .messages
-            .lock()
-            .map(|m| m.last().cloned().unwrap_or_default())
-            .unwrap_or_default();
+        let log = self.sink.last_message().unwrap_or_default();
         let status_name = match status {
             2 => "fmi2Discard",
             3 => "fmi2Error",
@@ -361,13 +524,17 @@ impl Slave<'_> {
         };
         // The FMU's own message says what is wrong; the call and status only
         // when it said nothing.
-        match log.split_once(": ") {
-            Some((_, message)) if !message.is_empty() => bail!("{message}"),
-            _ => bail!(
-                "{function} of {} returned {status_name} without a message",
-                self.fmu.description.model_identifier
-            ),
+        let message = match log.split_once(": ") {
+            Some((_, message)) if !message.is_empty() => Some(message.to_owned()),
+            _ => None,
+        };
+        Err(Refusal {
+            function: function.to_owned(),
+            status: status_name,
+            message,
+            model_identifier: self.fmu.description.model_identifier.clone(),
         }
+        .into())
     }
 
     /// The FMU of this instance.
@@ -382,11 +549,7 @@ impl Slave<'_> {
 
     /// The instance's log messages so far (a copy).
     pub fn log_messages(&self) -> Vec<String> {
-        self.sink
-            .messages
-            .lock()
-            .map(|m| m.clone())
-            .unwrap_or_default()
+        self.sink.messages()
     }
 
     /// fmi2SetupExperiment: no tolerance, start time `start`, stop time `stop` if given.

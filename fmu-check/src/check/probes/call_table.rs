@@ -193,11 +193,33 @@ impl Probe<'_> {
         };
         let functions = oracle::fmi2::functions(cs).into_iter();
         let functions = functions.filter_map(Function::by_name);
-        for f in functions.filter(|&f| self.promised(f)) {
-            for state in states {
-                let cell = oracle::fmi2::cell(cs, f.name(), oracle_state(state))
-                    .with_context(|| format!("no cell of {} in {state:?}", f.name()))?;
-                let mut s = self.instance_in(state)?;
+        let cells = functions
+            .filter(|&f| self.promised(f))
+            .flat_map(|f| states.map(|state| (f, state)));
+        // A resumed child (after a crash or hang in a cell) starts after it.
+        for (number, (f, state)) in cells.enumerate().skip(self.options.skip_cells) {
+            let cell = oracle::fmi2::cell(cs, f.name(), oracle_state(state))
+                .with_context(|| format!("no cell of {} in {state:?}", f.name()))?;
+            // The parent reads these: a crash or hang in or after a call the
+            // table does not allow is the checker's doing (runner.rs).
+            if self.fmu.once_per_process() && number > self.options.skip_cells {
+                // canBeInstantiatedOnlyOncePerProcess: the next cell in
+                // the next child (the parent reads this line).
+                println!("RESUME {number}");
+                break;
+            }
+            eprintln!("cell {number} setup {} in {state:?}", f.name());
+            let mut s = self.instance_in(state)?;
+            eprintln!(
+                "cell {number} {} {} in {state:?}",
+                if cell.may_call() {
+                    "allowed"
+                } else {
+                    "not-allowed"
+                },
+                f.name()
+            );
+            {
                 let st = self.call_in(&mut s, f)?;
                 let status_query = matches!(
                     f,
@@ -236,6 +258,12 @@ impl Probe<'_> {
                     findings.push(self.finding(Severity::Warning, "accepts-forbidden-call", &format!("{} (robustness: the environment must guarantee the sequence, 2.1)", cell.clause), format!("{} in state {state:?} returned {}, though the table does not allow it there", f.name(), status::name(st)), false));
                 }
             }
+            trace(&format!(
+                "fmi2FreeInstance (after {} in {state:?})",
+                f.name()
+            ));
+            drop(s);
+            eprintln!("cell-end {number}");
         }
         Ok(findings)
     }

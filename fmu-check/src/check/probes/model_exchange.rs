@@ -136,35 +136,59 @@ impl Probe<'_> {
             )
             .collect();
         for (known, known_name) in knowns {
-            let (h, column) = match known {
+            let column = match known {
                 Known::State(j) => {
                     let h = 1e-6 * nominal[j].abs().max(x[j].abs()).max(1e-12);
                     let mut up = x.clone();
                     up[j] += h;
                     let mut down = x.clone();
                     down[j] -= h;
-                    let (a, b) = (evaluate(&mut s, &up)?, evaluate(&mut s, &down)?);
-                    (
-                        h,
-                        a.iter()
-                            .zip(&b)
-                            .map(|(a, b)| (a - b) / (2.0 * h))
-                            .collect::<Vec<_>>(),
-                    )
+                    let column = evaluate(&mut s, &up).and_then(|a| {
+                        let b = evaluate(&mut s, &down)?;
+                        Ok(a.iter().zip(&b).map(|(a, b)| (a - b) / (2.0 * h)).collect())
+                    });
+                    column.map(|c: Vec<f64>| (h, c))
                 }
                 Known::Input(vr) => {
                     let u = s.get_real1(vr)?;
                     let h = 1e-6 * u.abs().max(1.0);
                     s.set_real(&[vr], &[u + h])?;
-                    let a = evaluate(&mut s, &x)?;
-                    s.set_real(&[vr], &[u - h])?;
-                    let b = evaluate(&mut s, &x)?;
+                    let column = evaluate(&mut s, &x).and_then(|a| {
+                        s.set_real(&[vr], &[u - h])?;
+                        let b = evaluate(&mut s, &x)?;
+                        Ok(a.iter().zip(&b).map(|(a, b)| (a - b) / (2.0 * h)).collect())
+                    });
                     s.set_real(&[vr], &[u])?;
-                    (
-                        h,
-                        a.iter().zip(&b).map(|(a, b)| (a - b) / (2.0 * h)).collect(),
-                    )
+                    column.map(|c: Vec<f64>| (h, c))
                 }
+            };
+            let (h, column) = match column {
+                Ok(c) => c,
+                // Refusing a point outside the model's domain (an input
+                // that makes a derivative NaN) with fmi2Error is the FMU's
+                // answer (FMI 2.0 2.1.3), not wrong: this known's column is
+                // not checked, the others are.
+                Err(e) if crate::importer::refusal(&e).is_some() => {
+                    findings.push(self.finding(
+                        Severity::Info,
+                        "perturbed-point-refused",
+                        "FMI 2.0 2.1.3: fmi2Error, the FMU's answer where it cannot compute",
+                        format!(
+                            "with {known_name} moved a little (a central difference), the FMU refused: {e:#}; \
+                             the derivatives by {known_name} are not checked"
+                        ),
+                        false,
+                    ));
+                    // After fmi2Error the instance may only be freed or
+                    // reset (2.1.3): the other knowns on a fresh one.
+                    drop(s);
+                    s = self.model_exchange_initialized("check")?;
+                    s.settle_events()?;
+                    s.enter_continuous_time_mode()?;
+                    s.set_continuous_states(&x)?;
+                    continue;
+                }
+                Err(e) => return Err(e),
             };
             s.set_continuous_states(&x)?;
             // Differences below this are the rounding of the evaluations.
