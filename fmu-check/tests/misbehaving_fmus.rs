@@ -203,6 +203,21 @@ fn an_fmu_logging_from_calls_and_threads_is_checked_to_the_end() {
     assert_eq!(status, 0, "{}", report.text());
 }
 
+/// FMI 2.0 2.1.5: the logger is called with the instance's own
+/// componentEnvironment. One that keeps its first instance's, after that
+/// instance is freed, must not hang the checker (today's importer locked a
+/// mutex in the freed sink and never returned): the check ends, and what is
+/// found is what the sound fixture gets.
+#[test]
+fn an_fmu_logging_with_a_stale_environment_is_checked_to_the_end() {
+    let dir = tempfile::tempdir().unwrap();
+    let fmu = build(dir.path(), Some("LOG_THROUGH_FIRST_INSTANCE"), &SOUND);
+    let (report, status) = check(&fmu, &["--fuzz", "50"], BOUND);
+    no_checker_failure(&report);
+    assert_eq!(report.violations(), 0, "{}", report.text());
+    assert_eq!(status, 0, "{}", report.text());
+}
+
 /// FMI 2.0 4.2.4: fmi2ExitInitializationMode is not allowed in Instantiated,
 /// nor fmi2EnterInitializationMode in Terminated; the environment must not
 /// call them (2.1). A crash in or after them is robustness (a warning), and

@@ -387,8 +387,13 @@ impl Fmu {
         {
             return Err(OncePerProcess.into());
         }
-        let sink = LogSink::with_level(level);
-        let callbacks = Box::new(callbacks(&sink));
+        // Never freed (its messages are, with the instance): an FMU that
+        // logs through a stale componentEnvironment (a global copy of its
+        // first instance's callbacks) then reaches a sink still there, not
+        // freed memory whose "lock" may never open. The callbacks likewise,
+        // for one that kept their address. A few words per instance.
+        let sink: &'static LogSink = Box::leak(LogSink::with_level(level));
+        let callbacks: &'static CallbackFunctions = Box::leak(Box::new(callbacks(sink)));
         let name = CString::new(instance_name)?;
         let guid = CString::new(self.description.guid.clone())?;
         // fmuResourceLocation: the URI of the unpacked resources folder (FMUs
@@ -400,7 +405,7 @@ impl Fmu {
                 fmu_type,
                 guid.as_ptr(),
                 resources.as_ptr(),
-                &*callbacks,
+                callbacks,
                 0,
                 c_int::from(level.logging_on()),
             )
@@ -416,7 +421,6 @@ impl Fmu {
             fmu: self,
             component: c,
             sink,
-            _callbacks: callbacks,
         };
         if level == LogLevel::All {
             // loggingOn leaves the call trace off.
@@ -490,8 +494,7 @@ pub fn refusal(error: &anyhow::Error) -> Option<&Refusal> {
 pub struct Slave<'a> {
     fmu: &'a Fmu,
     component: Component,
-    sink: Box<LogSink>,
-    _callbacks: Box<CallbackFunctions>,
+    sink: &'static LogSink,
 }
 
 // SAFETY: an FMU instance may be called from any thread as long as calls do
@@ -725,5 +728,7 @@ impl Slave<'_> {
 impl Drop for Slave<'_> {
     fn drop(&mut self) {
         unsafe { (self.fmu.functions.free_instance)(self.component) };
+        // The messages go with the instance; the sink stays (see instantiate_as).
+        self.sink.take();
     }
 }
