@@ -295,6 +295,32 @@ fn an_fmu_instantiable_once_per_process_is_never_instantiated_twice_in_one() {
     assert_eq!(status, 0, "{}", report.text());
 }
 
+/// FMI 2.0 4.3.1: canHandleVariableCommunicationStepSize="false" binds the
+/// importer to one step size. The output-derivatives probe compares order 1
+/// with a difference over a short step only where the FMU allows another
+/// step size; this FMU refuses one, and no probe may make it.
+#[test]
+fn a_fixed_step_fmu_is_stepped_with_one_step_size_only() {
+    let dir = tempfile::tempdir().unwrap();
+    let declared = Declared {
+        co_simulation: true,
+        capabilities: r#"canHandleVariableCommunicationStepSize="false" maxOutputDerivativeOrder="1" canGetAndSetFMUstate="true" canSerializeFMUstate="true""#,
+    };
+    let fmu = build(dir.path(), Some("FIXED_STEP_ONLY"), &declared);
+    let (report, status) = check(&fmu, &[], BOUND);
+    assert!(
+        !report
+            .findings
+            .iter()
+            .any(|f| f.message.contains("the step is fixed")),
+        "{}",
+        report.text()
+    );
+    no_checker_failure(&report);
+    assert_eq!(report.violations(), 0, "{}", report.text());
+    assert_eq!(status, 0, "{}", report.text());
+}
+
 /// FMI 2.0 2.1: every function is exported, also those a capability flag
 /// says are not supported. Without the six FMU-state functions: a violation
 /// listing them, and the other probes still run.

@@ -82,6 +82,14 @@ impl Probe<'_> {
         &self.fmu.description
     }
 
+    /// Whether a step of another size than [`Self::step_size`] may be made:
+    /// only with canHandleVariableCommunicationStepSize="true" (FMI 2.0
+    /// 4.3.1; false by default), else the importer keeps one step size.
+    fn may_vary_step(&self) -> bool {
+        self.description()
+            .capability("canHandleVariableCommunicationStepSize")
+    }
+
     fn step_size(&self) -> f64 {
         self.description().default_step_size.unwrap_or(1e-3)
     }

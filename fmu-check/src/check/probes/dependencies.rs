@@ -254,6 +254,7 @@ impl Probe<'_> {
                     && accepted
                     && value != 0.0
                     && md.capability("canGetAndSetFMUstate")
+                    && self.may_vary_step()
                 {
                     // The first derivative against a short step, undone with an FMU state.
                     let mut state: FmuState = std::ptr::null_mut();
