@@ -377,7 +377,18 @@ fn run_one_probe(
             .map_err(|e| checker_limit(format!("cannot run {}: {e}", exe.display())))?;
         for line in run.stdout.lines() {
             if let Some(json) = line.strip_prefix("FINDING ") {
-                findings.push(serde_json::from_str(json)?);
+                // The FMU writes on the same stdout: a line it broke loses
+                // one finding, said as the checker's, not the whole report.
+                findings.push(serde_json::from_str(json).unwrap_or_else(|e| {
+                    Finding::new(
+                        probe,
+                        Severity::CheckerFailure,
+                        "probe-failed",
+                        "the checker's own",
+                        format!("a finding of the probe could not be read ({e}): {line}"),
+                        false,
+                    )
+                }));
             }
         }
         let cell = runner::open_cell(&run.stderr);

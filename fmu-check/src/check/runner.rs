@@ -165,3 +165,37 @@ pub(super) fn probe_command(exe: &Path, probe: &str, fmu: &Path, options: &str) 
     }
     child
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The cell a child ended in decides the severity (FMI 2.0 2.1: the
+    /// environment must not make a call the table does not allow).
+    #[test]
+    fn the_cell_a_child_ended_in_is_read_from_its_trace() {
+        let forbidden = "cell 4 setup fmi2DoStep in Instantiated\ncall fmi2Instantiate\n\
+                         cell 4 not-allowed fmi2DoStep in Instantiated\ncall fmi2DoStep\n";
+        let c = open_cell(forbidden).unwrap();
+        assert_eq!(
+            (c.number, c.allowed, c.call.as_str()),
+            (4, false, "fmi2DoStep in Instantiated")
+        );
+        assert_eq!(last_call(forbidden), Some("fmi2DoStep"));
+        // Bringing the instance into the cell's state takes allowed calls only.
+        let setup = "cell-end 3\ncell 4 setup fmi2DoStep in Terminated\ncall fmi2Terminate\n";
+        assert!(open_cell(setup).unwrap().allowed);
+        assert!(open_cell("cell 4 allowed f in S\ncell-end 4\ncall (none)\n").is_none());
+        assert!(open_cell("call fmi2GetReal\n").is_none());
+    }
+
+    /// A child over its limit is killed, whatever it started (its group).
+    #[test]
+    fn a_child_over_its_limit_is_killed() {
+        let mut command = Command::new("sh");
+        command.args(["-c", "echo 'call fmi2DoStep' >&2; sleep 1000 & wait"]);
+        let run = run_limited(command, Duration::from_millis(300)).unwrap();
+        assert!(matches!(run.end, End::TimedOut(_)));
+        assert_eq!(last_call(&run.stderr), Some("fmi2DoStep"));
+    }
+}

@@ -1,6 +1,7 @@
 //! The checker's own functions: perturbations, aliases, failed probes.
 
 use super::*;
+use std::process::Command;
 
 #[test]
 fn perturbations_stay_inside_the_limits() {

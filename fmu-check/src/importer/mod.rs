@@ -732,3 +732,44 @@ impl Drop for Slave<'_> {
         self.sink.take();
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// FMI 2.0 2.1.5 lets an FMU call the logger from any of its threads:
+    /// every message is kept, none twice, while the checker takes them.
+    #[test]
+    fn a_sink_keeps_every_message_of_threads_logging_at_once() {
+        let sink = LogSink::new(false);
+        let mut taken = Vec::new();
+        std::thread::scope(|scope| {
+            for t in 0..4 {
+                let sink = &sink;
+                scope.spawn(move || {
+                    for i in 0..1000 {
+                        sink.record("m", OK, "logAll", &format!("{t}/{i}"));
+                    }
+                });
+            }
+            for _ in 0..100 {
+                taken.extend(sink.take());
+            }
+        });
+        taken.extend(sink.take());
+        taken.sort();
+        taken.dedup();
+        assert_eq!(taken.len(), 4000);
+        // Oldest first within one thread's messages.
+        sink.record("m", OK, "logAll", "first");
+        sink.record("m", OK, "logAll", "second");
+        assert_eq!(
+            sink.last_message().as_deref(),
+            Some("[m] logAll status 0: second")
+        );
+        assert_eq!(
+            sink.take(),
+            ["[m] logAll status 0: first", "[m] logAll status 0: second"]
+        );
+    }
+}
