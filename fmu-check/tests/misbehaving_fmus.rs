@@ -246,6 +246,17 @@ fn a_crash_after_a_forbidden_call_is_a_warning_and_the_table_goes_on() {
         report.text()
     );
     assert!(with_rule(&report, "call-table", "crash").is_empty());
+    // What the cells before the first crash found is kept.
+    assert!(
+        report
+            .findings
+            .iter()
+            .any(|f| f.rule == "accepts-forbidden-call"
+                && f.message
+                    .starts_with("fmi2SetupExperiment in state StepComplete")),
+        "{}",
+        report.text()
+    );
     assert!(
         report
             .findings

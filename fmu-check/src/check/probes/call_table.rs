@@ -263,6 +263,10 @@ impl Probe<'_> {
                 f.name()
             ));
             drop(s);
+            // Said at once: a crash in a later cell ends this process.
+            for f in findings.drain(..) {
+                println!("FINDING {}", serde_json::to_string(&f)?);
+            }
             eprintln!("cell-end {number}");
         }
         Ok(findings)
