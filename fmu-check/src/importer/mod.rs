@@ -382,10 +382,13 @@ impl Fmu {
     ) -> Result<Slave<'_>> {
         // The capability binds the importer: never a second instance in a
         // process of an FMU that says it cannot have one.
-        if self.once_per_process()
-            && INSTANTIATIONS.fetch_add(1, std::sync::atomic::Ordering::SeqCst) > 0
-        {
-            return Err(OncePerProcess.into());
+        if self.once_per_process() {
+            let mut made = INSTANTIATED_ONCE.lock().unwrap_or_else(|e| e.into_inner());
+            let id = &self.description.model_identifier;
+            if made.contains(id) {
+                return Err(OncePerProcess.into());
+            }
+            made.push(id.clone());
         }
         // Never freed (its messages are, with the instance): an FMU that
         // logs through a stale componentEnvironment (a global copy of its
@@ -430,9 +433,10 @@ impl Fmu {
     }
 }
 
-/// How many instances this process made of FMUs that can be instantiated
-/// only once per process.
-static INSTANTIATIONS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+/// The model identifiers of the FMUs instantiable only once per process of
+/// which this process made an instance. (Locked only here, never while an
+/// FMU runs.)
+static INSTANTIATED_ONCE: std::sync::Mutex<Vec<String>> = std::sync::Mutex::new(Vec::new());
 
 /// The error of a second instantiation, in one process, of an FMU that
 /// declares canBeInstantiatedOnlyOncePerProcess: the importer does not make
