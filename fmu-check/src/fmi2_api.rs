@@ -76,7 +76,7 @@ macro_rules! api {
 
             /// The functions, and the names of those the binary does not
             /// export: each of these is a stub that ends the process
-            /// ([`missing_function`]), so what does not need them still runs.
+            /// ([`crate::fmi2_api::missing_function`]), so what does not need them still runs.
             ///
             /// # Safety
             /// As [`Self::load`].
