@@ -391,3 +391,34 @@ fn a_correct_refusal_at_a_perturbed_point_is_a_note() {
     );
     assert_eq!(status, 0, "{}", report.text());
 }
+
+/// An FMU whose binary does not load is one error line (exit status 1);
+/// the FMUs given after it still get their reports.
+#[test]
+fn an_fmu_that_cannot_be_read_leaves_the_others_their_reports() {
+    let dir = tempfile::tempdir().unwrap();
+    let sound = build(dir.path(), None, &SOUND);
+    let junk = dir.path().join("junk.fmu");
+    let mut zip = zip::ZipWriter::new(std::fs::File::create(&junk).unwrap());
+    let options = zip::write::SimpleFileOptions::default();
+    zip.start_file("modelDescription.xml", options).unwrap();
+    zip.write_all(model_description(&SOUND).as_bytes()).unwrap();
+    zip.start_file("binaries/linux64/M.so", options).unwrap();
+    zip.write_all(b"not an ELF file").unwrap();
+    zip.finish().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_fmu-check"))
+        .args(["--json", "--fuzz", "0"])
+        .arg(&junk)
+        .arg(&sound)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("cannot load binaries/linux64/M.so"),
+        "{stderr}"
+    );
+    let reports: Vec<Report> = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(reports.len(), 1);
+    assert_eq!(Path::new(&reports[0].fmu), sound);
+}

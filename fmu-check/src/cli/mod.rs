@@ -117,6 +117,7 @@ pub fn run(
         fmus.iter().map(|p| declared(p)).collect::<Result<_>>()?;
     let runs = plan_runs(&declared, &starts, each.as_deref())?;
     let mut reports = Vec::new();
+    let mut unreadable = Vec::new();
     for (path, run_starts) in fmus
         .iter()
         .zip(runs)
@@ -139,7 +140,16 @@ pub fn run(
             fmu_timeout: Some(fmu_timeout),
             skip_cells: 0,
         };
-        let report = crate::check::check(&exe, path, &options)?;
+        // An FMU that cannot be read at all (a binary that does not load)
+        // is said at once; the others still get their reports.
+        let report = match crate::check::check(&exe, path, &options) {
+            Ok(report) => report,
+            Err(e) => {
+                eprintln!("error: {e:#}");
+                unreadable.push(path.display().to_string());
+                continue;
+            }
+        };
         if !json {
             print!("{}", report.text());
         }
@@ -147,6 +157,9 @@ pub fn run(
     }
     if json {
         print_reports(&reports, json)?;
+    }
+    if !unreadable.is_empty() {
+        bail!("cannot be read: {}", unreadable.join(", "));
     }
     exit_on(&reports, strict)
 }
