@@ -356,6 +356,7 @@ pub struct Fmu3 {
     pub api: Fmi3Api,
     /// Where its instances' log messages go.
     pub sink: Box<LogSink>,
+    missing: Vec<&'static str>,
     token: CString,
     /// resourcePath: the unpacked `resources` folder, an absolute path with
     /// a trailing separator (FMI 3.0 2.3.1, fmi3InstantiateXXX).
@@ -394,8 +395,20 @@ pub unsafe extern "C" fn log_message(
 }
 
 impl Fmu3 {
-    /// Unpacks `path` into a temporary folder and loads its binary.
+    /// Unpacks `path` into a temporary folder and loads its binary; one
+    /// that lacks a function of the API is refused.
     pub fn load(path: &Path) -> Result<Self> {
+        let fmu = Self::load_allowing_missing(path)?;
+        match fmu.missing.first() {
+            Some(first) => anyhow::bail!("{}: symbol {first} missing", path.display()),
+            None => Ok(fmu),
+        }
+    }
+
+    /// [`Self::load`], but a function the binary lacks is a stub that ends
+    /// the process when called, and [`Self::missing_functions`] names them
+    /// (as `importer::Fmu::load_allowing_missing`).
+    pub fn load_allowing_missing(path: &Path) -> Result<Self> {
         let xml = crate::importer::read_model_description(path)?;
         let description =
             Description3::parse(&xml).with_context(|| format!("{}", path.display()))?;
@@ -408,7 +421,7 @@ impl Fmu3 {
         let binary = crate::importer::binary_in_archive(true, &description.model_identifier);
         let library = crate::importer::load_binary(path, dir.path(), &binary)?;
         // SAFETY: an FMI 3.0 binary: its symbols have the types of fmi3FunctionTypes.h.
-        let api = unsafe { Fmi3Api::load(&library)? };
+        let (api, missing) = unsafe { Fmi3Api::load_lenient(&library) };
         let resources = format!("{}/resources/", dir.path().display());
         Ok(Self {
             token: CString::new(description.instantiation_token.clone())?,
@@ -417,9 +430,15 @@ impl Fmu3 {
             path: path.to_owned(),
             api,
             sink: LogSink::new(false),
+            missing,
             _library: library,
             _dir: dir,
         })
+    }
+
+    /// The functions of the API the binary does not export.
+    pub fn missing_functions(&self) -> &[&'static str] {
+        &self.missing
     }
 
     /// The value reference of the variable `name`.

@@ -447,7 +447,7 @@ pub fn run_probe3(
     fmu_path: &std::path::Path,
     options: &CheckOptions,
 ) -> Result<Vec<Finding>> {
-    let fmu = Fmu3::load(fmu_path)?;
+    let fmu = Fmu3::load_allowing_missing(fmu_path)?;
     let Some(&name) = PROBES3.iter().find(|p| **p == probe) else {
         bail!(
             "unknown probe {probe:?}; the FMI 3.0 probes are {}",

@@ -285,11 +285,12 @@ pub fn check(exe: &Path, fmu_path: &Path, options: &CheckOptions) -> Result<Repo
             static_rules,
         });
     }
-    let mut missing: Vec<&str> = Vec::new();
+    let missing: Vec<&str>;
     // --- anyfmu: the probes of an interface the FMU does not offer are not
     // run, and one line says so.
     let (probes, without_co_simulation, offered): (&[&str], bool, String) = if fmi3 {
-        let fmu = crate::importer3::Fmu3::load(fmu_path)?;
+        let fmu = crate::importer3::Fmu3::load_allowing_missing(fmu_path)?;
+        missing = fmu.missing_functions().to_vec();
         let cs = crate::importer3::Interface3::CoSimulation;
         let offered: Vec<&str> = fmu
             .description
@@ -320,7 +321,7 @@ pub fn check(exe: &Path, fmu_path: &Path, options: &CheckOptions) -> Result<Repo
     }
     // --- anyfmu end ---
     if !missing.is_empty() {
-        findings.push(missing_functions(&missing));
+        findings.push(missing_functions(fmi3, &missing));
     }
     let started = std::time::Instant::now();
     let runnable: Vec<&str> = probes
@@ -407,7 +408,7 @@ fn run_one_probe(
             runner::End::Exited(status)
                 if status.code() == Some(crate::fmi2_api::EXIT_MISSING_FUNCTION) =>
             {
-                findings.push(skipped_for_missing(probe, &run.stderr));
+                findings.push(skipped_for_missing(probe, fmi3, &run.stderr));
             }
             runner::End::Exited(status) => {
                 let mut f = failed_probe(probe, fmi3, &status, &run.stderr);
@@ -511,12 +512,16 @@ fn fmu_out_of_time(options: &CheckOptions, not_run: &[&str]) -> Finding {
 }
 
 /// The functions of the API the binary does not export.
-fn missing_functions(missing: &[&str]) -> Finding {
+fn missing_functions(fmi3: bool, missing: &[&str]) -> Finding {
     Finding::new(
         "binary",
         Severity::Violation,
         "missing-functions",
-        "FMI 2.0 2.1: every function of the API is in the binary, also one a capability flag says is not supported",
+        if fmi3 {
+            "FMI 3.0 2.2: the binary exports every function of the API, also one a capability flag says is not supported"
+        } else {
+            "FMI 2.0 2.1: every function of the API is in the binary, also one a capability flag says is not supported"
+        },
         format!(
             "the binary does not export {}; the probes that call one of them stop there (said as skipped)",
             missing.join(", ")
@@ -526,13 +531,17 @@ fn missing_functions(missing: &[&str]) -> Finding {
 }
 
 /// A probe's child that called a function the binary lacks.
-fn skipped_for_missing(probe: &str, stderr: &str) -> Finding {
+fn skipped_for_missing(probe: &str, fmi3: bool, stderr: &str) -> Finding {
     let name = runner::missing_called(stderr).unwrap_or("a function");
     Finding::new(
         probe,
         Severity::Info,
         "skipped-missing-function",
-        "FMI 2.0 2.1: every function of the API is in the binary",
+        if fmi3 {
+            "FMI 3.0 2.2: every function of the API is in the binary"
+        } else {
+            "FMI 2.0 2.1: every function of the API is in the binary"
+        },
         format!(
             "probe {probe} needs {name}, which the binary does not export (binary/missing-functions): \
              not run from there on; what it found before is kept"
@@ -680,7 +689,7 @@ fn stderr_tail(stderr: &str) -> String {
 /// can be told where it happened).
 pub fn run_probe(probe: &str, fmu_path: &Path, options: &CheckOptions) -> Result<()> {
     if probe == call_table3::PROBE {
-        let fmu = crate::importer3::Fmu3::load(fmu_path)?;
+        let fmu = crate::importer3::Fmu3::load_allowing_missing(fmu_path)?;
         for f in call_table3::call_table3(&fmu)? {
             println!("FINDING {}", serde_json::to_string(&f)?);
         }
