@@ -50,6 +50,22 @@ pub struct Args {
     /// modelDescription.xml (implied when every path given ends in .xml)
     #[arg(long)]
     pub static_only: bool,
+    /// The time limit of each probe, in seconds: a probe still running then
+    /// is killed, a warning naming its last call
+    #[arg(long, value_name = "SECONDS", default_value_t = crate::check::DEFAULT_PROBE_TIMEOUT, value_parser = positive_seconds)]
+    pub timeout: f64,
+    /// The time limit of all probes of one FMU, in seconds: the probes left
+    /// then are not run, a warning says which
+    #[arg(long, value_name = "SECONDS", default_value_t = crate::check::DEFAULT_FMU_TIMEOUT, value_parser = positive_seconds)]
+    pub fmu_timeout: f64,
+}
+
+/// A time limit: a positive number of seconds.
+fn positive_seconds(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(x) if x > 0.0 && x.is_finite() => Ok(x),
+        _ => Err(format!("{s:?} must be a positive number of seconds")),
+    }
 }
 
 /// Checks the FMUs of `args`, prints the reports (lines, or JSON with
@@ -66,6 +82,8 @@ pub fn run(
         fuzz,
         seed,
         static_only,
+        timeout,
+        fmu_timeout,
     }: Args,
 ) -> Result<()> {
     if let Some(folder) = fmus.iter().find(|p| p.is_dir()) {
@@ -100,6 +118,7 @@ pub fn run(
         fmus.iter().map(|p| declared(p)).collect::<Result<_>>()?;
     let runs = plan_runs(&declared, &starts, each.as_deref())?;
     let mut reports = Vec::new();
+    let mut unreadable = Vec::new();
     for (path, run_starts) in fmus
         .iter()
         .zip(runs)
@@ -118,8 +137,20 @@ pub fn run(
             starts: run_starts,
             fuzz_sequences: fuzz,
             seed,
+            probe_timeout: Some(timeout),
+            fmu_timeout: Some(fmu_timeout),
+            skip_cells: 0,
         };
-        let report = crate::check::check(&exe, path, &options)?;
+        // An FMU that cannot be read at all (a binary that does not load)
+        // is said at once; the others still get their reports.
+        let report = match crate::check::check(&exe, path, &options) {
+            Ok(report) => report,
+            Err(e) => {
+                eprintln!("error: {e:#}");
+                unreadable.push(path.display().to_string());
+                continue;
+            }
+        };
         if !json {
             print!("{}", report.text());
         }
@@ -127,6 +158,9 @@ pub fn run(
     }
     if json {
         print_reports(&reports, json)?;
+    }
+    if !unreadable.is_empty() {
+        bail!("cannot be read: {}", unreadable.join(", "));
     }
     exit_on(&reports, strict)
 }
