@@ -161,3 +161,52 @@ fn an_alias_named_as_a_variable_breaks_unique_names() {
         f.message
     );
 }
+
+/// FMI 2.0 2.2.7 asks one unit of an alias set, and 2.2.3 makes a
+/// SimpleType's unit the default of the variables that declare it: an alias
+/// whose unit comes from its declaredType (Dymola's and OpenModelica's
+/// `mass.a` of declaredType Acceleration, aliasing `der(mass.v)` in m/s2)
+/// has the same unit. A declaredType of another unit is still a violation.
+#[test]
+fn an_aliass_unit_through_its_declared_type_is_its_unit() {
+    let xml = fixture("alias-unit-through-declared-type.fmi2.xml");
+    let findings = check_xml(&xml).unwrap();
+    assert!(findings.is_empty(), "{}", shown(&findings));
+    let other_unit = xml.replace(
+        r#"<Real declaredType="Modelica.SIunits.Acceleration"/>"#,
+        r#"<Real declaredType="Modelica.SIunits.Velocity"/>"#,
+    );
+    let findings = check_xml(&other_unit).unwrap();
+    let [f] = findings.as_slice() else {
+        panic!("{}", shown(&findings))
+    };
+    assert_eq!((f.rule.as_str(), f.severity), ("alias-unit", Severity::Violation));
+    assert!(
+        f.message
+            .ends_with("alias set {der(mass.v), mass.a} has different units (der(mass.v): m/s2, mass.a: m/s)"),
+        "{}",
+        f.message
+    );
+}
+
+/// FMI 3.0 2.4.4: a Float64Type's unit is the default of its variables, so
+/// a displayUnit is looked up in the declaredType's unit.
+#[test]
+fn a_display_unit_is_one_of_the_declared_types_unit_in_fmi3() {
+    let clean = fixture("clean.fmi3.xml");
+    let with_display = |display: &str| {
+        clean.replace(
+            r#"declaredType="Length"/>"#,
+            &format!(r#"declaredType="Length" displayUnit="{display}"/>"#),
+        )
+    };
+    assert!(with_display("mm").contains(r#"displayUnit="mm""#));
+    let findings = check_xml(&with_display("mm")).unwrap();
+    assert!(findings.is_empty(), "{}", shown(&findings));
+    let findings = check_xml(&with_display("km")).unwrap();
+    assert!(
+        findings.iter().any(|f| f.rule == "display-unit-not-defined"),
+        "{}",
+        shown(&findings)
+    );
+}

@@ -221,12 +221,7 @@ fn units(f: &mut Findings, v: &Var) {
             Some(_) => {}
         }
     }
-    let type_unit = v
-        .declared_type
-        .as_ref()
-        .and_then(|n| model.types.iter().find(|t| &t.name == n))
-        .and_then(|t| t.unit.clone());
-    let Some(unit) = v.unit.clone().or(type_unit) else {
+    let Some(unit) = unit_of(model, v) else {
         return;
     };
     let Some(defined) = model.units.iter().find(|u| u.name == unit) else {
@@ -246,6 +241,16 @@ fn units(f: &mut Findings, v: &Var) {
             f.push("display-unit-not-defined", v.line, message);
         }
     }
+}
+
+/// The unit of `v`: its own `unit`, else its declaredType's (FMI 2.0 2.2.3,
+/// FMI 3.0 2.4.4: a type definition's attributes are the defaults of the
+/// variables that declare it).
+fn unit_of(model: &Model, v: &Var) -> Option<String> {
+    v.unit.clone().or_else(|| {
+        let name = v.declared_type.as_ref()?;
+        model.types.iter().find(|t| &t.name == name)?.unit.clone()
+    })
 }
 
 fn references(f: &mut Findings, v: &Var) {
@@ -363,11 +368,22 @@ fn alias_set(f: &mut Findings, set: &[&Var]) {
             f.push("alias-constant", line, message);
         }
     }
-    if set.iter().any(|v| v.unit != set[0].unit) {
+    // The unit each variable has, its own or its declaredType's.
+    let units: Vec<Option<String>> = set.iter().map(|v| unit_of(model, v)).collect();
+    if units.iter().any(|u| u != &units[0]) {
+        let each: Vec<String> = set
+            .iter()
+            .zip(&units)
+            .map(|(v, u)| format!("{}: {}", v.name, u.as_deref().unwrap_or("none")))
+            .collect();
         f.push(
             "alias-unit",
             line,
-            format!("alias set {{{}}} has different units", names()),
+            format!(
+                "alias set {{{}}} has different units ({})",
+                names(),
+                each.join(", ")
+            ),
         );
     }
 }
