@@ -245,8 +245,8 @@ impl Probe3<'_> {
                     };
                     if (dd.is_some_and(|dd| dd != 0.0) || difference.abs() > noise) && !declared {
                         findings.push(self.violation("undeclared-dependency", "FMI 3.0 2.4.8: ContinuousStateDerivative lists the states and inputs it depends on", format!(
-                            "d {}/d {}: a central difference {difference}, the directional derivative {dd:?}, but it does not list {}",
-                            partials::element(dv, *element), partials::element(u, j), u.name
+                            "d {}/d {}: a central difference {difference}{}, but it does not list {}",
+                            partials::element(dv, *element), partials::element(u, j), directional_text(dd), u.name
                         )));
                     }
                     if let Some(dd) = dd.filter(|dd| !close(*dd, difference, 1e-3, 10.0 * noise)) {
@@ -259,5 +259,34 @@ impl Probe3<'_> {
             }
         }
         Ok(findings)
+    }
+}
+
+/// The FMU's directional derivative in a message: its value, or that the
+/// FMU does not provide one (providesDirectionalDerivatives is not declared).
+fn directional_text(dd: Option<f64>) -> String {
+    match dd {
+        Some(dd) => format!(", the directional derivative {dd}"),
+        None => " (the FMU provides no directional derivatives)".to_owned(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::directional_text;
+
+    /// A message names the FMU's directional derivative as a number, or
+    /// says there is none, never as Rust's `None`.
+    #[test]
+    fn a_missing_directional_derivative_is_said_in_words() {
+        assert_eq!(
+            directional_text(Some(0.5)),
+            ", the directional derivative 0.5"
+        );
+        let none = directional_text(None);
+        assert!(
+            !none.contains("None") && none.contains("provides no directional"),
+            "{none}"
+        );
     }
 }

@@ -58,17 +58,118 @@ impl Probe<'_> {
         }
     }
 
-    /// Calls `f` with valid arguments on `c`; the status it returned.
-    fn call_in(&self, s: &mut Slave<'_>, f: Function) -> Result<c_int> {
+    /// The variables a cell of `f` is probed with (FMI 2.0 4.2.4): for a get
+    /// or set, one variable of the function's type that the table lets a
+    /// master get or set in `state` (any of the type where the cell forbids
+    /// the call); for the directional derivative, an unknown and a known of
+    /// the state (2.1.9: the initial unknowns and knowns in Initialization
+    /// Mode, the outputs and inputs after it); for the Real input and output
+    /// derivatives, an input and an output. None where the FMU has no such
+    /// variables: the call can then only be made of no variable, which is
+    /// no evidence.
+    fn subject(&self, f: Function, state: State, cell: &oracle::Cell) -> Option<Subject<'_>> {
+        let md = self.description();
+        let allowed = |v: &ImportedVariable| {
+            !cell.may_call()
+                || oracle::for_variable(cell.clone(), &self.oracle_variable(v)).may_call()
+        };
+        let of_type = |types: &[&str]| {
+            md.variables
+                .iter()
+                .filter(|v| types.contains(&v.type_name.as_str()))
+                .find(|v| allowed(v))
+                .map(Subject::One)
+        };
+        let real = |v: &&ImportedVariable| v.type_name == "Real";
+        let real_inputs = || self.real_inputs().into_iter();
+        match f {
+            Function::GetReal | Function::SetReal => of_type(&["Real"]),
+            Function::GetInteger | Function::SetInteger => of_type(&["Integer", "Enumeration"]),
+            Function::GetBoolean | Function::SetBoolean => of_type(&["Boolean"]),
+            Function::GetString | Function::SetString => of_type(&["String"]),
+            Function::GetDirectionalDerivative => {
+                let (unknown, known) = if state == State::InitializationMode {
+                    let unknown = md
+                        .initial_unknowns
+                        .iter()
+                        .map(|u| self.variable(u.variable))
+                        .find(real);
+                    let known = md
+                        .variables
+                        .iter()
+                        .filter(|v| v.is_initial_known())
+                        .find(real);
+                    (unknown, known)
+                } else {
+                    (self.real_outputs().into_iter().next(), real_inputs().next())
+                };
+                Some(Subject::Pair(unknown?, known?))
+            }
+            Function::SetRealInputDerivatives => real_inputs()
+                .find(|v| v.variability == "continuous")
+                .map(Subject::One),
+            Function::GetRealOutputDerivatives => {
+                self.real_outputs().into_iter().next().map(Subject::One)
+            }
+            _ => None,
+        }
+    }
+
+    /// The oracle's view of `v`: variability and initial as declared or by
+    /// default, whether it is a state and an initial unknown.
+    fn oracle_variable(&self, v: &ImportedVariable) -> oracle::Variable {
+        let md = self.description();
+        let index = md.variables.iter().position(|w| std::ptr::eq(w, v));
+        oracle::Variable {
+            causality: v.causality.clone(),
+            variability: v.variability.clone(),
+            initial: oracle::initial::resolve(
+                oracle::Standard::Fmi2,
+                &v.causality,
+                &v.variability,
+                v.initial.as_deref(),
+            ),
+            is_state: index.is_some_and(|i| md.variables.iter().any(|w| w.derivative == Some(i))),
+            is_initial_unknown: index
+                .is_some_and(|i| md.initial_unknowns.iter().any(|u| u.variable == i)),
+        }
+    }
+
+    /// Calls `f` on `c` with the variables of `subject`, or of no variable
+    /// where it is None; the status it returned.
+    fn call_in(
+        &self,
+        s: &mut Slave<'_>,
+        f: Function,
+        subject: Option<Subject<'_>>,
+    ) -> Result<c_int> {
         let api = self.fmu.api();
         let c: Component = s.component();
         let h = self.step_size();
-        let (mut real, mut int, mut ptr) = (
-            [0.0f64; 1],
-            [0 as c_int; 1],
-            [std::ptr::null::<std::ffi::c_char>(); 1],
-        );
-        let vr = [0u32; 1];
+        let (one, first, second) = match subject {
+            Some(Subject::One(v)) => (Some(v), v.value_reference, 0),
+            Some(Subject::Pair(unknown, known)) => (
+                Some(unknown),
+                unknown.value_reference,
+                known.value_reference,
+            ),
+            None => (None, 0, 0),
+        };
+        let n = usize::from(one.is_some());
+        let start = one.and_then(|v| v.start.as_deref()).unwrap_or("");
+        // A set gives the variable its start value (or a zero): a value it may have.
+        let mut real = [start.trim().parse::<f64>().unwrap_or(0.0)];
+        let mut int = [match start.trim() {
+            "true" => 1,
+            "false" => 0,
+            x => x.parse::<c_int>().unwrap_or(0),
+        }];
+        let text = std::ffi::CString::new(start).unwrap_or_default();
+        let mut ptr = [text.as_ptr()];
+        let vr = [first];
+        let known = [second];
+        let seed = [1.0f64];
+        let order = [1 as c_int];
         trace(f.name());
         let with_state = |body: &dyn Fn(FmuState) -> c_int| -> c_int {
             let mut state: FmuState = std::ptr::null_mut();
@@ -88,14 +189,14 @@ impl Probe<'_> {
                 Function::ExitInitializationMode => (api.exit_initialization_mode)(c),
                 Function::Terminate => (api.terminate)(c),
                 Function::Reset => (api.reset)(c),
-                Function::GetReal => (api.get_real)(c, vr.as_ptr(), 0, real.as_mut_ptr()),
-                Function::GetInteger => (api.get_integer)(c, vr.as_ptr(), 0, int.as_mut_ptr()),
-                Function::GetBoolean => (api.get_boolean)(c, vr.as_ptr(), 0, int.as_mut_ptr()),
-                Function::GetString => (api.get_string)(c, vr.as_ptr(), 0, ptr.as_mut_ptr()),
-                Function::SetReal => (api.set_real)(c, vr.as_ptr(), 0, real.as_ptr()),
-                Function::SetInteger => (api.set_integer)(c, vr.as_ptr(), 0, int.as_ptr()),
-                Function::SetBoolean => (api.set_boolean)(c, vr.as_ptr(), 0, int.as_ptr()),
-                Function::SetString => (api.set_string)(c, vr.as_ptr(), 0, ptr.as_ptr()),
+                Function::GetReal => (api.get_real)(c, vr.as_ptr(), n, real.as_mut_ptr()),
+                Function::GetInteger => (api.get_integer)(c, vr.as_ptr(), n, int.as_mut_ptr()),
+                Function::GetBoolean => (api.get_boolean)(c, vr.as_ptr(), n, int.as_mut_ptr()),
+                Function::GetString => (api.get_string)(c, vr.as_ptr(), n, ptr.as_mut_ptr()),
+                Function::SetReal => (api.set_real)(c, vr.as_ptr(), n, real.as_ptr()),
+                Function::SetInteger => (api.set_integer)(c, vr.as_ptr(), n, int.as_ptr()),
+                Function::SetBoolean => (api.set_boolean)(c, vr.as_ptr(), n, int.as_ptr()),
+                Function::SetString => (api.set_string)(c, vr.as_ptr(), n, ptr.as_ptr()),
                 Function::GetFmuState => with_state(&|_| status::OK),
                 Function::SetFmuState => with_state(&|state| (api.set_fmu_state)(c, state)),
                 Function::FreeFmuState => {
@@ -137,20 +238,24 @@ impl Probe<'_> {
                 Function::GetDirectionalDerivative => (api.get_directional_derivative)(
                     c,
                     vr.as_ptr(),
-                    0,
-                    vr.as_ptr(),
-                    0,
-                    real.as_ptr(),
+                    n,
+                    known.as_ptr(),
+                    n,
+                    seed.as_ptr(),
                     real.as_mut_ptr(),
                 ),
-                Function::SetRealInputDerivatives => {
-                    (api.set_real_input_derivatives)(c, vr.as_ptr(), 0, int.as_ptr(), real.as_ptr())
-                }
+                Function::SetRealInputDerivatives => (api.set_real_input_derivatives)(
+                    c,
+                    vr.as_ptr(),
+                    n,
+                    order.as_ptr(),
+                    seed.as_ptr(),
+                ),
                 Function::GetRealOutputDerivatives => (api.get_real_output_derivatives)(
                     c,
                     vr.as_ptr(),
-                    0,
-                    int.as_ptr(),
+                    n,
+                    order.as_ptr(),
                     real.as_mut_ptr(),
                 ),
                 Function::DoStep => (api.do_step)(c, 0.0, h, 1),
@@ -193,12 +298,43 @@ impl Probe<'_> {
         };
         let functions = oracle::fmi2::functions(cs).into_iter();
         let functions = functions.filter_map(Function::by_name);
+        let mut not_probed: std::collections::BTreeMap<&str, Vec<String>> = Default::default();
         for f in functions.filter(|&f| self.promised(f)) {
             for state in states {
                 let cell = oracle::fmi2::cell(cs, f.name(), oracle_state(state))
                     .with_context(|| format!("no cell of {} in {state:?}", f.name()))?;
+                let shaped = matches!(
+                    f,
+                    Function::GetReal
+                        | Function::GetInteger
+                        | Function::GetBoolean
+                        | Function::GetString
+                        | Function::SetReal
+                        | Function::SetInteger
+                        | Function::SetBoolean
+                        | Function::SetString
+                        | Function::GetDirectionalDerivative
+                        | Function::SetRealInputDerivatives
+                        | Function::GetRealOutputDerivatives
+                );
+                let subject = self.subject(f, state, &cell);
+                let cell = match subject {
+                    Some(Subject::One(v)) => oracle::for_variable(cell, &self.oracle_variable(v)),
+                    _ => cell,
+                };
                 let mut s = self.instance_in(state)?;
-                let st = self.call_in(&mut s, f)?;
+                let st = self.call_in(&mut s, f, subject)?;
+                if shaped && subject.is_none() {
+                    // A call of no variable, shaped by the probe: no verdict
+                    // either way; a refusal is said as a cell not probed.
+                    if st > status::WARNING {
+                        not_probed
+                            .entry(f.name())
+                            .or_default()
+                            .push(format!("{state:?}"));
+                    }
+                    continue;
+                }
                 let status_query = matches!(
                     f,
                     Function::GetStatus
@@ -237,6 +373,32 @@ impl Probe<'_> {
                 }
             }
         }
+        for (function, states) in not_probed {
+            findings.push(self.finding(
+                Severity::Info,
+                "not-probed",
+                "FMI 2.0 4.2.4: the table of allowed calls",
+                format!(
+                    "{function} not probed in {}: the FMU has no variable to make it with there, and it refused the call of no variable ({}): a call the checker shaped without a variable is no evidence either way",
+                    states.join(", "),
+                    if function.contains("Directional") {
+                        "nUnknown = nKnown = 0"
+                    } else {
+                        "nvr = 0"
+                    }
+                ),
+                false,
+            ));
+        }
         Ok(findings)
     }
+}
+
+/// The variables a cell is probed with.
+#[derive(Clone, Copy)]
+enum Subject<'a> {
+    /// The variable got or set (or whose derivative is set or got).
+    One(&'a ImportedVariable),
+    /// An unknown and a known of the directional derivative.
+    Pair(&'a ImportedVariable, &'a ImportedVariable),
 }

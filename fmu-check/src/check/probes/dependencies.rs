@@ -17,10 +17,10 @@ impl Probe<'_> {
         let read_all = |p: &Self, s: &mut Slave<'_>| -> Option<Vec<TypedValue>> {
             unknowns.iter().map(|v| p.get(s, v).ok()).collect()
         };
-        let Some(base) = read_all(self, &mut s) else {
+        if read_all(self, &mut s).is_none() {
             // The initialization probe reports unreadable outputs.
             return Ok(Vec::new());
-        };
+        }
         let mut findings = Vec::new();
         for known in md
             .variables
@@ -31,6 +31,13 @@ impl Probe<'_> {
                 continue;
             };
             let Some(value) = perturbed(known, original) else {
+                continue;
+            };
+            // Each perturbation against a reading just before it: an FMU
+            // whose initial unknowns do not come back exactly when the
+            // previous known was restored (an iteration resumed from its last
+            // solution) would otherwise be blamed on this known.
+            let Some(base) = read_all(self, &mut s) else {
                 continue;
             };
             if self.set(&mut s, known, value).is_err() {
@@ -60,6 +67,9 @@ impl Probe<'_> {
         let mut s = self.initialized("check")?;
         self.run(&mut s, 0.0, 0, 3)?;
         let mut findings = Vec::new();
+        // Declared dependencies (output, input, the evidence) that showed no
+        // effect at the first point: probed again at a second one.
+        let mut without_effect: Vec<(&ImportedVariable, &ImportedVariable, String)> = Vec::new();
         for input in self.real_inputs() {
             let original = self.get_real(&mut s, input)?;
             // Setting an input to the value it has must change nothing (a
@@ -118,6 +128,21 @@ impl Probe<'_> {
                 let after = self.get_real(&mut s, output);
                 self.set(&mut s, input, TypedValue::Real(original))?;
                 let Ok(after) = after else { continue };
+                if lists_explicitly(md, output, input)
+                    && before.to_bits() == after.to_bits()
+                    && derivative.is_none_or(|d| d == 0.0)
+                {
+                    let dd = derivative
+                        .map_or(String::new(), |_| ", fmi2GetDirectionalDerivative 0".into());
+                    without_effect.push((
+                        output,
+                        input,
+                        format!(
+                            "{} set from {original} to {moved_value}: {} stays {before}{dd}",
+                            input.name, output.name
+                        ),
+                    ));
+                }
                 if !close(before, after, 1e-12, 0.0) {
                     if !declared {
                         findings.push(self.finding(Severity::Violation, "undeclared-output-dependency", "FMI 2.0 3.2.3: ModelStructure/Outputs dependencies", format!("{} changes when {} is set ({before} -> {after}) but declares no dependency on it", output.name, input.name), true));
@@ -125,6 +150,36 @@ impl Probe<'_> {
                         findings.push(self.finding(Severity::Violation, "zero-directional-derivative", "FMI 2.0 2.1.9: fmi2GetDirectionalDerivative", format!("d {}/d {} is reported 0, but setting {} moves {} ({before} -> {after})", output.name, input.name, input.name, output.name), true));
                     }
                 }
+            }
+        }
+        if !without_effect.is_empty() {
+            // A second point, three steps on (the inputs driven meanwhile).
+            self.run(&mut s, 3.0 * self.step_size(), 3, 3)?;
+        }
+        for (output, input, first) in without_effect {
+            let original = self.get_real(&mut s, input)?;
+            let Some(TypedValue::Real(moved)) = perturbed(input, TypedValue::Real(original)) else {
+                continue;
+            };
+            let Ok(before) = self.get_real(&mut s, output) else {
+                continue;
+            };
+            if self.set(&mut s, input, TypedValue::Real(moved)).is_err() {
+                continue;
+            }
+            let after = self.get_real(&mut s, output);
+            self.set(&mut s, input, TypedValue::Real(original))?;
+            if after.is_ok_and(|after| after.to_bits() == before.to_bits()) {
+                findings.push(self.finding(
+                    Severity::Warning,
+                    "declared-dependency-without-effect",
+                    "FMI 2.0 3.2.3: ModelStructure/Outputs dependencies (declaring more is allowed; a feedthrough that does not exist makes masters see algebraic loops)",
+                    format!(
+                        "{} declares a dependency on {}, which had no effect at either probed point: after 3 steps {first}; after 6 steps {} set from {original} to {moved}: {} stays {before}",
+                        output.name, input.name, input.name, output.name
+                    ),
+                    true,
+                ));
             }
         }
         Ok(findings)
@@ -288,4 +343,25 @@ impl Probe<'_> {
         }
         Ok(findings)
     }
+}
+
+/// Whether `output`'s Outputs entry has a `dependencies` attribute that names
+/// `known` (an alias counts as its variable): a dependency declared, not one
+/// assumed for want of the attribute.
+pub(super) fn lists_explicitly(
+    md: &crate::importer::ImportedDescription,
+    output: &ImportedVariable,
+    known: &ImportedVariable,
+) -> bool {
+    let same = |i: usize, v: &ImportedVariable| {
+        md.variables
+            .get(i)
+            .is_some_and(|w| w.value_reference == v.value_reference && w.type_name == v.type_name)
+    };
+    md.outputs.iter().any(|u| {
+        same(u.variable, output)
+            && u.dependencies
+                .as_ref()
+                .is_some_and(|d| d.iter().any(|&i| same(i, known)))
+    })
 }

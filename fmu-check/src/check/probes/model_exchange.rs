@@ -183,7 +183,8 @@ impl Probe<'_> {
                     && known_variable.is_some_and(|k| k.value_reference == unknown.value_reference)
                 {
                     // The output is this state itself (Reference-FMUs #657).
-                    findings.push(output_is_state(self, unknown, fd));
+                    let listed = known_variable.is_some_and(|k| lists_explicitly(md, unknown, k));
+                    findings.push(output_is_state(self, unknown, fd, listed));
                     continue;
                 }
                 let declared = known_variable.is_none_or(|k| self.declared(list, unknown, k));
@@ -240,22 +241,37 @@ impl Probe<'_> {
 }
 
 /// An output that is itself a continuous state, changing with itself
-/// (d = `fd`, 1 up to rounding) while its Outputs entry does not list it:
-/// what FMI 2.0 says and leaves open, as a note.
-fn output_is_state(probe: &Probe<'_>, output: &ImportedVariable, fd: f64) -> Finding {
+/// (d = `fd`, 1 up to rounding): what FMI 2.0 says and leaves open, as a
+/// note; `listed`: whether its Outputs entry lists it (the text says which).
+fn output_is_state(probe: &Probe<'_>, output: &ImportedVariable, fd: f64, listed: bool) -> Finding {
+    let entry = if listed {
+        "its Outputs dependencies list it"
+    } else {
+        "its Outputs dependencies do not list it"
+    };
     probe.finding(
         Severity::Info,
         "output-is-state",
         "FMI 2.0 3.2.3 (ModelStructure/Outputs; open question, github.com/modelica/Reference-FMUs/issues/657, github.com/modelica/fmi-standard/issues/2055)",
         format!(
-            "{} is an output and a continuous state (d {}/d {} = {fd:e}); its Outputs dependencies do \
-             not list it. FMI 2.0 lists the continuous states among the knowns an output may depend on \
-             and says nothing of an output that is a state: listing itself, or its directional \
-             derivative by itself (1 or 0), is neither required nor forbidden. Not a violation; an \
-             importer that builds C = dy/dx from the dependencies or from fmi2GetDirectionalDerivative \
-             must add the identity for such outputs itself.",
+            "{} is an output and a continuous state (d {}/d {} = {fd:e}); {entry}. FMI 2.0 lists the \
+             continuous states among the knowns an output may depend on and says nothing of an output \
+             that is a state: listing itself, or its directional derivative by itself (1 or 0), is \
+             neither required nor forbidden. Not a violation; an importer that builds C = dy/dx from \
+             the dependencies or from fmi2GetDirectionalDerivative must add the identity for such \
+             outputs itself.",
             output.name, output.name, output.name
         ),
         false,
     )
+}
+
+/// Whether `output`'s Outputs entry has a `dependencies` attribute that
+/// names `known` (an alias counts as its variable).
+fn lists_explicitly(
+    md: &crate::importer::ImportedDescription,
+    output: &ImportedVariable,
+    known: &ImportedVariable,
+) -> bool {
+    super::dependencies::lists_explicitly(md, output, known)
 }

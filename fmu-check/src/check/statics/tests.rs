@@ -180,10 +180,14 @@ fn an_aliass_unit_through_its_declared_type_is_its_unit() {
     let [f] = findings.as_slice() else {
         panic!("{}", shown(&findings))
     };
-    assert_eq!((f.rule.as_str(), f.severity), ("alias-unit", Severity::Violation));
+    assert_eq!(
+        (f.rule.as_str(), f.severity),
+        ("alias-unit", Severity::Violation)
+    );
     assert!(
-        f.message
-            .ends_with("alias set {der(mass.v), mass.a} has different units (der(mass.v): m/s2, mass.a: m/s)"),
+        f.message.ends_with(
+            "alias set {der(mass.v), mass.a} has different units (der(mass.v): m/s2, mass.a: m/s)"
+        ),
         "{}",
         f.message
     );
@@ -205,7 +209,9 @@ fn a_display_unit_is_one_of_the_declared_types_unit_in_fmi3() {
     assert!(findings.is_empty(), "{}", shown(&findings));
     let findings = check_xml(&with_display("km")).unwrap();
     assert!(
-        findings.iter().any(|f| f.rule == "display-unit-not-defined"),
+        findings
+            .iter()
+            .any(|f| f.rule == "display-unit-not-defined"),
         "{}",
         shown(&findings)
     );
