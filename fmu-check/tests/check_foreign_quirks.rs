@@ -156,14 +156,24 @@ fn calls_the_probe_shaped_of_no_variable_are_not_judged() {
         .all(|f| f.severity == Severity::Info && f.message.contains("nvr = 0")));
 }
 
+/// The fixture as a Co-Simulation FMU only.
+fn co_simulation_only(xml: String) -> String {
+    let me = r#"<ModelExchange modelIdentifier="Quirks" providesDirectionalDerivative="true"/>"#;
+    assert!(xml.contains(me));
+    xml.replace(me, "")
+}
+
 /// FMI 2.0 3.2.3 lets an FMU declare more dependencies than it has; a
 /// declared feedthrough y on w that moves nothing at either probed point is
 /// a warning with the evidence (masters would see an algebraic loop), never
-/// a violation; y's real dependency on u gets none.
+/// a violation; y's real dependency on u gets none. Co-Simulation only: an
+/// FMU with Model Exchange too has one ModelStructure for both, and the
+/// Co-Simulation probe's points say nothing of Model Exchange's equations.
 #[test]
 fn a_declared_dependency_without_effect_is_a_warning_with_the_evidence() {
-    let report = report();
-    let found = of_rule(report, "declared-dependency-without-effect");
+    assert!(of_rule(report(), "declared-dependency-without-effect").is_empty());
+    let report = checked(co_simulation_only);
+    let found = of_rule(&report, "declared-dependency-without-effect");
     let [f] = found.as_slice() else {
         panic!("{}", report.text())
     };
@@ -176,7 +186,7 @@ fn a_declared_dependency_without_effect_is_a_warning_with_the_evidence() {
     );
     // Without the over-declared w, nothing is said.
     let honest = checked(|xml| {
-        xml.replace(
+        co_simulation_only(xml).replace(
             r#"<Unknown index="2" dependencies="1 4 5"/>"#,
             r#"<Unknown index="2" dependencies="1 5"/>"#,
         )

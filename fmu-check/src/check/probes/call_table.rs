@@ -326,8 +326,9 @@ impl Probe<'_> {
                 let st = self.call_in(&mut s, f, subject)?;
                 if shaped && subject.is_none() {
                     // A call of no variable, shaped by the probe: no verdict
-                    // either way; a refusal is said as a cell not probed.
-                    if st > status::WARNING {
+                    // either way; a refusal where the table allows the call
+                    // is said as a cell not probed.
+                    if st > status::WARNING && cell.may_call() {
                         not_probed
                             .entry(f.name())
                             .or_default()

@@ -68,7 +68,11 @@ impl Probe<'_> {
         self.run(&mut s, 0.0, 0, 3)?;
         let mut findings = Vec::new();
         // Declared dependencies (output, input, the evidence) that showed no
-        // effect at the first point: probed again at a second one.
+        // effect at the first point: probed again at a second one. Not for
+        // an FMU that offers Model Exchange too: its one ModelStructure
+        // serves both interfaces, and a sampled Co-Simulation output (our
+        // controller's) has the feedthrough under Model Exchange.
+        let co_simulation_only = md.model_exchange.is_none();
         let mut without_effect: Vec<(&ImportedVariable, &ImportedVariable, String)> = Vec::new();
         for input in self.real_inputs() {
             let original = self.get_real(&mut s, input)?;
@@ -128,7 +132,8 @@ impl Probe<'_> {
                 let after = self.get_real(&mut s, output);
                 self.set(&mut s, input, TypedValue::Real(original))?;
                 let Ok(after) = after else { continue };
-                if lists_explicitly(md, output, input)
+                if co_simulation_only
+                    && lists_explicitly(md, output, input)
                     && before.to_bits() == after.to_bits()
                     && derivative.is_none_or(|d| d == 0.0)
                 {
