@@ -43,18 +43,28 @@ impl Probe<'_> {
             if self.set(&mut s, known, value).is_err() {
                 continue;
             }
-            if let Some(moved) = read_all(self, &mut s) {
-                for ((v, a), b) in unknowns.iter().zip(&base).zip(&moved) {
-                    let changed = match (a, b) {
-                        (TypedValue::Real(a), TypedValue::Real(b)) => !close(*a, *b, 1e-12, 0.0),
-                        _ => a != b,
-                    };
-                    if changed && !self.declared(&md.initial_unknowns, v, known) {
-                        findings.push(self.finding(Severity::Violation, "undeclared-initial-dependency", "FMI 2.0 3.2.3: ModelStructure/InitialUnknowns dependencies", format!("the initial value of {} changes with {} ({a:?} -> {b:?}) but does not declare it", v.name, known.name), false));
-                    }
+            let moved = read_all(self, &mut s);
+            self.set(&mut s, known, original)?;
+            // Read again after the restore: a change is this known's only if
+            // it goes away with the known (up to a tenth of it, an iterative
+            // solve's tolerance). An FMU whose readings lag a set by one
+            // evaluation shows the previous known's restore here, and comes
+            // back to it no better after this one.
+            let (Some(moved), Some(back)) = (moved, read_all(self, &mut s)) else {
+                continue;
+            };
+            for (((v, a), b), c) in unknowns.iter().zip(&base).zip(&moved).zip(&back) {
+                let (changed, undone) = match (a, b, c) {
+                    (TypedValue::Real(a), TypedValue::Real(b), TypedValue::Real(c)) => (
+                        !close(*a, *b, 1e-12, 0.0),
+                        (c - a).abs() <= 0.1 * (b - a).abs(),
+                    ),
+                    _ => (a != b, a == c),
+                };
+                if changed && undone && !self.declared(&md.initial_unknowns, v, known) {
+                    findings.push(self.finding(Severity::Violation, "undeclared-initial-dependency", "FMI 2.0 3.2.3: ModelStructure/InitialUnknowns dependencies", format!("the initial value of {} changes with {} ({a:?} -> {b:?}, and back to {c:?} with it) but does not declare it", v.name, known.name), false));
                 }
             }
-            self.set(&mut s, known, original)?;
         }
         Ok(findings)
     }
