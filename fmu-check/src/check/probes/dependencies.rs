@@ -54,14 +54,7 @@ impl Probe<'_> {
                 continue;
             };
             for (((v, a), b), c) in unknowns.iter().zip(&base).zip(&moved).zip(&back) {
-                let (changed, undone) = match (a, b, c) {
-                    (TypedValue::Real(a), TypedValue::Real(b), TypedValue::Real(c)) => (
-                        !close(*a, *b, 1e-12, 0.0),
-                        (c - a).abs() <= 0.1 * (b - a).abs(),
-                    ),
-                    _ => (a != b, a == c),
-                };
-                if changed && undone && !self.declared(&md.initial_unknowns, v, known) {
+                if moves_with_the_known(a, b, c) && !self.declared(&md.initial_unknowns, v, known) {
                     findings.push(self.finding(Severity::Violation, "undeclared-initial-dependency", "FMI 2.0 3.2.3: ModelStructure/InitialUnknowns dependencies", format!("the initial value of {} changes with {} ({a:?} -> {b:?}, and back to {c:?} with it) but does not declare it", v.name, known.name), false));
                 }
             }
@@ -360,6 +353,19 @@ impl Probe<'_> {
     }
 }
 
+/// Whether an unknown read `base` before a known was perturbed, `moved`
+/// with it perturbed and `back` after it was restored moves with the known:
+/// it changed, and the restore undid the change (up to a tenth of it, an
+/// iterative solve's tolerance).
+fn moves_with_the_known(base: &TypedValue, moved: &TypedValue, back: &TypedValue) -> bool {
+    match (base, moved, back) {
+        (TypedValue::Real(a), TypedValue::Real(b), TypedValue::Real(c)) => {
+            !close(*a, *b, 1e-12, 0.0) && (c - a).abs() <= 0.1 * (b - a).abs()
+        }
+        _ => base != moved && base == back,
+    }
+}
+
 /// Whether `output`'s Outputs entry has a `dependencies` attribute that names
 /// `known` (an alias counts as its variable): a dependency declared, not one
 /// assumed for want of the attribute.
@@ -379,4 +385,44 @@ pub(super) fn lists_explicitly(
                 .as_ref()
                 .is_some_and(|d| d.iter().any(|&i| same(i, known)))
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// FMI 2.0 3.2.3: an initial unknown that moves with a known must list
+    /// it. OMSimulator's embrace Consumer.fmu (OpenModelica) read
+    /// der(fd.Alt_filt.y) = -9.999999 after Alt was restored (Alt's
+    /// perturbation, one evaluation late), -10.0 with Mach perturbed, and
+    /// -10.0 after Mach's restore: the restore did not undo it, so it is not
+    /// Mach's. A change that the restore undoes is the known's, also if an
+    /// iterative solve leaves it 1e-9 off; a Boolean's that stays is not.
+    #[test]
+    fn a_change_is_the_knowns_only_if_its_restore_undoes_it() {
+        let real = TypedValue::Real;
+        assert!(!moves_with_the_known(
+            &real(-9.999999),
+            &real(-10.0),
+            &real(-10.0)
+        ));
+        assert!(moves_with_the_known(&real(5.0), &real(5.015), &real(5.0)));
+        assert!(moves_with_the_known(
+            &real(1.0),
+            &real(1.0005),
+            &real(1.0 + 1e-9)
+        ));
+        assert!(!moves_with_the_known(&real(1.0), &real(1.0), &real(1.0)));
+        let boolean = TypedValue::Boolean;
+        assert!(moves_with_the_known(
+            &boolean(false),
+            &boolean(true),
+            &boolean(false)
+        ));
+        assert!(!moves_with_the_known(
+            &boolean(false),
+            &boolean(true),
+            &boolean(true)
+        ));
+    }
 }
