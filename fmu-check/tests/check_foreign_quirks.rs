@@ -68,6 +68,7 @@ fn checked(edit: impl Fn(String) -> String) -> Report {
         starts: vec![],
         fuzz_sequences: 0,
         seed: 1,
+        ..Default::default()
     };
     check(exe(), &fmu_with(dir.path(), edit), &options).unwrap()
 }
