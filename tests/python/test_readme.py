@@ -45,3 +45,17 @@ def test_readme_opens_with_the_two_commands():
     assert fence[0].startswith("scripts/install-build-deps.sh && cargo run --release -p mrf-tools -- reproduce")
     assert fence[1].startswith("./test.sh")
     assert (ROOT / ".ci" / "run").read_text().strip().endswith("exec ./test.sh")
+
+
+def test_the_dask_driver_installs_without_the_test_stack():
+    """docs/sweeps.md's install of the Dask driver (issue 31: the only way given was the whole test
+    setup) takes the binding's own requirements, which hold its build tool and Dask and nothing of the
+    tests."""
+    sweeps = (ROOT / "docs" / "sweeps.md").read_text()
+    install = sweeps[sweeps.index("**Installing the driver**"):]
+    command = re.search(r"```sh\n(.*?)```", install, flags=re.S).group(1)
+    assert "pip install -r mrf-py/requirements-dask.txt" in command
+    assert "maturin build --release -m mrf-py/Cargo.toml" in command
+    wanted = [line.split("==")[0] for line in (ROOT / "mrf-py" / "requirements-dask.txt").read_text().splitlines()
+              if line.strip() and not line.startswith("#")]
+    assert wanted == ["maturin", "dask[distributed]"]
