@@ -368,6 +368,51 @@ fn missing_functions_are_a_violation_and_the_other_probes_run() {
     assert_eq!(status, 1);
 }
 
+/// FMI 2.0 2.1 and 2.3: a binary exports the common functions and those of
+/// the interfaces its FMU offers. A Model Exchange FMU without the
+/// Co-Simulation functions (as Dymola exports them) lacks nothing: the
+/// checker called the nine missing, a false violation.
+#[test]
+fn a_model_exchange_fmu_needs_no_co_simulation_function() {
+    let dir = tempfile::tempdir().unwrap();
+    let declared = Declared {
+        co_simulation: false,
+        capabilities: "",
+    };
+    let fmu = build(
+        dir.path(),
+        Some("WITHOUT_CO_SIMULATION_FUNCTIONS"),
+        &declared,
+    );
+    let (report, status) = check(&fmu, &[], BOUND);
+    assert!(
+        with_rule(&report, "binary", "missing-functions").is_empty(),
+        "{}",
+        report.text()
+    );
+    assert_eq!(report.violations(), 0, "{}", report.text());
+    no_checker_failure(&report);
+    assert_eq!(status, 0);
+    // The same binary declared as Co-Simulation too lacks them.
+    let declared = Declared {
+        co_simulation: true,
+        capabilities: "",
+    };
+    let fmu = build(
+        dir.path(),
+        Some("WITHOUT_CO_SIMULATION_FUNCTIONS"),
+        &declared,
+    );
+    let (report, _) = check(&fmu, &[], BOUND);
+    let missing = with_rule(&report, "binary", "missing-functions");
+    assert_eq!(missing.len(), 1, "{}", report.text());
+    assert!(
+        missing[0].message.contains("fmi2DoStep"),
+        "{}",
+        missing[0].message
+    );
+}
+
 /// FMI 2.0 2.1.3: fmi2Error is the FMU's answer where it cannot compute;
 /// dx/dt = sqrt(u) - x refuses u < 0, which a central difference at u = 0
 /// reaches. A note, never a checker failure; the FMU's message kept.

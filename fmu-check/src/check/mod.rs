@@ -301,7 +301,7 @@ pub fn check(exe: &Path, fmu_path: &Path, options: &CheckOptions) -> Result<Repo
         (&PROBES3, !fmu.offers(cs), offered.join(", "))
     } else {
         let fmu = Fmu::load_allowing_missing(fmu_path)?;
-        missing = fmu.missing_functions().to_vec();
+        missing = required_of_offered(&fmu, fmu.missing_functions());
         (
             &PROBES,
             !fmu.description.offers_co_simulation(),
@@ -511,6 +511,31 @@ fn fmu_out_of_time(options: &CheckOptions, not_run: &[&str]) -> Finding {
     )
 }
 
+/// Those of `missing` that an interface `fmu` offers calls: FMI 2.0 2.1
+/// and 2.3 ask a binary for the common functions and those of each
+/// interface it offers, so a Model Exchange FMU without fmi2DoStep lacks
+/// nothing (Dymola's Model Exchange FMUs export no Co-Simulation function).
+fn required_of_offered(fmu: &Fmu, missing: &[&'static str]) -> Vec<&'static str> {
+    let mut offered = Vec::new();
+    if fmu.description.offers_co_simulation() {
+        offered.push(oracle::Interface::CoSimulation {
+            event_mode_used: false,
+        });
+    }
+    if fmu.description.model_exchange.is_some() {
+        offered.push(oracle::Interface::ModelExchange);
+    }
+    let required: std::collections::BTreeSet<&str> = offered
+        .into_iter()
+        .flat_map(oracle::fmi2::functions)
+        .collect();
+    missing
+        .iter()
+        .copied()
+        .filter(|f| required.contains(f))
+        .collect()
+}
+
 /// The functions of the API the binary does not export.
 fn missing_functions(fmi3: bool, missing: &[&str]) -> Finding {
     Finding::new(
@@ -520,7 +545,7 @@ fn missing_functions(fmi3: bool, missing: &[&str]) -> Finding {
         if fmi3 {
             "FMI 3.0 2.2: the binary exports every function of the API, also one a capability flag says is not supported"
         } else {
-            "FMI 2.0 2.1: every function of the API is in the binary, also one a capability flag says is not supported"
+            "FMI 2.0 2.1 and 2.3: the binary exports the common functions and those of each interface it offers, also one a capability flag says is not supported"
         },
         format!(
             "the binary does not export {}; the probes that call one of them stop there (said as skipped)",
