@@ -43,7 +43,7 @@ fn cargo_fmu_packs_the_examples_as_bundle_does() {
     let path = std::env::var_os("PATH").unwrap_or_default();
     let path =
         std::env::join_paths(std::iter::once(bin_dir).chain(std::env::split_paths(&path))).unwrap();
-    // --release: the profile of `bundle --examples`, whose build it reuses.
+    // The dev profile: the tests' build of the export layer serves it.
     let status = Command::new(cargo())
         .current_dir(&workspace)
         .env("PATH", path)
@@ -57,7 +57,7 @@ fn cargo_fmu_packs_the_examples_as_bundle_does() {
             "-p",
             "example-state-space",
         ])
-        .args(["--release", "--fmi", "all", "--out"])
+        .args(["--fmi", "all", "--out"])
         .arg(out.path())
         .status()
         .unwrap();
@@ -135,7 +135,7 @@ fn cargo_fmu_packs_a_crate_of_another_workspace() {
             mrf_tools::bundle::target_dir(&workspace),
         )
         .env("CARGO_NET_OFFLINE", "true")
-        .args(["build", "--release", "--fmi", "2.0", "--out"])
+        .args(["build", "--fmi", "2.0", "--out"])
         .arg(&out)
         .status()
         .unwrap();

@@ -67,7 +67,8 @@ pub enum BuildKind {
 /// `release`).
 const FMU_PROFILE: &str = "fmu-release";
 
-/// The cargo profile of the toolkit's examples.
+/// The cargo profile of the toolkit's examples and the test FMUs: the
+/// quicker `release` (their speed does not matter, their portability does).
 const EXAMPLES_PROFILE: &str = "release";
 
 /// The workspace's packages (`cargo metadata`).
@@ -115,20 +116,19 @@ fn bundle_builds(
 }
 
 /// Builds other FMU crates of the workspace (made with the export layer,
-/// such as the deliberately broken FMUs of the checker's tests) for this
-/// machine and bundles them as every (version, folder) of `targets`.
+/// such as the deliberately broken FMUs of the checker's tests) as the
+/// examples are built, and bundles them as every (version, folder) of
+/// `targets`.
 pub fn build_and_bundle_packages(
     packages: &[String],
     targets: &[(FmiVersion, &Path)],
-) -> Result<Vec<PathBuf>> {
+) -> Result<(Vec<PathBuf>, BuildKind)> {
     let workspace = workspace()?;
     let packages = fmu_packages(&workspace, packages)?;
-    // Test FMUs: the quicker release profile (their speed does not matter).
-    let host = Build::new(&workspace.root)
-        .profile("release")
-        .packages(packages.iter().copied())
-        .run()?;
-    bundle_builds(&packages, &host, &[], targets)
+    // The examples' profile and target: one build of the export layer
+    // serves both (`./test.sh` bundles the two one after the other).
+    let (host, kind) = build_release(&workspace, &packages, true, EXAMPLES_PROFILE)?;
+    Ok((bundle_builds(&packages, &host, &[], targets)?, kind))
 }
 
 /// The folder of the example FMUs, a cdylib crate each (`examples/fmus/<Model>/`).
@@ -167,8 +167,6 @@ pub fn build_and_bundle_examples(
         .map(|p| p.name.as_str())
         .collect();
     let packages = fmu_packages(&workspace, &names)?;
-    // The quicker `release` profile: the examples' speed does not matter,
-    // their portability does.
     let (host, kind) = build_release(&workspace, &packages, true, EXAMPLES_PROFILE)?;
     let mut fmus = Vec::new();
     for &version in versions {

@@ -253,7 +253,23 @@ pub struct Fmu {
     missing: Vec<&'static str>,
     _library: Library,
     _dir: tempfile::TempDir,
+    /// Every instance's log sink and callbacks, kept while the binary is
+    /// loaded (dropped after `_library`, fields drop in order): an FMU that
+    /// logs through a stale componentEnvironment (a global copy of its
+    /// first instance's callbacks) then reaches a sink still there, not
+    /// freed memory whose "lock" may never open. A few words per instance.
+    logging: std::sync::Mutex<Vec<KeptLogging>>,
 }
+
+/// One instance's sink and the callbacks that point to it.
+struct KeptLogging {
+    _sink: Box<LogSink>,
+    _callbacks: Box<CallbackFunctions>,
+}
+
+// SAFETY: only held to be freed; the FMU reaches both through the pointers
+// it was given, never through this handle.
+unsafe impl Send for KeptLogging {}
 
 impl Fmu {
     /// Unpacks `path` (a .fmu) into a temporary folder and loads
@@ -300,6 +316,7 @@ impl Fmu {
             missing,
             _library: library,
             _dir: dir,
+            logging: Default::default(),
         })
     }
 
@@ -391,13 +408,21 @@ impl Fmu {
             }
             made.push(id.clone());
         }
-        // Never freed (its messages are, with the instance): an FMU that
-        // logs through a stale componentEnvironment (a global copy of its
-        // first instance's callbacks) then reaches a sink still there, not
-        // freed memory whose "lock" may never open. The callbacks likewise,
-        // for one that kept their address. A few words per instance.
-        let sink: &'static LogSink = Box::leak(LogSink::with_level(level));
-        let callbacks: &'static CallbackFunctions = Box::leak(Box::new(callbacks(sink)));
+        // Kept in `self.logging` until the binary is unloaded (its messages
+        // are freed with the instance): see the field.
+        let kept_sink = LogSink::with_level(level);
+        // SAFETY: the box's contents never move and live in self.logging
+        // until `self` is dropped; the Slave made below borrows `self`.
+        let sink: &LogSink = unsafe { &*(&*kept_sink as *const LogSink) };
+        let kept_callbacks = Box::new(callbacks(sink));
+        let callbacks: *const CallbackFunctions = &*kept_callbacks;
+        self.logging
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .push(KeptLogging {
+                _sink: kept_sink,
+                _callbacks: kept_callbacks,
+            });
         let name = CString::new(instance_name)?;
         let guid = CString::new(self.description.guid.clone())?;
         // fmuResourceLocation: the URI of the unpacked resources folder (FMUs
@@ -499,7 +524,7 @@ pub fn refusal(error: &anyhow::Error) -> Option<&Refusal> {
 pub struct Slave<'a> {
     fmu: &'a Fmu,
     component: Component,
-    sink: &'static LogSink,
+    sink: &'a LogSink,
 }
 
 // SAFETY: an FMU instance may be called from any thread as long as calls do

@@ -85,10 +85,7 @@ pub fn run(
             &targets, native, &platforms,
         )?);
     } else {
-        print_bundle((
-            bundle::build_and_bundle_packages(&packages, &targets)?,
-            bundle::BuildKind::Native,
-        ));
+        print_bundle(bundle::build_and_bundle_packages(&packages, &targets)?);
     }
     Ok(())
 }
