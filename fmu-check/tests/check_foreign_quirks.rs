@@ -1,4 +1,4 @@
-//! Issue 34: no false verdict on other exporters' FMUs. `tests/fixtures/quirks/`
+//! No false verdict on other exporters' FMUs. `tests/fixtures/quirks/`
 //! is an honest FMI 2.0 FMU in plain C (built here with the system's `cc`)
 //! that behaves where the checker misjudged Dymola's, OpenModelica's, Hopsan's
 //! and others' FMUs: no String variable and String calls of none refused, a

@@ -1,5 +1,5 @@
-//! The checker on small C FMUs that misbehave as FMUs of other exporters did
-//! (issue 34): each compiled here with `cc` from
+//! The checker on small C FMUs that misbehave as FMUs of other exporters did:
+//! each compiled here with `cc` from
 //! tests/fixtures/misbehaving/misbehaving.c with one macro, packed with a
 //! model description, and checked by the `fmu-check` binary. Each run must
 //! end with a report (`--json`), and each finding must blame who broke the

@@ -6,41 +6,13 @@
 //! reference, the PNG, and the command line's mistakes.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 mod common;
 use common::fmu;
 
-/// What a run of the program gave.
-struct Outcome {
-    status: i32,
-    stdout: String,
-    stderr: String,
-}
-
-impl std::fmt::Debug for Outcome {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(
-            f,
-            "exit status {}\nstdout:\n{}\nstderr:\n{}",
-            self.status, self.stdout, self.stderr
-        )
-    }
-}
-
-fn simulate(fmu: &Path, args: &[&str]) -> Outcome {
-    let output = Command::new(env!("CARGO_BIN_EXE_fmu-check"))
-        .arg("simulate")
-        .arg(fmu)
-        .args(args)
-        .output()
-        .unwrap();
-    Outcome {
-        status: output.status.code().unwrap_or(-1),
-        stdout: String::from_utf8_lossy(&output.stdout).into_owned(),
-        stderr: String::from_utf8_lossy(&output.stderr).into_owned(),
-    }
-}
+#[path = "common/simulate_run.rs"]
+mod simulate_run;
+use simulate_run::{file, simulate};
 
 fn example(name: &str) -> PathBuf {
     fmu("fmu-examples/2.0", &format!("{name}.fmu"))
@@ -72,13 +44,6 @@ fn csv(
 /// `n + 1` evenly spaced times over [0, stop].
 fn grid(stop: f64, n: usize) -> impl Iterator<Item = f64> {
     (0..=n).map(move |k| stop * k as f64 / n as f64)
-}
-
-/// Writes `text` into a new file `name` of `dir`.
-fn file(dir: &tempfile::TempDir, name: &str, text: &str) -> String {
-    let path = dir.path().join(name);
-    std::fs::write(&path, text).unwrap();
-    path.to_str().unwrap().to_owned()
 }
 
 /// The classical RK4 solution of x' = f(t, x) from x0 at `times` (each
@@ -500,74 +465,6 @@ fn our_plant_follows_its_transfer_functions_from_a_coil_current_file() {
             .starts_with("FAIL rotor_y: leaves the band at t = "),
         "{run:?}"
     );
-}
-
-#[test]
-fn command_line_mistakes_are_one_line_and_exit_status_2() {
-    let dir = tempfile::tempdir().unwrap();
-    let dahlquist = example("Dahlquist");
-    let unknown = file(&dir, "unknown.csv", "time,xx\n0,1\n1,2\n");
-    let run = simulate(&dahlquist, &["--reference", &unknown]);
-    assert_eq!(run.status, 2, "{run:?}");
-    assert_eq!(run.stderr.lines().count(), 1, "{run:?}");
-    assert!(
-        run.stderr
-            .contains("Dahlquist has no variable \"xx\"; did you mean `x`?"),
-        "{run:?}"
-    );
-
-    let reference = file(&dir, "ref.csv", "time,x\n0,1\n1,0.37\n");
-    let not_an_input = file(&dir, "in.csv", "time,x\n0,1\n");
-    let run = simulate(
-        &dahlquist,
-        &["--reference", &reference, "--input", &not_an_input],
-    );
-    assert_eq!(run.status, 2, "{run:?}");
-    assert!(run.stderr.contains("--input: x is not an input"), "{run:?}");
-
-    let run = simulate(
-        &dahlquist,
-        &[
-            "--reference",
-            &dir.path().join("none.csv").display().to_string(),
-        ],
-    );
-    assert_eq!(run.status, 2, "{run:?}");
-    assert!(run.stderr.contains("cannot read"), "{run:?}");
-
-    let run = simulate(&dahlquist, &["--reference", &reference, "--step", "-1"]);
-    assert_eq!(run.status, 2, "{run:?}");
-    assert!(
-        run.stderr.contains("--step -1: must be a positive number"),
-        "{run:?}"
-    );
-
-    let run = simulate(&dahlquist, &[]);
-    assert_eq!(run.status, 2, "{run:?}");
-    assert!(run.stderr.contains("--reference"), "{run:?}");
-}
-
-#[test]
-fn simulate_is_a_subcommand_with_its_own_help() {
-    let run = simulate(Path::new("--help"), &[]);
-    assert_eq!(run.status, 0, "{run:?}");
-    assert!(
-        run.stdout
-            .contains("Usage: fmu-check simulate [OPTIONS] --reference <REFERENCE> <FMU>"),
-        "{run:?}"
-    );
-}
-
-#[test]
-fn an_fmi3_fmu_is_the_checkers_limit_exit_status_3() {
-    let dir = tempfile::tempdir().unwrap();
-    let reference = file(&dir, "ref.csv", "time,x\n0,1\n1,0.37\n");
-    let run = simulate(
-        &fmu("fmu-examples/3.0", "Dahlquist.fmu"),
-        &["--reference", &reference],
-    );
-    assert_eq!(run.status, 3, "{run:?}");
-    assert!(run.stderr.contains("FMI 2.0 FMUs only"), "{run:?}");
 }
 
 /// The fixtures `tests/fixtures/simulate/closed_loop_*.csv` are the CSV

@@ -2,7 +2,7 @@
 is wrong: mistaken options and outputs refused before any work, schedulers
 that do not answer, workers lost while the tasks run. Each mistake is one
 line on stderr, exit status 2 for the command line and 1 for the cluster,
-within a bound of time, and nothing written (issue 31)."""
+within a bound of time, and nothing written."""
 
 import contextlib
 import http.server

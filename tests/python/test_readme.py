@@ -1,4 +1,4 @@
-"""The README is a front page (issue 31): short, with short paragraphs, and no timing tied to a day or a
+"""The README is a front page: short, with short paragraphs, and no timing tied to a day or a
 machine's load (times come from the commands; docs/speed.md says how they were measured). Its figures
 are held to what the commands print by the tests that run them: Table 4 by tests/tests/master.rs
 (`master_reproduces_table4`), the fmpy example's line by test_examples.py, the physics command's line
@@ -48,7 +48,7 @@ def test_readme_opens_with_the_two_commands():
 
 
 def test_the_dask_driver_installs_without_the_test_stack():
-    """docs/sweeps.md's install of the Dask driver (issue 31: the only way given was the whole test
+    """docs/sweeps.md's install of the Dask driver (the only way once given was the whole test
     setup) takes the binding's own requirements, which hold its build tool and Dask and nothing of the
     tests."""
     sweeps = (ROOT / "docs" / "sweeps.md").read_text()

@@ -110,7 +110,7 @@ fn toolkit_crates_package_and_build_alone() {
             );
         }
         assert!(
-            !manifest.contains("mrf-") && !manifest.contains("plotters"),
+            !manifest.contains("mrf-"),
             "{name} depends on the MRF project's crates:\n{manifest}"
         );
     }

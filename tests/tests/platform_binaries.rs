@@ -193,7 +193,7 @@ fn linux_binaries_need_glibc_2_17_at_most_and_no_gcc_runtime() {
     }
 }
 
-/// The toolkit's examples are built as portable as our FMUs (issue 31:
+/// The toolkit's examples are built as portable as our FMUs (a user saw
 /// they were built for this machine's glibc though zig was there).
 #[test]
 fn example_fmus_need_glibc_2_17_at_most() {

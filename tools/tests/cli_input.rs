@@ -4,67 +4,17 @@
 //! need `target/fmu` and `target/fmu3` (./test.sh bundles both).
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Command;
 
-fn mrf_tools(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_mrf-tools"))
-        .args(args)
-        .env("RUST_BACKTRACE", "1")
-        .output()
-        .expect("mrf-tools runs")
-}
-
-/// Exit status `code`, nothing on stdout (no work done), exactly one line on
-/// stderr containing every needle; returns that line.
-fn refused(args: &[&str], code: i32, needles: &[&str]) -> String {
-    let out = mrf_tools(args);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    let lines: Vec<&str> = stderr.lines().collect();
-    assert_eq!(out.status.code(), Some(code), "{args:?}: {lines:#?}");
-    assert_eq!(lines.len(), 1, "{args:?}: not one line: {lines:#?}");
-    assert!(
-        out.stdout.is_empty(),
-        "{args:?} did work before refusing: {}",
-        String::from_utf8_lossy(&out.stdout)
-    );
-    let line = lines[0];
-    assert!(line.starts_with("error: "), "{line}");
-    for needle in needles {
-        assert!(
-            line.contains(needle),
-            "{args:?}: {needle:?} not in {line:?}"
-        );
-    }
-    line.to_owned()
-}
-
-fn usage_error(args: &[&str], needles: &[&str]) -> String {
-    refused(args, 2, needles)
-}
+#[path = "common/refusal.rs"]
+mod refusal;
+use refusal::{mrf_tools, refused, s, snapshot, usage_error};
 
 mod common;
 
 /// A bundled FMU's path as an argument.
 fn fmu(dir: &str, name: &str) -> String {
     common::fmu(dir, name).display().to_string()
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
-
-/// The files under `dir` with their contents (to show nothing changed).
-fn snapshot(dir: &Path) -> Vec<(PathBuf, Vec<u8>)> {
-    let mut files: Vec<(PathBuf, Vec<u8>)> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| {
-            let p = e.unwrap().path();
-            let bytes = std::fs::read(&p).unwrap_or_default();
-            (p, bytes)
-        })
-        .collect();
-    files.sort();
-    files
 }
 
 #[test]
@@ -173,153 +123,6 @@ fn bundle_refuses_an_unknown_platform_before_making_a_folder() {
         "{:?}",
         snapshot(dir.path())
     );
-}
-
-/// NaN, infinities and enumeration values that are no item went through to
-/// the FMUs, which refused them once the run had begun (exit status 1).
-#[test]
-fn values_the_model_descriptions_refuse_are_usage_errors_before_the_run() {
-    let dir = tempfile::tempdir().unwrap();
-    let csv = dir.path().join("simulate.csv");
-    let simulate = |args: &[&str], needles: &[&str]| {
-        usage_error(
-            &[&["simulate"], args, &["--output", s(&csv)]].concat(),
-            needles,
-        );
-    };
-    simulate(&["--kp", "nan"], &["--kp", "must be a finite number"]);
-    simulate(&["--kd", "-inf"], &["--kd", "must be a finite number"]);
-    simulate(
-        &["--plant-param", "G1.num.s1=nan"],
-        &[
-            "--plant-param G1.num.s1=nan: nan is not a finite number",
-            "G1.num.s1 takes any finite number",
-        ],
-    );
-    simulate(
-        &["--plant-param", "external_load=inf"],
-        &[
-            "external_load=inf: inf is not a finite number",
-            "any finite number N",
-        ],
-    );
-    simulate(
-        &["--plant-param", "bearing.length=NaN"],
-        &["bearing.length takes a number in [0.0001, 10] m"],
-    );
-    simulate(
-        &["--controller-param", "current_max=inf"],
-        &["--controller-param current_max=inf", "any finite number A"],
-    );
-    simulate(
-        &["--plant-param", "model=99"],
-        &[
-            "--plant-param model=99: 99 is none of the items of model",
-            "transfer_function (1), linearized (2), nonlinear (3)",
-        ],
-    );
-    // The same check for the tuner's plant.
-    usage_error(
-        &[
-            "tune",
-            "--backend",
-            "fmu",
-            "--plant-param",
-            "external_load=inf",
-            "--out",
-            s(&dir.path().join("tune")),
-        ],
-        &["--plant-param external_load=inf: inf is not a finite number"],
-    );
-    assert!(
-        snapshot(dir.path()).is_empty(),
-        "{:?}",
-        snapshot(dir.path())
-    );
-}
-
-/// The physics commands computed with NaN (`bearing --current nan`: exit
-/// status 0 and "flux_density_mt": NaN) or refused it in the library's words
-/// with exit status 1.
-#[test]
-fn the_physics_commands_refuse_numbers_that_are_not_finite() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = s(dir.path());
-    for (args, option, says) in [
-        (
-            &["bearing", "--current", "nan"][..],
-            "--current",
-            "must be a finite number",
-        ),
-        (
-            &["bearing", "--speed-rpm", "inf"],
-            "--speed-rpm",
-            "must be a positive number",
-        ),
-        (
-            &["rotor", "--load", "-inf"],
-            "--load",
-            "must be a finite number",
-        ),
-        (
-            &["orbit", "--out", out, "--currents", "0,nan"],
-            "--currents",
-            "must be a finite number",
-        ),
-        (
-            &["load-curve", "--out", out, "--viscosity", "nan"],
-            "--viscosity",
-            "must be a positive number",
-        ),
-    ] {
-        usage_error(args, &[&format!("'{option} "), says]);
-    }
-    assert!(snapshot(dir.path()).is_empty());
-}
-
-/// `sweep --kp nan` said "--kp NaN NaN: give one finite number, or two".
-#[test]
-fn a_sweep_refuses_a_gain_that_is_not_finite_as_given() {
-    let dir = tempfile::tempdir().unwrap();
-    // --out first: an option of one or two values takes a following
-    // `--out` as its second value (fmu-check's allow_negative_numbers).
-    for option in ["--kp", "--ki", "--g1-gain"] {
-        let line = usage_error(
-            &["sweep", "--out", s(dir.path()), option, "nan"],
-            &[&format!("'nan' for '{option}"), "must be a finite number"],
-        );
-        assert!(!line.contains("NaN NaN"), "{line}");
-    }
-    usage_error(
-        &["sweep", "--out", s(dir.path()), "--kd", "100", "inf"],
-        &["'inf' for '--kd", "must be a finite number"],
-    );
-    assert!(snapshot(dir.path()).is_empty());
-}
-
-/// `tune --algorithm` was an unexpected argument, with no pointer to
-/// `--optimizer`; a wrong choice of any option is one line that lists the
-/// choices (clap's own put them on a second line).
-#[test]
-fn a_wrong_choice_is_one_line_and_tune_takes_algorithm_for_optimizer() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("tune");
-    usage_error(
-        &["tune", "--algorithm", "nosuch", "--out", s(&out)],
-        &[
-            "invalid value 'nosuch' for '--optimizer <OPTIMIZER>'",
-            "one of ga, pso, gwo, igwo, igwo-literal",
-        ],
-    );
-    usage_error(
-        &["simulate", "--coupling", "nosuch", "--output", s(&out)],
-        &["for '--coupling <COUPLING>': one of jacobi, gauss-seidel, gauss-seidel-plant-first"],
-    );
-    usage_error(
-        &["bundle", "--fmi-version", "4", "--out", s(&out)],
-        &["invalid value '4' for '--fmi-version <FMI_VERSION>': one of 2, 3, both"],
-    );
-    assert!(snapshot(dir.path()).is_empty());
 }
 
 #[test]

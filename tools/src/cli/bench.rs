@@ -13,7 +13,7 @@ pub struct Args {
     pub repeats: usize,
     /// Also time ITAE evaluations and a full 30 x 100 IGWO tuning, in-process
     /// and through the FMUs, on 1 and 2 threads, and a 30 x 10 GWO tuning
-    /// against the same in numpy (tools/src/bench_gwo.py, with the
+    /// against the same in numpy (tools/src/bench/gwo.py, with the
     /// workspace's .venv/bin/python if there is one, else python3) (a few
     /// minutes)
     #[arg(long)]
